@@ -1,0 +1,41 @@
+//! The command line: `uvlab info|unwrap|stats|render …`, or the editor when no subcommand is
+//! given. Errors from the core reach the user here as one `error: …` line and exit status 2.
+
+mod info;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// uvlab: UV unwrapping with hand-painted seams, pins, live distortion heatmaps.
+#[derive(Debug, Parser)]
+#[command(name = "uvlab", version, about, args_conflicts_with_subcommands = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// A mesh (.obj, .gltf, .glb) to open in the editor; without one, the built-in mug opens.
+    pub file: Option<PathBuf>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print a mesh's topology and every validation finding.
+    Info(info::InfoArgs),
+}
+
+/// Runs the command line; returns the process exit status (2 on any error).
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Info(args)) => info::run(&args),
+        None => crate::app::run(cli.file),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::from(2)
+        }
+    }
+}

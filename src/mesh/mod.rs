@@ -1,0 +1,90 @@
+//! The welded triangle mesh, its topology and its validation.
+//!
+//! A [`TriMesh`] is only geometry: positions and triangles. Everything that is derived from it
+//! (edges, adjacency, boundary loops, components) lives in [`Topology`], built once per mesh,
+//! and every defect the mesh may have is listed by [`ValidationReport`]; nothing is repaired
+//! silently here.
+
+mod topology;
+mod validation;
+
+pub use topology::{ComponentInfo, EdgeId, Topology};
+pub use validation::ValidationReport;
+
+use glam::{DVec2, DVec3};
+
+/// A welded triangle mesh: each vertex is stored once, triangles index into `positions`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TriMesh {
+    /// Vertex positions, in the order of the source file.
+    pub positions: Vec<DVec3>,
+    /// Triangles as vertex indices; their order (counter-clockwise seen from outside) is the
+    /// surface orientation.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl TriMesh {
+    pub fn new(positions: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Self {
+        Self {
+            positions,
+            triangles,
+        }
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    pub fn face_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// The three corner positions of a triangle.
+    pub fn triangle_positions(&self, face: usize) -> [DVec3; 3] {
+        let [a, b, c] = self.triangles[face];
+        [
+            self.positions[a as usize],
+            self.positions[b as usize],
+            self.positions[c as usize],
+        ]
+    }
+
+    /// Twice the area vector of a triangle (its unnormalised normal).
+    pub fn triangle_area_vector(&self, face: usize) -> DVec3 {
+        let [p0, p1, p2] = self.triangle_positions(face);
+        (p1 - p0).cross(p2 - p0)
+    }
+
+    pub fn triangle_area(&self, face: usize) -> f64 {
+        0.5 * self.triangle_area_vector(face).length()
+    }
+
+    pub fn total_area(&self) -> f64 {
+        (0..self.face_count()).map(|f| self.triangle_area(f)).sum()
+    }
+
+    /// Axis-aligned bounding box, or `None` for a mesh without vertices.
+    pub fn bounding_box(&self) -> Option<(DVec3, DVec3)> {
+        let first = *self.positions.first()?;
+        Some(
+            self.positions
+                .iter()
+                .fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))),
+        )
+    }
+}
+
+/// A mesh as a file brings it: the welded geometry plus what the file said per corner.
+///
+/// Corner attributes are indexed `3 * face + corner`, in the order of [`TriMesh::triangles`].
+#[derive(Clone, Debug, Default)]
+pub struct SurfaceWithAttributes {
+    pub mesh: TriMesh,
+    /// UVs per corner, in uvlab's convention (v up, as OBJ stores them), if every face had them.
+    pub corner_uvs: Option<Vec<DVec2>>,
+    /// Normals per corner, if every face had them (carried through to OBJ export).
+    pub corner_normals: Option<Vec<DVec3>>,
+    /// Things the loader noticed but could continue past (e.g. UVs dropped because only some
+    /// faces had them).
+    pub warnings: Vec<String>,
+}

@@ -1,0 +1,317 @@
+//! Least squares conformal maps with pinned vertices.
+//!
+//! Lévy, Petitjean, Ray, Maillot, "Least squares conformal maps for automatic texture atlas
+//! generation", SIGGRAPH 2002; in the form of Desbrun, Meyer, Alliez 2002: the conformal energy
+//! is the Dirichlet energy of (u, v) minus the signed UV area, `E_C = ½ xᵀ H x`, minimised with
+//! at least two pinned vertices. The solution is unique, invariant to a similarity of the pins,
+//! and independent of the mesh resolution.
+//!
+//! Inputs: a disk chart and pins (vertex, UV); with fewer than two pins, two boundary vertices
+//! far apart are chosen and reported. Output: UVs of every vertex, pins exactly where given.
+//!
+//! [`LscmSolver`] keeps the factorization of the free block `H_ff`: moving pins (same pinned
+//! vertices, new UVs) is a sparse product and a back-substitution, `H_ff x_f = −H_fp x_p`.
+
+use std::time::Instant;
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::SymbolicSparseColMat;
+use faer::sparse::linalg::amd;
+use glam::DVec2;
+
+use super::{
+    Diagnostics, ParamError, ParamResult, Pin, boundary_half_edges, disk_boundary, elapsed_ms,
+};
+use crate::linalg::operators::conformal_energy_triplets;
+use crate::linalg::{
+    CholeskyOrdering, SparseCholesky, SparseMatrix, matrix_from_triplets,
+    matrix_from_triplets_rect, multiply_add,
+};
+use crate::mesh::{Topology, TriMesh};
+
+/// How the free unknowns are ordered for the factorization.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LscmOrdering {
+    /// AMD on the vertex graph, expanded to (u, v) pairs: the ordering costs as much as one
+    /// Laplacian's, and each vertex's two unknowns stay together in a supernode.
+    #[default]
+    VertexGraph,
+    /// AMD on the full 2n × 2n matrix.
+    FullMatrix,
+}
+
+/// A factorized LSCM system for a fixed chart and a fixed set of pinned vertices.
+pub struct LscmSolver {
+    vertex_count: usize,
+    pinned_vertices: Vec<u32>,
+    /// For each vertex, its index among the free vertices, or `u32::MAX` when pinned.
+    free_index: Vec<u32>,
+    factor: SparseCholesky,
+    /// `H_fp`: free unknowns × pinned unknowns (2 per pin, u then v).
+    coupling: SparseMatrix,
+    pub assembly_ms: f64,
+    pub factorization_ms: f64,
+}
+
+impl LscmSolver {
+    /// Assembles and factorizes the system with `pinned_vertices` fixed (their UVs are given to
+    /// [`Self::solve`]). Needs at least two pins.
+    pub fn new(
+        mesh: &TriMesh,
+        topology: &Topology,
+        pinned_vertices: &[u32],
+        ordering: LscmOrdering,
+    ) -> Result<Self, ParamError> {
+        disk_boundary(mesh, topology)?;
+        let start = Instant::now();
+        let n = mesh.vertex_count();
+        let mut pin_slot = vec![u32::MAX; n];
+        for (slot, &v) in pinned_vertices.iter().enumerate() {
+            if v as usize >= n {
+                return Err(ParamError::PinOutOfRange {
+                    vertex: v,
+                    count: n,
+                });
+            }
+            if pin_slot[v as usize] != u32::MAX {
+                return Err(ParamError::DuplicatePin(v));
+            }
+            pin_slot[v as usize] = slot as u32;
+        }
+        let mut free_index = vec![u32::MAX; n];
+        let mut free_count = 0u32;
+        for v in 0..n {
+            if pin_slot[v] == u32::MAX {
+                free_index[v] = free_count;
+                free_count += 1;
+            }
+        }
+        let m = free_count as usize;
+        let h = conformal_energy_triplets(mesh, &boundary_half_edges(topology));
+        let mut free_block = Vec::with_capacity(h.len() / 2 + m);
+        let mut coupling = Vec::new();
+        for &(row, col, value) in &h {
+            let (rv, cv) = ((row / 2) as usize, (col / 2) as usize);
+            let Some(r) = (free_index[rv] != u32::MAX).then(|| 2 * free_index[rv] + row % 2) else {
+                continue;
+            };
+            if free_index[cv] != u32::MAX {
+                let c = 2 * free_index[cv] + col % 2;
+                if r >= c {
+                    free_block.push((r, c, value));
+                }
+            } else {
+                coupling.push((r, 2 * pin_slot[cv] + col % 2, value));
+            }
+        }
+        let free_matrix = matrix_from_triplets(2 * m, &free_block);
+        let coupling = matrix_from_triplets_rect(2 * m, 2 * pinned_vertices.len(), &coupling);
+        let assembly_ms = elapsed_ms(start);
+
+        let factor_start = Instant::now();
+        let ordering = match ordering {
+            LscmOrdering::FullMatrix => CholeskyOrdering::Amd,
+            LscmOrdering::VertexGraph => {
+                CholeskyOrdering::Custom(vertex_graph_ordering(mesh, &free_index, m)?)
+            }
+        };
+        let factor = SparseCholesky::new(&free_matrix, ordering)?;
+        Ok(Self {
+            vertex_count: n,
+            pinned_vertices: pinned_vertices.to_vec(),
+            free_index,
+            factor,
+            coupling,
+            assembly_ms,
+            factorization_ms: elapsed_ms(factor_start),
+        })
+    }
+
+    pub fn pinned_vertices(&self) -> &[u32] {
+        &self.pinned_vertices
+    }
+
+    /// UVs of every vertex for pins at `pin_uvs` (same order as the pinned vertices given to
+    /// [`Self::new`]): one sparse product and one back-substitution.
+    pub fn solve(&self, pin_uvs: &[DVec2]) -> Vec<DVec2> {
+        assert_eq!(
+            pin_uvs.len(),
+            self.pinned_vertices.len(),
+            "one UV per pinned vertex"
+        );
+        let pinned: Vec<f64> = pin_uvs.iter().flat_map(|uv| [uv.x, uv.y]).collect();
+        let mut rhs = vec![0.0; self.factor.size()];
+        multiply_add(&self.coupling, &pinned, &mut rhs);
+        rhs.iter_mut().for_each(|x| *x = -*x);
+        self.factor.solve_in_place(&mut rhs);
+        let mut uvs = vec![DVec2::ZERO; self.vertex_count];
+        for v in 0..self.vertex_count {
+            let f = self.free_index[v];
+            if f != u32::MAX {
+                uvs[v] = DVec2::new(rhs[2 * f as usize], rhs[2 * f as usize + 1]);
+            }
+        }
+        for (&v, &uv) in self.pinned_vertices.iter().zip(pin_uvs) {
+            uvs[v as usize] = uv;
+        }
+        uvs
+    }
+}
+
+/// AMD on the graph of free vertices, expanded so unknowns `2k, 2k+1` of a vertex stay adjacent.
+fn vertex_graph_ordering(
+    mesh: &TriMesh,
+    free_index: &[u32],
+    m: usize,
+) -> Result<Vec<u32>, ParamError> {
+    let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(6 * mesh.face_count() + m);
+    for tri in &mesh.triangles {
+        for k in 0..3 {
+            let (a, b) = (
+                free_index[tri[k] as usize],
+                free_index[tri[(k + 1) % 3] as usize],
+            );
+            if a != u32::MAX && b != u32::MAX {
+                pairs.push((a, b));
+                pairs.push((b, a));
+            }
+        }
+    }
+    pairs.extend((0..m as u32).map(|i| (i, i)));
+    pairs.sort_unstable();
+    pairs.dedup();
+    let mut col_ptr = vec![0u32; m + 1];
+    for &(_, col) in &pairs {
+        col_ptr[col as usize + 1] += 1;
+    }
+    for i in 0..m {
+        col_ptr[i + 1] += col_ptr[i];
+    }
+    // Sorted by (row, col); CSC needs per column sorted rows: re-sort by (col, row).
+    pairs.sort_unstable_by_key(|&(r, c)| (c, r));
+    let row_idx: Vec<u32> = pairs.iter().map(|&(r, _)| r).collect();
+    let nnz = row_idx.len();
+    let pattern = SymbolicSparseColMat::<u32>::new_checked(m, m, col_ptr, None, row_idx);
+    let mut perm = vec![0u32; m];
+    let mut perm_inv = vec![0u32; m];
+    let mut buffer = MemBuffer::new(amd::order_scratch::<u32>(m, nnz));
+    amd::order(
+        &mut perm,
+        &mut perm_inv,
+        pattern.as_ref(),
+        amd::Control::default(),
+        MemStack::new(&mut buffer),
+    )
+    .map_err(|e| ParamError::Solve(crate::linalg::SolveError::Internal(format!("{e:?}"))))?;
+    Ok(perm.iter().flat_map(|&v| [2 * v, 2 * v + 1]).collect())
+}
+
+/// Chooses two boundary vertices far apart in 3D (two sweeps of farthest-point search),
+/// keeping a user pin if one was given. The new pin is placed at the 3D distance along +u, so
+/// the chart comes out at its natural scale.
+pub fn automatic_pins(mesh: &TriMesh, boundary: &[u32], given: &[Pin]) -> Vec<Pin> {
+    let farthest_from = |from: u32| -> u32 {
+        let p = mesh.positions[from as usize];
+        *boundary
+            .iter()
+            .max_by(|&&a, &&b| {
+                let da = mesh.positions[a as usize].distance_squared(p);
+                let db = mesh.positions[b as usize].distance_squared(p);
+                da.total_cmp(&db).then(b.cmp(&a)) // ties: the smaller index
+            })
+            .expect("a disk has a boundary")
+    };
+    let distance = |a: u32, b: u32| mesh.positions[a as usize].distance(mesh.positions[b as usize]);
+    match given {
+        [] => {
+            let a = farthest_from(boundary[0]);
+            let b = farthest_from(a);
+            vec![
+                Pin {
+                    vertex: a,
+                    uv: DVec2::ZERO,
+                },
+                Pin {
+                    vertex: b,
+                    uv: DVec2::new(distance(a, b), 0.0),
+                },
+            ]
+        }
+        [first] => {
+            let b = farthest_from(first.vertex);
+            vec![
+                *first,
+                Pin {
+                    vertex: b,
+                    uv: first.uv + DVec2::new(distance(first.vertex, b), 0.0),
+                },
+            ]
+        }
+        _ => given.to_vec(),
+    }
+}
+
+/// LSCM on one disk chart. With fewer than two `pins`, pins are chosen by [`automatic_pins`]
+/// and reported in the diagnostics.
+pub fn lscm(mesh: &TriMesh, topology: &Topology, pins: &[Pin]) -> Result<ParamResult, ParamError> {
+    let boundary = disk_boundary(mesh, topology)?;
+    let automatic = pins.len() < 2;
+    let pins = automatic_pins(mesh, boundary, pins);
+    if pins.len() == 2 && pins[0].uv == pins[1].uv {
+        return Err(ParamError::CoincidentPins);
+    }
+    let vertices: Vec<u32> = pins.iter().map(|p| p.vertex).collect();
+    let solver = LscmSolver::new(mesh, topology, &vertices, LscmOrdering::default())?;
+    let solve_start = Instant::now();
+    let pin_uvs: Vec<DVec2> = pins.iter().map(|p| p.uv).collect();
+    let uvs = solver.solve(&pin_uvs);
+    let solve_ms = elapsed_ms(solve_start);
+    let residual = gradient_residual(mesh, topology, &uvs, &solver.free_index);
+    let mut notes = Vec::new();
+    if automatic {
+        notes.push(format!(
+            "pins chosen automatically on vertices {} and {}",
+            pins[0].vertex, pins[1].vertex
+        ));
+    }
+    Ok(ParamResult {
+        uvs,
+        diagnostics: Diagnostics {
+            assembly_ms: solver.assembly_ms,
+            factorization_ms: solver.factorization_ms,
+            solve_ms,
+            residual,
+            pins,
+            automatic_pins: automatic,
+            notes,
+            ..Default::default()
+        },
+    })
+}
+
+/// ‖∇E_C at the free unknowns‖ relative to the size of the terms: zero at the minimiser.
+fn gradient_residual(
+    mesh: &TriMesh,
+    topology: &Topology,
+    uvs: &[DVec2],
+    free_index: &[u32],
+) -> f64 {
+    let h = conformal_energy_triplets(mesh, &boundary_half_edges(topology));
+    let x: Vec<f64> = uvs.iter().flat_map(|uv| [uv.x, uv.y]).collect();
+    let mut gradient = vec![0.0; x.len()];
+    let mut scale = vec![0.0; x.len()];
+    for &(r, c, v) in &h {
+        gradient[r as usize] += v * x[c as usize];
+        scale[r as usize] += (v * x[c as usize]).abs();
+    }
+    let free = |dof: usize| free_index[dof / 2] != u32::MAX;
+    let norm = |v: &[f64]| {
+        v.iter()
+            .enumerate()
+            .filter(|(i, _)| free(*i))
+            .map(|(_, x)| x * x)
+            .sum::<f64>()
+            .sqrt()
+    };
+    norm(&gradient) / norm(&scale).max(1e-300)
+}

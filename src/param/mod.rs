@@ -1,0 +1,118 @@
+//! Parametrization methods, one per file, each on one disk-topology chart.
+//!
+//! Every method takes the chart as a [`TriMesh`] with its [`Topology`] and returns per-vertex
+//! UVs with [`Diagnostics`]: the time of each stage, the solver's residual, the pins used.
+
+pub mod boundary;
+pub mod fixed_boundary;
+pub mod lscm;
+pub mod spectral_conformal;
+
+use std::time::Instant;
+
+use glam::DVec2;
+
+pub use boundary::{BoundaryShape, BoundarySpacing};
+pub use fixed_boundary::{fixed_boundary, harmonic, mean_value, tutte};
+pub use lscm::{LscmSolver, lscm};
+pub use spectral_conformal::spectral_conformal;
+
+use crate::linalg::SolveError;
+use crate::mesh::{Topology, TriMesh};
+
+/// A vertex of the chart held at a UV position.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Pin {
+    pub vertex: u32,
+    pub uv: DVec2,
+}
+
+/// What a method reports besides the UVs.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Diagnostics {
+    /// Building the matrices, in milliseconds.
+    pub assembly_ms: f64,
+    /// Ordering, symbolic analysis and numeric factorization.
+    pub factorization_ms: f64,
+    /// Back-substitution (and iterations, for iterative methods).
+    pub solve_ms: f64,
+    /// Relative residual ‖A x − b‖ / ‖b‖ of the final linear solve (eigen-residual for SCP).
+    pub residual: f64,
+    /// Iterations of an iterative method (0 for direct ones).
+    pub iterations: usize,
+    /// Edges with a negative cotan weight (harmonic only): where a flip may occur.
+    pub negative_cotan_weights: usize,
+    /// Pins the solve used (LSCM), in chart vertex numbering.
+    pub pins: Vec<Pin>,
+    /// True when the pins were chosen automatically because the user gave fewer than two.
+    pub automatic_pins: bool,
+    /// Anything else worth telling the user.
+    pub notes: Vec<String>,
+}
+
+/// UVs per chart vertex and how they were obtained.
+#[derive(Clone, Debug)]
+pub struct ParamResult {
+    pub uvs: Vec<DVec2>,
+    pub diagnostics: Diagnostics,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ParamError {
+    #[error("the chart is not a disk: {0}; cut it with seams first")]
+    NotADisk(String),
+    #[error("the chart has no faces")]
+    Empty,
+    #[error("pin on vertex {vertex}, but the chart has {count} vertices")]
+    PinOutOfRange { vertex: u32, count: usize },
+    #[error("pin on vertex {0} is given twice")]
+    DuplicatePin(u32),
+    #[error("the two pins lie at the same UV position; LSCM needs two distinct pins")]
+    CoincidentPins,
+    #[error("{0}")]
+    Solve(#[from] SolveError),
+}
+
+/// Checks that a chart is one disk and returns its boundary loop.
+pub(crate) fn disk_boundary<'a>(
+    mesh: &TriMesh,
+    topology: &'a Topology,
+) -> Result<&'a [u32], ParamError> {
+    if mesh.face_count() == 0 {
+        return Err(ParamError::Empty);
+    }
+    match topology.components.as_slice() {
+        [single] if single.is_disk() => Ok(&topology.boundary_loops[0]),
+        [single] => Err(ParamError::NotADisk(
+            single.why_not_disk().unwrap_or_default(),
+        )),
+        many => Err(ParamError::NotADisk(format!(
+            "it has {} connected pieces",
+            many.len()
+        ))),
+    }
+}
+
+/// Boundary half-edges `(i, j)` in face orientation, from the boundary loops.
+pub(crate) fn boundary_half_edges(topology: &Topology) -> Vec<(u32, u32)> {
+    topology
+        .boundary_loops
+        .iter()
+        .flat_map(|lp| (0..lp.len()).map(move |k| (lp[k], lp[(k + 1) % lp.len()])))
+        .collect()
+}
+
+/// Milliseconds since `start`.
+pub(crate) fn elapsed_ms(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64() * 1e3
+}
+
+/// Relative residual of `A x = b` given the full (symmetric or not) triplets of `A`.
+pub(crate) fn relative_residual(triplets: &[(u32, u32, f64)], x: &[f64], b: &[f64]) -> f64 {
+    let mut r: Vec<f64> = b.iter().map(|v| -v).collect();
+    for &(row, col, value) in triplets {
+        r[row as usize] += value * x[col as usize];
+    }
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    norm(&r) / norm(b).max(1e-300)
+}

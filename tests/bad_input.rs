@@ -1,0 +1,225 @@
+//! Every kind of bad input gives one clear `error:` line naming the file, exit status 2, and
+//! no panic; defective but readable meshes load and `info` reports what is wrong.
+
+mod common;
+
+use std::path::Path;
+
+use common::{stderr, stdout, uvlab};
+
+fn write(dir: &Path, name: &str, bytes: &[u8]) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+/// Runs `uvlab info FILE` and checks the error contract; returns stderr.
+fn expect_error(file: &str, must_mention: &[&str]) -> String {
+    let output = uvlab(&["info", file]);
+    let err = stderr(&output);
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "{file}: status; stderr: {err}"
+    );
+    assert!(!err.contains("panicked"), "{file} panicked: {err}");
+    assert!(err.starts_with("error: "), "{file}: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(
+        err.contains(Path::new(file).file_name().unwrap().to_str().unwrap()),
+        "names the file: {err}"
+    );
+    for word in must_mention {
+        assert!(err.contains(word), "{file}: expected '{word}' in: {err}");
+    }
+    err
+}
+
+#[test]
+fn missing_path() {
+    expect_error("/nonexistent/dir/model.obj", &["cannot read"]);
+}
+
+#[test]
+fn empty_file() {
+    let dir = tempfile::tempdir().unwrap();
+    expect_error(&write(dir.path(), "empty.obj", b""), &["empty"]);
+    expect_error(&write(dir.path(), "empty.glb", b""), &["empty"]);
+}
+
+#[test]
+fn random_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    // A fixed pseudo-random sequence (xorshift), so the test is the same every run.
+    let mut state = 0x2545F4914F6CDD1Du64;
+    let bytes: Vec<u8> = (0..4096)
+        .map(|_| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state as u8
+        })
+        .collect();
+    expect_error(
+        &write(dir.path(), "noise.obj", &bytes),
+        &["not a text file"],
+    );
+    expect_error(&write(dir.path(), "noise.glb", &bytes), &[]);
+    expect_error(&write(dir.path(), "noise.gltf", &bytes), &[]);
+}
+
+#[test]
+fn text_that_is_not_obj() {
+    let dir = tempfile::tempdir().unwrap();
+    expect_error(
+        &write(
+            dir.path(),
+            "notes.obj",
+            b"hello world\nthis is not a mesh\n",
+        ),
+        &["no vertices and no faces"],
+    );
+    expect_error(
+        &write(dir.path(), "points.obj", b"v 0 0 0\nv 1 0 0\n"),
+        &["no faces"],
+    );
+}
+
+#[test]
+fn truncated_obj() {
+    let dir = tempfile::tempdir().unwrap();
+    let cut_in_face = write(
+        dir.path(),
+        "cut_face.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2",
+    );
+    expect_error(
+        &cut_in_face,
+        &["line 4", "face 0 has 2 vertices", "truncated"],
+    );
+    let cut_in_vertex = write(dir.path(), "cut_vertex.obj", b"v 0 0 0\nv 1 0 0\nv 0 1");
+    expect_error(&cut_in_vertex, &["line 3", "vertex 2", "truncated"]);
+    let cut_in_number = write(
+        dir.path(),
+        "cut_number.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/",
+    );
+    // "3/" is a complete index with an empty uv slot; the file loads.
+    let output = uvlab(&["info", &cut_in_number]);
+    assert!(output.status.success(), "{}", stderr(&output));
+}
+
+#[test]
+fn face_index_out_of_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(
+        dir.path(),
+        "range.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9001\n",
+    );
+    expect_error(
+        &file,
+        &["face 1 (line 5) uses vertex 9001, but the file has 3 vertices"],
+    );
+    let zero = write(
+        dir.path(),
+        "zero.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
+    );
+    expect_error(&zero, &["line 4", "start at 1"]);
+    let uv = write(
+        dir.path(),
+        "uv.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n",
+    );
+    expect_error(&uv, &["texture coordinate 2"]);
+}
+
+#[test]
+fn nan_or_infinite_coordinate() {
+    let dir = tempfile::tempdir().unwrap();
+    let nan = write(
+        dir.path(),
+        "nan.obj",
+        b"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n",
+    );
+    expect_error(&nan, &["line 2", "vertex 1", "NaN or infinite"]);
+    let inf = write(
+        dir.path(),
+        "inf.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n",
+    );
+    expect_error(&inf, &["line 3", "vertex 2"]);
+}
+
+#[test]
+fn unknown_extension() {
+    let dir = tempfile::tempdir().unwrap();
+    expect_error(
+        &write(dir.path(), "model.stl", b"solid x"),
+        &["unknown file type", ".obj"],
+    );
+}
+
+#[test]
+fn gltf_without_triangles() {
+    let dir = tempfile::tempdir().unwrap();
+    let lines = br#"{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+        "meshes":[{"primitives":[{"attributes":{"POSITION":0},"mode":1}]}],
+        "buffers":[{"byteLength":24,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAA"}],
+        "bufferViews":[{"buffer":0,"byteLength":24}],
+        "accessors":[{"bufferView":0,"componentType":5126,"count":2,"type":"VEC3","min":[0,0,0],"max":[1,0,0]}]}"#;
+    expect_error(
+        &write(dir.path(), "lines.gltf", lines),
+        &["no triangle primitive"],
+    );
+    let no_meshes = br#"{"asset":{"version":"2.0"},"scenes":[{"nodes":[]}],"scene":0}"#;
+    expect_error(
+        &write(dir.path(), "nothing.gltf", no_meshes),
+        &["no triangle primitive"],
+    );
+    let broken = br#"{"asset":{"version":"2.0"}, "meshes": [ "#;
+    expect_error(
+        &write(dir.path(), "broken.gltf", broken),
+        &["not valid glTF"],
+    );
+}
+
+#[test]
+fn non_manifold_and_unreferenced_meshes_load_and_are_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    // Three triangles on edge 1-2, plus an unused vertex 6.
+    let file = write(
+        dir.path(),
+        "fin.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 1 1 1\nv -1 -1 0\nv 9 9 9\nf 1 2 3\nf 2 1 4\nf 2 1 5\nf 1 6 3\n",
+    );
+    let output = uvlab(&["info", &file, "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(json["non_manifold_edges"], 1);
+    assert_eq!(json["unreferenced_vertices"], 1);
+    assert_eq!(json["examples"]["unreferenced_vertices"][0], 6);
+    assert_eq!(
+        json["examples"]["non_manifold_edges"][0],
+        serde_json::json!([0, 1])
+    );
+    let text = stdout(&uvlab(&["info", &file]));
+    assert!(text.contains("1 non-manifold edges: edge 0"), "{text}");
+    assert!(text.contains("1 unreferenced vertices: vertex 6"), "{text}");
+}
+
+#[test]
+fn degenerate_mesh_loads_and_is_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(
+        dir.path(),
+        "flat.obj",
+        b"v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\nf 1 1 4\n",
+    );
+    let output = uvlab(&["info", &file, "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(json["degenerate_faces"], 1);
+    assert_eq!(json["faces_repeating_a_vertex"], 1);
+}
