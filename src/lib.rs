@@ -7,7 +7,9 @@
 
 pub mod app;
 pub mod cli;
+pub mod distortion;
 pub mod io;
 pub mod linalg;
 pub mod mesh;
 pub mod param;
+pub mod unwrap;

@@ -2,6 +2,8 @@
 //! given. Errors from the core reach the user here as one `error: …` line and exit status 2.
 
 mod info;
+mod stats;
+mod unwrap;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -22,6 +24,10 @@ pub struct Cli {
 pub enum Command {
     /// Print a mesh's topology and every validation finding.
     Info(info::InfoArgs),
+    /// Unwrap a mesh: parametrize each chart and write the mesh with UVs.
+    Unwrap(unwrap::UnwrapArgs),
+    /// Print the distortion report of the UVs in a file.
+    Stats(stats::StatsArgs),
 }
 
 /// Runs the command line; returns the process exit status (2 on any error).
@@ -29,6 +35,8 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Info(args)) => info::run(&args),
+        Some(Command::Unwrap(args)) => unwrap::run(&args),
+        Some(Command::Stats(args)) => stats::run(&args),
         None => crate::app::run(cli.file),
     };
     match result {

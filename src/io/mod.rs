@@ -6,6 +6,7 @@
 
 pub mod gltf;
 pub mod obj;
+pub mod pins;
 pub mod uv_axis;
 
 use std::path::{Path, PathBuf};

@@ -6,9 +6,11 @@
 //! silently here.
 
 mod topology;
+mod uv_layout;
 mod validation;
 
 pub use topology::{ComponentInfo, EdgeId, Topology};
+pub use uv_layout::UvLayout;
 pub use validation::ValidationReport;
 
 use glam::{DVec2, DVec3};

@@ -174,18 +174,7 @@ impl Topology {
             }
         }
         // Number components by their smallest face so that ids follow the file's order.
-        let mut label = vec![u32::MAX; face_count];
-        let mut next = 0;
-        let mut face_component = vec![0; face_count];
-        for face in 0..face_count {
-            let root = find(&mut parent, face as u32) as usize;
-            if label[root] == u32::MAX {
-                label[root] = next;
-                next += 1;
-            }
-            face_component[face] = label[root];
-        }
-        face_component
+        relabel(&mut parent).0
     }
 
     /// Follows boundary half-edges (sides of edges with exactly one face) into closed loops.
@@ -370,6 +359,22 @@ fn vertex_faces(mesh: &TriMesh, vertex_count: usize) -> (Vec<u32>, Vec<u32>) {
         }
     }
     (offsets, list)
+}
+
+/// Numbers union-find sets 0, 1, … in order of their first element; returns labels and count.
+pub(crate) fn relabel(parent: &mut [u32]) -> (Vec<u32>, usize) {
+    let mut label = vec![u32::MAX; parent.len()];
+    let mut next = 0u32;
+    let mut result = vec![0; parent.len()];
+    for i in 0..parent.len() {
+        let root = find(parent, i as u32) as usize;
+        if label[root] == u32::MAX {
+            label[root] = next;
+            next += 1;
+        }
+        result[i] = label[root];
+    }
+    (result, next as usize)
 }
 
 pub(crate) fn find(parent: &mut [u32], mut x: u32) -> u32 {

@@ -1,0 +1,117 @@
+//! `uvlab unwrap IN -o OUT [--method …] [--boundary …] [--spacing …] [--pins FILE] [--report FILE]`
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Context as _;
+use serde_json::json;
+
+use crate::distortion::{self, Measure, MeasureOptions};
+use crate::io::{self, ExportData};
+use crate::mesh::Topology;
+use crate::param::{BoundaryShape, BoundarySpacing};
+use crate::unwrap::{self, Method, UnwrapOptions};
+
+#[derive(Debug, clap::Args)]
+pub struct UnwrapArgs {
+    /// The mesh to unwrap (.obj, .gltf, .glb).
+    pub input: PathBuf,
+    /// Where to write the mesh with UVs; the format follows the extension.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[arg(long, value_enum, default_value_t = Method::Lscm)]
+    pub method: Method,
+    /// Boundary shape of the fixed-boundary methods.
+    #[arg(long, value_enum, default_value_t = BoundaryShape::Circle)]
+    pub boundary: BoundaryShape,
+    /// Boundary spacing of the fixed-boundary methods.
+    #[arg(long, value_enum, default_value_t = BoundarySpacing::ArcLength)]
+    pub spacing: BoundarySpacing,
+    /// Pins for LSCM: one `VERTEX U V` a line, vertices 0-based in the input's order.
+    #[arg(long)]
+    pub pins: Option<PathBuf>,
+    /// Write a JSON report (timings, charts, distortion) here.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
+}
+
+pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
+    let total = Instant::now();
+    let surface = io::load(&args.input)?;
+    for warning in &surface.warnings {
+        eprintln!("warning: {}: {warning}", args.input.display());
+    }
+    let load_ms = total.elapsed().as_secs_f64() * 1e3;
+    let mesh = &surface.mesh;
+    let topology_start = Instant::now();
+    let topology = Topology::build(mesh);
+    let topology_ms = topology_start.elapsed().as_secs_f64() * 1e3;
+    let pins = match &args.pins {
+        Some(path) => io::pins::load(path, mesh.vertex_count())?,
+        None => Vec::new(),
+    };
+    let options = UnwrapOptions {
+        method: args.method,
+        boundary: args.boundary,
+        spacing: args.spacing,
+        pins,
+    };
+    let result = unwrap::unwrap(mesh, &topology, &options)
+        .with_context(|| format!("{}: cannot unwrap", args.input.display()))?;
+
+    let distortion_start = Instant::now();
+    let report = distortion::report(mesh, &result.layout, MeasureOptions::default(), true);
+    let distortion_ms = distortion_start.elapsed().as_secs_f64() * 1e3;
+
+    let write_start = Instant::now();
+    io::save(
+        &args.output,
+        &ExportData {
+            mesh,
+            corner_uvs: Some(&result.layout.corner_uvs),
+            face_charts: Some(&result.layout.face_chart),
+            corner_normals: surface.corner_normals.as_deref(),
+        },
+    )?;
+    let write_ms = write_start.elapsed().as_secs_f64() * 1e3;
+    let total_ms = total.elapsed().as_secs_f64() * 1e3;
+
+    for (i, chart) in result.charts.iter().enumerate() {
+        for note in &chart.diagnostics.notes {
+            eprintln!("note: chart {i}: {note}");
+        }
+    }
+    println!(
+        "{}: {} charts with {} in {:.1} ms (solve {:.1} ms); {} flipped, {} overlapping pairs, \
+         mean conformal ratio {:.4}, mean symmetric Dirichlet {:.4}",
+        args.output.display(),
+        result.charts.len(),
+        args.method.name(),
+        total_ms,
+        result.solve_ms,
+        report.flipped_triangles,
+        report.overlapping_pairs.unwrap_or(0),
+        report.measure(Measure::ConformalRatio).mean,
+        report.measure(Measure::SymmetricDirichlet).mean,
+    );
+    if let Some(path) = &args.report {
+        let value = json!({
+            "input": args.input.display().to_string(),
+            "output": args.output.display().to_string(),
+            "options": options,
+            "timings_ms": {
+                "load": load_ms,
+                "topology": topology_ms,
+                "solve": result.solve_ms,
+                "distortion": distortion_ms,
+                "write": write_ms,
+                "total": total_ms,
+            },
+            "charts": result.charts,
+            "distortion": super::stats::report_json(&report),
+        });
+        io::write_atomically(path, serde_json::to_string_pretty(&value)?.as_bytes())
+            .with_context(|| format!("{}: cannot write the report", path.display()))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,72 @@
+//! A UV layout: UVs per corner and the chart of each face.
+//!
+//! A chart is a set of faces connected through edges whose two sides have the same UVs at both
+//! ends; a seam is an edge whose sides differ. Built from the unwrap pipeline's output, or
+//! derived from any file's UVs by [`UvLayout::from_corner_uvs`].
+
+use glam::DVec2;
+
+use super::topology;
+use super::{Topology, TriMesh};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct UvLayout {
+    /// UV of each corner, indexed `3 * face + corner`.
+    pub corner_uvs: Vec<DVec2>,
+    /// Chart of each face, numbered from 0 in order of each chart's first face.
+    pub face_chart: Vec<u32>,
+    pub chart_count: usize,
+}
+
+impl UvLayout {
+    /// Derives charts from corner UVs: faces sharing a manifold edge whose both endpoints have
+    /// bit-identical UVs on both sides belong to the same chart.
+    pub fn from_corner_uvs(mesh: &TriMesh, topology: &Topology, corner_uvs: Vec<DVec2>) -> Self {
+        assert_eq!(corner_uvs.len(), 3 * mesh.face_count(), "one UV per corner");
+        let mut parent: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        let corner_of = |face: u32, vertex: u32| -> usize {
+            let tri = mesh.triangles[face as usize];
+            3 * face as usize + tri.iter().position(|&v| v == vertex).unwrap()
+        };
+        for edge in 0..topology.edges.len() as u32 {
+            let faces = topology.edge_faces(edge);
+            if faces.len() != 2 {
+                continue;
+            }
+            let [a, b] = topology.edges[edge as usize];
+            let same =
+                |v: u32| corner_uvs[corner_of(faces[0], v)] == corner_uvs[corner_of(faces[1], v)];
+            if same(a) && same(b) {
+                topology::union(&mut parent, faces[0], faces[1]);
+            }
+        }
+        let (face_chart, chart_count) = topology::relabel(&mut parent);
+        Self {
+            corner_uvs,
+            face_chart,
+            chart_count,
+        }
+    }
+
+    /// Edges whose two sides lie in different charts or have different UVs (the seams).
+    pub fn seam_edges(&self, mesh: &TriMesh, topology: &Topology) -> Vec<u32> {
+        (0..topology.edges.len() as u32)
+            .filter(|&e| {
+                let faces = topology.edge_faces(e);
+                if faces.len() != 2 {
+                    return false;
+                }
+                if self.face_chart[faces[0] as usize] != self.face_chart[faces[1] as usize] {
+                    return true;
+                }
+                topology.edges[e as usize].iter().any(|&v| {
+                    let uv = |f: u32| {
+                        let tri = mesh.triangles[f as usize];
+                        self.corner_uvs[3 * f as usize + tri.iter().position(|&x| x == v).unwrap()]
+                    };
+                    uv(faces[0]) != uv(faces[1])
+                })
+            })
+            .collect()
+    }
+}

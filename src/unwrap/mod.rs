@@ -1,0 +1,301 @@
+//! The unwrap pipeline: charts → per-chart method → UV layout + report.
+//!
+//! Without seams, each connected component is a chart; one that is not a disk is an error that
+//! names it and says why. Charts are solved one after the other in chart order, so the output
+//! does not depend on thread scheduling.
+
+use std::time::Instant;
+
+use glam::DVec2;
+
+use crate::mesh::{Topology, TriMesh, UvLayout};
+use crate::param::{self, BoundaryShape, BoundarySpacing, Diagnostics, ParamError, Pin};
+
+/// The parametrization method of every chart.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Tutte's barycentric embedding (uniform weights, fixed convex boundary).
+    Tutte,
+    /// Floater's mean-value coordinates (fixed convex boundary).
+    MeanValue,
+    /// Harmonic map with cotan weights (fixed convex boundary).
+    Harmonic,
+    /// Least squares conformal maps (free boundary, pins).
+    #[default]
+    Lscm,
+    /// Spectral conformal parametrization (free boundary, no pins).
+    Scp,
+}
+
+impl Method {
+    pub const ALL: [Method; 5] = [
+        Method::Tutte,
+        Method::MeanValue,
+        Method::Harmonic,
+        Method::Lscm,
+        Method::Scp,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Tutte => "tutte",
+            Method::MeanValue => "mean-value",
+            Method::Harmonic => "harmonic",
+            Method::Lscm => "lscm",
+            Method::Scp => "scp",
+        }
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Method::Tutte => "Tutte (uniform)",
+            Method::MeanValue => "Mean value",
+            Method::Harmonic => "Harmonic (cotan)",
+            Method::Lscm => "LSCM",
+            Method::Scp => "Spectral conformal",
+        }
+    }
+
+    /// Whether the boundary is fixed to a shape (and boundary options apply).
+    pub fn has_fixed_boundary(self) -> bool {
+        matches!(self, Method::Tutte | Method::MeanValue | Method::Harmonic)
+    }
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct UnwrapOptions {
+    pub method: Method,
+    pub boundary: BoundaryShape,
+    pub spacing: BoundarySpacing,
+    /// Pins by vertex of the whole mesh (LSCM only).
+    pub pins: Vec<Pin>,
+}
+
+/// One chart's outcome.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ChartReport {
+    pub faces: usize,
+    pub vertices: usize,
+    /// Diagnostics of the method, pins numbered as in the whole mesh.
+    pub diagnostics: Diagnostics,
+}
+
+#[derive(Clone, Debug)]
+pub struct UnwrapResult {
+    pub layout: UvLayout,
+    pub charts: Vec<ChartReport>,
+    /// Wall time of all charts' solves (assembly, factorization, back-substitution).
+    pub solve_ms: f64,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum UnwrapError {
+    #[error("{0}")]
+    NotDisks(String),
+    #[error("pin on vertex {vertex}, but the mesh has {count} vertices")]
+    PinOutOfRange { vertex: u32, count: usize },
+    #[error("pin on vertex {0}, which no face uses")]
+    PinOnUnusedVertex(u32),
+    #[error("chart {chart} ({faces} faces): {source}")]
+    Chart {
+        chart: usize,
+        faces: usize,
+        source: ParamError,
+    },
+}
+
+/// A chart as its own small mesh, with the map back to the whole mesh.
+pub struct Chart {
+    /// The chart's faces in the whole mesh, in increasing order.
+    pub faces: Vec<u32>,
+    /// The chart's vertices in the whole mesh (chart vertex `i` is `vertices[i]`).
+    pub vertices: Vec<u32>,
+    pub mesh: TriMesh,
+    pub topology: Topology,
+}
+
+impl Chart {
+    /// Extracts the faces `faces` of `mesh` as a chart, vertices numbered in increasing order of
+    /// their index in the whole mesh.
+    pub fn extract(mesh: &TriMesh, faces: Vec<u32>) -> Self {
+        let mut vertices: Vec<u32> = faces
+            .iter()
+            .flat_map(|&f| mesh.triangles[f as usize])
+            .collect();
+        vertices.sort_unstable();
+        vertices.dedup();
+        let local = |v: u32| vertices.binary_search(&v).unwrap() as u32;
+        let triangles = faces
+            .iter()
+            .map(|&f| mesh.triangles[f as usize].map(local))
+            .collect();
+        let positions = vertices
+            .iter()
+            .map(|&v| mesh.positions[v as usize])
+            .collect();
+        let chart_mesh = TriMesh::new(positions, triangles);
+        let topology = Topology::build(&chart_mesh);
+        Self {
+            faces,
+            vertices,
+            mesh: chart_mesh,
+            topology,
+        }
+    }
+
+    pub fn local_vertex(&self, global: u32) -> Option<u32> {
+        self.vertices.binary_search(&global).ok().map(|i| i as u32)
+    }
+}
+
+/// Each connected component of a mesh without seams as a chart; components that are not disks
+/// are reported together, each with its reason.
+pub fn components_as_charts(
+    mesh: &TriMesh,
+    topology: &Topology,
+) -> Result<Vec<Chart>, UnwrapError> {
+    let mut problems = Vec::new();
+    for (c, info) in topology.components.iter().enumerate() {
+        if let Some(why) = info.why_not_disk() {
+            problems.push(format!(
+                "component {c} ({} faces) is not a disk: {why}",
+                info.faces
+            ));
+        }
+    }
+    if !problems.is_empty() {
+        return Err(UnwrapError::NotDisks(format!(
+            "{}; seams are needed to cut it open",
+            problems.join("; ")
+        )));
+    }
+    let mut faces_of = vec![Vec::new(); topology.components.len()];
+    for (f, &c) in topology.face_component.iter().enumerate() {
+        faces_of[c as usize].push(f as u32);
+    }
+    Ok(faces_of
+        .into_iter()
+        .map(|faces| Chart::extract(mesh, faces))
+        .collect())
+}
+
+/// Parametrizes every chart with `options.method` and assembles the per-corner layout.
+pub fn unwrap_charts(
+    mesh: &TriMesh,
+    charts: &[Chart],
+    options: &UnwrapOptions,
+) -> Result<UnwrapResult, UnwrapError> {
+    for pin in &options.pins {
+        if pin.vertex as usize >= mesh.vertex_count() {
+            return Err(UnwrapError::PinOutOfRange {
+                vertex: pin.vertex,
+                count: mesh.vertex_count(),
+            });
+        }
+        if !charts.iter().any(|c| c.local_vertex(pin.vertex).is_some()) {
+            return Err(UnwrapError::PinOnUnusedVertex(pin.vertex));
+        }
+    }
+    let start = Instant::now();
+    let mut corner_uvs = vec![DVec2::ZERO; 3 * mesh.face_count()];
+    let mut face_chart = vec![0u32; mesh.face_count()];
+    let mut reports = Vec::with_capacity(charts.len());
+    let mut offset_x = 0.0;
+    for (index, chart) in charts.iter().enumerate() {
+        let local_pins: Vec<Pin> = options
+            .pins
+            .iter()
+            .filter_map(|p| {
+                chart.local_vertex(p.vertex).map(|v| Pin {
+                    vertex: v,
+                    uv: p.uv,
+                })
+            })
+            .collect();
+        let result =
+            solve_chart(chart, options, &local_pins).map_err(|source| UnwrapError::Chart {
+                chart: index,
+                faces: chart.faces.len(),
+                source,
+            })?;
+        let mut uvs = result.uvs;
+        // Until packing places charts, lay charts that carry no user pin side by side so they
+        // do not overlap each other.
+        if charts.len() > 1 && local_pins.is_empty() {
+            let lo = uvs.iter().fold(DVec2::INFINITY, |m, uv| m.min(*uv));
+            let hi = uvs.iter().fold(DVec2::NEG_INFINITY, |m, uv| m.max(*uv));
+            let shift = DVec2::new(offset_x - lo.x, -lo.y);
+            uvs.iter_mut().for_each(|uv| *uv += shift);
+            offset_x += (hi.x - lo.x) * 1.05 + 1e-9;
+        }
+        for (k, &f) in chart.faces.iter().enumerate() {
+            face_chart[f as usize] = index as u32;
+            for corner in 0..3 {
+                let local = chart.mesh.triangles[k][corner];
+                corner_uvs[3 * f as usize + corner] = uvs[local as usize];
+            }
+        }
+        let mut diagnostics = result.diagnostics;
+        for pin in &mut diagnostics.pins {
+            pin.vertex = chart.vertices[pin.vertex as usize];
+        }
+        reports.push(ChartReport {
+            faces: chart.faces.len(),
+            vertices: chart.vertices.len(),
+            diagnostics,
+        });
+    }
+    Ok(UnwrapResult {
+        layout: UvLayout {
+            corner_uvs,
+            face_chart,
+            chart_count: charts.len(),
+        },
+        charts: reports,
+        solve_ms: start.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
+fn solve_chart(
+    chart: &Chart,
+    options: &UnwrapOptions,
+    pins: &[Pin],
+) -> Result<param::ParamResult, ParamError> {
+    let (mesh, topology) = (&chart.mesh, &chart.topology);
+    let (shape, spacing) = (options.boundary, options.spacing);
+    let mut result = match options.method {
+        Method::Tutte => param::tutte(mesh, topology, shape, spacing)?,
+        Method::MeanValue => param::mean_value(mesh, topology, shape, spacing)?,
+        Method::Harmonic => param::harmonic(mesh, topology, shape, spacing)?,
+        Method::Lscm => param::lscm(mesh, topology, pins)?,
+        Method::Scp => param::spectral_conformal(mesh, topology)?,
+    };
+    if !pins.is_empty() && options.method != Method::Lscm {
+        result
+            .diagnostics
+            .notes
+            .push(format!("{} pins ignored: only LSCM uses pins", pins.len()));
+    }
+    Ok(result)
+}
+
+/// Unwraps a mesh without seams: components as charts, then [`unwrap_charts`].
+pub fn unwrap(
+    mesh: &TriMesh,
+    topology: &Topology,
+    options: &UnwrapOptions,
+) -> Result<UnwrapResult, UnwrapError> {
+    let charts = components_as_charts(mesh, topology)?;
+    unwrap_charts(mesh, &charts, options)
+}
