@@ -1,0 +1,219 @@
+//! `uvlab unwrap` and `uvlab stats` end to end through the binary.
+
+mod common;
+
+use common::{shared_mesh, stderr, stdout, uvlab};
+
+fn stats_json(path: &std::path::Path) -> serde_json::Value {
+    let output = uvlab(&["stats", path.to_str().unwrap(), "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    serde_json::from_str(&stdout(&output)).unwrap()
+}
+
+#[test]
+fn every_method_unwraps_camelhead_and_fixed_boundary_ones_never_flip() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("camelhead.obj");
+    for method in ["tutte", "mean-value", "harmonic", "lscm", "scp"] {
+        let out = dir.path().join(format!("{method}.obj"));
+        let report = dir.path().join(format!("{method}.json"));
+        let run = uvlab(&[
+            "unwrap",
+            mesh.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--method",
+            method,
+            "--report",
+            report.to_str().unwrap(),
+        ]);
+        assert!(run.status.success(), "{method}: {}", stderr(&run));
+        let stats = stats_json(&out);
+        assert_eq!(stats["faces"], 22704);
+        assert_eq!(stats["charts"], 1, "{method}");
+        if ["tutte", "mean-value", "harmonic"].contains(&method) {
+            assert_eq!(stats["flipped_triangles"], 0, "{method}");
+        }
+        let ratio = stats["measures"]["conformal-ratio"]["mean"]
+            .as_f64()
+            .unwrap();
+        assert!(ratio >= 1.0 && ratio < 3.0, "{method}: {ratio}");
+        let report: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
+        for key in ["load", "solve", "total"] {
+            assert!(
+                report["timings_ms"][key].as_f64().unwrap() >= 0.0,
+                "{method} timing {key}"
+            );
+        }
+        assert_eq!(report["charts"].as_array().unwrap().len(), 1);
+        assert!(
+            report["distortion"]["measures"]["symmetric-dirichlet"]["mean"]
+                .as_f64()
+                .unwrap()
+                >= 1.0
+        );
+        // v lines match the input one to one.
+        let written = std::fs::read_to_string(&out).unwrap();
+        let input = std::fs::read_to_string(&mesh).unwrap();
+        let v = |text: &str| text.lines().filter(|l| l.starts_with("v ")).count();
+        assert_eq!(v(&written), v(&input));
+    }
+}
+
+#[test]
+fn conformal_methods_beat_fixed_boundary_on_conformality() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("camelhead.obj");
+    let ratio = |method: &str| {
+        let out = dir.path().join(format!("{method}.obj"));
+        assert!(
+            uvlab(&[
+                "unwrap",
+                mesh.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--method",
+                method
+            ])
+            .status
+            .success()
+        );
+        stats_json(&out)["measures"]["conformal-ratio"]["mean"]
+            .as_f64()
+            .unwrap()
+    };
+    let (tutte, harmonic, lscm) = (ratio("tutte"), ratio("harmonic"), ratio("lscm"));
+    assert!(
+        lscm < harmonic && harmonic < tutte,
+        "lscm {lscm}, harmonic {harmonic}, tutte {tutte}"
+    );
+}
+
+#[test]
+fn unwrap_is_deterministic_and_gltf_output_works() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("camelhead.obj");
+    for name in ["a.obj", "b.obj", "c.glb", "d.glb"] {
+        let out = dir.path().join(name);
+        assert!(
+            uvlab(&[
+                "unwrap",
+                mesh.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--method",
+                "scp"
+            ])
+            .status
+            .success()
+        );
+    }
+    let read = |n: &str| std::fs::read(dir.path().join(n)).unwrap();
+    assert_eq!(read("a.obj"), read("b.obj"));
+    assert_eq!(read("c.glb"), read("d.glb"));
+    assert_eq!(stats_json(&dir.path().join("c.glb"))["charts"], 1);
+}
+
+#[test]
+fn pins_are_honoured_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let pins = dir.path().join("pins.txt");
+    std::fs::write(&pins, "# two pins\n100 0.25 0.5\n9000 0.75 0.125\n").unwrap();
+    let out = dir.path().join("pinned.obj");
+    let mesh = shared_mesh("camelhead.obj");
+    let run = uvlab(&[
+        "unwrap",
+        mesh.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--pins",
+        pins.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let surface = uvlab::io::load(&out).unwrap();
+    let uvs = surface.corner_uvs.unwrap();
+    for (vertex, expected) in [
+        (100u32, glam::DVec2::new(0.25, 0.5)),
+        (9000, glam::DVec2::new(0.75, 0.125)),
+    ] {
+        let corners: Vec<_> = surface
+            .mesh
+            .triangles
+            .iter()
+            .flatten()
+            .enumerate()
+            .filter(|(_, v)| **v == vertex)
+            .collect();
+        assert!(!corners.is_empty());
+        for (c, _) in corners {
+            assert_eq!(uvs[c], expected, "vertex {vertex}");
+        }
+    }
+}
+
+#[test]
+fn closed_and_multi_boundary_meshes_need_seams() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.obj");
+    for (mesh, reason) in [
+        ("spot.obj", "closed"),
+        ("fertility.obj", "genus 4"),
+        ("halftunnel.obj", "3 boundary loops"),
+    ] {
+        let run = uvlab(&[
+            "unwrap",
+            shared_mesh(mesh).to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        let err = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{mesh}: {err}");
+        assert!(
+            err.contains(mesh)
+                && err.contains("component 0")
+                && err.contains(reason)
+                && err.contains("seams"),
+            "{mesh}: {err}"
+        );
+        assert!(!err.contains("panicked"));
+    }
+    assert!(!out.exists(), "nothing written on failure");
+}
+
+#[test]
+fn bad_pins_and_files_without_uvs_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("camelhead.obj");
+    let out = dir.path().join("x.obj");
+    let cases = [
+        (
+            "range.txt",
+            "5 0 0\n99999 1 0\n",
+            "line 2: vertex 99999 does not exist",
+        ),
+        ("words.txt", "5 zero 0\n", "'zero' is not a finite number"),
+        ("short.txt", "5 0\n", "expected `VERTEX U V`"),
+        ("twice.txt", "5 0 0\n5 1 1\n", "pinned twice"),
+        ("same.txt", "5 0.5 0.5\n6 0.5 0.5\n", "same UV position"),
+    ];
+    for (name, text, expected) in cases {
+        let pins = dir.path().join(name);
+        std::fs::write(&pins, text).unwrap();
+        let run = uvlab(&[
+            "unwrap",
+            mesh.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--pins",
+            pins.to_str().unwrap(),
+        ]);
+        let err = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(expected), "{name}: {err}");
+        assert!(!err.contains("panicked"));
+    }
+    let run = uvlab(&["stats", mesh.to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(stderr(&run).contains("has no UVs"), "{}", stderr(&run));
+}
