@@ -12,4 +12,5 @@ pub mod io;
 pub mod linalg;
 pub mod mesh;
 pub mod param;
+pub mod seams;
 pub mod unwrap;

@@ -77,11 +77,12 @@ pub fn triangle_maps(mesh: &TriMesh, layout: &UvLayout) -> Vec<TriangleMap> {
     let mut unsigned_uv = vec![0.0; layout.chart_count];
     let uv_triangle =
         |f: usize| -> [DVec2; 3] { std::array::from_fn(|k| layout.corner_uvs[3 * f + k]) };
+    let face_area: Vec<f64> = (0..face_count).map(|f| mesh.triangle_area(f)).collect();
     for f in 0..face_count {
         let chart = layout.face_chart[f] as usize;
         let [a, b, c] = uv_triangle(f);
         let uv_area = 0.5 * (b - a).perp_dot(c - a);
-        area_3d[chart] += mesh.triangle_area(f);
+        area_3d[chart] += face_area[f];
         signed_uv[chart] += uv_area;
         unsigned_uv[chart] += uv_area.abs();
     }
@@ -94,7 +95,7 @@ pub fn triangle_maps(mesh: &TriMesh, layout: &UvLayout) -> Vec<TriangleMap> {
             let chart = layout.face_chart[f] as usize;
             let [p0, p1, p2] = mesh.triangle_positions(f);
             let [w0, w1, w2] = uv_triangle(f).map(|w| w * scale[chart]);
-            let area = mesh.triangle_area(f);
+            let area = face_area[f];
             let e1 = (p1 - p0).normalize_or_zero();
             let e2 = (p1 - p0).cross(p2 - p0).normalize_or_zero().cross(e1);
             let (q1, q2) = (
@@ -133,19 +134,23 @@ pub fn triangle_maps(mesh: &TriMesh, layout: &UvLayout) -> Vec<TriangleMap> {
         .collect()
 }
 
+/// Mean |UV angle − 3D angle| over the corners, in degrees. The third corner's difference
+/// follows from the first two, since both triangles' angles sum to π (for a flipped triangle
+/// the UV angles are measured unsigned and still sum to π).
 fn angle_distortion(surface: [DVec3; 3], uv: [DVec2; 3]) -> f64 {
-    let angle3 = |a: DVec3, b: DVec3| a.angle_between(b);
-    let angle2 = |a: DVec2, b: DVec2| a.angle_to(b).abs();
-    (0..3)
-        .map(|k| {
-            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-            let surface_angle = angle3(surface[i] - surface[k], surface[j] - surface[k]);
-            let uv_angle = angle2(uv[i] - uv[k], uv[j] - uv[k]);
-            (uv_angle - surface_angle).abs()
-        })
-        .sum::<f64>()
-        .to_degrees()
-        / 3.0
+    let angle3 = |k: usize| {
+        let (a, b) = (
+            surface[(k + 1) % 3] - surface[k],
+            surface[(k + 2) % 3] - surface[k],
+        );
+        a.cross(b).length().atan2(a.dot(b))
+    };
+    let angle2 = |k: usize| {
+        let (a, b) = (uv[(k + 1) % 3] - uv[k], uv[(k + 2) % 3] - uv[k]);
+        a.perp_dot(b).abs().atan2(a.dot(b))
+    };
+    let (d0, d1) = (angle2(0) - angle3(0), angle2(1) - angle3(1));
+    (d0.abs() + d1.abs() + (d0 + d1).abs()).to_degrees() / 3.0
 }
 
 /// Area-weighted statistics of one measure over the non-degenerate triangles.
@@ -158,35 +163,54 @@ pub struct Summary {
 }
 
 /// Area-weighted mean, max, median and 95th percentile of `(value, weight)` pairs; NaN and
-/// infinite values are left out.
+/// infinite values are left out. The quantiles are found by weighted selection, in linear
+/// time: a full sort of every measure was most of the report's cost.
 pub fn summarize(mut samples: Vec<(f64, f64)>) -> Summary {
     samples.retain(|(v, w)| v.is_finite() && w.is_finite());
     if samples.is_empty() {
         return Summary::default();
     }
-    samples.sort_by(|a, b| a.0.total_cmp(&b.0));
     let total: f64 = samples.iter().map(|s| s.1).sum();
     let mean = if total > 0.0 {
         samples.iter().map(|(v, w)| v * w).sum::<f64>() / total
     } else {
         samples.iter().map(|s| s.0).sum::<f64>() / samples.len() as f64
     };
-    let quantile = |q: f64| -> f64 {
-        let target = q * total;
-        let mut acc = 0.0;
-        for &(v, w) in &samples {
-            acc += w;
-            if acc >= target {
-                return v;
-            }
-        }
-        samples.last().unwrap().0
-    };
+    let max = samples
+        .iter()
+        .map(|s| s.0)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let median = weighted_quantile(&mut samples, 0.5 * total);
+    let p95 = weighted_quantile(&mut samples, 0.95 * total);
     Summary {
         mean,
-        max: samples.last().unwrap().0,
-        median: quantile(0.5),
-        p95: quantile(0.95),
+        max,
+        median,
+        p95,
+    }
+}
+
+/// The smallest value whose cumulative weight (values in increasing order) reaches `target`.
+fn weighted_quantile(samples: &mut [(f64, f64)], mut target: f64) -> f64 {
+    let mut slice = &mut samples[..];
+    loop {
+        if slice.len() == 1 {
+            return slice[0].0;
+        }
+        let mid = slice.len() / 2;
+        slice.select_nth_unstable_by(mid, |a, b| a.0.total_cmp(&b.0));
+        let below: f64 = slice[..mid].iter().map(|s| s.1).sum();
+        if below >= target && mid > 0 {
+            slice = &mut slice[..mid];
+        } else if below + slice[mid].1 >= target {
+            return slice[mid].0;
+        } else if mid + 1 == slice.len() {
+            // Rounding left the target just above the total: the largest value.
+            return slice[mid].0;
+        } else {
+            target -= below + slice[mid].1;
+            slice = &mut slice[mid + 1..];
+        }
     }
 }
 

@@ -1,10 +1,13 @@
 //! Global bijectivity: pairs of UV triangles whose interiors overlap.
 //!
-//! Broad phase: a uniform grid over the UV bounding box, cells about the size of an average
-//! triangle; each triangle is listed in the cells its bounding box covers, and a pair is tested
-//! only in the first cell both boxes share, so it is tested once. Narrow phase: the separating
-//! axis test on the six edge normals, with a tolerance, so triangles that only touch along an
-//! edge or at a vertex do not count. Degenerate UV triangles have no interior and are skipped.
+//! Broad phase: a bounding-volume hierarchy over the triangles' UV boxes, built by median
+//! splits along the longest axis. Unlike a uniform grid it stays fast when triangle sizes span
+//! orders of magnitude, as they do in a free-boundary map of a cut closed surface. Each
+//! triangle queries the tree for boxes of higher-numbered triangles, so a pair is tested once.
+//! Narrow phase: the separating axis test on the six edge normals, with a tolerance, so that
+//! triangles that only touch along an edge or at a vertex do not count. Neighbours that share
+//! an edge and have the same orientation lie on opposite sides of it and are skipped.
+//! Degenerate UV triangles have no interior and are left out.
 
 use glam::DVec2;
 
@@ -12,6 +15,88 @@ use crate::mesh::{TriMesh, UvLayout};
 
 /// Overlap shorter than this fraction of the pair's size counts as touching.
 const TOUCH_TOLERANCE: f64 = 1e-9;
+const LEAF_SIZE: usize = 4;
+
+#[derive(Clone, Copy)]
+struct Node {
+    lo: DVec2,
+    hi: DVec2,
+    /// Leaf: `start..start + count` in the item order; inner: children at `start` and
+    /// `start + 1`, `count == 0`.
+    start: u32,
+    count: u32,
+}
+
+struct Hierarchy {
+    nodes: Vec<Node>,
+    items: Vec<u32>,
+}
+
+impl Hierarchy {
+    fn build(boxes: &[(DVec2, DVec2)], items: Vec<u32>) -> Self {
+        let mut this = Self {
+            nodes: Vec::with_capacity(2 * items.len() / LEAF_SIZE + 1),
+            items,
+        };
+        this.nodes.push(Node {
+            lo: DVec2::ZERO,
+            hi: DVec2::ZERO,
+            start: 0,
+            count: 0,
+        });
+        let len = this.items.len();
+        this.split(boxes, 0, 0, len);
+        this
+    }
+
+    fn split(&mut self, boxes: &[(DVec2, DVec2)], node: usize, start: usize, end: usize) {
+        let (lo, hi) = self.items[start..end]
+            .iter()
+            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &f| {
+                (lo.min(boxes[f as usize].0), hi.max(boxes[f as usize].1))
+            });
+        if end - start <= LEAF_SIZE {
+            self.nodes[node] = Node {
+                lo,
+                hi,
+                start: start as u32,
+                count: (end - start) as u32,
+            };
+            return;
+        }
+        let axis = if hi.x - lo.x >= hi.y - lo.y { 0 } else { 1 };
+        let centre = |f: &u32| {
+            let (a, b) = boxes[*f as usize];
+            a[axis] + b[axis]
+        };
+        let mid = (start + end) / 2;
+        // Ties broken by index: the tree, and so the test order, is the same every run.
+        self.items[start..end].select_nth_unstable_by(mid - start, |a, b| {
+            centre(a).total_cmp(&centre(b)).then(a.cmp(b))
+        });
+        let first_child = self.nodes.len();
+        self.nodes.push(Node {
+            lo,
+            hi,
+            start: 0,
+            count: 0,
+        });
+        self.nodes.push(Node {
+            lo,
+            hi,
+            start: 0,
+            count: 0,
+        });
+        self.nodes[node] = Node {
+            lo,
+            hi,
+            start: first_child as u32,
+            count: 0,
+        };
+        self.split(boxes, first_child, start, mid);
+        self.split(boxes, first_child + 1, mid, end);
+    }
+}
 
 /// The overlapping pairs `(a, b)`, `a < b`, sorted.
 pub fn overlapping_pairs(mesh: &TriMesh, layout: &UvLayout) -> Vec<(u32, u32)> {
@@ -19,101 +104,98 @@ pub fn overlapping_pairs(mesh: &TriMesh, layout: &UvLayout) -> Vec<(u32, u32)> {
     let triangle =
         |f: usize| -> [DVec2; 3] { std::array::from_fn(|k| layout.corner_uvs[3 * f + k]) };
     let mut boxes: Vec<(DVec2, DVec2)> = Vec::with_capacity(face_count);
+    let mut orientation = vec![0i8; face_count];
     let mut active = Vec::with_capacity(face_count);
     for f in 0..face_count {
         let [a, b, c] = triangle(f);
         let lo = a.min(b).min(c);
         let hi = a.max(b).max(c);
         boxes.push((lo, hi));
-        let twice_area = (b - a).perp_dot(c - a).abs();
+        let twice_area = (b - a).perp_dot(c - a);
         let size = (hi - lo).max_element();
-        if twice_area.is_finite() && twice_area > 1e-12 * size * size {
+        if twice_area.is_finite() && twice_area.abs() > 1e-12 * size * size {
+            orientation[f] = twice_area.signum() as i8;
             active.push(f as u32);
         }
     }
     if active.len() < 2 {
         return Vec::new();
     }
-    let (lo, hi) = active
-        .iter()
-        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &f| {
-            (lo.min(boxes[f as usize].0), hi.max(boxes[f as usize].1))
-        });
-    let extent = (hi - lo).max(DVec2::splat(1e-300));
-    let mean_size = active
-        .iter()
-        .map(|&f| (boxes[f as usize].1 - boxes[f as usize].0).max_element())
-        .sum::<f64>()
-        / active.len() as f64;
-    // About one triangle per cell, at most ~2 cells per triangle along each axis.
-    let max_cells = (2 * active.len()).max(1) as f64;
-    let cell = mean_size
-        .max((extent.x * extent.y / max_cells).sqrt())
-        .max(1e-300);
-    let columns = ((extent.x / cell).ceil() as usize).clamp(1, 1 << 15);
-    let rows = ((extent.y / cell).ceil() as usize).clamp(1, 1 << 15);
-    let cell_of = |p: DVec2| -> (usize, usize) {
-        let x = (((p.x - lo.x) / extent.x) * columns as f64).floor() as isize;
-        let y = (((p.y - lo.y) / extent.y) * rows as f64).floor() as isize;
-        (
-            x.clamp(0, columns as isize - 1) as usize,
-            y.clamp(0, rows as isize - 1) as usize,
-        )
-    };
-    let span = |f: u32| {
-        let (a, b) = boxes[f as usize];
-        (cell_of(a), cell_of(b))
+    let tree = Hierarchy::build(&boxes, active.clone());
+    let shares_edge_same_side = |a: usize, b: usize| -> bool {
+        if orientation[a] != orientation[b] || layout.face_chart[a] != layout.face_chart[b] {
+            return false;
+        }
+        // Two corners with the same vertex and the same UV make a shared edge in UV.
+        let (ta, tb) = (mesh.triangles[a], mesh.triangles[b]);
+        let shared = (0..3)
+            .filter(|&i| {
+                (0..3).any(|j| {
+                    ta[i] == tb[j] && layout.corner_uvs[3 * a + i] == layout.corner_uvs[3 * b + j]
+                })
+            })
+            .count();
+        shared >= 2
     };
 
-    // Counting sort of (cell, triangle) entries into a compressed list per cell.
-    let mut counts = vec![0u32; columns * rows + 1];
-    for &f in &active {
-        let ((x0, y0), (x1, y1)) = span(f);
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                counts[y * columns + x + 1] += 1;
-            }
-        }
-    }
-    for i in 0..columns * rows {
-        counts[i + 1] += counts[i];
-    }
-    let mut fill = counts.clone();
-    let mut entries = vec![0u32; counts[columns * rows] as usize];
-    for &f in &active {
-        let ((x0, y0), (x1, y1)) = span(f);
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                let c = y * columns + x;
-                entries[fill[c] as usize] = f;
-                fill[c] += 1;
-            }
-        }
-    }
-
-    let mut pairs = Vec::new();
-    for y in 0..rows {
-        for x in 0..columns {
-            let c = y * columns + x;
-            let list = &entries[counts[c] as usize..counts[c + 1] as usize];
-            for (i, &a) in list.iter().enumerate() {
-                let (a_lo, a_hi) = boxes[a as usize];
-                for &b in &list[i + 1..] {
+    let query = |queries: &mut dyn Iterator<Item = u32>| -> Vec<(u32, u32)> {
+        let mut pairs = Vec::new();
+        let mut stack = Vec::with_capacity(64);
+        for a in queries {
+            let (a_lo, a_hi) = boxes[a as usize];
+            let ta = triangle(a as usize);
+            stack.clear();
+            stack.push(0u32);
+            while let Some(n) = stack.pop() {
+                let node = tree.nodes[n as usize];
+                if node.lo.x > a_hi.x
+                    || a_lo.x > node.hi.x
+                    || node.lo.y > a_hi.y
+                    || a_lo.y > node.hi.y
+                {
+                    continue;
+                }
+                if node.count == 0 {
+                    stack.push(node.start);
+                    stack.push(node.start + 1);
+                    continue;
+                }
+                for &b in &tree.items[node.start as usize..(node.start + node.count) as usize] {
+                    if b <= a {
+                        continue;
+                    }
                     let (b_lo, b_hi) = boxes[b as usize];
-                    if a_lo.x > b_hi.x || b_lo.x > a_hi.x || a_lo.y > b_hi.y || b_lo.y > a_hi.y {
+                    if b_lo.x > a_hi.x || a_lo.x > b_hi.x || b_lo.y > a_hi.y || a_lo.y > b_hi.y {
                         continue;
                     }
-                    // Test the pair only in the first cell of the boxes' intersection.
-                    if cell_of(a_lo.max(b_lo)) != (x, y) {
+                    if shares_edge_same_side(a as usize, b as usize) {
                         continue;
                     }
-                    if interiors_overlap(triangle(a as usize), triangle(b as usize)) {
-                        pairs.push((a.min(b), a.max(b)));
+                    if interiors_overlap(ta, triangle(b as usize)) {
+                        pairs.push((a, b));
                     }
                 }
             }
         }
-    }
+        pairs
+    };
+    // Queries are independent; the result is sorted, so it is the same however they are split.
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, 8);
+    // Interleaved, because low-numbered triangles have more partners above them.
+    let mut pairs: Vec<(u32, u32)> = std::thread::scope(|scope| {
+        let (active, query) = (&active, &query);
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                scope.spawn(move || query(&mut active.iter().copied().skip(t).step_by(threads)))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("overlap query thread"))
+            .collect()
+    });
     pairs.sort_unstable();
     pairs
 }

@@ -32,17 +32,52 @@ pub fn matrix_from_triplets(size: usize, triplets: &[(u32, u32, f64)]) -> Sparse
 }
 
 /// Assembles an `nrows × ncols` matrix from triplets, summing duplicates.
+///
+/// A counting sort by column, then a sort of each (short) column by row: several times faster
+/// than a general sort of all triplets, which matters because live editing reassembles often.
 pub fn matrix_from_triplets_rect(
     nrows: usize,
     ncols: usize,
     triplets: &[(u32, u32, f64)],
 ) -> SparseMatrix {
-    let entries: Vec<faer::sparse::Triplet<u32, u32, f64>> = triplets
-        .iter()
-        .map(|&(row, col, val)| faer::sparse::Triplet::new(row, col, val))
-        .collect();
-    SparseMatrix::try_new_from_triplets(nrows, ncols, &entries)
-        .expect("triplet indices are within the matrix by construction")
+    let mut col_start = vec![0u32; ncols + 1];
+    for &(row, col, _) in triplets {
+        assert!(
+            (row as usize) < nrows && (col as usize) < ncols,
+            "triplet outside the matrix"
+        );
+        col_start[col as usize + 1] += 1;
+    }
+    for c in 0..ncols {
+        col_start[c + 1] += col_start[c];
+    }
+    let mut fill = col_start.clone();
+    let mut entries = vec![(0u32, 0.0f64); triplets.len()];
+    for &(row, col, value) in triplets {
+        entries[fill[col as usize] as usize] = (row, value);
+        fill[col as usize] += 1;
+    }
+    let mut col_ptr = Vec::with_capacity(ncols + 1);
+    let mut row_idx = Vec::with_capacity(triplets.len());
+    let mut values = Vec::with_capacity(triplets.len());
+    col_ptr.push(0u32);
+    for c in 0..ncols {
+        let column = &mut entries[col_start[c] as usize..col_start[c + 1] as usize];
+        column.sort_unstable_by_key(|e| e.0);
+        for &(row, value) in column.iter() {
+            if row_idx.len() > *col_ptr.last().unwrap() as usize && *row_idx.last().unwrap() == row
+            {
+                *values.last_mut().unwrap() += value;
+            } else {
+                row_idx.push(row);
+                values.push(value);
+            }
+        }
+        col_ptr.push(row_idx.len() as u32);
+    }
+    let symbolic =
+        faer::sparse::SymbolicSparseColMat::new_checked(nrows, ncols, col_ptr, None, row_idx);
+    SparseMatrix::new(symbolic, values)
 }
 
 /// `y += A x` for a compressed-column matrix.

@@ -12,7 +12,7 @@
 
 use glam::DVec3;
 
-use crate::mesh::TriMesh;
+use crate::mesh::{Topology, TriMesh};
 
 /// The weights `w_ij` of a Laplacian `Σ_j w_ij (u_i − u_j)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -75,6 +75,33 @@ pub fn edge_weights(mesh: &TriMesh, kind: EdgeWeights) -> Vec<(u32, u32, f64)> {
     weights
 }
 
+/// Symmetric weights (uniform or cotan) per undirected edge of `topology`, summed over the
+/// edge's faces: one value per edge id. Cheaper to assemble from than directed triplets.
+pub fn symmetric_edge_weights(mesh: &TriMesh, topology: &Topology, kind: EdgeWeights) -> Vec<f64> {
+    assert!(
+        kind.is_symmetric(),
+        "mean-value weights are directed: use edge_weights"
+    );
+    let mut weights = vec![0.0; topology.edges.len()];
+    if kind == EdgeWeights::Uniform {
+        weights.fill(1.0);
+        return weights;
+    }
+    for (face, tri) in mesh.triangles.iter().enumerate() {
+        let p = tri.map(|v| mesh.positions[v as usize]);
+        for side in 0..3 {
+            let edge = topology.face_edges[face][side];
+            if edge == crate::mesh::NO_EDGE {
+                continue;
+            }
+            let opposite = (side + 2) % 3;
+            weights[edge as usize] +=
+                0.5 * cotangent(p[side] - p[opposite], p[(side + 1) % 3] - p[opposite]);
+        }
+    }
+    weights
+}
+
 /// cot of the angle between `a` and `b`.
 pub fn cotangent(a: DVec3, b: DVec3) -> f64 {
     a.dot(b) / a.cross(b).length()
@@ -88,15 +115,10 @@ fn tan_half_angle(a: DVec3, b: DVec3) -> f64 {
 
 /// Counts undirected edges whose summed cotan weight is negative (the lecture's "not always
 /// legal": the harmonic map may flip triangles there).
-pub fn negative_cotan_edges(mesh: &TriMesh) -> usize {
-    let mut sums: Vec<((u32, u32), f64)> = edge_weights(mesh, EdgeWeights::Cotan)
-        .into_iter()
-        .filter(|&(i, j, _)| i < j)
-        .map(|(i, j, w)| ((i, j), w))
-        .collect();
-    sums.sort_unstable_by_key(|entry| entry.0);
-    sums.chunk_by(|a, b| a.0 == b.0)
-        .filter(|group| group.iter().map(|e| e.1).sum::<f64>() < 0.0)
+pub fn negative_cotan_edges(mesh: &TriMesh, topology: &Topology) -> usize {
+    symmetric_edge_weights(mesh, topology, EdgeWeights::Cotan)
+        .iter()
+        .filter(|&&w| w < 0.0)
         .count()
 }
 
@@ -108,16 +130,28 @@ pub fn negative_cotan_edges(mesh: &TriMesh) -> usize {
 /// full symmetric triplets of `H` (duplicates to be summed).
 pub fn conformal_energy_triplets(
     mesh: &TriMesh,
+    topology: &Topology,
     boundary_half_edges: &[(u32, u32)],
 ) -> Vec<(u32, u32, f64)> {
-    let weights = edge_weights(mesh, EdgeWeights::Cotan);
-    let mut triplets = Vec::with_capacity(4 * weights.len() + 8 * boundary_half_edges.len());
-    for &(i, j, w) in &weights {
+    let weights = symmetric_edge_weights(mesh, topology, EdgeWeights::Cotan);
+    let mut diagonal = vec![0.0; 2 * mesh.vertex_count()];
+    let mut triplets =
+        Vec::with_capacity(4 * weights.len() + diagonal.len() + 4 * boundary_half_edges.len());
+    for (&[i, j], &w) in topology.edges.iter().zip(&weights) {
         for axis in 0..2 {
-            triplets.push((2 * i + axis, 2 * i + axis, w));
-            triplets.push((2 * i + axis, 2 * j + axis, -w));
+            let (a, b) = (2 * i + axis, 2 * j + axis);
+            triplets.push((a, b, -w));
+            triplets.push((b, a, -w));
+            diagonal[a as usize] += w;
+            diagonal[b as usize] += w;
         }
     }
+    triplets.extend(
+        diagonal
+            .iter()
+            .enumerate()
+            .map(|(d, &w)| (d as u32, d as u32, w)),
+    );
     for &(i, j) in boundary_half_edges {
         let (ui, vi, uj, vj) = (2 * i, 2 * i + 1, 2 * j, 2 * j + 1);
         // −A: −½(u_i v_j − u_j v_i) = ½ xᵀ(−K)x with K symmetric, ½ on (u_i, v_j).
@@ -188,7 +222,7 @@ mod tests {
             vec![[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]],
         );
         let boundary = [(0, 1), (1, 2), (2, 3), (3, 0)];
-        let h = conformal_energy_triplets(&mesh, &boundary);
+        let h = conformal_energy_triplets(&mesh, &Topology::build(&mesh), &boundary);
         let x: Vec<f64> = mesh.positions.iter().flat_map(|p| [p.x, p.y]).collect();
         let energy: f64 = h
             .iter()

@@ -9,7 +9,12 @@ mod topology;
 mod uv_layout;
 mod validation;
 
-pub use topology::{ComponentInfo, EdgeId, Topology};
+/// Union-find over `u32` ids, shared by the modules that group faces.
+pub(crate) mod union_find {
+    pub(crate) use super::topology::{relabel, union};
+}
+
+pub use topology::{ComponentInfo, EdgeId, NO_EDGE, Topology};
 pub use uv_layout::UvLayout;
 pub use validation::ValidationReport;
 

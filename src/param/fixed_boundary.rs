@@ -17,7 +17,9 @@ use glam::DVec2;
 
 use super::boundary::{BoundaryShape, BoundarySpacing, map_boundary};
 use super::{Diagnostics, ParamError, ParamResult, disk_boundary, elapsed_ms, relative_residual};
-use crate::linalg::operators::{EdgeWeights, edge_weights, negative_cotan_edges};
+use crate::linalg::operators::{
+    EdgeWeights, edge_weights, negative_cotan_edges, symmetric_edge_weights,
+};
 use crate::linalg::{CholeskyOrdering, SparseCholesky, SparseLu, matrix_from_triplets};
 use crate::mesh::{Topology, TriMesh};
 
@@ -107,7 +109,18 @@ pub fn fixed_boundary(
     // Rows of free vertices: A u = b for both coordinates (b stored column-major, u then v).
     let mut full = Vec::new();
     let mut rhs = vec![0.0; 2 * m];
-    for (i, j, w) in edge_weights(mesh, weights) {
+    let directed: Vec<(u32, u32, f64)> = if weights.is_symmetric() {
+        let per_edge = symmetric_edge_weights(mesh, topology, weights);
+        topology
+            .edges
+            .iter()
+            .zip(per_edge)
+            .flat_map(|(&[i, j], w)| [(i, j, w), (j, i, w)])
+            .collect()
+    } else {
+        edge_weights(mesh, weights)
+    };
+    for (i, j, w) in directed {
         let row = free_index[i as usize];
         if row == u32::MAX {
             continue;
@@ -124,7 +137,7 @@ pub fn fixed_boundary(
     }
     let mut diagnostics = Diagnostics {
         negative_cotan_weights: if weights == EdgeWeights::Cotan {
-            negative_cotan_edges(mesh)
+            negative_cotan_edges(mesh, topology)
         } else {
             0
         },

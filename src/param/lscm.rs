@@ -32,8 +32,9 @@ use crate::mesh::{Topology, TriMesh};
 /// How the free unknowns are ordered for the factorization.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum LscmOrdering {
-    /// AMD on the vertex graph, expanded to (u, v) pairs: the ordering costs as much as one
-    /// Laplacian's, and each vertex's two unknowns stay together in a supernode.
+    /// AMD on the vertex graph, expanded blockwise: interior u's, interior v's, then the
+    /// boundary's unknowns. Interior u and v are not coupled, so the factorization is two
+    /// Laplacian factorizations plus a small boundary block.
     #[default]
     VertexGraph,
     /// AMD on the full 2n × 2n matrix.
@@ -49,6 +50,8 @@ pub struct LscmSolver {
     factor: SparseCholesky,
     /// `H_fp`: free unknowns × pinned unknowns (2 per pin, u then v).
     coupling: SparseMatrix,
+    /// The full energy matrix `H` as triplets, for the residual.
+    energy: Vec<(u32, u32, f64)>,
     pub assembly_ms: f64,
     pub factorization_ms: f64,
 }
@@ -87,7 +90,7 @@ impl LscmSolver {
             }
         }
         let m = free_count as usize;
-        let h = conformal_energy_triplets(mesh, &boundary_half_edges(topology));
+        let h = conformal_energy_triplets(mesh, topology, &boundary_half_edges(topology));
         let mut free_block = Vec::with_capacity(h.len() / 2 + m);
         let mut coupling = Vec::new();
         for &(row, col, value) in &h {
@@ -112,7 +115,8 @@ impl LscmSolver {
         let ordering = match ordering {
             LscmOrdering::FullMatrix => CholeskyOrdering::Amd,
             LscmOrdering::VertexGraph => {
-                CholeskyOrdering::Custom(vertex_graph_ordering(mesh, &free_index, m)?)
+                let boundary = boundary_vertices(topology, n);
+                CholeskyOrdering::Custom(vertex_graph_ordering(mesh, &free_index, &boundary, m)?)
             }
         };
         let factor = SparseCholesky::new(&free_matrix, ordering)?;
@@ -122,9 +126,34 @@ impl LscmSolver {
             free_index,
             factor,
             coupling,
+            energy: h,
             assembly_ms,
             factorization_ms: elapsed_ms(factor_start),
         })
+    }
+
+    /// Non-zeros stored in the Cholesky factor (a measure of fill-in).
+    pub fn factor_len(&self) -> usize {
+        self.factor.factor_len()
+    }
+
+    /// ‖∇E_C at the free unknowns‖ relative to the size of its terms: zero at the minimiser.
+    pub fn residual(&self, uvs: &[DVec2]) -> f64 {
+        let x: Vec<f64> = uvs.iter().flat_map(|uv| [uv.x, uv.y]).collect();
+        let mut gradient = vec![0.0; x.len()];
+        let mut scale = vec![0.0; x.len()];
+        for &(r, c, v) in &self.energy {
+            gradient[r as usize] += v * x[c as usize];
+            scale[r as usize] += (v * x[c as usize]).abs();
+        }
+        let free_norm = |values: &[f64]| {
+            let free = values
+                .iter()
+                .enumerate()
+                .filter(|(dof, _)| self.free_index[dof / 2] != u32::MAX);
+            free.map(|(_, x)| x * x).sum::<f64>().sqrt()
+        };
+        free_norm(&gradient) / free_norm(&scale).max(1e-300)
     }
 
     pub fn pinned_vertices(&self) -> &[u32] {
@@ -158,10 +187,22 @@ impl LscmSolver {
     }
 }
 
-/// AMD on the graph of free vertices, expanded so unknowns `2k, 2k+1` of a vertex stay adjacent.
+fn boundary_vertices(topology: &Topology, n: usize) -> Vec<bool> {
+    let mut on_boundary = vec![false; n];
+    for &v in topology.boundary_loops.iter().flatten() {
+        on_boundary[v as usize] = true;
+    }
+    on_boundary
+}
+
+/// AMD on the graph of free vertices, expanded to the unknowns blockwise: the u of interior
+/// vertices, then their v, then the u and v of boundary vertices (where the area term couples
+/// them). Interleaving u and v per vertex instead measured 6× slower: interior u_i and v_i have
+/// disjoint patterns, so no supernode can hold both.
 fn vertex_graph_ordering(
     mesh: &TriMesh,
     free_index: &[u32],
+    on_boundary: &[bool],
     m: usize,
 ) -> Result<Vec<u32>, ParamError> {
     let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(6 * mesh.face_count() + m);
@@ -203,7 +244,25 @@ fn vertex_graph_ordering(
         MemStack::new(&mut buffer),
     )
     .map_err(|e| ParamError::Solve(crate::linalg::SolveError::Internal(format!("{e:?}"))))?;
-    Ok(perm.iter().flat_map(|&v| [2 * v, 2 * v + 1]).collect())
+    let mut free_on_boundary = vec![false; m];
+    for (v, &f) in free_index.iter().enumerate() {
+        if f != u32::MAX {
+            free_on_boundary[f as usize] = on_boundary[v];
+        }
+    }
+    let interior = || {
+        perm.iter()
+            .copied()
+            .filter(|&v| !free_on_boundary[v as usize])
+    };
+    let mut order: Vec<u32> = interior().map(|v| 2 * v).collect();
+    order.extend(interior().map(|v| 2 * v + 1));
+    order.extend(
+        perm.iter()
+            .filter(|&&v| free_on_boundary[v as usize])
+            .flat_map(|&v| [2 * v, 2 * v + 1]),
+    );
+    Ok(order)
 }
 
 /// Chooses two boundary vertices far apart in 3D (two sweeps of farthest-point search),
@@ -266,7 +325,7 @@ pub fn lscm(mesh: &TriMesh, topology: &Topology, pins: &[Pin]) -> Result<ParamRe
     let pin_uvs: Vec<DVec2> = pins.iter().map(|p| p.uv).collect();
     let uvs = solver.solve(&pin_uvs);
     let solve_ms = elapsed_ms(solve_start);
-    let residual = gradient_residual(mesh, topology, &uvs, &solver.free_index);
+    let residual = solver.residual(&uvs);
     let mut notes = Vec::new();
     if automatic {
         notes.push(format!(
@@ -287,31 +346,4 @@ pub fn lscm(mesh: &TriMesh, topology: &Topology, pins: &[Pin]) -> Result<ParamRe
             ..Default::default()
         },
     })
-}
-
-/// ‖∇E_C at the free unknowns‖ relative to the size of the terms: zero at the minimiser.
-fn gradient_residual(
-    mesh: &TriMesh,
-    topology: &Topology,
-    uvs: &[DVec2],
-    free_index: &[u32],
-) -> f64 {
-    let h = conformal_energy_triplets(mesh, &boundary_half_edges(topology));
-    let x: Vec<f64> = uvs.iter().flat_map(|uv| [uv.x, uv.y]).collect();
-    let mut gradient = vec![0.0; x.len()];
-    let mut scale = vec![0.0; x.len()];
-    for &(r, c, v) in &h {
-        gradient[r as usize] += v * x[c as usize];
-        scale[r as usize] += (v * x[c as usize]).abs();
-    }
-    let free = |dof: usize| free_index[dof / 2] != u32::MAX;
-    let norm = |v: &[f64]| {
-        v.iter()
-            .enumerate()
-            .filter(|(i, _)| free(*i))
-            .map(|(_, x)| x * x)
-            .sum::<f64>()
-            .sqrt()
-    };
-    norm(&gradient) / norm(&scale).max(1e-300)
 }

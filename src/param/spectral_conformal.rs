@@ -29,7 +29,7 @@ pub fn spectral_conformal(mesh: &TriMesh, topology: &Topology) -> Result<ParamRe
     let boundary = disk_boundary(mesh, topology)?;
     let start = Instant::now();
     let n = mesh.vertex_count();
-    let h = conformal_energy_triplets(mesh, &boundary_half_edges(topology));
+    let h = conformal_energy_triplets(mesh, topology, &boundary_half_edges(topology));
 
     // Lumped boundary mass: half the length of the two boundary edges at each boundary vertex.
     let mut mass = vec![0.0; n];

@@ -1,0 +1,39 @@
+//! Distortion benches at 86k faces: the summary of every measure, and the overlap check.
+
+mod common;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use uvlab::distortion::{self, MeasureOptions};
+use uvlab::mesh::Topology;
+use uvlab::param;
+
+fn armadillo(c: &mut Criterion) {
+    let (mesh, topology) = common::armadillo_cut();
+    let uvs = param::lscm(&mesh, &topology, &[]).unwrap().uvs;
+    let layout = uvlab::mesh::UvLayout {
+        corner_uvs: mesh
+            .triangles
+            .iter()
+            .flatten()
+            .map(|&v| uvs[v as usize])
+            .collect(),
+        face_chart: vec![0; mesh.face_count()],
+        chart_count: 1,
+    };
+    let mut group = c.benchmark_group("armadillo cut, 86k faces");
+    group.sample_size(20);
+    group.bench_function("distortion summary (no overlaps)", |b| {
+        b.iter(|| distortion::report(&mesh, &layout, MeasureOptions::default(), false))
+    });
+    group.bench_function("triangle maps only", |b| {
+        b.iter(|| distortion::triangle_maps(&mesh, &layout))
+    });
+    group.bench_function("overlap check", |b| {
+        b.iter(|| distortion::overlapping_pairs(&mesh, &layout))
+    });
+    group.bench_function("topology", |b| b.iter(|| Topology::build(&mesh)));
+    group.finish();
+}
+
+criterion_group!(benches, armadillo);
+criterion_main!(benches);

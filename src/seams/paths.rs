@@ -1,0 +1,138 @@
+//! Shortest paths along mesh edges (Dijkstra, edge length as cost), deterministic: ties are
+//! broken by vertex index.
+
+use std::cmp::{Ordering, Reverse};
+use std::collections::BinaryHeap;
+
+use crate::mesh::{Topology, TriMesh};
+
+/// Vertex → (neighbour, edge) lists of a mesh's edge graph, compressed.
+pub struct EdgeGraph {
+    offsets: Vec<u32>,
+    links: Vec<(u32, u32)>,
+    /// Length of each edge.
+    pub lengths: Vec<f64>,
+}
+
+impl EdgeGraph {
+    pub fn new(mesh: &TriMesh, topology: &Topology) -> Self {
+        let n = mesh.vertex_count();
+        let mut offsets = vec![0u32; n + 1];
+        for &[a, b] in &topology.edges {
+            offsets[a as usize + 1] += 1;
+            offsets[b as usize + 1] += 1;
+        }
+        for v in 0..n {
+            offsets[v + 1] += offsets[v];
+        }
+        let mut fill = offsets.clone();
+        let mut links = vec![(0, 0); 2 * topology.edges.len()];
+        for (e, &[a, b]) in topology.edges.iter().enumerate() {
+            links[fill[a as usize] as usize] = (b, e as u32);
+            fill[a as usize] += 1;
+            links[fill[b as usize] as usize] = (a, e as u32);
+            fill[b as usize] += 1;
+        }
+        let lengths = topology
+            .edges
+            .iter()
+            .map(|&[a, b]| mesh.positions[a as usize].distance(mesh.positions[b as usize]))
+            .collect();
+        Self {
+            offsets,
+            links,
+            lengths,
+        }
+    }
+
+    pub fn neighbours(&self, v: u32) -> &[(u32, u32)] {
+        &self.links[self.offsets[v as usize] as usize..self.offsets[v as usize + 1] as usize]
+    }
+
+    /// Distances from `sources` and, per vertex, the edge it was reached through (`u32::MAX`
+    /// for sources and unreachable vertices). `cost(edge)` may make edges cheaper or dearer than
+    /// their length; infinite cost blocks an edge.
+    pub fn dijkstra(&self, sources: &[u32], cost: impl Fn(u32) -> f64) -> (Vec<f64>, Vec<u32>) {
+        let n = self.offsets.len() - 1;
+        let mut distance = vec![f64::INFINITY; n];
+        let mut via = vec![u32::MAX; n];
+        let mut heap = BinaryHeap::new();
+        for &s in sources {
+            distance[s as usize] = 0.0;
+            heap.push(Reverse(Entry(0.0, s)));
+        }
+        while let Some(Reverse(Entry(d, v))) = heap.pop() {
+            if d > distance[v as usize] {
+                continue;
+            }
+            for &(w, e) in self.neighbours(v) {
+                let next = d + cost(e);
+                if next < distance[w as usize] {
+                    distance[w as usize] = next;
+                    via[w as usize] = e;
+                    heap.push(Reverse(Entry(next, w)));
+                }
+            }
+        }
+        (distance, via)
+    }
+
+    /// The path `from → to` as edges, read back through `via` from a [`Self::dijkstra`] run
+    /// started at `from`.
+    pub fn path_edges(&self, topology: &Topology, via: &[u32], to: u32) -> Vec<u32> {
+        let mut edges = Vec::new();
+        let mut v = to;
+        while via[v as usize] != u32::MAX {
+            let e = via[v as usize];
+            edges.push(e);
+            let [a, b] = topology.edges[e as usize];
+            v = if a == v { b } else { a };
+        }
+        edges.reverse();
+        edges
+    }
+}
+
+/// A heap entry ordered by distance, then vertex index.
+#[derive(PartialEq)]
+struct Entry(f64, u32);
+
+impl Eq for Entry {}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.0.total_cmp(&other.0).then(self.1.cmp(&other.1))
+    }
+}
+
+/// The vertex farthest (along edges) from `from`, with its distance.
+pub fn farthest_vertex(graph: &EdgeGraph, from: u32) -> (u32, f64) {
+    let (distance, _) = graph.dijkstra(&[from], |e| graph.lengths[e as usize]);
+    distance
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| d.is_finite())
+        .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
+        .map(|(v, &d)| (v as u32, d))
+        .unwrap_or((from, 0.0))
+}
+
+/// The shortest edge path between two vertices, as edge ids, or `None` if they are not
+/// connected.
+pub fn shortest_path(
+    graph: &EdgeGraph,
+    topology: &Topology,
+    from: u32,
+    to: u32,
+) -> Option<Vec<u32>> {
+    let (distance, via) = graph.dijkstra(&[from], |e| graph.lengths[e as usize]);
+    distance[to as usize]
+        .is_finite()
+        .then(|| graph.path_edges(topology, &via, to))
+}
