@@ -2,8 +2,13 @@
 //!
 //! Layers, dependencies pointing down only (see `docs/ARCHITECTURE.md`):
 //! - `app` (eframe) and `cli` (clap) on top;
-//! - below them, free of egui and wgpu: `param` (one module per method), `linalg` (operators and
-//!   factorizations), `mesh` and `io`.
+//! - below them, free of egui and wgpu: `unwrap` (the pipeline), `param` (one module per
+//!   method), `seams` (cutting, paths), `distortion` (measures, flips, overlaps), `linalg`
+//!   (operators and factorizations), `mesh` and `io`.
+
+// Mesh code walks parallel arrays by index (faces, corners, charts); iterator chains over
+// several zipped arrays read worse than the index loop clippy would replace.
+#![allow(clippy::needless_range_loop)]
 
 pub mod app;
 pub mod cli;

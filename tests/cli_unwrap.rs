@@ -37,7 +37,7 @@ fn every_method_unwraps_camelhead_and_fixed_boundary_ones_never_flip() {
         let ratio = stats["measures"]["conformal-ratio"]["mean"]
             .as_f64()
             .unwrap();
-        assert!(ratio >= 1.0 && ratio < 3.0, "{method}: {ratio}");
+        assert!((1.0..3.0).contains(&ratio), "{method}: {ratio}");
         let report: serde_json::Value =
             serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
         for key in ["load", "solve", "total"] {

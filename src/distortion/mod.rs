@@ -119,8 +119,10 @@ pub fn triangle_maps(mesh: &TriMesh, layout: &UvLayout) -> Vec<TriangleMap> {
             let (s1, signed_s2) = singular_values_2x2(jacobian);
             let determinant = jacobian[0][0] * jacobian[1][1] - jacobian[0][1] * jacobian[1][0];
             let orientation = if signed_uv[chart] >= 0.0 { 1.0 } else { -1.0 };
-            let degenerate =
-                !(determinant.abs() > DEGENERATE_AREA_RATIO) || !det_q.is_finite() || det_q == 0.0;
+            let degenerate = determinant.abs().partial_cmp(&DEGENERATE_AREA_RATIO)
+                != Some(std::cmp::Ordering::Greater)
+                || !det_q.is_finite()
+                || det_q == 0.0;
             TriangleMap {
                 jacobian,
                 s1,
