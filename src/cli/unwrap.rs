@@ -10,7 +10,7 @@ use crate::distortion::{self, Measure, MeasureOptions};
 use crate::io::{self, ExportData};
 use crate::mesh::Topology;
 use crate::param::{BoundaryShape, BoundarySpacing};
-use crate::unwrap::{self, Method, UnwrapOptions};
+use crate::unwrap::{self, Method, SeamSource, UnwrapOptions};
 
 #[derive(Debug, clap::Args)]
 pub struct UnwrapArgs {
@@ -27,12 +27,47 @@ pub struct UnwrapArgs {
     /// Boundary spacing of the fixed-boundary methods.
     #[arg(long, value_enum, default_value_t = BoundarySpacing::ArcLength)]
     pub spacing: BoundarySpacing,
+    /// Seams: none, auto (cut to disks), sharp (edges sharper than --angle, then auto), keep
+    /// (the input's UV seams, then auto), or a file with one edge `VA VB` a line (then auto).
+    #[arg(long, default_value = "none")]
+    pub seams: String,
+    /// Dihedral angle in degrees above which an edge counts as sharp (--seams sharp).
+    #[arg(long, default_value_t = 60.0)]
+    pub angle: f64,
     /// Pins for LSCM: one `VERTEX U V` a line, vertices 0-based in the input's order.
     #[arg(long)]
     pub pins: Option<PathBuf>,
     /// Write a JSON report (timings, charts, distortion) here.
     #[arg(long)]
     pub report: Option<PathBuf>,
+}
+
+/// The seams the user asked for.
+fn seam_source(
+    args: &UnwrapArgs,
+    surface: &crate::mesh::SurfaceWithAttributes,
+    topology: &Topology,
+) -> anyhow::Result<SeamSource> {
+    Ok(match args.seams.as_str() {
+        "none" => SeamSource::None,
+        "auto" => SeamSource::Auto,
+        "sharp" => SeamSource::Sharp(args.angle),
+        "keep" => {
+            let Some(uvs) = surface.corner_uvs.clone() else {
+                anyhow::bail!(
+                    "{}: --seams keep needs UVs in the input, and it has none",
+                    args.input.display()
+                );
+            };
+            let layout = crate::mesh::UvLayout::from_corner_uvs(&surface.mesh, topology, uvs);
+            SeamSource::Edges(layout.seam_edges(&surface.mesh, topology))
+        }
+        file => SeamSource::Edges(io::seams_file::load(
+            std::path::Path::new(file),
+            topology,
+            surface.mesh.vertex_count(),
+        )?),
+    })
 }
 
 pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
@@ -50,14 +85,18 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
         Some(path) => io::pins::load(path, mesh.vertex_count())?,
         None => Vec::new(),
     };
+    let source = seam_source(args, &surface, &topology)?;
     let options = UnwrapOptions {
         method: args.method,
         boundary: args.boundary,
         spacing: args.spacing,
         pins,
     };
-    let result = unwrap::unwrap(mesh, &topology, &options)
+    let (chart_set, result) = unwrap::unwrap_with_seams(mesh, &topology, &source, &options)
         .with_context(|| format!("{}: cannot unwrap", args.input.display()))?;
+    for note in &chart_set.notes {
+        eprintln!("warning: {}: {note}", args.input.display());
+    }
 
     let distortion_start = Instant::now();
     let report = distortion::report(mesh, &result.layout, MeasureOptions::default(), true);
@@ -106,6 +145,12 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
                 "distortion": distortion_ms,
                 "write": write_ms,
                 "total": total_ms,
+            },
+            "chart_count": result.charts.len(),
+            "seams": {
+                "edges": chart_set.seam_edges.len(),
+                "length": chart_set.seam_length,
+                "length_over_sqrt_area": chart_set.seam_length / mesh.total_area().sqrt(),
             },
             "charts": result.charts,
             "distortion": super::stats::report_json(&report),

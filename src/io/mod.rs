@@ -7,6 +7,7 @@
 pub mod gltf;
 pub mod obj;
 pub mod pins;
+pub mod seams_file;
 pub mod uv_axis;
 
 use std::path::{Path, PathBuf};

@@ -11,7 +11,7 @@ mod validation;
 
 /// Union-find over `u32` ids, shared by the modules that group faces.
 pub(crate) mod union_find {
-    pub(crate) use super::topology::{relabel, union};
+    pub(crate) use super::topology::{find, relabel, union};
 }
 
 pub use topology::{ComponentInfo, EdgeId, NO_EDGE, Topology};

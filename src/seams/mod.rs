@@ -1,9 +1,9 @@
 //! Seams: sets of edges to cut along, cutting a mesh into charts, and finding seams
-//! automatically (shortest paths, cut to disk).
+//! automatically (sharp edges, cut to disk, segmentation into charts).
 
 pub mod cut;
 pub mod cut_to_disk;
 pub mod paths;
+pub mod sharp;
 
 pub use cut::{CutMesh, cut_along_seams};
-pub use paths::{farthest_vertex, shortest_path};

@@ -190,6 +190,147 @@ pub fn components_as_charts(
         .collect())
 }
 
+/// Where the seams come from.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum SeamSource {
+    /// No seams: each component must already be a disk.
+    #[default]
+    None,
+    /// Only the cuts needed to make every component a disk.
+    Auto,
+    /// Sharp edges (dihedral angle above the threshold, in degrees), then whatever else is
+    /// needed to make disks.
+    Sharp(f64),
+    /// These edges (ids of the mesh's topology), then whatever else is needed.
+    Edges(Vec<u32>),
+}
+
+/// The mesh cut into charts: the cut mesh (faces in the original order, vertices split along
+/// seams) and its charts.
+pub struct ChartSet {
+    pub cut_mesh: TriMesh,
+    /// For each vertex of the cut mesh, the vertex of the original mesh it copies.
+    pub original_vertex: Vec<u32>,
+    pub charts: Vec<Chart>,
+    /// Seam edges of the original mesh, sorted (given, automatic, non-manifold).
+    pub seam_edges: Vec<u32>,
+    /// Total 3D length of the seams.
+    pub seam_length: f64,
+    /// Things worth telling the user (non-manifold splits, cut-to-disk additions).
+    pub notes: Vec<String>,
+}
+
+/// Cuts `mesh` along the seams of `source`, then (except for [`SeamSource::None`]) cuts every
+/// piece that is still not a disk, and extracts the charts.
+pub fn cut_into_charts(
+    mesh: &TriMesh,
+    topology: &Topology,
+    source: &SeamSource,
+) -> Result<ChartSet, UnwrapError> {
+    use crate::seams::{cut::cut_along_seams, cut_to_disk, paths::EdgeGraph, sharp::sharp_edges};
+    let mut notes = Vec::new();
+    let mut is_seam = vec![false; topology.edges.len()];
+    let given: Vec<u32> = match source {
+        SeamSource::None | SeamSource::Auto => Vec::new(),
+        SeamSource::Sharp(angle) => sharp_edges(mesh, topology, *angle),
+        SeamSource::Edges(edges) => edges.clone(),
+    };
+    for &e in &given {
+        is_seam[e as usize] = true;
+    }
+    let non_manifold: Vec<u32> = (0..topology.edges.len() as u32)
+        .filter(|&e| topology.edge_faces(e).len() > 2)
+        .collect();
+    if !non_manifold.is_empty() {
+        let shown: Vec<String> = non_manifold
+            .iter()
+            .take(5)
+            .map(|&e| format!("{:?}", topology.edges[e as usize]))
+            .collect();
+        notes.push(format!(
+            "{} non-manifold edges were split into manifold pieces (first: {})",
+            non_manifold.len(),
+            shown.join(", ")
+        ));
+        for &e in &non_manifold {
+            is_seam[e as usize] = true;
+        }
+    }
+    let first = cut_along_seams(mesh, topology, &is_seam);
+    let mut cut_mesh = first.mesh;
+    let mut original_vertex = first.original_vertex;
+    let mut cut_topology = Topology::build(&cut_mesh);
+
+    if *source != SeamSource::None {
+        let graph = EdgeGraph::new(&cut_mesh, &cut_topology);
+        let costs = cut_to_disk::crease_costs(&cut_mesh, &cut_topology, &graph);
+        let mut extra = vec![false; cut_topology.edges.len()];
+        let mut added = 0;
+        for c in 0..cut_topology.components.len() as u32 {
+            for e in cut_to_disk::cut_to_disk(&cut_mesh, &cut_topology, &graph, &costs, c) {
+                extra[e as usize] = true;
+                added += 1;
+            }
+        }
+        if added > 0 {
+            let second = cut_along_seams(&cut_mesh, &cut_topology, &extra);
+            original_vertex = second
+                .original_vertex
+                .iter()
+                .map(|&v| original_vertex[v as usize])
+                .collect();
+            cut_mesh = second.mesh;
+            cut_topology = Topology::build(&cut_mesh);
+        }
+    }
+    let charts = components_as_charts(&cut_mesh, &cut_topology)?;
+
+    // Seams in the original mesh: interior edges whose two faces ended up in different charts,
+    // or that were cut inside one chart (their endpoints were split).
+    let mut face_chart = vec![0u32; mesh.face_count()];
+    for (c, chart) in charts.iter().enumerate() {
+        for &f in &chart.faces {
+            face_chart[f as usize] = c as u32;
+        }
+    }
+    let seam_edges: Vec<u32> = (0..topology.edges.len() as u32)
+        .filter(|&e| {
+            let faces = topology.edge_faces(e);
+            if faces.len() < 2 {
+                return false;
+            }
+            let [a, b] = topology.edges[e as usize];
+            let copy = |f: u32, v: u32| {
+                let k = mesh.triangles[f as usize]
+                    .iter()
+                    .position(|&x| x == v)
+                    .unwrap();
+                cut_mesh.triangles[f as usize][k]
+            };
+            faces.windows(2).any(|w| {
+                face_chart[w[0] as usize] != face_chart[w[1] as usize]
+                    || copy(w[0], a) != copy(w[1], a)
+                    || copy(w[0], b) != copy(w[1], b)
+            })
+        })
+        .collect();
+    let seam_length = seam_edges
+        .iter()
+        .map(|&e| {
+            let [a, b] = topology.edges[e as usize];
+            mesh.positions[a as usize].distance(mesh.positions[b as usize])
+        })
+        .fold(0.0, |total, length| total + length);
+    Ok(ChartSet {
+        cut_mesh,
+        original_vertex,
+        charts,
+        seam_edges,
+        seam_length,
+        notes,
+    })
+}
+
 /// Parametrizes every chart with `options.method` and assembles the per-corner layout.
 pub fn unwrap_charts(
     mesh: &TriMesh,
@@ -298,4 +439,17 @@ pub fn unwrap(
 ) -> Result<UnwrapResult, UnwrapError> {
     let charts = components_as_charts(mesh, topology)?;
     unwrap_charts(mesh, &charts, options)
+}
+
+/// Cuts and unwraps: [`cut_into_charts`], then [`unwrap_charts`] on the cut mesh. The layout's
+/// faces and corners are those of `mesh` (cutting keeps the face order).
+pub fn unwrap_with_seams(
+    mesh: &TriMesh,
+    topology: &Topology,
+    source: &SeamSource,
+    options: &UnwrapOptions,
+) -> Result<(ChartSet, UnwrapResult), UnwrapError> {
+    let chart_set = cut_into_charts(mesh, topology, source)?;
+    let result = unwrap_charts(&chart_set.cut_mesh, &chart_set.charts, options)?;
+    Ok((chart_set, result))
 }
