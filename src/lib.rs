@@ -16,6 +16,7 @@ pub mod distortion;
 pub mod io;
 pub mod linalg;
 pub mod mesh;
+pub mod pack;
 pub mod param;
 pub mod seams;
 pub mod unwrap;

@@ -9,6 +9,7 @@ use serde_json::json;
 use crate::distortion::{self, Measure, MeasureOptions};
 use crate::io::{self, ExportData};
 use crate::mesh::Topology;
+use crate::pack;
 use crate::param::{BoundaryShape, BoundarySpacing};
 use crate::unwrap::{self, Method, SeamSource, UnwrapOptions};
 
@@ -34,6 +35,15 @@ pub struct UnwrapArgs {
     /// Dihedral angle in degrees above which an edge counts as sharp (--seams sharp).
     #[arg(long, default_value_t = 60.0)]
     pub angle: f64,
+    /// Pack all charts into the unit square (scaled to uniform texel density).
+    #[arg(long)]
+    pub pack: bool,
+    /// Gap between packed charts, in texels of --texture-size.
+    #[arg(long, default_value_t = 4.0)]
+    pub margin: f64,
+    /// Texture size the margin is measured in.
+    #[arg(long, default_value_t = 1024)]
+    pub texture_size: u32,
     /// Pins for LSCM: one `VERTEX U V` a line, vertices 0-based in the input's order.
     #[arg(long)]
     pub pins: Option<PathBuf>,
@@ -92,8 +102,18 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
         spacing: args.spacing,
         pins,
     };
-    let (chart_set, result) = unwrap::unwrap_with_seams(mesh, &topology, &source, &options)
+    let (chart_set, mut result) = unwrap::unwrap_with_seams(mesh, &topology, &source, &options)
         .with_context(|| format!("{}: cannot unwrap", args.input.display()))?;
+    let pack_start = Instant::now();
+    let packing = args.pack.then(|| {
+        let pack_options = pack::PackOptions {
+            margin_texels: args.margin,
+            texture_size: args.texture_size,
+            allow_rotation: true,
+        };
+        pack::pack(mesh, &mut result.layout, pack_options)
+    });
+    let pack_ms = pack_start.elapsed().as_secs_f64() * 1e3;
     for note in &chart_set.notes {
         eprintln!("warning: {}: {note}", args.input.display());
     }
@@ -142,11 +162,13 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
                 "load": load_ms,
                 "topology": topology_ms,
                 "solve": result.solve_ms,
+                "pack": pack_ms,
                 "distortion": distortion_ms,
                 "write": write_ms,
                 "total": total_ms,
             },
             "chart_count": result.charts.len(),
+            "packing": packing,
             "seams": {
                 "edges": chart_set.seam_edges.len(),
                 "length": chart_set.seam_length,
