@@ -28,8 +28,9 @@ pub struct UnwrapArgs {
     /// Boundary spacing of the fixed-boundary methods.
     #[arg(long, value_enum, default_value_t = BoundarySpacing::ArcLength)]
     pub spacing: BoundarySpacing,
-    /// Seams: none, auto (cut to disks), sharp (edges sharper than --angle, then auto), keep
-    /// (the input's UV seams, then auto), or a file with one edge `VA VB` a line (then auto).
+    /// Seams: none, auto (cut to disks), charts (segment into near-flat charts), sharp (edges
+    /// sharper than --angle, then auto), keep (the input's UV seams, then auto), or a file with
+    /// one edge `VA VB` a line (then auto).
     #[arg(long, default_value = "none")]
     pub seams: String,
     /// Dihedral angle in degrees above which an edge counts as sharp (--seams sharp).
@@ -62,6 +63,7 @@ fn seam_source(
         "none" => SeamSource::None,
         "auto" => SeamSource::Auto,
         "sharp" => SeamSource::Sharp(args.angle),
+        "charts" => SeamSource::Charts(unwrap::Segmentation::default()),
         "keep" => {
             let Some(uvs) = surface.corner_uvs.clone() else {
                 anyhow::bail!(
@@ -115,7 +117,7 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
     });
     let pack_ms = pack_start.elapsed().as_secs_f64() * 1e3;
     for note in &chart_set.notes {
-        eprintln!("warning: {}: {note}", args.input.display());
+        eprintln!("note: {}: {note}", args.input.display());
     }
 
     let distortion_start = Instant::now();
@@ -135,9 +137,12 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
     let write_ms = write_start.elapsed().as_secs_f64() * 1e3;
     let total_ms = total.elapsed().as_secs_f64() * 1e3;
 
-    for (i, chart) in result.charts.iter().enumerate() {
-        for note in &chart.diagnostics.notes {
-            eprintln!("note: chart {i}: {note}");
+    // Per-chart notes, unless there are many charts (then the report has them).
+    if result.charts.len() <= 8 {
+        for (i, chart) in result.charts.iter().enumerate() {
+            for note in &chart.diagnostics.notes {
+                eprintln!("note: chart {i}: {note}");
+            }
         }
     }
     println!(
@@ -168,6 +173,7 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
                 "total": total_ms,
             },
             "chart_count": result.charts.len(),
+            "notes": chart_set.notes,
             "packing": packing,
             "seams": {
                 "edges": chart_set.seam_edges.len(),

@@ -15,7 +15,7 @@ mod measures;
 mod overlap;
 
 pub use measures::{Direction, Measure, MeasureOptions};
-pub use overlap::overlapping_pairs;
+pub use overlap::{overlapping_pairs, overlapping_pairs_among};
 
 use glam::{DVec2, DVec3};
 

@@ -100,12 +100,26 @@ impl Hierarchy {
 
 /// The overlapping pairs `(a, b)`, `a < b`, sorted.
 pub fn overlapping_pairs(mesh: &TriMesh, layout: &UvLayout) -> Vec<(u32, u32)> {
+    let all: Vec<u32> = (0..mesh.face_count() as u32).collect();
+    overlapping_pairs_among(mesh, layout, &all)
+}
+
+/// The overlapping pairs among the faces `faces` (sorted face ids) only.
+pub fn overlapping_pairs_among(
+    mesh: &TriMesh,
+    layout: &UvLayout,
+    faces: &[u32],
+) -> Vec<(u32, u32)> {
     let face_count = mesh.face_count();
     let triangle =
         |f: usize| -> [DVec2; 3] { std::array::from_fn(|k| layout.corner_uvs[3 * f + k]) };
     let mut boxes: Vec<(DVec2, DVec2)> = Vec::with_capacity(face_count);
     let mut orientation = vec![0i8; face_count];
     let mut active = Vec::with_capacity(face_count);
+    let mut considered = vec![false; face_count];
+    for &f in faces {
+        considered[f as usize] = true;
+    }
     for f in 0..face_count {
         let [a, b, c] = triangle(f);
         let lo = a.min(b).min(c);
@@ -113,7 +127,7 @@ pub fn overlapping_pairs(mesh: &TriMesh, layout: &UvLayout) -> Vec<(u32, u32)> {
         boxes.push((lo, hi));
         let twice_area = (b - a).perp_dot(c - a);
         let size = (hi - lo).max_element();
-        if twice_area.is_finite() && twice_area.abs() > 1e-12 * size * size {
+        if considered[f] && twice_area.is_finite() && twice_area.abs() > 1e-12 * size * size {
             orientation[f] = twice_area.signum() as i8;
             active.push(f as u32);
         }

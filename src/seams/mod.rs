@@ -4,6 +4,7 @@
 pub mod cut;
 pub mod cut_to_disk;
 pub mod paths;
+pub mod segment;
 pub mod sharp;
 
 pub use cut::{CutMesh, cut_along_seams};

@@ -203,6 +203,34 @@ pub enum SeamSource {
     Sharp(f64),
     /// These edges (ids of the mesh's topology), then whatever else is needed.
     Edges(Vec<u32>),
+    /// Segmentation into charts (see [`Segmentation`]), each cut to a disk; charts that flip,
+    /// overlap themselves or exceed the distortion bound are segmented again, finer.
+    Charts(Segmentation),
+}
+
+/// Options of the segmentation into charts.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Segmentation {
+    /// Largest angle between a face's normal and its chart's mean normal, in degrees.
+    pub max_angle_degrees: f64,
+    /// Largest area-weighted mean symmetric Dirichlet energy a chart may keep.
+    pub max_symmetric_dirichlet: f64,
+    /// How many times failing charts are split in two and unwrapped again.
+    pub max_rounds: usize,
+    /// Charts smaller than this fraction of the surface are merged into a neighbour when the
+    /// union still fits the normal cone.
+    pub min_chart_area_fraction: f64,
+}
+
+impl Default for Segmentation {
+    fn default() -> Self {
+        Self {
+            max_angle_degrees: 50.0,
+            max_symmetric_dirichlet: 1.1,
+            max_rounds: 16,
+            min_chart_area_fraction: 0.01,
+        }
+    }
 }
 
 /// The mesh cut into charts: the cut mesh (faces in the original order, vertices split along
@@ -231,7 +259,7 @@ pub fn cut_into_charts(
     let mut notes = Vec::new();
     let mut is_seam = vec![false; topology.edges.len()];
     let given: Vec<u32> = match source {
-        SeamSource::None | SeamSource::Auto => Vec::new(),
+        SeamSource::None | SeamSource::Auto | SeamSource::Charts(_) => Vec::new(),
         SeamSource::Sharp(angle) => sharp_edges(mesh, topology, *angle),
         SeamSource::Edges(edges) => edges.clone(),
     };
@@ -337,6 +365,21 @@ pub fn unwrap_charts(
     charts: &[Chart],
     options: &UnwrapOptions,
 ) -> Result<UnwrapResult, UnwrapError> {
+    unwrap_charts_cached(mesh, charts, options, &mut ChartCache::new()).map(|(result, _)| result)
+}
+
+/// Solved charts by their face list: per-corner UVs (before charts are laid side by side) and
+/// diagnostics. Charts whose faces did not change are not solved again.
+pub type ChartCache = std::collections::BTreeMap<Vec<u32>, (Vec<DVec2>, Diagnostics)>;
+
+/// [`unwrap_charts`], taking charts already solved from `cache` and adding the new ones; also
+/// returns which charts were solved now.
+pub fn unwrap_charts_cached(
+    mesh: &TriMesh,
+    charts: &[Chart],
+    options: &UnwrapOptions,
+    cache: &mut ChartCache,
+) -> Result<(UnwrapResult, Vec<bool>), UnwrapError> {
     for pin in &options.pins {
         if pin.vertex as usize >= mesh.vertex_count() {
             return Err(UnwrapError::PinOutOfRange {
@@ -352,6 +395,7 @@ pub fn unwrap_charts(
     let mut corner_uvs = vec![DVec2::ZERO; 3 * mesh.face_count()];
     let mut face_chart = vec![0u32; mesh.face_count()];
     let mut reports = Vec::with_capacity(charts.len());
+    let mut fresh = Vec::with_capacity(charts.len());
     let mut offset_x = 0.0;
     for (index, chart) in charts.iter().enumerate() {
         let local_pins: Vec<Pin> = options
@@ -364,13 +408,30 @@ pub fn unwrap_charts(
                 })
             })
             .collect();
-        let result =
-            solve_chart(chart, options, &local_pins).map_err(|source| UnwrapError::Chart {
-                chart: index,
-                faces: chart.faces.len(),
-                source,
-            })?;
-        let mut uvs = result.uvs;
+        let fresh_now = !cache.contains_key(&chart.faces);
+        if fresh_now {
+            let result =
+                solve_chart(chart, options, &local_pins).map_err(|source| UnwrapError::Chart {
+                    chart: index,
+                    faces: chart.faces.len(),
+                    source,
+                })?;
+            let corners: Vec<DVec2> = chart
+                .mesh
+                .triangles
+                .iter()
+                .flatten()
+                .map(|&v| result.uvs[v as usize])
+                .collect();
+            let mut diagnostics = result.diagnostics;
+            for pin in &mut diagnostics.pins {
+                pin.vertex = chart.vertices[pin.vertex as usize];
+            }
+            cache.insert(chart.faces.clone(), (corners, diagnostics));
+        }
+        fresh.push(fresh_now);
+        let (corners, diagnostics) = &cache[&chart.faces];
+        let mut uvs = corners.clone();
         // Until packing places charts, lay charts that carry no user pin side by side so they
         // do not overlap each other.
         if charts.len() > 1 && local_pins.is_empty() {
@@ -383,21 +444,17 @@ pub fn unwrap_charts(
         for (k, &f) in chart.faces.iter().enumerate() {
             face_chart[f as usize] = index as u32;
             for corner in 0..3 {
-                let local = chart.mesh.triangles[k][corner];
-                corner_uvs[3 * f as usize + corner] = uvs[local as usize];
+                corner_uvs[3 * f as usize + corner] = uvs[3 * k + corner];
             }
         }
-        let mut diagnostics = result.diagnostics;
-        for pin in &mut diagnostics.pins {
-            pin.vertex = chart.vertices[pin.vertex as usize];
-        }
+        let diagnostics = diagnostics.clone();
         reports.push(ChartReport {
             faces: chart.faces.len(),
             vertices: chart.vertices.len(),
             diagnostics,
         });
     }
-    Ok(UnwrapResult {
+    let result = UnwrapResult {
         layout: UvLayout {
             corner_uvs,
             face_chart,
@@ -405,7 +462,8 @@ pub fn unwrap_charts(
         },
         charts: reports,
         solve_ms: start.elapsed().as_secs_f64() * 1e3,
-    })
+    };
+    Ok((result, fresh))
 }
 
 fn solve_chart(
@@ -449,7 +507,98 @@ pub fn unwrap_with_seams(
     source: &SeamSource,
     options: &UnwrapOptions,
 ) -> Result<(ChartSet, UnwrapResult), UnwrapError> {
+    if let SeamSource::Charts(segmentation) = source {
+        return segment_and_unwrap(mesh, topology, segmentation, options);
+    }
     let chart_set = cut_into_charts(mesh, topology, source)?;
     let result = unwrap_charts(&chart_set.cut_mesh, &chart_set.charts, options)?;
     Ok((chart_set, result))
+}
+
+/// Segmentation, then unwrapping, then splitting in two the charts that fail their checks,
+/// until none fails or the rounds run out.
+fn segment_and_unwrap(
+    mesh: &TriMesh,
+    topology: &Topology,
+    segmentation: &Segmentation,
+    options: &UnwrapOptions,
+) -> Result<(ChartSet, UnwrapResult), UnwrapError> {
+    use crate::distortion::{Measure, MeasureOptions, overlapping_pairs_among, triangle_maps};
+    use crate::seams::segment::{grow_charts, merge_small_charts, split_in_two};
+    let all: Vec<u32> = (0..mesh.face_count() as u32).collect();
+    let mut labels = grow_charts(mesh, topology, &all, segmentation.max_angle_degrees, 0);
+    let min_area = mesh.total_area() * segmentation.min_chart_area_fraction;
+    merge_small_charts(
+        mesh,
+        topology,
+        &mut labels,
+        min_area,
+        segmentation.max_angle_degrees,
+    );
+    let mut round = 0;
+    let mut cache = ChartCache::new();
+    loop {
+        let seams: Vec<u32> = (0..topology.edges.len() as u32)
+            .filter(|&e| {
+                let faces = topology.edge_faces(e);
+                faces.len() == 2 && labels[faces[0] as usize] != labels[faces[1] as usize]
+            })
+            .collect();
+        let chart_set = cut_into_charts(mesh, topology, &SeamSource::Edges(seams))?;
+        let (result, fresh) =
+            unwrap_charts_cached(&chart_set.cut_mesh, &chart_set.charts, options, &mut cache)?;
+        if round >= segmentation.max_rounds {
+            return Ok((chart_set, result));
+        }
+        let checked: Vec<u32> = (0..mesh.face_count() as u32)
+            .filter(|&f| fresh[result.layout.face_chart[f as usize] as usize])
+            .collect();
+        // Which charts fail: flipped triangles, self-overlaps, or too much distortion.
+        let layout = &result.layout;
+        let mut bad = vec![false; layout.chart_count];
+        // For a chart that overlaps itself, the split goes between an overlapping pair.
+        let mut split_seeds: Vec<Option<(u32, u32)>> = vec![None; layout.chart_count];
+        let mut energy = vec![(0.0, 0.0); layout.chart_count];
+        for (f, map) in triangle_maps(mesh, layout).iter().enumerate() {
+            let c = layout.face_chart[f] as usize;
+            bad[c] |= map.flipped || map.degenerate;
+            let value = Measure::SymmetricDirichlet.evaluate(map, MeasureOptions::default());
+            if value.is_finite() {
+                energy[c].0 += value * map.area;
+                energy[c].1 += map.area;
+            }
+        }
+        for (c, &(weighted, area)) in energy.iter().enumerate() {
+            bad[c] |= area > 0.0 && weighted / area > segmentation.max_symmetric_dirichlet;
+        }
+        for (a, b) in overlapping_pairs_among(mesh, layout, &checked) {
+            let (ca, cb) = (layout.face_chart[a as usize], layout.face_chart[b as usize]);
+            if ca == cb {
+                bad[ca as usize] = true;
+                split_seeds[ca as usize].get_or_insert((a, b));
+            }
+        }
+        let splittable: Vec<usize> = (0..layout.chart_count)
+            .filter(|&c| fresh[c] && bad[c] && chart_set.charts[c].faces.len() > 1)
+            .collect();
+        if splittable.is_empty() {
+            let mut chart_set = chart_set;
+            chart_set.notes.push(format!(
+                "segmentation: {} charts after {round} rounds of splitting charts that flipped, \
+                 overlapped themselves or exceeded symmetric Dirichlet {}",
+                layout.chart_count, segmentation.max_symmetric_dirichlet
+            ));
+            return Ok((chart_set, result));
+        }
+        round += 1;
+        let mut next_label = labels.iter().max().map_or(0, |m| m + 1);
+        for c in splittable {
+            let faces = &chart_set.charts[c].faces;
+            let new = split_in_two(mesh, topology, faces, split_seeds[c], next_label);
+            next_label += 2;
+            for (&f, &l) in faces.iter().zip(&new) {
+                labels[f as usize] = l;
+            }
+        }
+    }
 }
