@@ -57,8 +57,10 @@ pub fn edge_weights(mesh: &TriMesh, kind: EdgeWeights) -> Vec<(u32, u32, f64)> {
                     // The angle at corner `opposite` contributes to both edges leaving it.
                     let (a, b) = (p[i] - p[opposite], p[j] - p[opposite]);
                     let half_tan = tan_half_angle(a, b);
-                    weights.push((tri[opposite], tri[i], half_tan / a.length()));
-                    weights.push((tri[opposite], tri[j], half_tan / b.length()));
+                    if half_tan > 0.0 {
+                        weights.push((tri[opposite], tri[i], half_tan / a.length()));
+                        weights.push((tri[opposite], tri[j], half_tan / b.length()));
+                    }
                 }
             }
         }
@@ -102,15 +104,33 @@ pub fn symmetric_edge_weights(mesh: &TriMesh, topology: &Topology, kind: EdgeWei
     weights
 }
 
-/// cot of the angle between `a` and `b`.
+/// Largest |cot| used: a zero-area triangle would give an infinite weight and poison the
+/// whole solve; clamped, it behaves as a very stiff but finite spring.
+const MAX_COTANGENT: f64 = 1e5;
+
+/// cot of the angle between `a` and `b`, clamped to ±[`MAX_COTANGENT`] (0 for a zero vector).
 pub fn cotangent(a: DVec3, b: DVec3) -> f64 {
-    a.dot(b) / a.cross(b).length()
+    let sine = a.cross(b).length();
+    let cosine = a.dot(b);
+    if sine == 0.0 {
+        return if cosine == 0.0 {
+            0.0
+        } else {
+            MAX_COTANGENT.copysign(cosine)
+        };
+    }
+    (cosine / sine).clamp(-MAX_COTANGENT, MAX_COTANGENT)
 }
 
-/// tan(θ/2) of the angle θ between `a` and `b`: sin θ / (1 + cos θ), stable for small θ.
+/// tan(θ/2) of the angle θ between `a` and `b`: sin θ / (1 + cos θ), stable for small θ;
+/// 0 for a zero vector (a degenerate corner contributes nothing).
 fn tan_half_angle(a: DVec3, b: DVec3) -> f64 {
     let (la, lb) = (a.length(), b.length());
-    a.cross(b).length() / (la * lb + a.dot(b))
+    let denominator = la * lb + a.dot(b);
+    if la == 0.0 || lb == 0.0 || denominator <= 0.0 {
+        return 0.0;
+    }
+    a.cross(b).length() / denominator
 }
 
 /// Counts undirected edges whose summed cotan weight is negative (the lecture's "not always

@@ -72,7 +72,7 @@ pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> Pack
     }
     let margin = options.margin_texels / options.texture_size.max(1) as f64;
     let columns = (options.texture_size as usize / 2).clamp(128, 1024);
-    let total_area: f64 = charts.iter().map(|c| chart_area(c)).sum();
+    let total_area: f64 = charts.iter().map(chart_area).sum();
 
     // Bisection on the scale: an upper bound where area alone would fill the square, a lower
     // bound where everything fits for sure.

@@ -537,6 +537,7 @@ fn segment_and_unwrap(
     );
     let mut round = 0;
     let mut cache = ChartCache::new();
+    let mut solve_ms = 0.0;
     loop {
         let seams: Vec<u32> = (0..topology.edges.len() as u32)
             .filter(|&e| {
@@ -545,8 +546,11 @@ fn segment_and_unwrap(
             })
             .collect();
         let chart_set = cut_into_charts(mesh, topology, &SeamSource::Edges(seams))?;
-        let (result, fresh) =
+        let (mut result, fresh) =
             unwrap_charts_cached(&chart_set.cut_mesh, &chart_set.charts, options, &mut cache)?;
+        // Each round solves only the new charts; the time that counts is the sum.
+        solve_ms += result.solve_ms;
+        result.solve_ms = solve_ms;
         if round >= segmentation.max_rounds {
             return Ok((chart_set, result));
         }
