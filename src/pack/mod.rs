@@ -1,18 +1,18 @@
 //! Packing charts into the unit square.
 //!
-//! Lévy et al., "Least squares conformal maps for automatic texture atlas generation", 2002,
-//! section 5 ("Tetris" packing): charts are placed one by one, largest first, on top of a
-//! horizon, at the position that wastes the least area between the horizon and the chart's
-//! lower outline.
+//! After Lévy et al., "Least squares conformal maps for automatic texture atlas generation",
+//! 2002, section 5 ("Tetris" packing): charts are placed one by one, largest first, each as low
+//! as it goes. Where the paper keeps only a horizon, this keeps every column's occupied
+//! intervals, so a chart can also drop into a gap left under an earlier chart's overhang.
 //!
 //! 1. Each chart is scaled so its UV area equals its 3D area (uniform texel density) and rotated
 //!    to its smallest bounding box (rotating calipers over its convex hull).
 //! 2. At a trial scale, each chart's outline is measured exactly per column of a grid (the y
 //!    range of its triangles clipped to the column), dilated by half the margin on every side,
 //!    so charts placed on the horizon can never come closer than the margin.
-//! 3. Charts are placed in decreasing height, each in the orientation (0° or 90°) and column that
-//!    wastes least; the largest scale at which everything fits in the square is found by
-//!    bisection.
+//! 3. Charts are placed in decreasing area, each in the orientation (0° or 90°) and position
+//!    with the lowest top (bottom-left); the largest scale at which everything fits in the square
+//!    is found by bisection.
 //!
 //! Everything is ordered by chart index on ties: the same input gives the same layout.
 
@@ -73,40 +73,38 @@ pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> Pack
     let margin = options.margin_texels / options.texture_size.max(1) as f64;
     let columns = (options.texture_size as usize / 2).clamp(128, 1024);
     let total_area: f64 = charts.iter().map(chart_area).sum();
+    let place = |scale: f64, columns: usize| {
+        place_all(&charts, scale, margin, columns, options.allow_rotation)
+    };
 
-    // Bisection on the scale: an upper bound where area alone would fill the square, a lower
-    // bound where everything fits for sure.
-    let mut high = (1.0 / total_area.max(1e-300)).sqrt();
-    let mut low = 0.0;
-    let mut best: Option<(f64, Vec<Placement>)> = None;
-    for _ in 0..18 {
-        let trial = if best.is_none() && low == 0.0 {
-            high * 0.5
-        } else {
-            0.5 * (low + high)
-        };
-        match place_all(&charts, trial, margin, columns, options.allow_rotation) {
-            Some(placements) => {
-                low = trial;
-                best = Some((trial, placements));
-            }
-            None => high = trial,
-        }
-        if best.is_some() && (high - low) / high < 2e-3 {
-            break;
-        }
-    }
-    let (scale, placements) = best.unwrap_or_else(|| {
-        // Bisection found nothing that fits (only when margins alone fill the square):
-        // shrink until it does.
-        let mut scale = high * 0.5;
-        loop {
-            scale *= 0.5;
-            if let Some(p) = place_all(&charts, scale, margin, columns, options.allow_rotation) {
-                return (scale, p);
+    // The search for the largest scale that fits runs first on a coarse grid, where a round
+    // costs about a sixteenth; the fine grid then only refines a narrow bracket above it.
+    let coarse_columns = (columns / 4).max(64);
+    // Upper bound: area alone fills the square.
+    let area_bound = (1.0 / total_area.max(1e-300)).sqrt();
+    let coarse = largest_fitting_scale(0.0, area_bound, 1e-2, |s| place(s, coarse_columns));
+    let (low, high) = match &coarse {
+        Some((scale, _)) => (*scale, (scale * 1.15).min(area_bound)),
+        None => (0.0, area_bound),
+    };
+    let fine = largest_fitting_scale(low, high, 5e-3, |s| place(s, columns));
+    let (scale, placements) = match (fine, coarse) {
+        (Some((scale, placements)), _) => (scale, placements),
+        // Greedy placement on the fine grid can fail where the coarse one succeeded; the
+        // coarse placements are a valid layout in their own right.
+        (None, Some(coarse)) => coarse,
+        (None, None) => {
+            // Nothing fits at any scale the bisection tried (only when margins alone fill
+            // the square): shrink until it does.
+            let mut scale = area_bound * 0.5;
+            loop {
+                scale *= 0.5;
+                if let Some(p) = place(scale, columns) {
+                    break (scale, p);
+                }
             }
         }
-    });
+    };
     apply(layout, &charts, &placements, scale, 0.5 * margin);
     let utilization = total_area * scale * scale;
     PackReport {
@@ -114,6 +112,37 @@ pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> Pack
         scale,
         grid_columns: columns,
     }
+}
+
+/// Bisection for the largest scale in `(low, high)` at which `place` succeeds, to a relative
+/// tolerance; `low` is known to fit (or is 0). Returns the best fitting scale tried and its
+/// placements, or `None` if no trial fitted.
+fn largest_fitting_scale(
+    mut low: f64,
+    mut high: f64,
+    tolerance: f64,
+    place: impl Fn(f64) -> Option<Vec<Placement>>,
+) -> Option<(f64, Vec<Placement>)> {
+    let mut best = None;
+    for _ in 0..24 {
+        // From nothing, try half the bound first: most layouts fit there.
+        let trial = if low == 0.0 {
+            0.5 * high
+        } else {
+            0.5 * (low + high)
+        };
+        match place(trial) {
+            Some(placements) => {
+                low = trial;
+                best = Some((trial, placements));
+            }
+            None => high = trial,
+        }
+        if (high - low) / high < tolerance && (best.is_some() || low > 0.0) {
+            break;
+        }
+    }
+    best
 }
 
 fn chart_area(chart: &PreparedChart) -> f64 {
@@ -315,7 +344,61 @@ fn clip_to_strip(t: &[DVec2; 3], x0: f64, x1: f64) -> Option<(f64, f64)> {
     lo.is_finite().then_some((lo, hi))
 }
 
+/// Gaps in a column shorter than this many cells are counted as occupied: few charts fit them,
+/// and every gap kept costs each later placement a search step.
+const SMALLEST_GAP: i64 = 3;
+
+/// Occupied cells of one grid column: disjoint half-open row intervals, sorted.
+#[derive(Clone, Default)]
+struct Column {
+    intervals: Vec<(i64, i64)>,
+}
+
+impl Column {
+    /// The end of an occupied interval that overlaps `[start, end)`, if any (the highest one,
+    /// so that a placement can jump past it).
+    fn blocking(&self, start: i64, end: i64) -> Option<i64> {
+        // First interval ending after `start`.
+        let first = self.intervals.partition_point(|&(_, e)| e <= start);
+        let mut blocked = None;
+        for &(s, e) in &self.intervals[first..] {
+            if s >= end {
+                break;
+            }
+            blocked = Some(e);
+        }
+        blocked
+    }
+
+    /// The lowest free row: everything below it is occupied.
+    fn lowest_free(&self) -> i64 {
+        match self.intervals.first() {
+            Some(&(s, e)) if s <= 0 => e,
+            _ => 0,
+        }
+    }
+
+    fn insert(&mut self, start: i64, end: i64) {
+        let at = self.intervals.partition_point(|&(s, _)| s < start);
+        self.intervals.insert(at, (start, end));
+        // Merge touching neighbours so the lists stay short.
+        let mut merged: Vec<(i64, i64)> = Vec::with_capacity(self.intervals.len());
+        for &(s, e) in &self.intervals {
+            match merged.last_mut() {
+                Some(last) if s <= last.1 + SMALLEST_GAP => last.1 = last.1.max(e),
+                _ => merged.push((s, e)),
+            }
+        }
+        self.intervals = merged;
+    }
+}
+
 /// Places every chart at `scale`; `None` if they do not fit in the unit square.
+///
+/// Bottom-left placement on a grid: each chart (largest first) goes to the position with the
+/// lowest top, then leftmost, where its per-column footprint meets no occupied cell. For each
+/// column offset the lowest free height is found by jumping past the blocking intervals, so
+/// charts also drop into gaps left under earlier charts.
 fn place_all(
     charts: &[PreparedChart],
     scale: f64,
@@ -326,17 +409,13 @@ fn place_all(
     let cell = 1.0 / columns as f64;
     let pad = 0.5 * margin;
     let rows = columns as i64;
-    // Tallest first (the taller side after the wide-box rotation is the height).
     let mut order: Vec<usize> = (0..charts.len()).collect();
     order.sort_by(|&a, &b| {
-        let (ha, hb) = (
-            charts[a].size.y.min(charts[a].size.x),
-            charts[b].size.y.min(charts[b].size.x),
-        );
-        hb.total_cmp(&ha).then(a.cmp(&b))
+        chart_area(&charts[b])
+            .total_cmp(&chart_area(&charts[a]))
+            .then(a.cmp(&b))
     });
-    // Footprints include their padding, so the first row is free to use.
-    let mut horizon = vec![-1i64; columns];
+    let mut grid = vec![Column::default(); columns];
     let mut placements = vec![
         Placement {
             turned: false,
@@ -350,49 +429,79 @@ fn place_all(
             .filter(|&turned| !turned || allow_rotation)
             .map(|turned| (turned, footprint(&charts[c], scale, turned, cell, pad)))
             .collect();
-        let mut best: Option<(f64, i64, usize, usize)> = None;
+        let lowest_free: Vec<i64> = grid.iter().map(Column::lowest_free).collect();
+        // (top, x, y, orientation)
+        let mut best: Option<(i64, usize, i64, usize)> = None;
         for (o, (_, print)) in orientations.iter().enumerate() {
             let width = print.bottom.len();
             if width > columns {
                 continue;
             }
+            let used: Vec<usize> = (0..width)
+                .filter(|&i| print.bottom[i] != i64::MAX)
+                .collect();
+            let lowest_bottom = used.iter().map(|&i| print.bottom[i]).min().unwrap_or(0);
+            let height = used.iter().map(|&i| print.top[i]).max().unwrap_or(0);
+            // A few columns spread over the chart, for a quick lower bound on its height.
+            let stride = (used.len() / 8).max(1);
+            let samples: Vec<usize> = used.iter().copied().step_by(stride).collect();
             for x in 0..=columns - width {
-                // Lowest y where the chart's bottom clears the horizon in every column.
-                let mut y = i64::MIN;
-                for i in 0..width {
-                    if print.bottom[i] != i64::MAX {
-                        y = y.max(horizon[x + i] + 1 - print.bottom[i]);
-                    }
-                }
-                let highest = (0..width)
-                    .filter(|&i| print.top[i] != i64::MIN)
-                    .map(|i| y + print.top[i])
-                    .max()
-                    .unwrap_or(y);
-                if highest > rows {
+                // Tops must stay inside the square and below the best top found so far (ties
+                // go to the leftmost, found first).
+                let limit = best.map_or(rows + 1, |b| b.0.min(rows + 1));
+                // Most positions lose on a handful of columns: test those first.
+                let quick_bound = samples
+                    .iter()
+                    .map(|&i| lowest_free[x + i] - print.bottom[i])
+                    .fold(-lowest_bottom, i64::max);
+                if quick_bound + height >= limit {
                     continue;
                 }
-                let waste: f64 = (0..width)
-                    .filter(|&i| print.bottom[i] != i64::MAX)
-                    .map(|i| (y + print.bottom[i] - horizon[x + i] - 1) as f64)
-                    .sum();
-                // Least waste, with a pull towards low placements; ties go to the leftmost.
-                let cost = waste + 0.5 * highest as f64 * width as f64 / columns as f64;
-                if best.is_none_or(|b| cost < b.0) {
-                    best = Some((cost, y, x, o));
+                // Start where every column clears its solid bottom (cheap, no search), then
+                // jump past whatever else blocks the chart.
+                let mut y = used
+                    .iter()
+                    .map(|&i| lowest_free[x + i] - print.bottom[i])
+                    .fold(-lowest_bottom, i64::max);
+                // Scan the used columns cyclically; a blocked column lifts the chart past its
+                // blocking interval, and the scan ends once every column in a row is clear.
+                let mut clear = 0;
+                let mut k = 0;
+                while clear < used.len() {
+                    if y + height >= limit {
+                        break;
+                    }
+                    let i = used[k];
+                    match grid[x + i].blocking(y + print.bottom[i], y + print.top[i]) {
+                        // Lifted past the block; this column is checked again at the new height.
+                        Some(end) => {
+                            y = end - print.bottom[i];
+                            clear = 0;
+                        }
+                        None => {
+                            clear += 1;
+                            k = if k + 1 == used.len() { 0 } else { k + 1 };
+                        }
+                    }
+                }
+                let top = y + height;
+                if top >= limit {
+                    continue;
+                }
+                if best.is_none_or(|b| (top, x) < (b.0, b.1)) {
+                    best = Some((top, x, y, o));
                 }
             }
         }
-        let (_, y, x, o) = best?;
+        let (_, x, y, o) = best?;
         let (turned, print) = &orientations[o];
-        let turned = *turned;
-        for i in 0..print.top.len() {
-            if print.top[i] != i64::MIN {
-                horizon[x + i] = horizon[x + i].max(y + print.top[i] - 1);
+        for i in 0..print.bottom.len() {
+            if print.bottom[i] != i64::MAX {
+                grid[x + i].insert(y + print.bottom[i], y + print.top[i]);
             }
         }
         placements[c] = Placement {
-            turned,
+            turned: *turned,
             offset: DVec2::new(x as f64 * cell, y as f64 * cell),
         };
     }
