@@ -18,5 +18,6 @@ pub mod linalg;
 pub mod mesh;
 pub mod pack;
 pub mod param;
+pub mod render;
 pub mod seams;
 pub mod unwrap;

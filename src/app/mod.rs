@@ -1,11 +1,30 @@
-//! The desktop app (eframe). Until the editor issue lands this is a viewer: the mesh, shaded
-//! and orbitable, beside its topology and validation findings.
+//! The desktop editor (eframe): the 3D viewport and the UV panel side by side, the method
+//! panel with live statistics, menus, files, undo.
+//!
+//! The app owns the edit state ([`Settings`]: method, options, seams, pins, packing) and
+//! derives the rest: every change sends a request to the solver thread ([`worker`]), whose
+//! newest reply becomes the [`Outcome`] the views and statistics show. The views are drawn
+//! offscreen by [`crate::render`] and shown as images ([`viewport`]).
 
-mod mesh_view;
+mod commands;
+mod panels;
+mod viewport;
+mod worker;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
 
-use crate::mesh::{SurfaceWithAttributes, Topology, ValidationReport};
+use eframe::egui_wgpu;
+
+pub use commands::Command;
+
+use crate::distortion::Measure;
+use crate::io::{self, ExportData};
+use crate::mesh::{SurfaceWithAttributes, Topology, TriMesh, ValidationReport};
+use crate::render::scene::{self, FaceMarks, HeatRange, HeatScale};
+use crate::render::{GpuMesh, OrbitCamera, Overlays, Renderer, Shading, Style, UvCamera, View};
+use crate::unwrap::pipeline::{Outcome, Settings};
 
 /// The mesh that opens when no file is given: a mug modelled for uvlab (see assets/README.md).
 pub const DEFAULT_MESH_OBJ: &[u8] = include_bytes!("../../assets/mug.obj");
@@ -14,19 +33,24 @@ pub const DEFAULT_MESH_NAME: &str = "mug.obj (built in)";
 /// A mesh as the app holds it: the loaded surface and what is derived from it.
 pub struct Document {
     pub name: String,
+    /// Where it was loaded from (none for the built-in mesh).
+    pub path: Option<PathBuf>,
     pub surface: SurfaceWithAttributes,
-    pub topology: Topology,
+    pub mesh: Arc<TriMesh>,
+    pub topology: Arc<Topology>,
     pub report: ValidationReport,
 }
 
 impl Document {
-    pub fn new(name: String, surface: SurfaceWithAttributes) -> Self {
+    pub fn new(name: String, path: Option<PathBuf>, surface: SurfaceWithAttributes) -> Self {
         let topology = Topology::build(&surface.mesh);
         let report = ValidationReport::check(&surface.mesh, &topology);
         Self {
             name,
+            path,
+            mesh: Arc::new(surface.mesh.clone()),
+            topology: Arc::new(topology),
             surface,
-            topology,
             report,
         }
     }
@@ -34,102 +58,605 @@ impl Document {
     pub fn default_mesh() -> Self {
         let surface = crate::io::obj_from_bytes(DEFAULT_MESH_OBJ)
             .expect("the embedded default mesh is valid OBJ (checked by a test)");
-        Self::new(DEFAULT_MESH_NAME.to_string(), surface)
+        Self::new(DEFAULT_MESH_NAME.to_string(), None, surface)
     }
+
+    pub fn load(path: &Path) -> Result<Self, io::LoadError> {
+        let surface = io::load(path)?;
+        Ok(Self::new(
+            path.display().to_string(),
+            Some(path.to_path_buf()),
+            surface,
+        ))
+    }
+}
+
+/// How the views look: not part of the edit state (not undone, not saved).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Look {
+    pub shading: Shading,
+    pub measure: Measure,
+    /// `None`: automatic; otherwise the fixed (low, high) shared by every method.
+    pub fixed_range: Option<(f64, f64)>,
+    pub overlays: Overlays,
+    pub pattern_scale: f32,
+}
+
+impl Default for Look {
+    fn default() -> Self {
+        Self {
+            shading: Shading::Checker,
+            measure: Measure::ConformalRatio,
+            fixed_range: None,
+            overlays: Overlays::default(),
+            pattern_scale: 16.0,
+        }
+    }
+}
+
+/// GPU resources, created on the first frame from eframe's wgpu state.
+struct Gpu {
+    render_state: egui_wgpu::RenderState,
+    renderer: Renderer,
+    mesh: GpuMesh,
+    surface_view: viewport::OffscreenView,
+    uv_view: viewport::OffscreenView,
+}
+
+/// A question waiting for the user: discard unsaved work before `then`?
+struct Confirm {
+    then: Command,
 }
 
 pub struct UvlabApp {
-    document: Document,
-    view: mesh_view::MeshView,
+    pub document: Document,
+    /// The edit state: what undo restores.
+    pub settings: Settings,
+    undoer: egui::util::undoer::Undoer<Settings>,
+    pub look: Look,
+    /// The newest solve's result, and its error if it failed.
+    pub outcome: Option<Outcome>,
+    pub solve_error: Option<String>,
+    /// Settings of the newest request sent to the worker.
+    requested: Option<Settings>,
+    requested_at: Instant,
+    /// From a change to its result on screen, ms.
+    pub last_latency_ms: Option<f64>,
+    worker: worker::Worker,
+    gpu: Option<Gpu>,
+    /// Bumped whenever the vertices change; the views redraw when it does.
+    scene_generation: u64,
+    scene_stale: bool,
+    pub legend: Option<HeatScale>,
+    pub camera: OrbitCamera,
+    pub uv_camera: UvCamera,
+    /// The UV view follows the layout until the user pans or zooms it.
+    pub uv_auto_frame: bool,
+    hovered_face: Option<u32>,
+    pub status: String,
+    pub error: Option<String>,
+    /// Settings as last saved or loaded: anything else is unsaved work.
+    saved_settings: Option<Settings>,
+    confirm: Option<Confirm>,
+    recent: Vec<PathBuf>,
+    show_help: bool,
+    pending: Vec<Command>,
+    quitting: bool,
 }
 
 impl UvlabApp {
-    pub fn new(document: Document) -> Self {
-        let view = mesh_view::MeshView::framing(&document.surface.mesh);
-        Self { document, view }
+    pub fn new(ctx: &egui::Context, document: Document) -> Self {
+        let wake = {
+            let ctx = ctx.clone();
+            move || ctx.request_repaint()
+        };
+        let mut app = Self {
+            camera: camera_for(&document.mesh),
+            document,
+            settings: Settings::default(),
+            undoer: Default::default(),
+            look: Look::default(),
+            outcome: None,
+            solve_error: None,
+            requested: None,
+            requested_at: Instant::now(),
+            last_latency_ms: None,
+            worker: worker::Worker::start(wake),
+            gpu: None,
+            scene_generation: 0,
+            scene_stale: true,
+            legend: None,
+            uv_camera: UvCamera::default(),
+            uv_auto_frame: true,
+            hovered_face: None,
+            status: String::new(),
+            error: None,
+            saved_settings: None,
+            confirm: None,
+            recent: Vec::new(),
+            show_help: false,
+            pending: Vec::new(),
+            quitting: false,
+        };
+        app.saved_settings = Some(app.settings.clone());
+        app.request_solve_if_changed();
+        app
     }
+
+    /// Queues a command, applied after the current frame (as a menu or key would).
+    pub fn send(&mut self, command: Command) {
+        self.pending.push(command);
+    }
+
+    /// Waits for the solver's newest reply and takes it in (tests, and nothing else: the UI
+    /// itself never waits).
+    pub fn wait_for_solve(&mut self) {
+        if let Some(reply) = self.worker.wait() {
+            self.take_reply(reply);
+        }
+    }
+
+    pub fn is_solving(&self) -> bool {
+        self.worker.busy
+    }
+
+    fn request_solve_if_changed(&mut self) {
+        if self.requested.as_ref() == Some(&self.settings) {
+            return;
+        }
+        self.requested = Some(self.settings.clone());
+        self.requested_at = Instant::now();
+        self.worker.request(
+            self.document.mesh.clone(),
+            self.document.topology.clone(),
+            self.settings.clone(),
+        );
+    }
+
+    fn take_reply(&mut self, reply: worker::Reply) {
+        match reply.result {
+            Ok(outcome) => {
+                self.status = format!(
+                    "{}: {} charts in {:.0} ms",
+                    self.settings.method.label(),
+                    outcome.layout.chart_count,
+                    outcome.total_ms
+                );
+                self.outcome = Some(outcome);
+                self.solve_error = None;
+            }
+            Err(error) => {
+                self.status = "The unwrap failed; the previous layout is still shown.".into();
+                self.solve_error = Some(error);
+            }
+        }
+        self.scene_stale = true;
+        self.last_latency_ms = Some(self.requested_at.elapsed().as_secs_f64() * 1e3);
+    }
+
+    /// Rebuilds the vertices from the outcome and the look.
+    fn rebuild_scene(&mut self) {
+        let Some(gpu) = &mut self.gpu else { return };
+        let Some(outcome) = &self.outcome else { return };
+        let mesh = &self.document.mesh;
+        let (colors, legend) = match self.look.shading {
+            Shading::Heatmap => {
+                let values = scene::face_values(&outcome.maps, self.look.measure);
+                let weights: Vec<f64> = outcome.maps.iter().map(|m| m.area).collect();
+                let range = match self.look.fixed_range {
+                    Some((low, high)) => HeatRange::Fixed { low, high },
+                    None => HeatRange::Auto,
+                };
+                let scale = HeatScale::new(self.look.measure, &values, &weights, range);
+                (
+                    values.iter().map(|&v| scale.color(v)).collect(),
+                    Some(scale),
+                )
+            }
+            Shading::Charts => (scene::chart_colors(&outcome.layout), None),
+            _ => (Vec::new(), None),
+        };
+        self.legend = legend;
+        let marks = FaceMarks::new(mesh.face_count(), &outcome.maps, &outcome.overlapping_pairs);
+        let vertices = scene::build_vertices(
+            mesh,
+            &self.document.topology,
+            &outcome.layout,
+            &colors,
+            &marks,
+        );
+        let state = &gpu.render_state;
+        gpu.mesh.update(&state.device, &state.queue, &vertices);
+        self.scene_generation += 1;
+        self.scene_stale = false;
+    }
+
+    fn style(&self) -> Style {
+        Style {
+            shading: self.look.shading,
+            overlays: self.look.overlays,
+            pattern_scale: self.look.pattern_scale,
+            highlight: self.hovered_face,
+            ..Default::default()
+        }
+    }
+
+    fn is_dirty(&self) -> bool {
+        self.saved_settings.as_ref() != Some(&self.settings)
+    }
+
+    fn apply(&mut self, ctx: &egui::Context, command: Command) {
+        match command {
+            Command::Open => {
+                if self.is_dirty() {
+                    self.confirm = Some(Confirm { then: command });
+                    return;
+                }
+                let picked = rfd::FileDialog::new()
+                    .add_filter("Meshes", &["obj", "gltf", "glb"])
+                    .pick_file();
+                if let Some(path) = picked {
+                    self.open(&path);
+                }
+            }
+            Command::OpenPath(path) => self.open(&path),
+            Command::Save => match self.document.path.clone() {
+                Some(path) => self.save(&path),
+                None => self.apply(ctx, Command::SaveAs),
+            },
+            Command::SaveAs => {
+                let picked = rfd::FileDialog::new()
+                    .add_filter("OBJ", &["obj"])
+                    .add_filter("glTF", &["gltf", "glb"])
+                    .set_file_name(suggested_name(&self.document, "obj"))
+                    .save_file();
+                if let Some(path) = picked {
+                    self.save(&path);
+                }
+            }
+            Command::ExportLayoutPng => {
+                let picked = rfd::FileDialog::new()
+                    .add_filter("PNG", &["png"])
+                    .set_file_name(suggested_name(&self.document, "png"))
+                    .save_file();
+                if let Some(path) = picked {
+                    match self.export_layout_png(&path, 2048) {
+                        Ok(()) => self.status = format!("Wrote {}", path.display()),
+                        Err(error) => self.error = Some(error),
+                    }
+                }
+            }
+            Command::Quit => {
+                if self.is_dirty() && !self.quitting {
+                    self.confirm = Some(Confirm { then: command });
+                } else {
+                    self.quitting = true;
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
+            }
+            Command::Undo => {
+                if let Some(state) = self.undoer.undo(&self.settings) {
+                    self.settings = state.clone();
+                }
+            }
+            Command::Redo => {
+                if let Some(state) = self.undoer.redo(&self.settings) {
+                    self.settings = state.clone();
+                }
+            }
+            Command::SetMethod(method) => self.settings.method = method,
+            Command::SetShading(shading) => {
+                self.look.shading = shading;
+                self.scene_stale = true;
+            }
+            Command::SetMeasure(measure) => {
+                self.look.measure = measure;
+                self.look.shading = Shading::Heatmap;
+                self.scene_stale = true;
+            }
+            Command::FrameAll => {
+                self.camera = camera_for(&self.document.mesh);
+                self.uv_auto_frame = true;
+            }
+            Command::ToggleWireframe => {
+                self.look.overlays.wireframe = !self.look.overlays.wireframe;
+            }
+        }
+    }
+
+    /// Opens `path`; on failure the open document stays and the error is shown.
+    pub fn open(&mut self, path: &Path) {
+        match Document::load(path) {
+            Ok(document) => {
+                self.camera = camera_for(&document.mesh);
+                self.uv_auto_frame = true;
+                self.document = document;
+                self.settings = Settings::default();
+                self.saved_settings = Some(self.settings.clone());
+                self.undoer = Default::default();
+                self.outcome = None;
+                self.requested = None;
+                self.recent.retain(|p| p != path);
+                self.recent.insert(0, path.to_path_buf());
+                self.recent.truncate(8);
+                self.status = format!("Opened {}", path.display());
+                self.request_solve_if_changed();
+            }
+            Err(error) => {
+                self.error = Some(format!("{error}\n\nThe open document is unchanged."));
+            }
+        }
+    }
+
+    fn save(&mut self, path: &Path) {
+        let Some(outcome) = &self.outcome else {
+            self.error = Some("Nothing to save yet: the unwrap has not finished.".into());
+            return;
+        };
+        let data = ExportData {
+            mesh: &self.document.mesh,
+            corner_uvs: Some(&outcome.layout.corner_uvs),
+            face_charts: Some(&outcome.layout.face_chart),
+            corner_normals: self.document.surface.corner_normals.as_deref(),
+        };
+        match io::save(path, &data) {
+            Ok(()) => {
+                self.saved_settings = Some(self.settings.clone());
+                self.document.path = Some(path.to_path_buf());
+                self.status = format!("Saved {}", path.display());
+            }
+            Err(error) => self.error = Some(format!("{error}\n\nNothing was overwritten.")),
+        }
+    }
+
+    /// Renders the UV layout alone into a square PNG of `size` pixels.
+    pub fn export_layout_png(&self, path: &Path, size: u32) -> Result<(), String> {
+        let gpu = self.gpu.as_ref().ok_or("the renderer is not ready yet")?;
+        let state = &gpu.render_state;
+        let target = crate::render::Target::new(&state.device, size, size);
+        let mut encoder = state.device.create_command_encoder(&Default::default());
+        let view = View::Uv(UvCamera::framing(glam::Vec2::ZERO, glam::Vec2::ONE, 1.0));
+        gpu.renderer.draw(
+            &state.device,
+            &mut encoder,
+            &target,
+            crate::render::Viewport::whole(&target),
+            true,
+            &gpu.mesh,
+            &view,
+            &self.style(),
+        );
+        state.queue.submit([encoder.finish()]);
+        let image = crate::render::headless::read_back(&state.device, &state.queue, &target.color)
+            .map_err(|e| e.to_string())?;
+        image
+            .save(path)
+            .map_err(|e| format!("{}: cannot write the image: {e}", path.display()))
+    }
+
+    fn handle_shortcuts(&mut self, ctx: &egui::Context) {
+        for command in Command::with_shortcuts() {
+            if let Some(shortcut) = command.shortcut() {
+                // Plain-key shortcuts only when no text field has the focus.
+                let plain = shortcut.modifiers.is_none();
+                if plain && ctx.egui_wants_keyboard_input() {
+                    continue;
+                }
+                if ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
+                    self.pending.push(command);
+                }
+            }
+        }
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
+        if let Some(path) = dropped.into_iter().next() {
+            self.pending.push(Command::OpenPath(path));
+        }
+        if ctx.input(|i| i.viewport().close_requested()) && self.is_dirty() && !self.quitting {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.confirm = Some(Confirm {
+                then: Command::Quit,
+            });
+        }
+    }
+
+    fn show_views(&mut self, ui: &mut egui::Ui) {
+        let Some(gpu) = &mut self.gpu else {
+            ui.centered_and_justified(|ui| ui.label("The renderer is not available."));
+            return;
+        };
+        let style = Style {
+            shading: self.look.shading,
+            overlays: self.look.overlays,
+            pattern_scale: self.look.pattern_scale,
+            highlight: self.hovered_face,
+            ..Default::default()
+        };
+        let half = ui.available_width() * 0.5;
+        let mut hovered = None;
+        // Until the user pans or zooms it, the UV view keeps the whole layout framed.
+        let bounds = self
+            .outcome
+            .as_ref()
+            .map(|o| crate::cli::render::uv_bounds(&o.layout));
+        let mut uv_camera = self.uv_camera;
+        let uv_auto = self.uv_auto_frame;
+        let uv_input = egui::Panel::right("uv panel")
+            .resizable(true)
+            .default_size(half)
+            .size_range(120.0..=(ui.available_width() - 120.0).max(121.0))
+            .show(ui, |ui| {
+                let size = ui.available_size();
+                if uv_auto && let Some((lo, hi)) = bounds {
+                    uv_camera = UvCamera::framing(lo, hi, size.x / size.y.max(1.0));
+                }
+                gpu.uv_view.show(
+                    ui,
+                    &gpu.render_state,
+                    &gpu.renderer,
+                    &gpu.mesh,
+                    self.scene_generation,
+                    View::Uv(uv_camera),
+                    &style,
+                    "UV layout: drag to pan, scroll to zoom",
+                )
+            })
+            .inner;
+        let surface_input = egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| {
+                gpu.surface_view.show(
+                    ui,
+                    &gpu.render_state,
+                    &gpu.renderer,
+                    &gpu.mesh,
+                    self.scene_generation,
+                    View::Surface(self.camera),
+                    &style,
+                    "3D view: drag to orbit, right-drag or shift-drag to pan, scroll to zoom",
+                )
+            })
+            .inner;
+
+        // 3D input.
+        let response = &surface_input.response;
+        let [w, h] = surface_input.size_pixels.map(|v| v as f32);
+        let ppp = ui.ctx().pixels_per_point();
+        let drag = response.drag_delta() * ppp;
+        let shift = ui.input(|i| i.modifiers.shift);
+        if response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+            || (shift && response.dragged_by(egui::PointerButton::Primary))
+        {
+            self.camera.pan(drag.x, drag.y, h);
+        } else if response.dragged_by(egui::PointerButton::Primary) {
+            self.camera.orbit(drag.x, drag.y);
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.camera.zoom((scroll * 0.004).exp());
+            }
+        }
+        if let Some(p) = surface_input.hover_pixel {
+            let (origin, direction) = self.camera.ray(p.x, p.y, w, h);
+            hovered = viewport::pick_surface(&self.document.mesh, origin, direction);
+        }
+
+        // UV input.
+        self.uv_camera = uv_camera;
+        let response = &uv_input.response;
+        let [w, h] = uv_input.size_pixels.map(|v| v as f32);
+        let drag = response.drag_delta() * ppp;
+        if response.dragged() {
+            self.uv_camera.pan(drag.x, drag.y, h);
+            self.uv_auto_frame = false;
+        }
+        if let Some(p) = uv_input.hover_pixel {
+            let uv = self.uv_camera.uv_at(p.x, p.y, w, h);
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.uv_camera.zoom_at((scroll * 0.004).exp(), uv);
+                self.uv_auto_frame = false;
+            }
+            if let Some(outcome) = &self.outcome {
+                hovered = viewport::pick_uv(&outcome.layout, uv.as_dvec2());
+            }
+        }
+        self.hovered_face = hovered;
+    }
+}
+
+fn camera_for(mesh: &TriMesh) -> OrbitCamera {
+    let (min, max) = mesh
+        .bounding_box()
+        .unwrap_or((glam::DVec3::ZERO, glam::DVec3::ONE));
+    OrbitCamera::framing(min.as_vec3(), max.as_vec3())
+}
+
+fn suggested_name(document: &Document, extension: &str) -> String {
+    let stem = document
+        .path
+        .as_deref()
+        .and_then(|p| p.file_stem())
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "mug".into());
+    format!("{stem}_uv.{extension}")
 }
 
 impl eframe::App for UvlabApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        egui::Panel::left("info")
-            .default_size(280.0)
-            .show(ui, |ui| {
-                info_panel(ui, &self.document);
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        if self.gpu.is_none()
+            && let Some(render_state) = frame.wgpu_render_state()
+        {
+            let renderer = Renderer::new(&render_state.device);
+            let mesh = GpuMesh::new(&render_state.device, &[]);
+            self.gpu = Some(Gpu {
+                render_state: render_state.clone(),
+                renderer,
+                mesh,
+                surface_view: Default::default(),
+                uv_view: Default::default(),
             });
-        egui::CentralPanel::default().show(ui, |ui| {
-            self.view.show(ui, &self.document.surface.mesh);
-        });
-    }
-}
+            self.scene_stale = true;
+        }
+        if let Some(reply) = self.worker.poll() {
+            self.take_reply(reply);
+        }
+        if self.scene_stale {
+            self.rebuild_scene();
+        }
+        self.handle_shortcuts(&ctx);
 
-fn info_panel(ui: &mut egui::Ui, document: &Document) {
-    let mesh = &document.surface.mesh;
-    let topology = &document.topology;
-    ui.heading(&document.name);
-    egui::Grid::new("counts").num_columns(2).show(ui, |ui| {
-        let mut row = |label: &str, value: String| {
-            ui.label(label);
-            ui.label(value);
-            ui.end_row();
-        };
-        row("Vertices", mesh.vertex_count().to_string());
-        row("Faces", mesh.face_count().to_string());
-        row("Edges", topology.edges.len().to_string());
-        row("Components", topology.components.len().to_string());
-        row("Boundary loops", topology.boundary_loops.len().to_string());
-        row(
-            "Euler characteristic",
-            topology.euler_characteristic().to_string(),
-        );
-        row("Genus", topology.genus().to_string());
-        row(
-            "UVs",
-            if document.surface.corner_uvs.is_some() {
-                "yes"
-            } else {
-                "none"
-            }
-            .into(),
-        );
-    });
-    ui.separator();
-    for (i, c) in topology.components.iter().enumerate().take(20) {
-        let shape = c.why_not_disk().unwrap_or_else(|| "a disk".to_string());
-        ui.label(format!("Component {i}: {} faces; {shape}", c.faces));
-    }
-    ui.separator();
-    let findings = document.report.findings();
-    if findings.is_empty() {
-        ui.label("No problems found.");
-    }
-    for finding in findings {
-        ui.colored_label(ui.visuals().warn_fg_color, finding);
-    }
-    for warning in &document.surface.warnings {
-        ui.colored_label(ui.visuals().warn_fg_color, warning);
+        egui::Panel::top("menu").show(ui, |ui| panels::menu_bar(ui, self));
+        egui::Panel::bottom("status").show(ui, |ui| panels::status_bar(ui, self));
+        egui::Panel::left("method panel")
+            .resizable(true)
+            .default_size(300.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| panels::method_panel(ui, self));
+            });
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| self.show_views(ui));
+        panels::dialogs(&ctx, self);
+
+        for command in std::mem::take(&mut self.pending) {
+            self.apply(&ctx, command);
+        }
+        self.undoer
+            .feed_state(ctx.input(|i| i.time), &self.settings);
+        self.request_solve_if_changed();
+        if self.worker.busy {
+            // Keep the spinner turning; the worker also wakes the UI when it is done.
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
+        }
     }
 }
 
 /// Starts the desktop app on `file`, or on the built-in mug.
 pub fn run(file: Option<PathBuf>) -> anyhow::Result<()> {
     let document = match file {
-        Some(path) => {
-            let surface = crate::io::load(&path)?;
-            Document::new(path.display().to_string(), surface)
-        }
+        Some(path) => Document::load(&path)?,
         None => Document::default_mesh(),
     };
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("uvlab")
-            .with_inner_size([1280.0, 800.0]),
+            .with_inner_size([1440.0, 860.0])
+            .with_drag_and_drop(true),
         ..Default::default()
     };
     eframe::run_native(
         "uvlab",
         options,
-        Box::new(move |_cc| Ok(Box::new(UvlabApp::new(document)))),
+        Box::new(move |cc| Ok(Box::new(UvlabApp::new(&cc.egui_ctx, document)))),
     )
     .map_err(|e| anyhow::anyhow!("cannot start the window: {e}"))
 }

@@ -2,6 +2,7 @@
 //! given. Errors from the core reach the user here as one `error: …` line and exit status 2.
 
 mod info;
+pub mod render;
 mod stats;
 mod unwrap;
 
@@ -28,6 +29,8 @@ pub enum Command {
     Unwrap(unwrap::UnwrapArgs),
     /// Print the distortion report of the UVs in a file.
     Stats(stats::StatsArgs),
+    /// Render the 3D view, the UV layout or both to a PNG, headless.
+    Render(render::RenderArgs),
 }
 
 /// Runs the command line; returns the process exit status (2 on any error).
@@ -37,6 +40,7 @@ pub fn main() -> ExitCode {
         Some(Command::Info(args)) => info::run(&args),
         Some(Command::Unwrap(args)) => unwrap::run(&args),
         Some(Command::Stats(args)) => stats::run(&args),
+        Some(Command::Render(args)) => render::run(&args),
         None => crate::app::run(cli.file),
     };
     match result {

@@ -4,6 +4,8 @@
 //! names it and says why. Charts are solved one after the other in chart order, so the output
 //! does not depend on thread scheduling.
 
+pub mod pipeline;
+
 use std::time::Instant;
 
 use glam::DVec2;

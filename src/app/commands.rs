@@ -1,0 +1,75 @@
+//! Every user action as one command, with its label and shortcut: menus, keys and tests all go
+//! through [`Command`], and the app applies them after the frame that sent them.
+
+use std::path::PathBuf;
+
+use crate::distortion::Measure;
+use crate::render::Shading;
+use crate::unwrap::Method;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    Open,
+    OpenPath(PathBuf),
+    Save,
+    SaveAs,
+    ExportLayoutPng,
+    Quit,
+    Undo,
+    Redo,
+    SetMethod(Method),
+    SetShading(Shading),
+    SetMeasure(Measure),
+    FrameAll,
+    ToggleWireframe,
+}
+
+impl Command {
+    pub fn label(&self) -> String {
+        match self {
+            Command::Open => "Open…".into(),
+            Command::OpenPath(path) => path.display().to_string(),
+            Command::Save => "Save".into(),
+            Command::SaveAs => "Save as…".into(),
+            Command::ExportLayoutPng => "Export UV layout as PNG…".into(),
+            Command::Quit => "Quit".into(),
+            Command::Undo => "Undo".into(),
+            Command::Redo => "Redo".into(),
+            Command::SetMethod(method) => method.label().into(),
+            Command::SetShading(shading) => shading.label().into(),
+            Command::SetMeasure(measure) => measure.name().into(),
+            Command::FrameAll => "Frame all".into(),
+            Command::ToggleWireframe => "Wireframe".into(),
+        }
+    }
+
+    pub fn shortcut(&self) -> Option<egui::KeyboardShortcut> {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        let key = |modifiers, key| Some(KeyboardShortcut::new(modifiers, key));
+        match self {
+            Command::Open => key(Modifiers::COMMAND, Key::O),
+            Command::Save => key(Modifiers::COMMAND, Key::S),
+            Command::SaveAs => key(Modifiers::COMMAND | Modifiers::SHIFT, Key::S),
+            Command::Quit => key(Modifiers::COMMAND, Key::Q),
+            Command::Undo => key(Modifiers::COMMAND, Key::Z),
+            Command::Redo => key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z),
+            Command::FrameAll => key(Modifiers::NONE, Key::F),
+            Command::ToggleWireframe => key(Modifiers::NONE, Key::W),
+            _ => None,
+        }
+    }
+
+    /// The commands with a shortcut, for the key handler and the help window.
+    pub fn with_shortcuts() -> Vec<Command> {
+        vec![
+            Command::Open,
+            Command::Save,
+            Command::SaveAs,
+            Command::Quit,
+            Command::Undo,
+            Command::Redo,
+            Command::FrameAll,
+            Command::ToggleWireframe,
+        ]
+    }
+}

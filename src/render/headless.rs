@@ -1,0 +1,168 @@
+//! Rendering without a window: a wgpu device of its own, frames read back into images.
+//!
+//! The adapter is chosen for reproducible pixels: a software rasterizer (lavapipe, llvmpipe)
+//! when one is installed, as egui_kittest does, so the same input gives the same PNG bytes on
+//! any machine with the same driver; a hardware adapter only when no software one exists.
+
+use eframe::egui_wgpu::wgpu;
+
+use super::{GpuMesh, Renderer, Style, Target, View, Viewport};
+
+#[derive(Debug, thiserror::Error)]
+pub enum HeadlessError {
+    #[error(
+        "no graphics adapter found; install a Vulkan driver (on Debian or Ubuntu: \
+         apt-get install mesa-vulkan-drivers libvulkan1) and try again"
+    )]
+    NoAdapter,
+    #[error("cannot open the graphics device: {0}")]
+    Device(String),
+    #[error("reading the frame back failed: {0}")]
+    Readback(String),
+}
+
+/// A device, its queue and the renderer's pipelines.
+pub struct Headless {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub renderer: Renderer,
+    /// The adapter's name and backend, for reports.
+    pub adapter_info: String,
+}
+
+impl Headless {
+    pub fn new() -> Result<Self, HeadlessError> {
+        // The primary backends (Vulkan, Metal, DX12) first: starting GL makes EGL print
+        // warnings on machines without a display, so GL is tried only when nothing else is
+        // there.
+        let instance_for = |backends| {
+            let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+            descriptor.backends = backends;
+            wgpu::Instance::new(descriptor)
+        };
+        let mut instance = instance_for(wgpu::Backends::PRIMARY);
+        let mut adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        if adapters.is_empty() {
+            instance = instance_for(wgpu::Backends::all());
+            adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        }
+        // Software first, then discrete, then the rest; ties by name, for a stable choice.
+        adapters.sort_by_key(|a| {
+            let info = a.get_info();
+            let kind = match info.device_type {
+                wgpu::DeviceType::Cpu => 0,
+                wgpu::DeviceType::DiscreteGpu => 1,
+                wgpu::DeviceType::IntegratedGpu => 2,
+                _ => 3,
+            };
+            let backend = match info.backend {
+                wgpu::Backend::Vulkan => 0,
+                wgpu::Backend::Metal | wgpu::Backend::Dx12 => 1,
+                _ => 2,
+            };
+            (kind, backend, info.name)
+        });
+        let adapter = adapters
+            .into_iter()
+            .next()
+            .ok_or(HeadlessError::NoAdapter)?;
+        let info = adapter.get_info();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("uvlab headless"),
+            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| HeadlessError::Device(e.to_string()))?;
+        Ok(Self {
+            renderer: Renderer::new(&device),
+            device,
+            queue,
+            adapter_info: format!("{} ({:?})", info.name, info.backend),
+        })
+    }
+
+    /// Draws `views` (each with its viewport) into a new `width` × `height` target and reads
+    /// it back.
+    pub fn render(
+        &self,
+        mesh: &GpuMesh,
+        width: u32,
+        height: u32,
+        views: &[(Viewport, View)],
+        style: &Style,
+    ) -> Result<image::RgbaImage, HeadlessError> {
+        let target = Target::new(&self.device, width, height);
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        for (i, (viewport, view)) in views.iter().enumerate() {
+            self.renderer.draw(
+                &self.device,
+                &mut encoder,
+                &target,
+                *viewport,
+                i == 0,
+                mesh,
+                view,
+                style,
+            );
+        }
+        self.queue.submit([encoder.finish()]);
+        read_back(&self.device, &self.queue, &target.color)
+    }
+}
+
+/// Copies an `Rgba8Unorm` texture into an image.
+pub fn read_back(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<image::RgbaImage, HeadlessError> {
+    let (width, height) = (texture.width(), texture.height());
+    let unpadded = 4 * width as usize;
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as usize;
+    let padded = unpadded.div_ceil(align) * align;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("uvlab readback"),
+        size: (padded * height as usize) as u64,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded as u32),
+                rows_per_image: None,
+            },
+        },
+        texture.size(),
+    );
+    let submission = queue.submit([encoder.finish()]);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    buffer
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, move |r| drop(sender.send(r)));
+    device
+        .poll(wgpu::PollType::Wait {
+            submission_index: Some(submission),
+            timeout: Some(std::time::Duration::from_secs(60)),
+        })
+        .map_err(|e| HeadlessError::Readback(e.to_string()))?;
+    receiver
+        .recv()
+        .map_err(|e| HeadlessError::Readback(e.to_string()))?
+        .map_err(|e| HeadlessError::Readback(e.to_string()))?;
+    let data = buffer
+        .slice(..)
+        .get_mapped_range()
+        .map_err(|e| HeadlessError::Readback(e.to_string()))?;
+    let pixels: Vec<u8> = data
+        .chunks_exact(padded)
+        .flat_map(|row| &row[..unpadded])
+        .copied()
+        .collect();
+    image::RgbaImage::from_raw(width, height, pixels)
+        .ok_or_else(|| HeadlessError::Readback("wrong buffer size".into()))
+}

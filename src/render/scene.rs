@@ -1,0 +1,250 @@
+//! What the renderer draws, as plain buffers: one vertex per face corner, with the face's
+//! colour, flags and edge kinds, built from a mesh and its UV layout.
+
+use glam::DVec3;
+
+use super::colormap;
+use crate::distortion::{Measure, MeasureOptions, TriangleMap};
+use crate::mesh::{NO_EDGE, Topology, TriMesh, UvLayout};
+
+/// One corner of one face; faces are three consecutive vertices.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Vertex {
+    pub position: [f32; 3],
+    pub uv: [f32; 2],
+    /// The face's normal (flat shading).
+    pub normal: [f32; 3],
+    /// The face's colour in linear RGB, used by the colour shading (heatmap, charts).
+    pub color: [f32; 4],
+    pub face: u32,
+    /// Two bits per corner `k` for the edge opposite it ([`EDGE_SEAM`], [`EDGE_BOUNDARY`]),
+    /// then [`FACE_FLIPPED`] and [`FACE_OVERLAPS`].
+    pub flags: u32,
+}
+
+pub const EDGE_SEAM: u32 = 1;
+pub const EDGE_BOUNDARY: u32 = 2;
+pub const FACE_FLIPPED: u32 = 64;
+pub const FACE_OVERLAPS: u32 = 128;
+
+/// Per-face state the overlays show.
+#[derive(Clone, Debug, Default)]
+pub struct FaceMarks {
+    pub flipped: Vec<bool>,
+    pub overlapping: Vec<bool>,
+}
+
+impl FaceMarks {
+    /// Flips from the triangle maps, overlaps from the pairs.
+    pub fn new(face_count: usize, maps: &[TriangleMap], overlapping_pairs: &[(u32, u32)]) -> Self {
+        let mut overlapping = vec![false; face_count];
+        for &(a, b) in overlapping_pairs {
+            overlapping[a as usize] = true;
+            overlapping[b as usize] = true;
+        }
+        Self {
+            flipped: maps.iter().map(|m| m.flipped).collect(),
+            overlapping,
+        }
+    }
+}
+
+/// Builds the vertices of `mesh` with the UVs of `layout` (faces and corners of `mesh`).
+/// Seams are the edges whose two sides differ in `layout`; `face_colors` gives one linear RGB
+/// colour per face.
+pub fn build_vertices(
+    mesh: &TriMesh,
+    topology: &Topology,
+    layout: &UvLayout,
+    face_colors: &[[f32; 3]],
+    marks: &FaceMarks,
+) -> Vec<Vertex> {
+    let mut is_seam = vec![false; topology.edges.len()];
+    for e in layout.seam_edges(mesh, topology) {
+        is_seam[e as usize] = true;
+    }
+    let mut vertices = Vec::with_capacity(3 * mesh.face_count());
+    for (f, tri) in mesh.triangles.iter().enumerate() {
+        let p: [DVec3; 3] = tri.map(|v| mesh.positions[v as usize]);
+        let normal = (p[1] - p[0])
+            .cross(p[2] - p[0])
+            .normalize_or_zero()
+            .as_vec3();
+        let mut flags = 0;
+        for corner in 0..3 {
+            // Side i runs from corner i to corner i + 1: it is opposite corner i + 2.
+            let side = (corner + 1) % 3;
+            let edge = topology.face_edges[f][side];
+            let kind = if edge == NO_EDGE {
+                0
+            } else if is_seam[edge as usize] {
+                EDGE_SEAM
+            } else if topology.edge_faces(edge).len() == 1 {
+                EDGE_BOUNDARY
+            } else {
+                0
+            };
+            flags |= kind << (2 * corner);
+        }
+        if marks.flipped.get(f).copied().unwrap_or(false) {
+            flags |= FACE_FLIPPED;
+        }
+        if marks.overlapping.get(f).copied().unwrap_or(false) {
+            flags |= FACE_OVERLAPS;
+        }
+        let [r, g, b] = face_colors.get(f).copied().unwrap_or([0.7; 3]);
+        for (corner, point) in p.iter().enumerate() {
+            let uv = layout.corner_uvs[3 * f + corner];
+            vertices.push(Vertex {
+                position: point.as_vec3().to_array(),
+                uv: uv.as_vec2().to_array(),
+                normal: normal.to_array(),
+                color: [r, g, b, 1.0],
+                face: f as u32,
+                flags,
+            });
+        }
+    }
+    vertices
+}
+
+/// The colour range of a heatmap: fixed, or chosen from the values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum HeatRange {
+    /// From the measure's ideal to the area-weighted 95th percentile (for the area ratio: a
+    /// symmetric log range covering the 5th to 95th percentiles).
+    Auto,
+    Fixed {
+        low: f64,
+        high: f64,
+    },
+}
+
+/// The scale a heatmap is drawn on, with what its legend shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeatScale {
+    pub measure: Measure,
+    pub low: f64,
+    pub high: f64,
+    /// Diverging on a log scale (area ratio) rather than sequential.
+    pub diverging_log: bool,
+}
+
+impl HeatScale {
+    /// The scale for `values` (one per face, weighted by `weights`) under `range`.
+    pub fn new(measure: Measure, values: &[f64], weights: &[f64], range: HeatRange) -> Self {
+        let diverging_log = measure == Measure::AreaRatio;
+        let (low, high) = match range {
+            HeatRange::Fixed { low, high } => (low, high),
+            HeatRange::Auto if diverging_log => {
+                let logs: Vec<(f64, f64)> = values
+                    .iter()
+                    .zip(weights)
+                    .filter(|(v, _)| **v > 0.0)
+                    .map(|(v, w)| (v.ln().abs(), *w))
+                    .collect();
+                let spread = crate::distortion::summarize(logs).p95.max(0.05);
+                ((-spread).exp(), spread.exp())
+            }
+            HeatRange::Auto => {
+                let samples = values
+                    .iter()
+                    .copied()
+                    .zip(weights.iter().copied())
+                    .collect();
+                let p95 = crate::distortion::summarize(samples).p95;
+                let ideal = measure.ideal(MeasureOptions::default().amips_theta);
+                // A perfect map still gets a readable (if flat) scale.
+                (ideal, p95.max(ideal + 1e-3 * ideal.abs().max(1.0)))
+            }
+        };
+        Self {
+            measure,
+            low,
+            high,
+            diverging_log,
+        }
+    }
+
+    /// Position of `value` on the scale, 0 to 1 (clamped).
+    pub fn position(&self, value: f64) -> f32 {
+        let t = if self.diverging_log {
+            let (a, b) = (self.low.max(1e-300).ln(), self.high.max(1e-300).ln());
+            (value.max(1e-300).ln() - a) / (b - a)
+        } else {
+            (value - self.low) / (self.high - self.low)
+        };
+        if t.is_nan() {
+            f32::NAN
+        } else {
+            t.clamp(0.0, 1.0) as f32
+        }
+    }
+
+    /// The colour at position `t` of the scale.
+    pub fn color_at(&self, t: f32) -> [f32; 3] {
+        if self.diverging_log {
+            colormap::diverging(t)
+        } else {
+            colormap::sequential(t)
+        }
+    }
+
+    pub fn color(&self, value: f64) -> [f32; 3] {
+        self.color_at(self.position(value))
+    }
+
+    /// The value at position `t` (for the legend's ticks).
+    pub fn value_at(&self, t: f64) -> f64 {
+        if self.diverging_log {
+            (self.low.ln() + t * (self.high.ln() - self.low.ln())).exp()
+        } else {
+            self.low + t * (self.high - self.low)
+        }
+    }
+}
+
+/// Per-face values of `measure` (NaN for degenerate triangles).
+pub fn face_values(maps: &[TriangleMap], measure: Measure) -> Vec<f64> {
+    maps.iter()
+        .map(|m| {
+            if m.degenerate {
+                f64::NAN
+            } else {
+                measure.evaluate(m, MeasureOptions::default())
+            }
+        })
+        .collect()
+}
+
+/// Per-face chart colours.
+pub fn chart_colors(layout: &UvLayout) -> Vec<[f32; 3]> {
+    layout
+        .face_chart
+        .iter()
+        .map(|&c| colormap::chart_color(c))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn area_ratio_scale_is_centred_on_one() {
+        let values = [0.5, 1.0, 2.0, 1.0];
+        let scale = HeatScale::new(Measure::AreaRatio, &values, &[1.0; 4], HeatRange::Auto);
+        assert!((scale.position(1.0) - 0.5).abs() < 1e-6);
+        assert!(scale.position(0.5) < 0.1 && scale.position(2.0) > 0.9);
+    }
+
+    #[test]
+    fn sequential_scale_starts_at_the_ideal() {
+        let values = [1.0, 1.2, 1.5];
+        let scale = HeatScale::new(Measure::ConformalRatio, &values, &[1.0; 3], HeatRange::Auto);
+        assert_eq!(scale.low, 1.0);
+        assert_eq!(scale.position(1.0), 0.0);
+        assert_eq!(scale.position(10.0), 1.0);
+    }
+}

@@ -1,0 +1,146 @@
+//! The whole unwrap of one mesh as the editor and `uvlab render` run it: seams, charts,
+//! method, packing, then the distortion data the views show.
+//!
+//! One function, [`compute`], from a [`Settings`] value (small, comparable: what undo and the
+//! worker's "newest request wins" compare) to an [`Outcome`]. A cancel flag is checked
+//! between stages, so a stale request stops early.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use super::{Method, SeamSource, Segmentation, UnwrapError, UnwrapOptions, unwrap_with_seams};
+use crate::distortion::{self, DistortionReport, MeasureOptions, TriangleMap};
+use crate::mesh::{Topology, TriMesh, UvLayout};
+use crate::pack::{self, PackOptions, PackReport};
+use crate::param::{BoundaryShape, BoundarySpacing, Pin};
+
+/// Where seams come from, as the user chooses them.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Seams {
+    /// Cut only what is needed to make disks.
+    Auto,
+    /// Sharp edges above the angle (degrees), then what else is needed.
+    Sharp(f64),
+    /// Segmentation into charts.
+    Charts,
+    /// These edges (topology ids), then what else is needed.
+    Edges(Vec<u32>),
+}
+
+/// Everything that determines the layout.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    pub method: Method,
+    pub boundary: BoundaryShape,
+    pub spacing: BoundarySpacing,
+    pub seams: Seams,
+    pub pins: Vec<Pin>,
+    /// Pack into the unit square after unwrapping.
+    pub pack: Option<PackOptions>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            method: Method::Lscm,
+            boundary: BoundaryShape::Circle,
+            spacing: BoundarySpacing::ArcLength,
+            seams: Seams::Auto,
+            pins: Vec::new(),
+            pack: Some(PackOptions::default()),
+        }
+    }
+}
+
+/// A layout and what the views and statistics need of it.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    pub layout: UvLayout,
+    /// Seam edges of the mesh (topology ids), sorted.
+    pub seam_edges: Vec<u32>,
+    pub seam_length: f64,
+    pub maps: Vec<TriangleMap>,
+    pub overlapping_pairs: Vec<(u32, u32)>,
+    pub report: DistortionReport,
+    pub packing: Option<PackReport>,
+    /// Notes for the user (cuts added, pins chosen, weights clamped).
+    pub notes: Vec<String>,
+    pub solve_ms: f64,
+    pub total_ms: f64,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum PipelineError {
+    #[error(transparent)]
+    Unwrap(#[from] UnwrapError),
+    #[error("cancelled")]
+    Cancelled,
+}
+
+/// Unwraps `mesh` under `settings`. `cancel` is polled between stages.
+pub fn compute(
+    mesh: &TriMesh,
+    topology: &Topology,
+    settings: &Settings,
+    cancel: &AtomicBool,
+) -> Result<Outcome, PipelineError> {
+    let start = Instant::now();
+    let check = || {
+        if cancel.load(Ordering::Relaxed) {
+            Err(PipelineError::Cancelled)
+        } else {
+            Ok(())
+        }
+    };
+    let source = match &settings.seams {
+        Seams::Auto => SeamSource::Auto,
+        Seams::Sharp(angle) => SeamSource::Sharp(*angle),
+        Seams::Charts => SeamSource::Charts(Segmentation::default()),
+        Seams::Edges(edges) => SeamSource::Edges(edges.clone()),
+    };
+    let options = UnwrapOptions {
+        method: settings.method,
+        boundary: settings.boundary,
+        spacing: settings.spacing,
+        pins: settings.pins.clone(),
+    };
+    let (chart_set, mut result) = unwrap_with_seams(mesh, topology, &source, &options)?;
+    check()?;
+    let packing = settings
+        .pack
+        .map(|options| pack::pack(mesh, &mut result.layout, options));
+    check()?;
+    let mut outcome = describe(mesh, result.layout);
+    outcome.seam_edges = chart_set.seam_edges;
+    outcome.seam_length = chart_set.seam_length;
+    outcome.packing = packing;
+    outcome.notes = chart_set.notes;
+    for (i, chart) in result.charts.iter().enumerate().take(8) {
+        for note in &chart.diagnostics.notes {
+            outcome.notes.push(format!("chart {i}: {note}"));
+        }
+    }
+    outcome.solve_ms = result.solve_ms;
+    outcome.total_ms = start.elapsed().as_secs_f64() * 1e3;
+    Ok(outcome)
+}
+
+/// The distortion data of an existing layout (a file's own UVs).
+pub fn describe(mesh: &TriMesh, layout: UvLayout) -> Outcome {
+    let maps = distortion::triangle_maps(mesh, &layout);
+    let overlapping_pairs = distortion::overlapping_pairs(mesh, &layout);
+    let mut report = distortion::report(mesh, &layout, MeasureOptions::default(), false);
+    report.overlapping_pairs = Some(overlapping_pairs.len());
+    Outcome {
+        layout,
+        seam_edges: Vec::new(),
+        seam_length: 0.0,
+        maps,
+        overlapping_pairs,
+        report,
+        packing: None,
+        notes: Vec::new(),
+        solve_ms: 0.0,
+        total_ms: 0.0,
+    }
+}
