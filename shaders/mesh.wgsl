@@ -90,7 +90,9 @@ fn line_mask(x: vec2<f32>, width: f32) -> f32 {
 }
 
 fn surface_pattern(uv: vec2<f32>, mode: u32) -> vec3<f32> {
-    let p = uv * u.params.x;
+    // A small offset keeps cell borders off the pixel centres of the default framing (where
+    // rounding noise would make a border ragged).
+    let p = uv * u.params.x + vec2<f32>(0.0013, 0.0017);
     if (mode == SHADE_CHECKER) {
         let cell = vec2<i32>(floor(p));
         let parity = (cell.x + cell.y) & 1;

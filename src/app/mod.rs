@@ -122,6 +122,9 @@ pub struct UvlabApp {
     requested_at: Instant,
     /// From a change to its result on screen, ms.
     pub last_latency_ms: Option<f64>,
+    /// Show timings in the statistics and status bar (off in snapshot tests, where they
+    /// would differ between runs).
+    pub show_timings: bool,
     worker: worker::Worker,
     gpu: Option<Gpu>,
     /// Bumped whenever the vertices change; the views redraw when it does.
@@ -161,6 +164,7 @@ impl UvlabApp {
             requested: None,
             requested_at: Instant::now(),
             last_latency_ms: None,
+            show_timings: true,
             worker: worker::Worker::start(wake),
             gpu: None,
             scene_generation: 0,
@@ -216,11 +220,15 @@ impl UvlabApp {
     fn take_reply(&mut self, reply: worker::Reply) {
         match reply.result {
             Ok(outcome) => {
+                let time = if self.show_timings {
+                    format!(" in {:.0} ms", outcome.total_ms)
+                } else {
+                    String::new()
+                };
                 self.status = format!(
-                    "{}: {} charts in {:.0} ms",
+                    "{}: {} charts{time}",
                     self.settings.method.label(),
                     outcome.layout.chart_count,
-                    outcome.total_ms
                 );
                 self.outcome = Some(outcome);
                 self.solve_error = None;

@@ -251,7 +251,7 @@ fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {
             ui.label(value);
             ui.end_row();
         };
-        row("Charts", outcome.layout.chart_count.to_string());
+        row("Chart count", outcome.layout.chart_count.to_string());
         row("Flipped triangles", report.flipped_triangles.to_string());
         row(
             "Overlapping pairs",
@@ -264,10 +264,12 @@ fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {
                 .map_or("not packed".into(), |p| format!("{:.3}", p.utilization)),
         );
         row("Seam length", format!("{:.3}", outcome.seam_length));
-        row("Solve", format!("{:.1} ms", outcome.solve_ms));
-        row("Whole unwrap", format!("{:.1} ms", outcome.total_ms));
-        if let Some(latency) = app.last_latency_ms {
-            row("Change to result", format!("{latency:.0} ms"));
+        if app.show_timings {
+            row("Solve", format!("{:.1} ms", outcome.solve_ms));
+            row("Whole unwrap", format!("{:.1} ms", outcome.total_ms));
+            if let Some(latency) = app.last_latency_ms {
+                row("Change to result", format!("{latency:.0} ms"));
+            }
         }
     });
     ui.add_space(4.0);

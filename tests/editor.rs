@@ -1,0 +1,187 @@
+//! The editor window, driven through egui_kittest with the wgpu renderer (a software
+//! rasterizer in CI): snapshots of the whole window, and state after clicks.
+//!
+//! Snapshots live in `tests/snapshots/`; `UPDATE_SNAPSHOTS=1 cargo test --test editor` writes
+//! new ones. Look at every PNG before committing it.
+
+use egui_kittest::kittest::Queryable as _;
+use egui_kittest::{Harness, SnapshotOptions};
+use uvlab::app::{Command, Document, UvlabApp};
+use uvlab::distortion::Measure;
+use uvlab::render::Shading;
+use uvlab::unwrap::Method;
+
+/// The one place the window size, renderer and snapshot thresholds are set (after rerun's
+/// `re_ui::testing`). A few pixels may differ between CPUs (the software rasterizer's vector
+/// width), far fewer than any real change moves.
+mod support {
+    use super::*;
+
+    pub const WINDOW: [f32; 2] = [1280.0, 760.0];
+
+    pub fn harness() -> Harness<'static, UvlabApp> {
+        let mut harness = Harness::builder()
+            .with_size(WINDOW)
+            .with_pixels_per_point(1.0)
+            .with_render_cursor(false)
+            .wgpu()
+            .build_eframe(|cc| {
+                let mut app = UvlabApp::new(&cc.egui_ctx, Document::default_mesh());
+                app.show_timings = false;
+                app
+            });
+        settle(&mut harness);
+        harness
+    }
+
+    /// Lets the solver finish and the window catch up with its result.
+    pub fn settle(harness: &mut Harness<'static, UvlabApp>) {
+        harness.run_steps(2);
+        harness.state_mut().wait_for_solve();
+        harness.run_steps(3);
+        assert!(!harness.state().is_solving());
+    }
+
+    pub fn snapshot(harness: &mut Harness<'static, UvlabApp>, name: &str) {
+        let options = SnapshotOptions::new().threshold(0.6).max_failed_pixels(400);
+        harness.snapshot_options(name, &options);
+    }
+}
+
+use support::{harness, settle, snapshot};
+
+#[test]
+fn starts_on_the_default_mesh_unwrapped() {
+    let mut harness = harness();
+    let app = harness.state();
+    assert!(app.document.name.contains("mug"));
+    let outcome = app
+        .outcome
+        .as_ref()
+        .expect("the default mesh is unwrapped at start");
+    assert_eq!(outcome.report.flipped_triangles, 0);
+    assert!(outcome.packing.is_some_and(|p| p.utilization > 0.5));
+    // The method panel and the statistics are there, by their labels.
+    harness.get_by_label("LSCM");
+    harness.get_by_label("Flipped triangles");
+    snapshot(&mut harness, "startup");
+}
+
+#[test]
+fn clicking_a_method_changes_uvs_and_statistics() {
+    let mut harness = harness();
+    let before = harness.state().outcome.clone().unwrap();
+    harness.get_by_label("Tutte (uniform)").click();
+    settle(&mut harness);
+    let app = harness.state();
+    assert_eq!(app.settings.method, Method::Tutte);
+    let after = app.outcome.as_ref().unwrap();
+    assert_ne!(before.layout.corner_uvs, after.layout.corner_uvs);
+    let ratio =
+        |o: &uvlab::unwrap::pipeline::Outcome| o.report.measure(Measure::ConformalRatio).mean;
+    assert!(
+        ratio(after) > ratio(&before),
+        "Tutte is less conformal than LSCM: {} vs {}",
+        ratio(after),
+        ratio(&before)
+    );
+    snapshot(&mut harness, "method_tutte");
+}
+
+#[test]
+fn undo_restores_the_method() {
+    let mut harness = harness();
+    harness.get_by_label("Harmonic (cotan)").click();
+    // The undoer keeps a state once it has been stable for a moment.
+    harness.run_steps(8);
+    settle(&mut harness);
+    harness.state_mut().send(Command::Undo);
+    harness.run_steps(2);
+    settle(&mut harness);
+    assert_eq!(harness.state().settings.method, Method::Lscm);
+}
+
+#[test]
+fn each_shading_mode() {
+    let mut harness = harness();
+    for shading in [
+        Shading::Grid,
+        Shading::Circles,
+        Shading::Charts,
+        Shading::Plain,
+    ] {
+        harness.get_by_label(shading.label()).click();
+        harness.run_steps(3);
+        assert_eq!(harness.state().look.shading, shading);
+        snapshot(
+            &mut harness,
+            &format!("shading_{}", shading.label().to_lowercase()),
+        );
+    }
+}
+
+#[test]
+fn heatmap_with_its_legend() {
+    let mut harness = harness();
+    harness
+        .state_mut()
+        .send(Command::SetMeasure(Measure::AreaRatio));
+    harness.run_steps(3);
+    let legend = harness.state().legend.expect("a heatmap has a legend");
+    assert!(
+        legend.diverging_log,
+        "area ratio is drawn on a diverging log scale"
+    );
+    assert!(legend.low < 1.0 && legend.high > 1.0);
+    snapshot(&mut harness, "heatmap_area_ratio");
+    harness
+        .state_mut()
+        .send(Command::SetMeasure(Measure::ConformalRatio));
+    harness.run_steps(3);
+    let legend = harness.state().legend.unwrap();
+    assert_eq!(legend.low, 1.0, "a sequential scale starts at the ideal");
+    snapshot(&mut harness, "heatmap_conformal_ratio");
+}
+
+#[test]
+fn uv_panel_zoomed_by_the_wheel() {
+    let mut harness = harness();
+    let before = harness.state().uv_camera;
+    // The UV panel is the right half of the window below the menu.
+    let over_uv = egui::pos2(support::WINDOW[0] * 0.8, support::WINDOW[1] * 0.5);
+    harness.hover_at(over_uv);
+    for _ in 0..4 {
+        harness.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: egui::vec2(0.0, 120.0),
+            modifiers: egui::Modifiers::NONE,
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Unknown,
+        });
+        harness.run_steps(2);
+    }
+    harness.run_steps(10);
+    let after = harness.state().uv_camera;
+    assert!(
+        after.half_height < 0.7 * before.half_height,
+        "the wheel zooms the UV panel in: {} → {}",
+        before.half_height,
+        after.half_height
+    );
+    snapshot(&mut harness, "uv_zoomed");
+}
+
+#[test]
+fn a_bad_file_keeps_the_open_document() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("broken.obj");
+    std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
+    let mut harness = harness();
+    harness.state_mut().open(&bad);
+    harness.run_steps(2);
+    let app = harness.state();
+    assert!(app.document.name.contains("mug"), "the mug is still open");
+    let error = app.error.as_deref().expect("the error is shown");
+    assert!(error.contains("broken.obj"), "{error}");
+    assert!(app.outcome.is_some());
+}

@@ -1,0 +1,156 @@
+//! `uvlab render`: deterministic bytes, images that show something, clear errors.
+
+mod common;
+
+use common::{shared_mesh, stderr, uvlab};
+
+fn render(args: &[&str], output: &std::path::Path) -> Vec<u8> {
+    let mut all = args.to_vec();
+    let out = output.to_str().unwrap();
+    all.extend(["-o", out]);
+    let result = uvlab(&all);
+    assert!(
+        result.status.success(),
+        "render failed: {}",
+        stderr(&result)
+    );
+    std::fs::read(output).unwrap()
+}
+
+/// Fraction of pixels in the columns `x0..x1` that are not the background or backdrop greys.
+fn coloured_fraction(image: &image::RgbaImage, x0: u32, x1: u32) -> f64 {
+    let mut coloured = 0usize;
+    for y in 0..image.height() {
+        for x in x0..x1 {
+            let [r, g, b, _] = image.get_pixel(x, y).0;
+            let grey = r.abs_diff(g) < 6 && g.abs_diff(b) < 8 && r < 100;
+            if !grey {
+                coloured += 1;
+            }
+        }
+    }
+    coloured as f64 / ((x1 - x0) * image.height()) as f64
+}
+
+#[test]
+fn split_heatmap_is_deterministic_and_not_blank() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("camelhead.obj");
+    let args = [
+        "render",
+        mesh.to_str().unwrap(),
+        "--view",
+        "split",
+        "--shading",
+        "heatmap",
+        "--measure",
+        "conformal",
+        "--size",
+        "640x320",
+    ];
+    let first = render(&args, &dir.path().join("a.png"));
+    let second = render(&args, &dir.path().join("b.png"));
+    assert!(first == second, "two renders of the same input differ");
+    let image = image::load_from_memory(&first).unwrap().to_rgba8();
+    assert_eq!(image.dimensions(), (640, 320));
+    // The camel in 3D covers a good part of the left half; the disk most of the right.
+    let left = coloured_fraction(&image, 0, 320);
+    let right = coloured_fraction(&image, 320, 640);
+    assert!(left > 0.1, "3D half nearly empty: {left}");
+    assert!(right > 0.3, "UV half nearly empty: {right}");
+}
+
+#[test]
+fn every_shading_renders_something_different() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("decimated-knight.obj");
+    let mut images = Vec::new();
+    for shading in ["checker", "grid", "circles", "heatmap", "charts", "plain"] {
+        let path = dir.path().join(format!("{shading}.png"));
+        let bytes = render(
+            &[
+                "render",
+                mesh.to_str().unwrap(),
+                "--view",
+                "3d",
+                "--shading",
+                shading,
+                "--seams",
+                "charts",
+                "--size",
+                "200x200",
+            ],
+            &path,
+        );
+        images.push((shading, bytes));
+    }
+    for i in 0..images.len() {
+        for j in i + 1..images.len() {
+            assert!(
+                images[i].1 != images[j].1,
+                "{} and {} render the same",
+                images[i].0,
+                images[j].0
+            );
+        }
+    }
+}
+
+#[test]
+fn file_uvs_are_used_without_a_method() {
+    let dir = tempfile::tempdir().unwrap();
+    let unwrapped = dir.path().join("knight.obj");
+    let mesh = shared_mesh("decimated-knight.obj");
+    let result = uvlab(&[
+        "unwrap",
+        mesh.to_str().unwrap(),
+        "-o",
+        unwrapped.to_str().unwrap(),
+        "--seams",
+        "auto",
+        "--pack",
+    ]);
+    assert!(result.status.success(), "{}", stderr(&result));
+    let out = dir.path().join("uv.png");
+    let result = uvlab(&[
+        "render",
+        unwrapped.to_str().unwrap(),
+        "--view",
+        "uv",
+        "--size",
+        "128x128",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(result.status.success(), "{}", stderr(&result));
+    assert!(common::stdout(&result).contains("1 charts"));
+}
+
+#[test]
+fn bad_size_and_missing_file_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    let mesh = shared_mesh("spot.obj");
+    let result = uvlab(&[
+        "render",
+        mesh.to_str().unwrap(),
+        "--size",
+        "big",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(result.status.code(), Some(2));
+    assert!(
+        stderr(&result).contains("--size big"),
+        "{}",
+        stderr(&result)
+    );
+    let result = uvlab(&["render", "no/such.obj", "-o", out.to_str().unwrap()]);
+    assert_eq!(result.status.code(), Some(2));
+    assert!(
+        stderr(&result).contains("no/such.obj"),
+        "{}",
+        stderr(&result)
+    );
+    assert!(!out.exists(), "a failed render leaves no image");
+}
