@@ -15,6 +15,8 @@ struct Uniforms {
     params: vec4<f32>,
     // x: shading mode, y: overlay bits.
     modes: vec4<u32>,
+    // The hovered edge as (face, corner opposite it) on each side; u32::MAX for none.
+    highlight_edge: vec4<u32>,
     // Direction towards the light, in world space (the camera's, a headlight).
     light: vec4<f32>,
 };
@@ -47,6 +49,7 @@ struct VertexIn {
     @location(3) color: vec4<f32>,
     @location(4) face: u32,
     @location(5) flags: u32,
+    @location(6) edge_colors: vec3<u32>,
 };
 
 struct VertexOut {
@@ -57,6 +60,7 @@ struct VertexOut {
     @location(3) barycentric: vec3<f32>,
     @location(4) @interpolate(flat) face: u32,
     @location(5) @interpolate(flat) flags: u32,
+    @location(6) @interpolate(flat) edge_colors: vec3<u32>,
 };
 
 @vertex
@@ -74,6 +78,7 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.barycentric = vec3<f32>(f32(corner == 0u), f32(corner == 1u), f32(corner == 2u));
     out.face = v.face;
     out.flags = v.flags;
+    out.edge_colors = v.edge_colors;
     return out;
 }
 
@@ -139,8 +144,18 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let width = u.params.y;
     for (var k = 0u; k < 3u; k = k + 1u) {
         let kind = (in.flags >> (2u * k)) & 3u;
-        if (kind == EDGE_SEAM && (overlays & SHOW_SEAMS) != 0u && pixels[k] < 1.6 * width) {
-            color = vec3<f32>(1.0, 0.36, 0.0);
+        let hovered = (in.face == u.highlight_edge.x && k == u.highlight_edge.y)
+            || (in.face == u.highlight_edge.z && k == u.highlight_edge.w);
+        if (hovered && pixels[k] < 2.5 * width) {
+            color = vec3<f32>(1.0, 1.0, 0.2);
+        } else if (kind == EDGE_SEAM && (overlays & SHOW_SEAMS) != 0u && pixels[k] < 1.6 * width) {
+            // In 3D one clear colour; in UV each seam edge has its own, shared by its two
+            // sides, so the artist sees which edges meet.
+            if (u.params.z > 0.5) {
+                color = unpack4x8unorm(in.edge_colors[k]).rgb;
+            } else {
+                color = vec3<f32>(1.0, 0.36, 0.0);
+            }
         } else if (kind == EDGE_BOUNDARY && (overlays & SHOW_BOUNDARIES) != 0u && pixels[k] < 1.6 * width) {
             color = vec3<f32>(0.0, 0.55, 1.0);
         } else if ((overlays & SHOW_WIREFRAME) != 0u && pixels[k] < 0.5 * width) {

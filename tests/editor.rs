@@ -5,48 +5,12 @@
 //! new ones. Look at every PNG before committing it.
 
 use egui_kittest::kittest::Queryable as _;
-use egui_kittest::{Harness, SnapshotOptions};
-use uvlab::app::{Command, Document, UvlabApp};
+use uvlab::app::Command;
 use uvlab::distortion::Measure;
 use uvlab::render::Shading;
 use uvlab::unwrap::Method;
 
-/// The one place the window size, renderer and snapshot thresholds are set (after rerun's
-/// `re_ui::testing`). A few pixels may differ between CPUs (the software rasterizer's vector
-/// width), far fewer than any real change moves.
-mod support {
-    use super::*;
-
-    pub const WINDOW: [f32; 2] = [1280.0, 760.0];
-
-    pub fn harness() -> Harness<'static, UvlabApp> {
-        let mut harness = Harness::builder()
-            .with_size(WINDOW)
-            .with_pixels_per_point(1.0)
-            .with_render_cursor(false)
-            .wgpu()
-            .build_eframe(|cc| {
-                let mut app = UvlabApp::new(&cc.egui_ctx, Document::default_mesh());
-                app.show_timings = false;
-                app
-            });
-        settle(&mut harness);
-        harness
-    }
-
-    /// Lets the solver finish and the window catch up with its result.
-    pub fn settle(harness: &mut Harness<'static, UvlabApp>) {
-        harness.run_steps(2);
-        harness.state_mut().wait_for_solve();
-        harness.run_steps(3);
-        assert!(!harness.state().is_solving());
-    }
-
-    pub fn snapshot(harness: &mut Harness<'static, UvlabApp>, name: &str) {
-        let options = SnapshotOptions::new().threshold(0.6).max_failed_pixels(400);
-        harness.snapshot_options(name, &options);
-    }
-}
+mod support;
 
 use support::{harness, settle, snapshot};
 
@@ -184,4 +148,15 @@ fn a_bad_file_keeps_the_open_document() {
     let error = app.error.as_deref().expect("the error is shown");
     assert!(error.contains("broken.obj"), "{error}");
     assert!(app.outcome.is_some());
+}
+
+#[test]
+fn tool_shortcuts() {
+    let mut harness = harness();
+    harness.key_press(egui::Key::S);
+    harness.run_steps(2);
+    assert_eq!(harness.state().tool, uvlab::app::tools::Tool::Seams);
+    harness.key_press(egui::Key::P);
+    harness.run_steps(2);
+    assert_eq!(harness.state().tool, uvlab::app::tools::Tool::Pins);
 }

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use super::tools::Tool;
 use crate::distortion::Measure;
 use crate::render::Shading;
 use crate::unwrap::Method;
@@ -22,6 +23,17 @@ pub enum Command {
     SetMeasure(Measure),
     FrameAll,
     ToggleWireframe,
+    SetTool(Tool),
+    /// Seams on every edge sharper than the angle (degrees), replacing the current ones.
+    SeamsFromSharp(f64),
+    ClearSeams,
+    /// Only the cuts needed to make disks.
+    CutToDisk,
+    /// Segmentation into charts.
+    SegmentCharts,
+    ClearPins,
+    OpenSession,
+    SaveSession,
 }
 
 impl Command {
@@ -40,6 +52,14 @@ impl Command {
             Command::SetMeasure(measure) => measure.name().into(),
             Command::FrameAll => "Frame all".into(),
             Command::ToggleWireframe => "Wireframe".into(),
+            Command::SetTool(tool) => tool.label().into(),
+            Command::SeamsFromSharp(angle) => format!("Seams from sharp edges (> {angle:.0}°)"),
+            Command::ClearSeams => "Clear seams".into(),
+            Command::CutToDisk => "Automatic: cut to disks".into(),
+            Command::SegmentCharts => "Automatic: segment into charts".into(),
+            Command::ClearPins => "Clear pins".into(),
+            Command::OpenSession => "Open session…".into(),
+            Command::SaveSession => "Save session…".into(),
         }
     }
 
@@ -55,6 +75,9 @@ impl Command {
             Command::Redo => key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z),
             Command::FrameAll => key(Modifiers::NONE, Key::F),
             Command::ToggleWireframe => key(Modifiers::NONE, Key::W),
+            Command::SetTool(Tool::Navigate) => key(Modifiers::NONE, Key::N),
+            Command::SetTool(Tool::Seams) => key(Modifiers::NONE, Key::S),
+            Command::SetTool(Tool::Pins) => key(Modifiers::NONE, Key::P),
             _ => None,
         }
     }
@@ -70,6 +93,9 @@ impl Command {
             Command::Redo,
             Command::FrameAll,
             Command::ToggleWireframe,
+            Command::SetTool(Tool::Navigate),
+            Command::SetTool(Tool::Seams),
+            Command::SetTool(Tool::Pins),
         ]
     }
 }

@@ -8,6 +8,8 @@
 
 mod commands;
 mod panels;
+mod sessions;
+pub mod tools;
 mod viewport;
 mod worker;
 
@@ -24,10 +26,10 @@ use crate::io::{self, ExportData};
 use crate::mesh::{SurfaceWithAttributes, Topology, TriMesh, ValidationReport};
 use crate::render::scene::{self, FaceMarks, HeatRange, HeatScale};
 use crate::render::{GpuMesh, OrbitCamera, Overlays, Renderer, Shading, Style, UvCamera, View};
-use crate::unwrap::pipeline::{Outcome, Settings};
+use crate::unwrap::pipeline::{Outcome, Seams, Settings};
 
 /// The mesh that opens when no file is given: a mug modelled for uvlab (see assets/README.md).
-pub const DEFAULT_MESH_OBJ: &[u8] = include_bytes!("../../assets/mug.obj");
+pub const DEFAULT_MESH_OBJ: &[u8] = crate::io::BUILTIN_MUG_OBJ;
 pub const DEFAULT_MESH_NAME: &str = "mug.obj (built in)";
 
 /// A mesh as the app holds it: the loaded surface and what is derived from it.
@@ -135,7 +137,19 @@ pub struct UvlabApp {
     pub uv_camera: UvCamera,
     /// The UV view follows the layout until the user pans or zooms it.
     pub uv_auto_frame: bool,
-    hovered_face: Option<u32>,
+    autosave: sessions::Autosave,
+    pub tool: tools::Tool,
+    /// Where the 3D view and the UV panel were drawn last frame, in points.
+    pub view_rects: Option<(egui::Rect, egui::Rect)>,
+    /// The angle of the "sharp edges" seam command, degrees.
+    pub sharp_angle: f64,
+    picking: Option<tools::Picking>,
+    hover: tools::Hover,
+    /// The hover, and the pin near the pointer, when the primary button last went down.
+    press_hover: tools::Hover,
+    press_pin: Option<u32>,
+    stroke: Option<tools::Stroke>,
+    pin_drag: Option<tools::PinDrag>,
     pub status: String,
     pub error: Option<String>,
     /// Settings as last saved or loaded: anything else is unsaved work.
@@ -172,7 +186,16 @@ impl UvlabApp {
             legend: None,
             uv_camera: UvCamera::default(),
             uv_auto_frame: true,
-            hovered_face: None,
+            autosave: Default::default(),
+            tool: tools::Tool::default(),
+            view_rects: None,
+            sharp_angle: 60.0,
+            picking: None,
+            hover: Default::default(),
+            press_hover: Default::default(),
+            press_pin: None,
+            stroke: None,
+            pin_drag: None,
             status: String::new(),
             error: None,
             saved_settings: None,
@@ -198,6 +221,27 @@ impl UvlabApp {
         if let Some(reply) = self.worker.wait() {
             self.take_reply(reply);
         }
+    }
+
+    /// What is under the pointer (as the tools see it).
+    pub fn hovered(&self) -> tools::Hover {
+        self.hover
+    }
+
+    /// The point of the UV panel (in points) that shows `uv`.
+    pub fn uv_to_screen(&self, uv: glam::DVec2) -> Option<egui::Pos2> {
+        let (_, rect) = self.view_rects?;
+        let per_point = 2.0 * self.uv_camera.half_height / rect.height().max(1.0);
+        let d = (uv.as_vec2() - self.uv_camera.center) / per_point;
+        Some(rect.center() + egui::vec2(d.x, -d.y))
+    }
+
+    /// The UV shown at `point` (in points) of the UV panel.
+    pub fn screen_to_uv(&self, point: egui::Pos2) -> Option<glam::DVec2> {
+        let (_, rect) = self.view_rects?;
+        let per_point = 2.0 * self.uv_camera.half_height / rect.height().max(1.0);
+        let d = point - rect.center();
+        Some((self.uv_camera.center + glam::Vec2::new(d.x, -d.y) * per_point).as_dvec2())
     }
 
     pub fn is_solving(&self) -> bool {
@@ -284,7 +328,7 @@ impl UvlabApp {
             shading: self.look.shading,
             overlays: self.look.overlays,
             pattern_scale: self.look.pattern_scale,
-            highlight: self.hovered_face,
+            highlight: self.hover.face,
             ..Default::default()
         }
     }
@@ -339,6 +383,7 @@ impl UvlabApp {
                     self.confirm = Some(Confirm { then: command });
                 } else {
                     self.quitting = true;
+                    self.remove_recovery();
                     ctx.send_viewport_cmd(egui::ViewportCommand::Close);
                 }
             }
@@ -369,31 +414,83 @@ impl UvlabApp {
             Command::ToggleWireframe => {
                 self.look.overlays.wireframe = !self.look.overlays.wireframe;
             }
+            Command::SetTool(tool) => self.tool = tool,
+            Command::SeamsFromSharp(angle) => {
+                let edges = crate::seams::sharp::sharp_edges(
+                    &self.document.mesh,
+                    &self.document.topology,
+                    angle,
+                );
+                self.settings.seams = Seams::Edges(edges);
+            }
+            Command::ClearSeams => self.settings.seams = Seams::Edges(Vec::new()),
+            Command::CutToDisk => self.settings.seams = Seams::Auto,
+            Command::SegmentCharts => self.settings.seams = Seams::Charts,
+            Command::ClearPins => self.settings.pins.clear(),
+            Command::OpenSession => {
+                if self.is_dirty() {
+                    self.confirm = Some(Confirm { then: command });
+                    return;
+                }
+                let picked = rfd::FileDialog::new()
+                    .add_filter("uvlab session", &["uvlab"])
+                    .pick_file();
+                if let Some(path) = picked {
+                    self.open_session(&path);
+                }
+            }
+            Command::SaveSession => {
+                let picked = rfd::FileDialog::new()
+                    .add_filter("uvlab session", &["uvlab"])
+                    .set_file_name(suggested_name(&self.document, "uvlab"))
+                    .save_file();
+                if let Some(path) = picked {
+                    self.save_session(&path);
+                }
+            }
         }
     }
 
-    /// Opens `path`; on failure the open document stays and the error is shown.
+    /// Opens `path` (a mesh or a `.uvlab` session); on failure the open document stays and
+    /// the error is shown.
     pub fn open(&mut self, path: &Path) {
-        match Document::load(path) {
-            Ok(document) => {
-                self.camera = camera_for(&document.mesh);
-                self.uv_auto_frame = true;
-                self.document = document;
-                self.settings = Settings::default();
-                self.saved_settings = Some(self.settings.clone());
-                self.undoer = Default::default();
-                self.outcome = None;
-                self.requested = None;
-                self.recent.retain(|p| p != path);
-                self.recent.insert(0, path.to_path_buf());
-                self.recent.truncate(8);
-                self.status = format!("Opened {}", path.display());
-                self.request_solve_if_changed();
-            }
-            Err(error) => {
-                self.error = Some(format!("{error}\n\nThe open document is unchanged."));
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("uvlab"))
+        {
+            self.open_session(path);
+        } else {
+            match Document::load(path) {
+                Ok(document) => {
+                    self.replace_document(document);
+                    self.status = format!("Opened {}", path.display());
+                    self.request_solve_if_changed();
+                }
+                Err(error) => {
+                    self.error = Some(format!("{error}\n\nThe open document is unchanged."));
+                    return;
+                }
             }
         }
+        self.recent.retain(|p| p != path);
+        self.recent.insert(0, path.to_path_buf());
+        self.recent.truncate(8);
+    }
+
+    /// Makes `document` the open one, with default settings and fresh views.
+    fn replace_document(&mut self, document: Document) {
+        self.camera = camera_for(&document.mesh);
+        self.uv_auto_frame = true;
+        self.document = document;
+        self.picking = None;
+        self.pin_drag = None;
+        self.stroke = None;
+        self.hover = Default::default();
+        self.settings = Settings::default();
+        self.saved_settings = Some(self.settings.clone());
+        self.undoer = Default::default();
+        self.outcome = None;
+        self.requested = None;
     }
 
     fn save(&mut self, path: &Path) {
@@ -447,7 +544,7 @@ impl UvlabApp {
             if let Some(shortcut) = command.shortcut() {
                 // Plain-key shortcuts only when no text field has the focus.
                 let plain = shortcut.modifiers.is_none();
-                if plain && ctx.egui_wants_keyboard_input() {
+                if plain && ctx.text_edit_focused() {
                     continue;
                 }
                 if ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
@@ -474,26 +571,44 @@ impl UvlabApp {
     }
 
     fn show_views(&mut self, ui: &mut egui::Ui) {
-        let Some(gpu) = &mut self.gpu else {
+        if self.gpu.is_none() {
             ui.centered_and_justified(|ui| ui.label("The renderer is not available."));
             return;
-        };
+        }
+        // Picking structures follow the document and the layout on screen.
+        if self.picking.is_none() {
+            self.picking = Some(tools::Picking::new(
+                &self.document.mesh,
+                &self.document.topology,
+            ));
+        }
+        if let (Some(picking), Some(outcome)) = (&mut self.picking, &self.outcome)
+            && picking.uv_generation != self.scene_generation
+        {
+            picking.uv = crate::mesh::bvh::TriangleBvh::from_layout(&outcome.layout);
+            picking.uv_generation = self.scene_generation;
+        }
         let style = Style {
-            shading: self.look.shading,
-            overlays: self.look.overlays,
-            pattern_scale: self.look.pattern_scale,
-            highlight: self.hovered_face,
-            ..Default::default()
+            highlight_edge: match (self.tool, self.hover.edge) {
+                (tools::Tool::Seams, Some(edge)) => {
+                    Some(scene::edge_sides(&self.document.topology, edge))
+                }
+                _ => None,
+            },
+            ..self.style()
         };
         let half = ui.available_width() * 0.5;
-        let mut hovered = None;
         // Until the user pans or zooms it, the UV view keeps the whole layout framed.
         let bounds = self
             .outcome
             .as_ref()
             .map(|o| crate::cli::render::uv_bounds(&o.layout));
         let mut uv_camera = self.uv_camera;
-        let uv_auto = self.uv_auto_frame;
+        // Not while a pin is dragged: the panel would move under the pointer.
+        let uv_auto = self.uv_auto_frame && self.pin_drag.is_none();
+        let generation = self.scene_generation;
+        let camera = self.camera;
+        let gpu = self.gpu.as_mut().expect("checked above");
         let uv_input = egui::Panel::right("uv panel")
             .resizable(true)
             .default_size(half)
@@ -508,7 +623,7 @@ impl UvlabApp {
                     &gpu.render_state,
                     &gpu.renderer,
                     &gpu.mesh,
-                    self.scene_generation,
+                    generation,
                     View::Uv(uv_camera),
                     &style,
                     "UV layout: drag to pan, scroll to zoom",
@@ -523,60 +638,237 @@ impl UvlabApp {
                     &gpu.render_state,
                     &gpu.renderer,
                     &gpu.mesh,
-                    self.scene_generation,
-                    View::Surface(self.camera),
+                    generation,
+                    View::Surface(camera),
                     &style,
                     "3D view: drag to orbit, right-drag or shift-drag to pan, scroll to zoom",
                 )
             })
             .inner;
+        self.uv_camera = uv_camera;
+        let ppp = ui.ctx().pixels_per_point();
+        let (shift, command) = ui.input(|i| (i.modifiers.shift, i.modifiers.command));
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        let tool_active = self.tool != tools::Tool::Navigate;
 
-        // 3D input.
+        // 3D navigation: with a tool, the primary button belongs to the tool and the
+        // secondary one orbits.
         let response = &surface_input.response;
         let [w, h] = surface_input.size_pixels.map(|v| v as f32);
-        let ppp = ui.ctx().pixels_per_point();
         let drag = response.drag_delta() * ppp;
-        let shift = ui.input(|i| i.modifiers.shift);
-        if response.dragged_by(egui::PointerButton::Secondary)
-            || response.dragged_by(egui::PointerButton::Middle)
-            || (shift && response.dragged_by(egui::PointerButton::Primary))
-        {
+        let primary = response.dragged_by(egui::PointerButton::Primary);
+        let secondary = response.dragged_by(egui::PointerButton::Secondary);
+        let middle = response.dragged_by(egui::PointerButton::Middle);
+        if middle || (!tool_active && (secondary || (shift && primary))) {
             self.camera.pan(drag.x, drag.y, h);
-        } else if response.dragged_by(egui::PointerButton::Primary) {
+        } else if (!tool_active && primary) || (tool_active && secondary) {
             self.camera.orbit(drag.x, drag.y);
         }
-        if response.hovered() {
-            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-            if scroll != 0.0 {
-                self.camera.zoom((scroll * 0.004).exp());
-            }
+        if response.hovered() && scroll != 0.0 {
+            self.camera.zoom((scroll * 0.004).exp());
         }
-        if let Some(p) = surface_input.hover_pixel {
+        let mut hover = tools::Hover::default();
+        if let (Some(p), Some(picking)) = (surface_input.hover_pixel, &self.picking) {
             let (origin, direction) = self.camera.ray(p.x, p.y, w, h);
-            hovered = viewport::pick_surface(&self.document.mesh, origin, direction);
+            let hit = picking
+                .surface
+                .ray_hit(origin.as_dvec3(), direction.as_dvec3());
+            hover = tools::Hover::from_hit(&self.document.mesh, &self.document.topology, hit);
         }
 
-        // UV input.
-        self.uv_camera = uv_camera;
-        let response = &uv_input.response;
-        let [w, h] = uv_input.size_pixels.map(|v| v as f32);
-        let drag = response.drag_delta() * ppp;
-        if response.dragged() {
-            self.uv_camera.pan(drag.x, drag.y, h);
+        // UV navigation.
+        let uv_response = &uv_input.response;
+        let [uw, uh] = uv_input.size_pixels.map(|v| v as f32);
+        let uv_drag = uv_response.drag_delta() * ppp;
+        let uv_primary = uv_response.dragged_by(egui::PointerButton::Primary);
+        if (uv_primary && !tool_active)
+            || uv_response.dragged_by(egui::PointerButton::Secondary)
+            || uv_response.dragged_by(egui::PointerButton::Middle)
+        {
+            self.uv_camera.pan(uv_drag.x, uv_drag.y, uh);
             self.uv_auto_frame = false;
         }
+        let mut pointer_uv = None;
         if let Some(p) = uv_input.hover_pixel {
-            let uv = self.uv_camera.uv_at(p.x, p.y, w, h);
-            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            let uv = self.uv_camera.uv_at(p.x, p.y, uw, uh);
+            pointer_uv = Some(uv.as_dvec2());
             if scroll != 0.0 {
                 self.uv_camera.zoom_at((scroll * 0.004).exp(), uv);
                 self.uv_auto_frame = false;
             }
-            if let Some(outcome) = &self.outcome {
-                hovered = viewport::pick_uv(&outcome.layout, uv.as_dvec2());
+            if let Some(picking) = &self.picking {
+                let hit = picking.uv.uv_hit(uv.as_dvec2());
+                hover = tools::Hover::from_hit(&self.document.mesh, &self.document.topology, hit);
             }
         }
-        self.hovered_face = hovered;
+        // While a pin is dragged, the pointer may leave the UV panel: keep following it.
+        if self.pin_drag.is_some()
+            && let Some(p) = ui.input(|i| i.pointer.interact_pos())
+        {
+            let local = (p - uv_response.rect.min) * ppp;
+            pointer_uv = Some(self.uv_camera.uv_at(local.x, local.y, uw, uh).as_dvec2());
+        }
+
+        // What was under the pointer when the button went down: a drag starts there, though
+        // egui reports it a few pixels later.
+        let press = ui.input(|i| {
+            i.pointer
+                .primary_pressed()
+                .then(|| i.pointer.press_origin())
+                .flatten()
+        });
+        if let Some(origin) = press {
+            self.press_hover = hover;
+            // A press within a few points of a pin grabs that pin.
+            self.press_pin = self
+                .settings
+                .pins
+                .iter()
+                .filter_map(|p| Some((p.vertex, self.uv_to_screen(p.uv)?.distance(origin))))
+                .filter(|&(_, d)| d <= 8.0 && uv_input.response.rect.contains(origin))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(v, _)| v);
+        }
+        let press_hover = self.press_hover;
+        let press_pin = self.press_pin;
+
+        // The tools.
+        for response in [&surface_input.response, &uv_input.response] {
+            let in_uv = std::ptr::eq(response, &uv_input.response);
+            match self.tool {
+                tools::Tool::Navigate => {}
+                tools::Tool::Seams => {
+                    if response.drag_started_by(egui::PointerButton::Primary) {
+                        self.stroke = Some(tools::Stroke {
+                            last_vertex: press_hover.vertex.or(hover.vertex),
+                            erase: command,
+                        });
+                    }
+                    if response.dragged_by(egui::PointerButton::Primary)
+                        && let (Some(stroke), Some(v)) = (&self.stroke, hover.vertex)
+                    {
+                        let (last, erase) = (stroke.last_vertex, stroke.erase);
+                        if let Some(u) = last.filter(|&u| u != v) {
+                            self.paint_seams(u, v, erase);
+                        }
+                        if let Some(stroke) = &mut self.stroke {
+                            stroke.last_vertex = Some(v);
+                        }
+                    }
+                    if response.drag_stopped() {
+                        self.stroke = None;
+                    }
+                    if response.clicked()
+                        && let Some(edge) = hover.edge
+                    {
+                        self.toggle_seam(edge);
+                    }
+                }
+                tools::Tool::Pins => {
+                    if in_uv
+                        && response.drag_started_by(egui::PointerButton::Primary)
+                        && let Some(v) = press_pin.or(press_hover.vertex)
+                    {
+                        self.start_pin_drag(v);
+                    }
+                    if in_uv
+                        && self.pin_drag.is_some()
+                        && let Some(uv) = pointer_uv
+                    {
+                        self.drag_pin_to(uv);
+                    }
+                    if in_uv && response.drag_stopped() {
+                        self.end_pin_drag();
+                    }
+                    if response.clicked()
+                        && let Some(v) = hover.vertex
+                    {
+                        self.toggle_pin(v);
+                    }
+                }
+            }
+        }
+        self.hover = hover;
+        self.view_rects = Some((surface_input.response.rect, uv_input.response.rect));
+        self.draw_pins(ui, &surface_input, &uv_input);
+    }
+
+    /// Pins over both views: user pins filled, automatic ones hollow; hidden in 3D where the
+    /// surface covers them.
+    fn draw_pins(&self, ui: &egui::Ui, surface: &viewport::ViewInput, uv: &viewport::ViewInput) {
+        let markers = self.pin_markers();
+        let hovered_vertex = match self.tool {
+            tools::Tool::Pins => self.hover.vertex,
+            _ => None,
+        };
+        if markers.is_empty() && hovered_vertex.is_none() {
+            return;
+        }
+        let ppp = ui.ctx().pixels_per_point();
+        let fill = egui::Color32::from_rgb(230, 40, 60);
+        let ring = egui::Stroke::new(1.5, egui::Color32::WHITE);
+        // 3D: project, and test visibility with a ray back to the eye.
+        let rect = surface.response.rect;
+        let [w, h] = surface.size_pixels.map(|v| v as f32);
+        let view_proj = self.camera.view_proj(w / h.max(1.0));
+        let eye = self.camera.eye().as_dvec3();
+        let painter = ui.painter().with_clip_rect(rect);
+        let project = |vertex: u32| -> Option<egui::Pos2> {
+            let p = self.document.mesh.positions[vertex as usize];
+            let clip = view_proj * p.as_vec3().extend(1.0);
+            if clip.w <= 0.0 {
+                return None;
+            }
+            let ndc = clip.truncate() / clip.w;
+            let visible = self.picking.as_ref().is_none_or(|picking| {
+                let direction = p - eye;
+                let distance = direction.length();
+                picking
+                    .surface
+                    .ray_hit(eye, direction / distance)
+                    .is_none_or(|hit| hit.t > distance * (1.0 - 1e-4))
+            });
+            visible.then(|| {
+                rect.min + egui::vec2((ndc.x + 1.0) * 0.5 * w, (1.0 - ndc.y) * 0.5 * h) / ppp
+            })
+        };
+        for &(vertex, _, automatic) in &markers {
+            if let Some(at) = project(vertex) {
+                if automatic {
+                    painter.circle_stroke(at, 4.5, egui::Stroke::new(2.0, fill));
+                } else {
+                    painter.circle(at, 4.5, fill, ring);
+                }
+            }
+        }
+        if let Some(at) = hovered_vertex.and_then(project) {
+            painter.circle_stroke(at, 6.0, egui::Stroke::new(1.5, egui::Color32::YELLOW));
+        }
+        // UV.
+        let rect = uv.response.rect;
+        let [w, h] = uv.size_pixels.map(|v| v as f32);
+        let painter = ui.painter().with_clip_rect(rect);
+        let camera = self.uv_camera;
+        let to_screen = |p: glam::DVec2| {
+            let per_pixel = 2.0 * camera.half_height / h.max(1.0);
+            let d = (p.as_vec2() - camera.center) / per_pixel;
+            rect.min + egui::vec2(0.5 * w + d.x, 0.5 * h - d.y) / ppp
+        };
+        for &(_, at, automatic) in &markers {
+            let at = to_screen(at);
+            if automatic {
+                painter.circle_stroke(at, 4.5, egui::Stroke::new(2.0, fill));
+            } else {
+                painter.circle(at, 4.5, fill, ring);
+            }
+        }
+        if let Some(uv) = hovered_vertex.and_then(|v| self.current_uv(v)) {
+            painter.circle_stroke(
+                to_screen(uv),
+                6.0,
+                egui::Stroke::new(1.5, egui::Color32::YELLOW),
+            );
+        }
     }
 }
 
@@ -598,6 +890,11 @@ fn suggested_name(document: &Document, extension: &str) -> String {
 }
 
 impl eframe::App for UvlabApp {
+    fn on_exit(&mut self) {
+        // Closing the window went through the unsaved-work question: a clean exit.
+        self.remove_recovery();
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         if self.gpu.is_none()
@@ -638,9 +935,17 @@ impl eframe::App for UvlabApp {
         for command in std::mem::take(&mut self.pending) {
             self.apply(&ctx, command);
         }
-        self.undoer
-            .feed_state(ctx.input(|i| i.time), &self.settings);
-        self.request_solve_if_changed();
+        self.autosave(&ctx);
+        // One stroke or one drag is one undo step: the state is only offered to the undoer
+        // between them.
+        if self.stroke.is_none() && self.pin_drag.is_none() {
+            self.undoer
+                .feed_state(ctx.input(|i| i.time), &self.settings);
+        }
+        // A pin drag shows its own live solve; the whole layout follows when it ends.
+        if self.pin_drag.is_none() {
+            self.request_solve_if_changed();
+        }
         if self.worker.busy {
             // Keep the spinner turning; the worker also wakes the UI when it is done.
             ctx.request_repaint_after(std::time::Duration::from_millis(100));
@@ -650,10 +955,18 @@ impl eframe::App for UvlabApp {
 
 /// Starts the desktop app on `file`, or on the built-in mug.
 pub fn run(file: Option<PathBuf>) -> anyhow::Result<()> {
-    let document = match file {
-        Some(path) => Document::load(&path)?,
-        None => Document::default_mesh(),
+    let is_session = file.as_ref().is_some_and(|p| {
+        p.extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("uvlab"))
+    });
+    let document = match &file {
+        Some(path) if !is_session => Document::load(path)?,
+        _ => Document::default_mesh(),
     };
+    if is_session && let Some(path) = &file {
+        // Fail early, with the session's own message, before a window opens.
+        crate::unwrap::session::load(path)?;
+    }
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("uvlab")
@@ -664,7 +977,14 @@ pub fn run(file: Option<PathBuf>) -> anyhow::Result<()> {
     eframe::run_native(
         "uvlab",
         options,
-        Box::new(move |cc| Ok(Box::new(UvlabApp::new(&cc.egui_ctx, document)))),
+        Box::new(move |cc| {
+            let mut app = UvlabApp::new(&cc.egui_ctx, document)
+                .with_recovery(sessions::default_recovery_path());
+            if is_session && let Some(path) = &file {
+                app.open_session(path);
+            }
+            Ok(Box::new(app))
+        }),
     )
     .map_err(|e| anyhow::anyhow!("cannot start the window: {e}"))
 }

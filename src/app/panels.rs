@@ -1,6 +1,7 @@
 //! The panels around the views: menus, the method panel with its statistics and colour legend,
 //! the status bar, and the dialogs (errors, unsaved work, shortcuts).
 
+use super::tools::Tool;
 use super::{Command, Confirm, UvlabApp};
 use crate::distortion::Measure;
 use crate::param::{BoundaryShape, BoundarySpacing};
@@ -35,6 +36,9 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
             command_button(ui, app, Command::Save);
             command_button(ui, app, Command::SaveAs);
             command_button(ui, app, Command::ExportLayoutPng);
+            ui.separator();
+            command_button(ui, app, Command::OpenSession);
+            command_button(ui, app, Command::SaveSession);
             ui.separator();
             command_button(ui, app, Command::Quit);
         });
@@ -78,6 +82,64 @@ pub fn status_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
 }
 
 pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    ui.heading("Tools");
+    ui.horizontal(|ui| {
+        for tool in [Tool::Navigate, Tool::Seams, Tool::Pins] {
+            let command = Command::SetTool(tool);
+            let hint = command
+                .shortcut()
+                .map(|s| format!(" ({})", ui.ctx().format_shortcut(&s)))
+                .unwrap_or_default();
+            let tip = match tool {
+                Tool::Navigate => "Drag to orbit (3D) or pan (UV)",
+                Tool::Seams => "Click an edge to toggle a seam; drag to paint seams along the surface; Ctrl-drag erases. Right-drag orbits.",
+                Tool::Pins => "Click a vertex to pin or unpin it; drag a pin in the UV panel to move it (LSCM). Right-drag orbits.",
+            };
+            if ui
+                .selectable_label(app.tool == tool, tool.label())
+                .on_hover_text(format!("{tip}{hint}"))
+                .clicked()
+            {
+                app.send(command);
+            }
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .button("Cut to disks")
+            .on_hover_text("Only the cuts needed to flatten")
+            .clicked()
+        {
+            app.send(Command::CutToDisk);
+        }
+        if ui
+            .button("Segment")
+            .on_hover_text("Automatic charts")
+            .clicked()
+        {
+            app.send(Command::SegmentCharts);
+        }
+        if ui.button("Clear seams").clicked() {
+            app.send(Command::ClearSeams);
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.add(egui::Slider::new(&mut app.sharp_angle, 10.0..=120.0).suffix("°"));
+        if ui
+            .button("Sharp edges")
+            .on_hover_text("Seams on every edge sharper than the angle")
+            .clicked()
+        {
+            app.send(Command::SeamsFromSharp(app.sharp_angle));
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label(format!("{} pins", app.settings.pins.len()));
+        if ui.button("Clear pins").clicked() {
+            app.send(Command::ClearPins);
+        }
+    });
+    ui.separator();
     ui.heading("Method");
     for method in Method::ALL {
         if ui
@@ -107,15 +169,11 @@ pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
             );
         });
     }
-    ui.horizontal(|ui| {
-        ui.label("Seams");
-        let charts = app.settings.seams == Seams::Charts;
-        if ui.selectable_label(!charts, "Only needed cuts").clicked() {
-            app.settings.seams = Seams::Auto;
-        }
-        if ui.selectable_label(charts, "Segment").clicked() {
-            app.settings.seams = Seams::Charts;
-        }
+    ui.label(match &app.settings.seams {
+        Seams::Auto => "Seams: only the cuts needed".to_string(),
+        Seams::Charts => "Seams: segmentation into charts".to_string(),
+        Seams::Sharp(angle) => format!("Seams: sharp edges over {angle:.0}°"),
+        Seams::Edges(edges) => format!("Seams: {} edges by hand, then what is needed", edges.len()),
     });
     let mut packed = app.settings.pack.is_some();
     if ui
@@ -328,6 +386,33 @@ pub fn dialogs(ctx: &egui::Context, app: &mut UvlabApp) {
         if modal.should_close() {
             app.confirm = None;
         }
+    }
+    if let Some(path) = app.recovery_offered().map(|p| p.to_path_buf()) {
+        let when = std::fs::metadata(&path)
+            .and_then(|m| m.modified())
+            .ok()
+            .and_then(|t| t.elapsed().ok())
+            .map(|d| match d.as_secs() / 60 {
+                0 => " less than a minute ago".to_string(),
+                1 => " a minute ago".to_string(),
+                m => format!(" {m} minutes ago"),
+            })
+            .unwrap_or_default();
+        egui::Modal::new(egui::Id::unique("recovery")).show(ctx, |ui| {
+            ui.heading("Restore unsaved work?");
+            ui.label(format!(
+                "uvlab did not close cleanly. Its work was saved{when} in {}.",
+                path.display()
+            ));
+            ui.horizontal(|ui| {
+                if ui.button("Restore").clicked() {
+                    app.answer_recovery(true);
+                }
+                if ui.button("Discard").clicked() {
+                    app.answer_recovery(false);
+                }
+            });
+        });
     }
     if app.show_help {
         let mut open = true;

@@ -1,12 +1,8 @@
-//! A view drawn offscreen by the renderer and shown as an egui image, with its input: the 3D
-//! viewport (orbit, pan, zoom) and the UV panel (pan, zoom), and CPU picking of the face under
-//! the pointer in each.
+//! A view drawn offscreen by the renderer and shown as an egui image; the app reads the
+//! pointer from the response it returns (navigation and tools live in the app).
 
-use eframe::egui_wgpu::{self, wgpu};
-use glam::{DVec2, DVec3, Vec3};
-
-use crate::mesh::{TriMesh, UvLayout};
 use crate::render::{GpuMesh, Renderer, Style, Target, View, Viewport};
+use eframe::egui_wgpu::{self, wgpu};
 
 /// One view's texture, redrawn only when what it shows changed.
 #[derive(Default)]
@@ -106,53 +102,4 @@ impl OffscreenView {
             size_pixels: size,
         }
     }
-}
-
-/// The face hit first by the ray, by brute force (a hover costs about a millisecond per
-/// 100k faces).
-pub fn pick_surface(mesh: &TriMesh, origin: Vec3, direction: Vec3) -> Option<u32> {
-    let (o, d) = (origin.as_dvec3(), direction.as_dvec3());
-    let mut best: Option<(f64, u32)> = None;
-    for (f, tri) in mesh.triangles.iter().enumerate() {
-        let [a, b, c]: [DVec3; 3] = tri.map(|v| mesh.positions[v as usize]);
-        // Möller–Trumbore.
-        let (e1, e2) = (b - a, c - a);
-        let p = d.cross(e2);
-        let det = e1.dot(p);
-        if det.abs() < 1e-18 {
-            continue;
-        }
-        let t0 = o - a;
-        let u = t0.dot(p) / det;
-        if !(0.0..=1.0).contains(&u) {
-            continue;
-        }
-        let q = t0.cross(e1);
-        let v = d.dot(q) / det;
-        if v < 0.0 || u + v > 1.0 {
-            continue;
-        }
-        let t = e2.dot(q) / det;
-        if t > 0.0 && best.is_none_or(|(bt, _)| t < bt) {
-            best = Some((t, f as u32));
-        }
-    }
-    best.map(|(_, f)| f)
-}
-
-/// The face whose UV triangle contains `uv` (the last one drawn, as the view shows it).
-pub fn pick_uv(layout: &UvLayout, uv: DVec2) -> Option<u32> {
-    let mut hit = None;
-    for (f, corners) in layout.corner_uvs.chunks_exact(3).enumerate() {
-        let [a, b, c] = [corners[0], corners[1], corners[2]];
-        let d1 = (b - a).perp_dot(uv - a);
-        let d2 = (c - b).perp_dot(uv - b);
-        let d3 = (a - c).perp_dot(uv - c);
-        let negative = d1 < 0.0 || d2 < 0.0 || d3 < 0.0;
-        let positive = d1 > 0.0 || d2 > 0.0 || d3 > 0.0;
-        if !(negative && positive) {
-            hit = Some(f as u32);
-        }
-    }
-    hit
 }

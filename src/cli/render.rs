@@ -29,7 +29,11 @@ pub enum ViewChoice {
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
     /// The mesh (.obj, .gltf, .glb).
-    pub input: PathBuf,
+    #[arg(required_unless_present = "session")]
+    pub input: Option<PathBuf>,
+    /// Render a session (.uvlab): its mesh, seams, pins, method, options and cameras.
+    #[arg(long, conflicts_with = "input")]
+    pub session: Option<PathBuf>,
     /// The PNG to write.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -74,42 +78,35 @@ fn parse_size(text: &str) -> anyhow::Result<(u32, u32)> {
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let (width, height) = parse_size(&args.size)?;
-    let surface = io::load(&args.input)?;
-    for warning in &surface.warnings {
-        eprintln!("warning: {}: {warning}", args.input.display());
-    }
-    let mesh = &surface.mesh;
-    let topology = Topology::build(mesh);
-    let outcome = match (args.method, &surface.corner_uvs) {
-        (None, Some(uvs)) => pipeline::describe(
-            mesh,
-            UvLayout::from_corner_uvs(mesh, &topology, uvs.clone()),
-        ),
-        (method, _) => {
-            let seams = match args.seams.as_str() {
-                "auto" => Seams::Auto,
-                "charts" => Seams::Charts,
-                "sharp" => Seams::Sharp(args.angle),
-                "none" => anyhow::bail!(
-                    "--seams none: rendering unwraps the mesh, which needs seams on closed \
-                     parts; use auto, charts, sharp or a seams file"
-                ),
-                file => Seams::Edges(io::seams_file::load(
-                    std::path::Path::new(file),
-                    &topology,
-                    mesh.vertex_count(),
-                )?),
-            };
-            let settings = Settings {
-                method: method.unwrap_or(Method::Lscm),
-                seams,
-                pack: (!args.no_pack).then(Default::default),
-                ..Default::default()
-            };
-            pipeline::compute(mesh, &topology, &settings, &Default::default())
-                .with_context(|| format!("{}: cannot unwrap", args.input.display()))?
+    let mut session_view = None;
+    let (surface, topology, outcome) = match (&args.session, &args.input) {
+        (Some(session_path), _) => {
+            let loaded = crate::unwrap::session::load(session_path)?;
+            if let Some(warning) = &loaded.mesh_changed {
+                eprintln!("warning: {warning}");
+            }
+            let outcome = pipeline::compute(
+                &loaded.surface.mesh,
+                &loaded.topology,
+                &loaded.settings,
+                &Default::default(),
+            )
+            .with_context(|| format!("{}: cannot unwrap", session_path.display()))?;
+            session_view = loaded.view;
+            (loaded.surface, loaded.topology, outcome)
         }
+        (None, Some(input)) => {
+            let surface = io::load(input)?;
+            for warning in &surface.warnings {
+                eprintln!("warning: {}: {warning}", input.display());
+            }
+            let topology = Topology::build(&surface.mesh);
+            let outcome = unwrap_for_render(args, input, &surface, &topology)?;
+            (surface, topology, outcome)
+        }
+        (None, None) => anyhow::bail!("give a mesh to render, or --session FILE"),
     };
+    let mesh = &surface.mesh;
 
     let (colors, legend) = match args.shading {
         Shading::Heatmap => {
@@ -132,7 +129,14 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let (min, max) = mesh
         .bounding_box()
         .unwrap_or((glam::DVec3::ZERO, glam::DVec3::ONE));
-    let surface_view = View::Surface(OrbitCamera::framing(min.as_vec3(), max.as_vec3()));
+    let mut camera = OrbitCamera::framing(min.as_vec3(), max.as_vec3());
+    if let Some(view) = session_view.filter(|v| v.distance > 0.0) {
+        camera.target = glam::Vec3::from_array(view.target);
+        camera.distance = view.distance;
+        camera.yaw = view.yaw;
+        camera.pitch = view.pitch;
+    }
+    let surface_view = View::Surface(camera);
     let uv_view = |viewport: Viewport| {
         let (lo, hi) = uv_bounds(&outcome.layout);
         View::Uv(UvCamera::framing(lo, hi, viewport.aspect()))
@@ -180,6 +184,43 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The file's own UVs when it has them and no method is asked for; otherwise the unwrap the
+/// options describe.
+fn unwrap_for_render(
+    args: &RenderArgs,
+    input: &std::path::Path,
+    surface: &crate::mesh::SurfaceWithAttributes,
+    topology: &Topology,
+) -> anyhow::Result<pipeline::Outcome> {
+    let mesh = &surface.mesh;
+    if let (None, Some(uvs)) = (args.method, &surface.corner_uvs) {
+        let layout = UvLayout::from_corner_uvs(mesh, topology, uvs.clone());
+        return Ok(pipeline::describe(mesh, layout));
+    }
+    let seams = match args.seams.as_str() {
+        "auto" => Seams::Auto,
+        "charts" => Seams::Charts,
+        "sharp" => Seams::Sharp(args.angle),
+        "none" => anyhow::bail!(
+            "--seams none: rendering unwraps the mesh, which needs seams on closed parts; use \
+             auto, charts, sharp or a seams file"
+        ),
+        file => Seams::Edges(io::seams_file::load(
+            std::path::Path::new(file),
+            topology,
+            mesh.vertex_count(),
+        )?),
+    };
+    let settings = Settings {
+        method: args.method.unwrap_or(Method::Lscm),
+        seams,
+        pack: (!args.no_pack).then(Default::default),
+        ..Default::default()
+    };
+    pipeline::compute(mesh, topology, &settings, &Default::default())
+        .with_context(|| format!("{}: cannot unwrap", input.display()))
+}
+
 fn full(width: u32, height: u32) -> Viewport {
     Viewport {
         x: 0,
@@ -216,10 +257,7 @@ fn save_png(image: &image::RgbaImage, path: &std::path::Path) -> anyhow::Result<
             image::ImageFormat::Png,
         )
         .context("encoding the PNG")?;
-    let temporary = path.with_extension("png.partial");
-    std::fs::write(&temporary, &bytes)
-        .with_context(|| format!("{}: cannot write the image", path.display()))?;
-    std::fs::rename(&temporary, path)
+    io::write_atomically(path, &bytes)
         .with_context(|| format!("{}: cannot write the image", path.display()))?;
     Ok(())
 }

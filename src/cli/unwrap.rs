@@ -11,12 +11,18 @@ use crate::io::{self, ExportData};
 use crate::mesh::Topology;
 use crate::pack;
 use crate::param::{BoundaryShape, BoundarySpacing};
+use crate::unwrap::pipeline;
 use crate::unwrap::{self, Method, SeamSource, UnwrapOptions};
 
 #[derive(Debug, clap::Args)]
 pub struct UnwrapArgs {
     /// The mesh to unwrap (.obj, .gltf, .glb).
-    pub input: PathBuf,
+    #[arg(required_unless_present = "session")]
+    pub input: Option<PathBuf>,
+    /// Apply a session file (.uvlab): its mesh, seams, pins, method and options; the other
+    /// unwrap options are then ignored.
+    #[arg(long, conflicts_with = "input")]
+    pub session: Option<PathBuf>,
     /// Where to write the mesh with UVs; the format follows the extension.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -109,6 +115,7 @@ fn drop_duplicate_faces(
 /// The seams the user asked for.
 fn seam_source(
     args: &UnwrapArgs,
+    input: &std::path::Path,
     surface: &crate::mesh::SurfaceWithAttributes,
     topology: &Topology,
 ) -> anyhow::Result<SeamSource> {
@@ -121,7 +128,7 @@ fn seam_source(
             let Some(uvs) = surface.corner_uvs.clone() else {
                 anyhow::bail!(
                     "{}: --seams keep needs UVs in the input, and it has none",
-                    args.input.display()
+                    input.display()
                 );
             };
             let layout = crate::mesh::UvLayout::from_corner_uvs(&surface.mesh, topology, uvs);
@@ -136,13 +143,18 @@ fn seam_source(
 }
 
 pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
+    let input = match (&args.session, &args.input) {
+        (Some(session), _) => return run_session(args, session),
+        (None, Some(input)) => input,
+        (None, None) => anyhow::bail!("give a mesh to unwrap, or --session FILE"),
+    };
     let total = Instant::now();
-    let surface = io::load(&args.input)?;
+    let surface = io::load(input)?;
     for warning in &surface.warnings {
-        eprintln!("warning: {}: {warning}", args.input.display());
+        eprintln!("warning: {}: {warning}", input.display());
     }
     let load_ms = total.elapsed().as_secs_f64() * 1e3;
-    let surface = drop_duplicate_faces(surface, &args.input);
+    let surface = drop_duplicate_faces(surface, input);
     let mesh = &surface.mesh;
     let topology_start = Instant::now();
     let topology = Topology::build(mesh);
@@ -151,7 +163,7 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
         Some(path) => io::pins::load(path, mesh.vertex_count())?,
         None => Vec::new(),
     };
-    let source = seam_source(args, &surface, &topology)?;
+    let source = seam_source(args, input, &surface, &topology)?;
     let options = UnwrapOptions {
         method: args.method,
         boundary: args.boundary,
@@ -159,7 +171,7 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
         pins,
     };
     let (chart_set, mut result) = unwrap::unwrap_with_seams(mesh, &topology, &source, &options)
-        .with_context(|| format!("{}: cannot unwrap", args.input.display()))?;
+        .with_context(|| format!("{}: cannot unwrap", input.display()))?;
     let pack_start = Instant::now();
     let packing = args.pack.then(|| {
         let pack_options = pack::PackOptions {
@@ -167,11 +179,16 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
             texture_size: args.texture_size,
             allow_rotation: true,
         };
-        pack::pack(mesh, &mut result.layout, pack_options)
+        pack::pack_keeping(
+            mesh,
+            &mut result.layout,
+            pack_options,
+            &pipeline::pinned_charts(args.method, &result.charts),
+        )
     });
     let pack_ms = pack_start.elapsed().as_secs_f64() * 1e3;
     for note in &chart_set.notes {
-        eprintln!("note: {}: {note}", args.input.display());
+        eprintln!("note: {}: {note}", input.display());
     }
 
     let distortion_start = Instant::now();
@@ -214,7 +231,7 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
     );
     if let Some(path) = &args.report {
         let value = json!({
-            "input": args.input.display().to_string(),
+            "input": input.display().to_string(),
             "output": args.output.display().to_string(),
             "options": options,
             "timings_ms": {
@@ -236,6 +253,65 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
             },
             "charts": result.charts,
             "distortion": super::stats::report_json(&report),
+        });
+        io::write_atomically(path, serde_json::to_string_pretty(&value)?.as_bytes())
+            .with_context(|| format!("{}: cannot write the report", path.display()))?;
+    }
+    Ok(())
+}
+
+/// `uvlab unwrap --session FILE -o OUT`: the session's mesh and settings through the same
+/// pipeline as the editor, so the UVs are the editor's.
+fn run_session(args: &UnwrapArgs, session_path: &std::path::Path) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let loaded = crate::unwrap::session::load(session_path)?;
+    if let Some(warning) = &loaded.mesh_changed {
+        eprintln!("warning: {warning}");
+    }
+    let mesh = &loaded.surface.mesh;
+    let outcome = pipeline::compute(
+        mesh,
+        &loaded.topology,
+        &loaded.settings,
+        &Default::default(),
+    )
+    .with_context(|| format!("{}: cannot unwrap", session_path.display()))?;
+    for note in &outcome.notes {
+        eprintln!("note: {}: {note}", session_path.display());
+    }
+    io::save(
+        &args.output,
+        &ExportData {
+            mesh,
+            corner_uvs: Some(&outcome.layout.corner_uvs),
+            face_charts: Some(&outcome.layout.face_chart),
+            corner_normals: loaded.surface.corner_normals.as_deref(),
+        },
+    )?;
+    let report = &outcome.report;
+    println!(
+        "{}: {} charts with {} from {} in {:.1} ms; {} pins, {} flipped, {} overlapping pairs, \
+         mean conformal ratio {:.4}",
+        args.output.display(),
+        outcome.layout.chart_count,
+        loaded.settings.method.name(),
+        session_path.display(),
+        start.elapsed().as_secs_f64() * 1e3,
+        loaded.settings.pins.len(),
+        report.flipped_triangles,
+        outcome.overlapping_pairs.len(),
+        report.measure(Measure::ConformalRatio).mean,
+    );
+    if let Some(path) = &args.report {
+        let value = json!({
+            "session": session_path.display().to_string(),
+            "output": args.output.display().to_string(),
+            "chart_count": outcome.layout.chart_count,
+            "notes": outcome.notes,
+            "packing": outcome.packing,
+            "seams": { "edges": outcome.seam_edges.len(), "length": outcome.seam_length },
+            "timings_ms": { "solve": outcome.solve_ms, "total": outcome.total_ms },
+            "distortion": super::stats::report_json(report),
         });
         io::write_atomically(path, serde_json::to_string_pretty(&value)?.as_bytes())
             .with_context(|| format!("{}: cannot write the report", path.display()))?;

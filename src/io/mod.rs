@@ -92,6 +92,10 @@ impl Format {
     }
 }
 
+/// The editor's built-in mesh: a mug modelled for uvlab (see `assets/README.md`). It lives here,
+/// below the app, because sessions may name it (`builtin:mug.obj`).
+pub const BUILTIN_MUG_OBJ: &[u8] = include_bytes!("../../assets/mug.obj");
+
 /// Loads a mesh file, choosing the reader by extension.
 pub fn load(path: &Path) -> Result<SurfaceWithAttributes, LoadError> {
     let with_path = |kind| LoadError {

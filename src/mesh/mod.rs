@@ -5,6 +5,7 @@
 //! and every defect the mesh may have is listed by [`ValidationReport`]; nothing is repaired
 //! silently here.
 
+pub mod bvh;
 mod topology;
 mod uv_layout;
 mod validation;

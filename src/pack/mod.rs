@@ -66,6 +66,16 @@ struct Footprint {
 /// Packs all charts of `layout` into [0, 1]² and returns the report. `mesh` supplies the 3D
 /// areas; faces and corners are those of the layout.
 pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> PackReport {
+    pack_around(mesh, layout, options, &[])
+}
+
+/// [`pack`], keeping clear of `obstacles` (UV triangles that stay where they are).
+fn pack_around(
+    mesh: &TriMesh,
+    layout: &mut UvLayout,
+    options: PackOptions,
+    obstacles: &[[DVec2; 3]],
+) -> PackReport {
     let charts = prepare(mesh, layout);
     if charts.is_empty() {
         return PackReport::default();
@@ -73,13 +83,20 @@ pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> Pack
     let margin = options.margin_texels / options.texture_size.max(1) as f64;
     let columns = (options.texture_size as usize / 2).clamp(128, 1024);
     let total_area: f64 = charts.iter().map(chart_area).sum();
+    let coarse_columns = (columns / 4).max(64);
+    let fine_grid = obstacle_grid(obstacles, columns, 0.5 * margin);
+    let coarse_grid = obstacle_grid(obstacles, coarse_columns, 0.5 * margin);
     let place = |scale: f64, columns: usize| {
-        place_all(&charts, scale, margin, columns, options.allow_rotation)
+        let grid = if columns == coarse_columns {
+            &coarse_grid
+        } else {
+            &fine_grid
+        };
+        place_all(&charts, scale, margin, grid, options.allow_rotation)
     };
 
     // The search for the largest scale that fits runs first on a coarse grid, where a round
     // costs about a sixteenth; the fine grid then only refines a narrow bracket above it.
-    let coarse_columns = (columns / 4).max(64);
     // Upper bound: area alone fills the square.
     let area_bound = (1.0 / total_area.max(1e-300)).sqrt();
     let coarse = largest_fitting_scale(0.0, area_bound, 1e-2, |s| place(s, coarse_columns));
@@ -94,12 +111,21 @@ pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> Pack
         // coarse placements are a valid layout in their own right.
         (None, Some(coarse)) => coarse,
         (None, None) => {
-            // Nothing fits at any scale the bisection tried (only when margins alone fill
-            // the square): shrink until it does.
+            // Nothing fits at any scale the bisection tried (when margins alone fill the
+            // square, or kept charts leave no room): shrink until it does, and past 40 halvings
+            // give up on keeping clear of the kept charts.
+            let empty = vec![Column::default(); columns];
             let mut scale = area_bound * 0.5;
+            let mut halvings = 0;
             loop {
                 scale *= 0.5;
-                if let Some(p) = place(scale, columns) {
+                halvings += 1;
+                let placed = if halvings <= 40 {
+                    place(scale, columns)
+                } else {
+                    place_all(&charts, scale, margin, &empty, options.allow_rotation)
+                };
+                if let Some(p) = placed {
                     break (scale, p);
                 }
             }
@@ -112,6 +138,76 @@ pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> Pack
         scale,
         grid_columns: columns,
     }
+}
+
+/// [`pack`] for the charts with `keep[chart]` false; charts kept (those the user pinned) stay
+/// exactly where they are, and the others are packed into the rest of the unit square, around
+/// them. Returns `None` for the report when every chart is kept.
+pub fn pack_keeping(
+    mesh: &TriMesh,
+    layout: &mut UvLayout,
+    options: PackOptions,
+    keep: &[bool],
+) -> Option<PackReport> {
+    if !keep.iter().any(|&k| k) {
+        return Some(pack(mesh, layout, options));
+    }
+    let moving: Vec<usize> = (0..layout.face_chart.len())
+        .filter(|&f| {
+            !keep
+                .get(layout.face_chart[f] as usize)
+                .copied()
+                .unwrap_or(false)
+        })
+        .collect();
+    if moving.is_empty() {
+        return None;
+    }
+    // Charts renumbered in order, as a layout of their own.
+    let mut new_chart = vec![u32::MAX; layout.chart_count];
+    let mut next = 0;
+    let mut face_chart = Vec::with_capacity(moving.len());
+    let mut corner_uvs = Vec::with_capacity(3 * moving.len());
+    let mut triangles = Vec::with_capacity(moving.len());
+    for &f in &moving {
+        let old = layout.face_chart[f] as usize;
+        if new_chart[old] == u32::MAX {
+            new_chart[old] = next;
+            next += 1;
+        }
+        face_chart.push(new_chart[old]);
+        corner_uvs.extend_from_slice(&layout.corner_uvs[3 * f..3 * f + 3]);
+        triangles.push(mesh.triangles[f]);
+    }
+    let sub_mesh = TriMesh::new(mesh.positions.clone(), triangles);
+    let mut sub_layout = UvLayout {
+        corner_uvs,
+        face_chart,
+        chart_count: next as usize,
+    };
+    let obstacles: Vec<[DVec2; 3]> = (0..layout.face_chart.len())
+        .filter(|&f| {
+            keep.get(layout.face_chart[f] as usize)
+                .copied()
+                .unwrap_or(false)
+        })
+        .map(|f| [0, 1, 2].map(|k| layout.corner_uvs[3 * f + k]))
+        .collect();
+    let report = pack_around(&sub_mesh, &mut sub_layout, options, &obstacles);
+    for (k, &f) in moving.iter().enumerate() {
+        layout.corner_uvs[3 * f..3 * f + 3]
+            .copy_from_slice(&sub_layout.corner_uvs[3 * k..3 * k + 3]);
+    }
+    // Utilization counts every chart, kept ones included.
+    let uv_area: f64 = layout
+        .corner_uvs
+        .chunks_exact(3)
+        .map(|t| 0.5 * (t[1] - t[0]).perp_dot(t[2] - t[0]).abs())
+        .sum();
+    Some(PackReport {
+        utilization: uv_area,
+        ..report
+    })
 }
 
 /// Bisection for the largest scale in `(low, high)` at which `place` succeeds, to a relative
@@ -344,6 +440,33 @@ fn clip_to_strip(t: &[DVec2; 3], x0: f64, x1: f64) -> Option<(f64, f64)> {
     lo.is_finite().then_some((lo, hi))
 }
 
+/// The grid's columns with the cells `obstacles` cover (dilated by `pad`) marked occupied.
+fn obstacle_grid(obstacles: &[[DVec2; 3]], columns: usize, pad: f64) -> Vec<Column> {
+    let mut grid = vec![Column::default(); columns];
+    let cell = 1.0 / columns as f64;
+    let rows = columns as i64;
+    for t in obstacles {
+        let lo_x = t[0].x.min(t[1].x).min(t[2].x) - pad;
+        let hi_x = t[0].x.max(t[1].x).max(t[2].x) + pad;
+        if hi_x < 0.0 || lo_x > 1.0 {
+            continue;
+        }
+        let first = (lo_x / cell).floor().clamp(0.0, (columns - 1) as f64) as usize;
+        let last = (hi_x / cell).floor().clamp(0.0, (columns - 1) as f64) as usize;
+        for column in first..=last {
+            let (x0, x1) = (column as f64 * cell - pad, (column + 1) as f64 * cell + pad);
+            if let Some((y0, y1)) = clip_to_strip(t, x0, x1) {
+                let start = (((y0 - pad) / cell).floor() as i64).clamp(0, rows);
+                let end = (((y1 + pad) / cell).ceil() as i64).clamp(0, rows);
+                if start < end {
+                    grid[column].insert(start, end);
+                }
+            }
+        }
+    }
+    grid
+}
+
 /// Gaps in a column shorter than this many cells are counted as occupied: few charts fit them,
 /// and every gap kept costs each later placement a search step.
 const SMALLEST_GAP: i64 = 3;
@@ -403,9 +526,10 @@ fn place_all(
     charts: &[PreparedChart],
     scale: f64,
     margin: f64,
-    columns: usize,
+    obstacles: &[Column],
     allow_rotation: bool,
 ) -> Option<Vec<Placement>> {
+    let columns = obstacles.len();
     let cell = 1.0 / columns as f64;
     let pad = 0.5 * margin;
     let rows = columns as i64;
@@ -415,7 +539,7 @@ fn place_all(
             .total_cmp(&chart_area(&charts[a]))
             .then(a.cmp(&b))
     });
-    let mut grid = vec![Column::default(); columns];
+    let mut grid = obstacles.to_vec();
     let mut placements = vec![
         Placement {
             turned: false,

@@ -120,6 +120,9 @@ pub struct Style {
     pub line_width: f32,
     /// A face to highlight (hovered in the other view).
     pub highlight: Option<u32>,
+    /// An edge to highlight, as (face, corner opposite the edge) for each of its sides
+    /// (`u32::MAX` where there is no second side).
+    pub highlight_edge: Option<[u32; 4]>,
 }
 
 impl Default for Style {
@@ -131,6 +134,7 @@ impl Default for Style {
             pattern_colors: [[235, 235, 235], [60, 60, 70]],
             line_width: 1.5,
             highlight: None,
+            highlight_edge: None,
         }
     }
 }
@@ -259,6 +263,7 @@ struct MeshUniforms {
     checker_b: [f32; 4],
     params: [f32; 4],
     modes: [u32; 4],
+    highlight_edge: [u32; 4],
     light: [f32; 4],
 }
 
@@ -341,7 +346,7 @@ impl Renderer {
                     step_mode: wgpu::VertexStepMode::Vertex,
                     attributes: &wgpu::vertex_attr_array![
                         0 => Float32x3, 1 => Float32x2, 2 => Float32x3,
-                        3 => Float32x4, 4 => Uint32, 5 => Uint32
+                        3 => Float32x4, 4 => Uint32, 5 => Uint32, 6 => Uint32x3
                     ],
                 })],
                 compilation_options: Default::default(),
@@ -440,6 +445,7 @@ impl Renderer {
                 style.highlight.map_or(0.0, |f| f as f32 + 1.0),
             ],
             modes: [style.shading.shader_mode(), style.overlays.bits(), 0, 0],
+            highlight_edge: style.highlight_edge.unwrap_or([u32::MAX; 4]),
             light: [light.x, light.y, light.z, 0.0],
         };
         let mesh_group = self.uniform_group(device, bytemuck::bytes_of(&uniforms));

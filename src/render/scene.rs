@@ -21,6 +21,8 @@ pub struct Vertex {
     /// Two bits per corner `k` for the edge opposite it ([`EDGE_SEAM`], [`EDGE_BOUNDARY`]),
     /// then [`FACE_FLIPPED`] and [`FACE_OVERLAPS`].
     pub flags: u32,
+    /// Per corner `k`, the colour of the seam opposite it in the UV view (RGBA8, linear).
+    pub edge_colors: [u32; 3],
 }
 
 pub const EDGE_SEAM: u32 = 1;
@@ -72,6 +74,7 @@ pub fn build_vertices(
             .normalize_or_zero()
             .as_vec3();
         let mut flags = 0;
+        let mut edge_colors = [0u32; 3];
         for corner in 0..3 {
             // Side i runs from corner i to corner i + 1: it is opposite corner i + 2.
             let side = (corner + 1) % 3;
@@ -86,6 +89,9 @@ pub fn build_vertices(
                 0
             };
             flags |= kind << (2 * corner);
+            if kind == EDGE_SEAM {
+                edge_colors[corner] = seam_color(edge);
+            }
         }
         if marks.flipped.get(f).copied().unwrap_or(false) {
             flags |= FACE_FLIPPED;
@@ -103,10 +109,35 @@ pub fn build_vertices(
                 color: [r, g, b, 1.0],
                 face: f as u32,
                 flags,
+                edge_colors,
             });
         }
     }
     vertices
+}
+
+/// A seam edge's colour in the UV view: bright, and different from its neighbours' (the edge
+/// id scrambled by a multiplicative hash), so that the two sides of each edge can be matched.
+fn seam_color(edge: u32) -> u32 {
+    let scrambled = edge.wrapping_mul(2_654_435_761) >> 8;
+    let [r, g, b] = colormap::chart_color(scrambled).map(|c| (c.powf(0.7) * 255.0).round() as u32);
+    r | (g << 8) | (b << 16) | (255 << 24)
+}
+
+/// The two sides of `edge` as the renderer's edge highlight wants them: (face, corner opposite
+/// the edge) for each face, `u32::MAX` where there is none.
+pub fn edge_sides(topology: &Topology, edge: u32) -> [u32; 4] {
+    let mut sides = [u32::MAX; 4];
+    for (k, &f) in topology.edge_faces(edge).iter().take(2).enumerate() {
+        let side = topology.face_edges[f as usize]
+            .iter()
+            .position(|&e| e == edge)
+            .expect("the face has the edge");
+        // Side i (corner i to i + 1) is opposite corner i + 2.
+        sides[2 * k] = f;
+        sides[2 * k + 1] = ((side + 2) % 3) as u32;
+    }
+    sides
 }
 
 /// The colour range of a heatmap: fixed, or chosen from the values.

@@ -136,3 +136,82 @@ pub fn shortest_path(
         .is_finite()
         .then(|| graph.path_edges(topology, &via, to))
 }
+
+/// The shortest edge path `from → to` by a search that stops when it reaches `to` and only
+/// touches the vertices it settles (a hash-free sparse map of visited vertices), for brush
+/// strokes, where the two ends are a few edges apart on a large mesh. Same path as
+/// [`shortest_path`], ties included.
+pub fn shortest_path_nearby(
+    graph: &EdgeGraph,
+    topology: &Topology,
+    from: u32,
+    to: u32,
+) -> Option<Vec<u32>> {
+    use std::collections::BTreeMap;
+    if from == to {
+        return Some(Vec::new());
+    }
+    // (distance, edge reached through) per visited vertex.
+    let mut visited: BTreeMap<u32, (f64, u32)> = BTreeMap::new();
+    let mut heap = BinaryHeap::new();
+    visited.insert(from, (0.0, u32::MAX));
+    heap.push(Reverse(Entry(0.0, from)));
+    while let Some(Reverse(Entry(d, v))) = heap.pop() {
+        if d > visited[&v].0 {
+            continue;
+        }
+        if v == to {
+            let mut edges = Vec::new();
+            let mut at = to;
+            while let Some(&(_, e)) = visited.get(&at).filter(|x| x.1 != u32::MAX) {
+                edges.push(e);
+                let [a, b] = topology.edges[e as usize];
+                at = if a == at { b } else { a };
+            }
+            edges.reverse();
+            return Some(edges);
+        }
+        for &(w, e) in graph.neighbours(v) {
+            let next = d + graph.lengths[e as usize];
+            if visited.get(&w).is_none_or(|x| next < x.0) {
+                visited.insert(w, (next, e));
+                heap.push(Reverse(Entry(next, w)));
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod nearby_tests {
+    use super::*;
+
+    #[test]
+    fn nearby_search_finds_the_same_path() {
+        // A 6 × 6 grid of squares, split into triangles.
+        let n = 6;
+        let mut positions = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                positions.push(glam::DVec3::new(i as f64, j as f64, 0.0));
+            }
+        }
+        let v = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+        let mut triangles = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                triangles.push([v(i, j), v(i + 1, j), v(i + 1, j + 1)]);
+                triangles.push([v(i, j), v(i + 1, j + 1), v(i, j + 1)]);
+            }
+        }
+        let mesh = TriMesh::new(positions, triangles);
+        let topology = Topology::build(&mesh);
+        let graph = EdgeGraph::new(&mesh, &topology);
+        for (a, b) in [(v(0, 0), v(5, 3)), (v(2, 6), v(6, 0)), (v(3, 3), v(3, 3))] {
+            assert_eq!(
+                shortest_path_nearby(&graph, &topology, a, b),
+                shortest_path(&graph, &topology, a, b)
+            );
+        }
+    }
+}

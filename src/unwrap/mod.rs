@@ -5,6 +5,7 @@
 //! does not depend on thread scheduling.
 
 pub mod pipeline;
+pub mod session;
 
 use std::time::Instant;
 
@@ -118,6 +119,7 @@ pub enum UnwrapError {
 }
 
 /// A chart as its own small mesh, with the map back to the whole mesh.
+#[derive(Debug)]
 pub struct Chart {
     /// The chart's faces in the whole mesh, in increasing order.
     pub faces: Vec<u32>,
@@ -237,6 +239,7 @@ impl Default for Segmentation {
 
 /// The mesh cut into charts: the cut mesh (faces in the original order, vertices split along
 /// seams) and its charts.
+#[derive(Debug)]
 pub struct ChartSet {
     pub cut_mesh: TriMesh,
     /// For each vertex of the cut mesh, the vertex of the original mesh it copies.

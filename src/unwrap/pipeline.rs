@@ -5,10 +5,14 @@
 //! worker's "newest request wins" compare) to an [`Outcome`]. A cancel flag is checked
 //! between stages, so a stale request stops early.
 
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use super::{Method, SeamSource, Segmentation, UnwrapError, UnwrapOptions, unwrap_with_seams};
+use super::{
+    ChartReport, ChartSet, Method, SeamSource, Segmentation, UnwrapError, UnwrapOptions,
+    unwrap_with_seams,
+};
 use crate::distortion::{self, DistortionReport, MeasureOptions, TriangleMap};
 use crate::mesh::{Topology, TriMesh, UvLayout};
 use crate::pack::{self, PackOptions, PackReport};
@@ -65,8 +69,20 @@ pub struct Outcome {
     pub packing: Option<PackReport>,
     /// Notes for the user (cuts added, pins chosen, weights clamped).
     pub notes: Vec<String>,
+    /// The pins each chart was solved with (vertices of the whole mesh), and whether they were
+    /// chosen automatically. Empty for a file's own layout.
+    pub chart_pins: Vec<ChartPins>,
+    /// The cut mesh and its charts (for live pin drags), when the layout was computed here.
+    pub chart_set: Option<Arc<ChartSet>>,
     pub solve_ms: f64,
     pub total_ms: f64,
+}
+
+/// The pins of one chart.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ChartPins {
+    pub pins: Vec<Pin>,
+    pub automatic: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -106,15 +122,33 @@ pub fn compute(
     };
     let (chart_set, mut result) = unwrap_with_seams(mesh, topology, &source, &options)?;
     check()?;
+    let keep = pinned_charts(settings.method, &result.charts);
     let packing = settings
         .pack
-        .map(|options| pack::pack(mesh, &mut result.layout, options));
+        .and_then(|options| pack::pack_keeping(mesh, &mut result.layout, options, &keep));
     check()?;
     let mut outcome = describe(mesh, result.layout);
-    outcome.seam_edges = chart_set.seam_edges;
+    outcome.seam_edges = chart_set.seam_edges.clone();
     outcome.seam_length = chart_set.seam_length;
     outcome.packing = packing;
-    outcome.notes = chart_set.notes;
+    outcome.notes = chart_set.notes.clone();
+    outcome.chart_pins = result
+        .charts
+        .iter()
+        .map(|c| ChartPins {
+            pins: c
+                .diagnostics
+                .pins
+                .iter()
+                .map(|p| Pin {
+                    vertex: chart_set.original_vertex[p.vertex as usize],
+                    uv: p.uv,
+                })
+                .collect(),
+            automatic: c.diagnostics.automatic_pins,
+        })
+        .collect();
+    outcome.chart_set = Some(Arc::new(chart_set));
     for (i, chart) in result.charts.iter().enumerate().take(8) {
         for note in &chart.diagnostics.notes {
             outcome.notes.push(format!("chart {i}: {note}"));
@@ -123,6 +157,19 @@ pub fn compute(
     outcome.solve_ms = result.solve_ms;
     outcome.total_ms = start.elapsed().as_secs_f64() * 1e3;
     Ok(outcome)
+}
+
+/// Which charts the user pinned: those stay where their pins put them when packing. Only LSCM
+/// honours pins.
+pub fn pinned_charts(method: Method, charts: &[ChartReport]) -> Vec<bool> {
+    charts
+        .iter()
+        .map(|c| {
+            method == Method::Lscm
+                && !c.diagnostics.automatic_pins
+                && !c.diagnostics.pins.is_empty()
+        })
+        .collect()
 }
 
 /// The distortion data of an existing layout (a file's own UVs).
@@ -140,6 +187,8 @@ pub fn describe(mesh: &TriMesh, layout: UvLayout) -> Outcome {
         report,
         packing: None,
         notes: Vec::new(),
+        chart_pins: Vec::new(),
+        chart_set: None,
         solve_ms: 0.0,
         total_ms: 0.0,
     }

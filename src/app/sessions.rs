@@ -1,0 +1,175 @@
+//! Sessions in the editor: open and save `.uvlab` files, and the recovery file: the session is
+//! autosaved a few seconds after every change, removed on a clean exit, and offered back on
+//! the next start when it is still there (after a crash or a kill).
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use super::{Document, UvlabApp};
+use crate::unwrap::session::{self, SessionView};
+
+/// How long the edit state must rest before it is autosaved.
+pub const AUTOSAVE_DELAY: Duration = Duration::from_secs(3);
+
+/// The recovery file: `$UVLAB_RECOVERY` if set, else `$XDG_STATE_HOME/uvlab/recovery.uvlab`,
+/// else `~/.local/state/uvlab/recovery.uvlab`.
+pub fn default_recovery_path() -> Option<PathBuf> {
+    if let Some(path) = std::env::var_os("UVLAB_RECOVERY") {
+        return Some(PathBuf::from(path));
+    }
+    let state = std::env::var_os("XDG_STATE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/state")))?;
+    Some(state.join("uvlab").join("recovery.uvlab"))
+}
+
+/// Autosave bookkeeping.
+#[derive(Default)]
+pub struct Autosave {
+    pub path: Option<PathBuf>,
+    /// The settings last written (or loaded), and when the current ones started to differ.
+    written: Option<crate::unwrap::pipeline::Settings>,
+    changed_at: Option<Instant>,
+    /// A recovery file found at start, waiting for the user's answer.
+    pub offered: Option<PathBuf>,
+}
+
+impl UvlabApp {
+    /// Keeps a recovery file at `path`; a file already there is offered for restoring.
+    pub fn with_recovery(mut self, path: Option<PathBuf>) -> Self {
+        self.autosave.offered = path.as_ref().filter(|p| p.exists()).cloned();
+        self.autosave.path = path;
+        self.autosave.written = Some(self.settings.clone());
+        self
+    }
+
+    fn view_state(&self) -> SessionView {
+        SessionView {
+            target: self.camera.target.to_array(),
+            distance: self.camera.distance,
+            yaw: self.camera.yaw,
+            pitch: self.camera.pitch,
+            uv_center: self.uv_camera.center.to_array(),
+            uv_half_height: self.uv_camera.half_height,
+        }
+    }
+
+    pub fn session_file(&self, session_path: &Path) -> session::SessionFile {
+        session::describe(
+            session_path,
+            self.document.path.as_deref(),
+            &self.settings,
+            &self.document.topology,
+            Some(self.view_state()),
+        )
+    }
+
+    pub fn save_session(&mut self, path: &Path) {
+        match session::save(path, &self.session_file(path)) {
+            Ok(()) => {
+                self.saved_settings = Some(self.settings.clone());
+                self.status = format!("Saved session {}", path.display());
+            }
+            Err(error) => self.error = Some(format!("{error}\n\nNothing was overwritten.")),
+        }
+    }
+
+    /// Opens a session: its mesh, seams, pins, method, options and view. On failure the open
+    /// document stays.
+    pub fn open_session(&mut self, path: &Path) {
+        let loaded = match session::load(path) {
+            Ok(loaded) => loaded,
+            Err(error) => {
+                self.error = Some(format!("{error}\n\nThe open document is unchanged."));
+                return;
+            }
+        };
+        let name = loaded
+            .mesh_path
+            .as_ref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|| super::DEFAULT_MESH_NAME.to_string());
+        self.replace_document(Document::new(
+            name,
+            loaded.mesh_path.clone(),
+            loaded.surface,
+        ));
+        self.settings = loaded.settings;
+        self.saved_settings = Some(self.settings.clone());
+        if let Some(view) = loaded.view.filter(|v| v.distance > 0.0) {
+            self.camera.target = glam::Vec3::from_array(view.target);
+            self.camera.distance = view.distance;
+            self.camera.yaw = view.yaw;
+            self.camera.pitch = view.pitch;
+            if view.uv_half_height > 0.0 {
+                self.uv_camera.center = glam::Vec2::from_array(view.uv_center);
+                self.uv_camera.half_height = view.uv_half_height;
+                self.uv_auto_frame = false;
+            }
+        }
+        self.status = format!("Opened session {}", path.display());
+        if let Some(warning) = loaded.mesh_changed {
+            self.error = Some(warning);
+        }
+        self.request_solve_if_changed();
+    }
+
+    /// Writes the recovery file once the edit state has rested for [`AUTOSAVE_DELAY`].
+    pub(super) fn autosave(&mut self, ctx: &egui::Context) {
+        let Some(path) = self.autosave.path.clone() else {
+            return;
+        };
+        if self.autosave.offered.is_some() || self.autosave.written.as_ref() == Some(&self.settings)
+        {
+            self.autosave.changed_at = None;
+            return;
+        }
+        let since = *self.autosave.changed_at.get_or_insert_with(Instant::now);
+        if since.elapsed() < AUTOSAVE_DELAY {
+            ctx.request_repaint_after(AUTOSAVE_DELAY - since.elapsed());
+            return;
+        }
+        if let Some(dir) = path.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
+        let file = self.session_file(&path);
+        match session::save(&path, &file) {
+            Ok(()) => self.autosave.written = Some(self.settings.clone()),
+            Err(error) => self.status = format!("Autosave failed: {error}"),
+        }
+        self.autosave.changed_at = None;
+    }
+
+    /// Writes the recovery file now (tests, and nothing else: the app waits for a pause).
+    pub fn autosave_now(&mut self) {
+        if let Some(path) = self.autosave.path.clone() {
+            let _ = session::save(&path, &self.session_file(&path));
+            self.autosave.written = Some(self.settings.clone());
+        }
+    }
+
+    pub fn recovery_offered(&self) -> Option<&Path> {
+        self.autosave.offered.as_deref()
+    }
+
+    /// The user's answer to the recovery question.
+    pub fn answer_recovery(&mut self, restore: bool) {
+        let Some(path) = self.autosave.offered.take() else {
+            return;
+        };
+        if restore {
+            self.open_session(&path);
+            // Restored work is unsaved work.
+            self.saved_settings = None;
+            self.status = "Restored the work of the last session.".into();
+        }
+        self.autosave.written = None;
+    }
+
+    /// A clean exit: nothing to recover.
+    pub fn remove_recovery(&mut self) {
+        if let Some(path) = &self.autosave.path {
+            let _ = std::fs::remove_file(path);
+        }
+    }
+}

@@ -1,0 +1,366 @@
+//! The editing tools: the seam brush and the pin tool, with what they need: picking (BVHs over
+//! the surface and the UV layout), brush strokes along shortest edge paths, and live LSCM while
+//! a pin is dragged (one factorization per drag, a back-substitution per frame).
+
+use glam::DVec2;
+
+use super::UvlabApp;
+use crate::mesh::bvh::{Hit, TriangleBvh};
+use crate::mesh::{Topology, TriMesh};
+use crate::param::Pin;
+use crate::param::lscm::{LscmOrdering, LscmSolver};
+use crate::seams::paths::{EdgeGraph, shortest_path_nearby};
+use crate::unwrap::Method;
+use crate::unwrap::pipeline::Seams;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Tool {
+    /// Orbit, pan and zoom with the primary button.
+    #[default]
+    Navigate,
+    /// Click an edge to toggle it as a seam; drag to paint seams along the surface (with Ctrl,
+    /// to erase).
+    Seams,
+    /// Click a vertex to pin or unpin it; drag a pin in the UV panel to move it.
+    Pins,
+}
+
+impl Tool {
+    pub fn label(self) -> &'static str {
+        match self {
+            Tool::Navigate => "Navigate",
+            Tool::Seams => "Seam brush",
+            Tool::Pins => "Pins",
+        }
+    }
+}
+
+/// Acceleration structures for one document (the surface) and one layout (the UVs).
+pub struct Picking {
+    pub surface: TriangleBvh,
+    pub uv: TriangleBvh,
+    /// The scene generation the UV tree was built for.
+    pub uv_generation: u64,
+    pub graph: EdgeGraph,
+}
+
+impl Picking {
+    pub fn new(mesh: &TriMesh, topology: &Topology) -> Self {
+        Self {
+            surface: TriangleBvh::from_mesh(mesh),
+            uv: TriangleBvh::default(),
+            uv_generation: u64::MAX,
+            graph: EdgeGraph::new(mesh, topology),
+        }
+    }
+}
+
+/// What is under the pointer.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Hover {
+    pub face: Option<u32>,
+    /// The face's corner nearest the pointer.
+    pub vertex: Option<u32>,
+    /// The face's edge nearest the pointer.
+    pub edge: Option<u32>,
+}
+
+impl Hover {
+    pub fn from_hit(mesh: &TriMesh, topology: &Topology, hit: Option<Hit>) -> Self {
+        let Some(hit) = hit else {
+            return Self::default();
+        };
+        let b = hit.barycentric;
+        let nearest = (0..3).max_by(|&i, &j| b[i].total_cmp(&b[j])).unwrap();
+        let farthest = (0..3).min_by(|&i, &j| b[i].total_cmp(&b[j])).unwrap();
+        let face = hit.face as usize;
+        // The edge nearest the point is the one opposite the smallest weight: side k + 1.
+        let edge = topology.face_edges[face][(farthest + 1) % 3];
+        Self {
+            face: Some(hit.face),
+            vertex: Some(mesh.triangles[face][nearest]),
+            edge: (edge != crate::mesh::NO_EDGE).then_some(edge),
+        }
+    }
+}
+
+/// A brush stroke in progress.
+pub struct Stroke {
+    pub last_vertex: Option<u32>,
+    pub erase: bool,
+}
+
+/// A pin being dragged: the chart's factorized system and the pins' positions.
+pub struct PinDrag {
+    chart: usize,
+    solver: LscmSolver,
+    /// Pinned vertices of the whole mesh, in the solver's order, and their UVs.
+    vertices: Vec<u32>,
+    uvs: Vec<DVec2>,
+    dragged: usize,
+}
+
+impl UvlabApp {
+    /// The user's seam list, made editable: starting from the seams on screen when they came
+    /// from another source (automatic cuts, segmentation, sharp edges).
+    fn editable_seams(&mut self) -> &mut Vec<u32> {
+        if !matches!(self.settings.seams, Seams::Edges(_)) {
+            let current = self
+                .outcome
+                .as_ref()
+                .map(|o| o.seam_edges.clone())
+                .unwrap_or_default();
+            self.settings.seams = Seams::Edges(current);
+        }
+        match &mut self.settings.seams {
+            Seams::Edges(edges) => edges,
+            _ => unreachable!("set just above"),
+        }
+    }
+
+    pub fn toggle_seam(&mut self, edge: u32) {
+        let edges = self.editable_seams();
+        match edges.binary_search(&edge) {
+            Ok(i) => {
+                edges.remove(i);
+            }
+            Err(i) => edges.insert(i, edge),
+        }
+    }
+
+    /// Adds (or with `erase`, removes) the seams along the shortest edge path between two
+    /// vertices.
+    pub fn paint_seams(&mut self, from: u32, to: u32, erase: bool) {
+        let Some(picking) = &self.picking else { return };
+        let Some(path) = shortest_path_nearby(&picking.graph, &self.document.topology, from, to)
+        else {
+            return;
+        };
+        let edges = self.editable_seams();
+        for e in path {
+            match (edges.binary_search(&e), erase) {
+                (Err(i), false) => edges.insert(i, e),
+                (Ok(i), true) => {
+                    edges.remove(i);
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// The face a pin on `vertex` belongs to: the smallest face around it, whose side of a
+    /// seam keeps the vertex's own number when the mesh is cut.
+    fn pin_face(&self, vertex: u32) -> Option<u32> {
+        self.document
+            .topology
+            .vertex_faces(vertex)
+            .iter()
+            .copied()
+            .min()
+    }
+
+    /// The UV of `vertex` on its pin face's side, in the layout on screen.
+    pub fn current_uv(&self, vertex: u32) -> Option<DVec2> {
+        let face = self.pin_face(vertex)? as usize;
+        let layout = &self.outcome.as_ref()?.layout;
+        let corner = self.document.mesh.triangles[face]
+            .iter()
+            .position(|&v| v == vertex)?;
+        Some(layout.corner_uvs[3 * face + corner])
+    }
+
+    fn chart_of_vertex(&self, vertex: u32) -> Option<usize> {
+        let face = self.pin_face(vertex)?;
+        Some(self.outcome.as_ref()?.layout.face_chart[face as usize] as usize)
+    }
+
+    /// Pins or unpins `vertex`. A chart that gets its first user pin also keeps its automatic
+    /// partner pin where it is now, so nothing moves until a pin is dragged.
+    pub fn toggle_pin(&mut self, vertex: u32) {
+        if let Some(i) = self.settings.pins.iter().position(|p| p.vertex == vertex) {
+            self.settings.pins.remove(i);
+            return;
+        }
+        let (Some(uv), Some(chart)) = (self.current_uv(vertex), self.chart_of_vertex(vertex))
+        else {
+            return;
+        };
+        let partners: Vec<Pin> = self.partner_pins(chart, vertex);
+        self.settings.pins.push(Pin { vertex, uv });
+        self.settings.pins.extend(partners);
+        self.settings.pins.sort_by_key(|p| p.vertex);
+        if self.settings.method != Method::Lscm {
+            self.status = "Pins take effect with LSCM.".into();
+        }
+    }
+
+    /// When `chart` has fewer than two user pins, its automatic pins other than `except`, at
+    /// their current UVs.
+    fn partner_pins(&self, chart: usize, except: u32) -> Vec<Pin> {
+        let user = self
+            .settings
+            .pins
+            .iter()
+            .filter(|p| self.chart_of_vertex(p.vertex) == Some(chart))
+            .count();
+        if user >= 1 {
+            return Vec::new();
+        }
+        let Some(chart_pins) = self.outcome.as_ref().and_then(|o| o.chart_pins.get(chart)) else {
+            return Vec::new();
+        };
+        chart_pins
+            .pins
+            .iter()
+            .filter(|p| p.vertex != except)
+            .filter_map(|p| {
+                self.current_uv(p.vertex).map(|uv| Pin {
+                    vertex: p.vertex,
+                    uv,
+                })
+            })
+            .take(1)
+            .collect()
+    }
+
+    /// Pins to draw: (vertex, UV, chosen automatically).
+    pub fn pin_markers(&self) -> Vec<(u32, DVec2, bool)> {
+        let mut markers: Vec<(u32, DVec2, bool)> = self
+            .settings
+            .pins
+            .iter()
+            .map(|p| (p.vertex, p.uv, false))
+            .collect();
+        if let Some(drag) = &self.pin_drag {
+            for (v, uv) in drag.vertices.iter().zip(&drag.uvs) {
+                if let Some(m) = markers.iter_mut().find(|m| m.0 == *v) {
+                    m.1 = *uv;
+                }
+            }
+        }
+        if let Some(outcome) = &self.outcome {
+            for chart in outcome.chart_pins.iter().filter(|c| c.automatic) {
+                for pin in &chart.pins {
+                    if let Some(uv) = self.current_uv(pin.vertex) {
+                        markers.push((pin.vertex, uv, true));
+                    }
+                }
+            }
+        }
+        markers
+    }
+
+    /// Starts dragging the user pin on `vertex`: factorizes its chart's LSCM system once.
+    pub fn start_pin_drag(&mut self, vertex: u32) -> bool {
+        if self.settings.method != Method::Lscm
+            || !self.settings.pins.iter().any(|p| p.vertex == vertex)
+        {
+            return false;
+        }
+        let Some(chart_index) = self.chart_of_vertex(vertex) else {
+            return false;
+        };
+        let Some(chart_set) = self.outcome.as_ref().and_then(|o| o.chart_set.clone()) else {
+            return false;
+        };
+        let chart = &chart_set.charts[chart_index];
+        let mut pins: Vec<Pin> = self
+            .settings
+            .pins
+            .iter()
+            .filter(|p| self.chart_of_vertex(p.vertex) == Some(chart_index))
+            .copied()
+            .collect();
+        if pins.len() < 2 {
+            // A single pin drags the chart along with it: its partner stays fixed.
+            let partners = self.partner_pins_for_drag(chart_index, vertex);
+            pins.extend(partners.iter().copied());
+            self.settings.pins.extend(partners);
+            self.settings.pins.sort_by_key(|p| p.vertex);
+        }
+        let local: Option<Vec<u32>> = pins.iter().map(|p| chart.local_vertex(p.vertex)).collect();
+        let Some(local) = local.filter(|l| l.len() >= 2) else {
+            return false;
+        };
+        let Ok(solver) = LscmSolver::new(
+            &chart.mesh,
+            &chart.topology,
+            &local,
+            LscmOrdering::default(),
+        ) else {
+            return false;
+        };
+        let dragged = pins.iter().position(|p| p.vertex == vertex).unwrap();
+        self.pin_drag = Some(PinDrag {
+            chart: chart_index,
+            solver,
+            vertices: pins.iter().map(|p| p.vertex).collect(),
+            uvs: pins.iter().map(|p| p.uv).collect(),
+            dragged,
+        });
+        true
+    }
+
+    /// The automatic pins of a chart other than `except`, at their current UVs (whatever the
+    /// user pins say).
+    fn partner_pins_for_drag(&self, chart: usize, except: u32) -> Vec<Pin> {
+        let Some(chart_pins) = self.outcome.as_ref().and_then(|o| o.chart_pins.get(chart)) else {
+            return Vec::new();
+        };
+        chart_pins
+            .pins
+            .iter()
+            .filter(|p| {
+                p.vertex != except && !self.settings.pins.iter().any(|q| q.vertex == p.vertex)
+            })
+            .filter_map(|p| {
+                self.current_uv(p.vertex).map(|uv| Pin {
+                    vertex: p.vertex,
+                    uv,
+                })
+            })
+            .take(1)
+            .collect()
+    }
+
+    /// Moves the dragged pin to `uv` and re-solves its chart by back-substitution.
+    pub fn drag_pin_to(&mut self, uv: DVec2) {
+        let Some(drag) = &mut self.pin_drag else {
+            return;
+        };
+        drag.uvs[drag.dragged] = uv;
+        let local_uvs = drag.solver.solve(&drag.uvs);
+        let Some(outcome) = &mut self.outcome else {
+            return;
+        };
+        let Some(chart_set) = outcome.chart_set.clone() else {
+            return;
+        };
+        let chart = &chart_set.charts[drag.chart];
+        for (k, &f) in chart.faces.iter().enumerate() {
+            let triangle = chart.mesh.triangles[k];
+            for corner in 0..3 {
+                outcome.layout.corner_uvs[3 * f as usize + corner] =
+                    local_uvs[triangle[corner] as usize];
+            }
+        }
+        self.scene_stale = true;
+    }
+
+    /// Ends the drag: the pins' new places become the edit state (one undo step), and the
+    /// worker solves the whole layout again, which reproduces what the drag showed.
+    pub fn end_pin_drag(&mut self) {
+        let Some(drag) = self.pin_drag.take() else {
+            return;
+        };
+        for (v, uv) in drag.vertices.iter().zip(&drag.uvs) {
+            if let Some(pin) = self.settings.pins.iter_mut().find(|p| p.vertex == *v) {
+                pin.uv = *uv;
+            }
+        }
+    }
+
+    pub fn is_dragging_pin(&self) -> bool {
+        self.pin_drag.is_some()
+    }
+}

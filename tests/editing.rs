@@ -1,0 +1,274 @@
+//! Editing in the window, driven with pointer events: the seam brush, pins dragged with live
+//! LSCM, undo and redo, sessions and recovery.
+
+mod common;
+mod support;
+
+use egui_kittest::kittest::Queryable as _;
+use support::{drag, harness, harness_with, settle, snapshot};
+use uvlab::app::Command;
+use uvlab::app::tools::Tool;
+use uvlab::mesh::Topology;
+use uvlab::unwrap::pipeline::Seams;
+
+/// The vertices touched by `edges`, and whether the edges form one connected piece.
+fn connected(topology: &Topology, edges: &[u32]) -> (Vec<u32>, bool) {
+    let mut vertices: Vec<u32> = edges
+        .iter()
+        .flat_map(|&e| topology.edges[e as usize])
+        .collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    let index = |v: u32| vertices.binary_search(&v).unwrap() as u32;
+    let mut parent: Vec<u32> = (0..vertices.len() as u32).collect();
+    fn find(parent: &mut [u32], mut v: u32) -> u32 {
+        while parent[v as usize] != v {
+            parent[v as usize] = parent[parent[v as usize] as usize];
+            v = parent[v as usize];
+        }
+        v
+    }
+    for &e in edges {
+        let [a, b] = topology.edges[e as usize];
+        let (ra, rb) = (find(&mut parent, index(a)), find(&mut parent, index(b)));
+        parent[ra as usize] = rb;
+    }
+    let roots = (0..vertices.len() as u32)
+        .filter(|&v| find(&mut parent, v) == v)
+        .count();
+    (vertices, roots == 1)
+}
+
+#[test]
+fn a_seam_stroke_follows_the_surface_and_undoes() {
+    let mut harness = harness();
+    harness.key_press(egui::Key::S);
+    harness.run_steps(1);
+    assert_eq!(harness.state().tool, Tool::Seams);
+    let before = harness.state().outcome.as_ref().unwrap().seam_edges.clone();
+    let (view, _) = harness.state().view_rects.unwrap();
+    // Across the front of the mug, left to right, a little downwards.
+    let points: Vec<egui::Pos2> = (0..=12)
+        .map(|k| {
+            let t = k as f32 / 12.0;
+            view.lerp_inside(egui::vec2(0.3 + 0.35 * t, 0.55 + 0.05 * t))
+        })
+        .collect();
+    harness.hover_at(points[0]);
+    harness.run_steps(1);
+    let first = harness
+        .state()
+        .hovered()
+        .vertex
+        .expect("the stroke starts on the mug");
+    harness.hover_at(*points.last().unwrap());
+    harness.run_steps(1);
+    let last = harness
+        .state()
+        .hovered()
+        .vertex
+        .expect("the stroke ends on the mug");
+    drag(&mut harness, &points);
+    let Seams::Edges(edges) = harness.state().settings.seams.clone() else {
+        panic!("painting makes the seams editable");
+    };
+    let painted: Vec<u32> = edges
+        .iter()
+        .copied()
+        .filter(|e| before.binary_search(e).is_err())
+        .collect();
+    let topology = harness.state().document.topology.clone();
+    let (vertices, one_piece) = connected(&topology, &painted);
+    assert!(
+        painted.len() >= 8,
+        "a stroke across the mug paints many edges: {}",
+        painted.len()
+    );
+    assert!(one_piece, "the stroke is one connected path along edges");
+    assert!(
+        vertices.contains(&first) && vertices.contains(&last),
+        "it joins the ends"
+    );
+    settle(&mut harness);
+    assert!(harness.state().outcome.as_ref().unwrap().seam_edges.len() > before.len());
+    snapshot(&mut harness, "seam_stroke");
+
+    // The stroke is one undo step.
+    harness.run_steps(6);
+    harness.state_mut().send(Command::Undo);
+    harness.run_steps(1);
+    assert_eq!(harness.state().settings.seams, Seams::Auto);
+    harness.state_mut().send(Command::Redo);
+    harness.run_steps(1);
+    assert_eq!(harness.state().settings.seams, Seams::Edges(edges));
+}
+
+#[test]
+fn dragging_a_pin_moves_its_chart_live() {
+    let mut harness = harness();
+    harness.state_mut().send(Command::SetTool(Tool::Pins));
+    harness.run_steps(1);
+    let (_, uv_rect) = harness.state().view_rects.unwrap();
+    // Pin a vertex in the middle of the body's chart: its automatic partner is pinned with it.
+    let spot = uv_rect.lerp_inside(egui::vec2(0.55, 0.55));
+    harness.hover_at(spot);
+    harness.run_steps(1);
+    let vertex = harness.state().hovered().vertex.unwrap();
+    harness.get_by_label("Pins").hover();
+    harness.hover_at(spot);
+    harness.run_steps(1);
+    harness.drag_at(spot);
+    harness.run_steps(1);
+    harness.drop_at(spot);
+    harness.run_steps(1);
+    settle(&mut harness);
+    let pins = harness.state().settings.pins.clone();
+    assert_eq!(pins.len(), 2, "the pin and its partner: {pins:?}");
+    let partner = *pins.iter().find(|p| p.vertex != vertex).unwrap();
+    let pinned_uv = pins.iter().find(|p| p.vertex == vertex).unwrap().uv;
+    // Nothing moved yet: LSCM through two pins where they were reproduces the chart.
+    let app = harness.state();
+    assert!((app.current_uv(vertex).unwrap() - pinned_uv).length() < 1e-9);
+    let before = app.outcome.as_ref().unwrap().layout.clone();
+
+    // Drag the pin to the right and down.
+    let start = app.uv_to_screen(pinned_uv).unwrap();
+    let end = start + egui::vec2(60.0, 40.0);
+    let points: Vec<egui::Pos2> = (0..=8)
+        .map(|k| start + (end - start) * (k as f32 / 8.0))
+        .collect();
+    harness.hover_at(start);
+    harness.run_steps(1);
+    harness.drag_at(start);
+    harness.run_steps(1);
+    for &p in &points[1..] {
+        harness.hover_at(p);
+        harness.run_steps(1);
+        assert!(
+            harness.state().is_dragging_pin(),
+            "the pin follows the pointer"
+        );
+    }
+    // The UV under the pointer when it lets go.
+    let expected = harness.state().screen_to_uv(end).unwrap();
+    harness.drop_at(end);
+    harness.run_steps(1);
+    assert!(!harness.state().is_dragging_pin());
+    settle(&mut harness);
+    let app = harness.state();
+    let moved = app
+        .settings
+        .pins
+        .iter()
+        .find(|p| p.vertex == vertex)
+        .unwrap()
+        .uv;
+    assert!(
+        (moved - expected).length() < 1e-6,
+        "the pin ends where the drag ended: {moved} vs {expected}"
+    );
+    // After the whole layout is solved again, the pins are honoured exactly.
+    assert!((app.current_uv(vertex).unwrap() - moved).length() < 1e-9);
+    let stayed = app
+        .settings
+        .pins
+        .iter()
+        .find(|p| p.vertex == partner.vertex)
+        .unwrap()
+        .uv;
+    assert_eq!(stayed, partner.uv, "the other pin stayed");
+    assert!((app.current_uv(partner.vertex).unwrap() - partner.uv).length() < 1e-9);
+    let after = &app.outcome.as_ref().unwrap().layout;
+    let chart = before.face_chart[app.document.topology.vertex_faces(vertex)[0] as usize];
+    let changed = (0..before.face_chart.len())
+        .filter(|&f| before.face_chart[f] == chart)
+        .any(|f| (before.corner_uvs[3 * f] - after.corner_uvs[3 * f]).length() > 1e-6);
+    assert!(changed, "the chart moved with its pin");
+    snapshot(&mut harness, "pin_dragged");
+}
+
+#[test]
+fn a_session_round_trips_and_the_cli_reproduces_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let session = dir.path().join("mug.uvlab");
+    let mut harness = harness();
+    // A seam by hand and two pins, as a user would leave them.
+    let topology = harness.state().document.topology.clone();
+    let app = harness.state_mut();
+    app.toggle_seam(
+        topology
+            .find_edge(0, 1)
+            .or_else(|| topology.face_edges[0].first().copied())
+            .unwrap(),
+    );
+    settle(&mut harness);
+    let app = harness.state_mut();
+    let some_vertex = app.document.mesh.triangles[100][0];
+    app.toggle_pin(some_vertex);
+    settle(&mut harness);
+    let app = harness.state_mut();
+    app.save_session(&session);
+    let settings = app.settings.clone();
+    let uvs = app.outcome.as_ref().unwrap().layout.corner_uvs.clone();
+    assert!(app.error.is_none(), "{:?}", app.error);
+    assert_eq!(settings.pins.len(), 2);
+
+    let mut reopened = support::harness();
+    reopened.state_mut().open(&session);
+    settle(&mut reopened);
+    let app = reopened.state();
+    assert_eq!(app.settings.seams, settings.seams);
+    assert_eq!(app.settings.pins, settings.pins);
+    assert_eq!(
+        app.outcome.as_ref().unwrap().layout.corner_uvs,
+        uvs,
+        "same UVs, bit for bit"
+    );
+
+    // The command line applies the same session to the same UVs.
+    let out = dir.path().join("out.obj");
+    let result = common::uvlab(&[
+        "unwrap",
+        "--session",
+        session.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(result.status.success(), "{}", common::stderr(&result));
+    let written = uvlab::io::load(&out).unwrap();
+    let cli_uvs = written.corner_uvs.unwrap();
+    let worst = cli_uvs
+        .iter()
+        .zip(&uvs)
+        .map(|(a, b)| (*a - *b).length())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "CLI and editor UVs differ by {worst}");
+}
+
+#[test]
+fn a_recovery_file_left_behind_is_offered() {
+    let dir = tempfile::tempdir().unwrap();
+    let recovery = dir.path().join("recovery.uvlab");
+    {
+        let mut harness = harness_with(Some(recovery.clone()));
+        assert!(harness.state().recovery_offered().is_none());
+        harness
+            .state_mut()
+            .send(Command::SetMethod(uvlab::unwrap::Method::Harmonic));
+        harness.run_steps(1);
+        harness.state_mut().autosave_now();
+        // Dropped without a clean exit: as after a crash.
+    }
+    assert!(recovery.exists());
+    let mut harness = harness_with(Some(recovery.clone()));
+    assert_eq!(harness.state().recovery_offered(), Some(recovery.as_path()));
+    harness.get_by_label("Restore unsaved work?");
+    harness.get_by_label("Restore").click();
+    harness.run_steps(1);
+    settle(&mut harness);
+    assert_eq!(
+        harness.state().settings.method,
+        uvlab::unwrap::Method::Harmonic
+    );
+    assert!(harness.state().recovery_offered().is_none());
+}

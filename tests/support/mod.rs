@@ -1,0 +1,64 @@
+//! The editor test helper (after rerun's `re_ui::testing`): window size, renderer, snapshot
+//! thresholds and settling, in one place for every GUI test.
+#![allow(dead_code)]
+
+use egui_kittest::{Harness, SnapshotOptions};
+use uvlab::app::{Document, UvlabApp};
+
+/// A few pixels may differ between CPUs (the software rasterizer's vector width), far fewer
+/// than any real change moves.
+pub const MAX_FAILED_PIXELS: usize = 400;
+
+pub const WINDOW: [f32; 2] = [1280.0, 760.0];
+
+/// The app on the built-in mug, with no recovery file, settled.
+pub fn harness() -> Harness<'static, UvlabApp> {
+    harness_with(None)
+}
+
+/// The app keeping its recovery file at `recovery` (and offering one found there).
+pub fn harness_with(recovery: Option<std::path::PathBuf>) -> Harness<'static, UvlabApp> {
+    let mut harness = Harness::builder()
+        .with_size(WINDOW)
+        .with_pixels_per_point(1.0)
+        .with_render_cursor(false)
+        .wgpu()
+        .build_eframe(move |cc| {
+            let mut app =
+                UvlabApp::new(&cc.egui_ctx, Document::default_mesh()).with_recovery(recovery);
+            // Timings differ from run to run: they stay out of snapshots.
+            app.show_timings = false;
+            app
+        });
+    settle(&mut harness);
+    harness
+}
+
+/// Lets the solver finish and the window catch up with its result.
+pub fn settle(harness: &mut Harness<'static, UvlabApp>) {
+    harness.run_steps(2);
+    harness.state_mut().wait_for_solve();
+    harness.run_steps(3);
+    assert!(!harness.state().is_solving());
+}
+
+pub fn snapshot(harness: &mut Harness<'static, UvlabApp>, name: &str) {
+    let options = SnapshotOptions::new()
+        .threshold(0.6)
+        .max_failed_pixels(MAX_FAILED_PIXELS);
+    harness.snapshot_options(name, &options);
+}
+
+/// A primary-button drag through `points` (in points), a frame per step, as a hand would.
+pub fn drag(harness: &mut Harness<'static, UvlabApp>, points: &[egui::Pos2]) {
+    harness.hover_at(points[0]);
+    harness.run_steps(1);
+    harness.drag_at(points[0]);
+    harness.run_steps(1);
+    for &p in &points[1..] {
+        harness.hover_at(p);
+        harness.run_steps(1);
+    }
+    harness.drop_at(*points.last().unwrap());
+    harness.run_steps(1);
+}
