@@ -101,5 +101,79 @@ fn frame(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, method_change, frame);
+/// Picking on 86k faces: the BVH build (once per mesh or layout) and one ray (per pointer move).
+fn picking(c: &mut Criterion) {
+    use uvlab::mesh::bvh::TriangleBvh;
+    let mesh = common::shared_mesh("armadillo.obj");
+    let mut group = c.benchmark_group("picking, armadillo 86k faces");
+    group.bench_function("BVH build", |b| b.iter(|| TriangleBvh::from_mesh(&mesh)));
+    let bvh = TriangleBvh::from_mesh(&mesh);
+    let (min, max) = mesh.bounding_box().unwrap();
+    let camera = OrbitCamera::framing(min.as_vec3(), max.as_vec3());
+    // Rays through a 16 × 16 grid of pixels of a 1280 × 800 view, cycled.
+    let rays: Vec<_> = (0..256)
+        .map(|k| {
+            let (x, y) = ((k % 16) as f32 * 80.0 + 40.0, (k / 16) as f32 * 50.0 + 25.0);
+            let (o, d) = camera.ray(x, y, 1280.0, 800.0);
+            (o.as_dvec3(), d.as_dvec3())
+        })
+        .collect();
+    let mut next = 0;
+    group.bench_function("one ray", |b| {
+        b.iter(|| {
+            next = (next + 1) % rays.len();
+            bvh.ray_hit(rays[next].0, rays[next].1)
+        })
+    });
+    group.finish();
+}
+
+/// One frame of a pin drag on the armadillo cut open (one 86k-face chart): the
+/// back-substitution, and the vertex buffer rebuilt for the new UVs.
+fn pin_drag_frame(c: &mut Criterion) {
+    use glam::DVec2;
+    use uvlab::param::lscm::{LscmOrdering, LscmSolver};
+    let (mesh, topology) = common::armadillo_cut();
+    let boundary = &topology.boundary_loops[0];
+    let pins = [boundary[0], boundary[boundary.len() / 2]];
+    let solver = LscmSolver::new(&mesh, &topology, &pins, LscmOrdering::default()).unwrap();
+    let mut group = c.benchmark_group("pin drag, armadillo cut 86k faces");
+    group.sample_size(20);
+    let mut step = 0.0;
+    group.bench_function("back-substitution", |b| {
+        b.iter(|| {
+            step += 1e-3;
+            solver.solve(&[DVec2::ZERO, DVec2::new(1.0 + step, 0.2)])
+        })
+    });
+    let uvs = solver.solve(&[DVec2::ZERO, DVec2::new(1.0, 0.2)]);
+    let layout = uvlab::mesh::UvLayout {
+        corner_uvs: mesh
+            .triangles
+            .iter()
+            .flatten()
+            .map(|&v| uvs[v as usize])
+            .collect(),
+        face_chart: vec![0; mesh.face_count()],
+        chart_count: 1,
+    };
+    let colors = vec![[0.5f32; 3]; mesh.face_count()];
+    let marks = FaceMarks::default();
+    group.bench_function("back-substitution + UV write + vertex buffer", |b| {
+        b.iter(|| {
+            step += 1e-3;
+            let uvs = solver.solve(&[DVec2::ZERO, DVec2::new(1.0 + step, 0.2)]);
+            let mut layout = layout.clone();
+            for (f, t) in mesh.triangles.iter().enumerate() {
+                for k in 0..3 {
+                    layout.corner_uvs[3 * f + k] = uvs[t[k] as usize];
+                }
+            }
+            scene::build_vertices(&mesh, &topology, &layout, &colors, &marks)
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, method_change, frame, picking, pin_drag_frame);
 criterion_main!(benches);

@@ -25,7 +25,10 @@ fn starts_under_x_and_shows_the_mug() {
         eprintln!("no DISPLAY: skipping the window test (run it under xvfb-run)");
         return;
     }
+    // A recovery file of its own, so that nothing left by another run is offered.
+    let state = tempfile::tempdir().unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_uvlab"))
+        .env("UVLAB_RECOVERY", state.path().join("recovery.uvlab"))
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -40,21 +43,42 @@ fn starts_under_x_and_shows_the_mug() {
             .and_then(|ids| ids.lines().next().map(str::to_owned));
     }
     let window = window.expect("a window titled uvlab appears within a minute");
-    std::thread::sleep(Duration::from_secs(4));
+    // The first solve and frame may take a while on a loaded machine: look again until the
+    // checkerboard shows, for up to a minute.
     let shot = tempfile::Builder::new().suffix(".png").tempfile().unwrap();
-    let captured = tool(
-        "import",
-        &["-window", &window, shot.path().to_str().unwrap()],
-    );
-    assert!(child.try_wait().unwrap().is_none(), "the app keeps running");
+    let mut last = (0, 0, 0);
+    let start = Instant::now();
+    let shows_checker = loop {
+        std::thread::sleep(Duration::from_secs(1));
+        assert!(child.try_wait().unwrap().is_none(), "the app keeps running");
+        if tool(
+            "import",
+            &["-window", &window, shot.path().to_str().unwrap()],
+        )
+        .is_some()
+            && let Ok(image) = image::open(shot.path())
+        {
+            last = checker_pixels(&image.to_rgba8());
+            let (light, dark, area) = last;
+            if light > area / 20 && dark > area / 20 {
+                break true;
+            }
+        }
+        if start.elapsed() > Duration::from_secs(60) {
+            break false;
+        }
+    };
     child.kill().ok();
     child.wait().ok();
+    let (light, dark, area) = last;
     assert!(
-        captured.is_some(),
-        "ImageMagick's import captures the window"
+        shows_checker,
+        "the 3D view shows a checkerboard ({light} light, {dark} dark of {area})"
     );
-    let image = image::open(shot.path()).unwrap().to_rgba8();
-    // The checkerboard mug: many near-white and near-black pixels in the 3D view.
+}
+
+/// Near-white and checker-dark pixels in the left half of the 3D view's middle.
+fn checker_pixels(image: &image::RgbaImage) -> (usize, usize, usize) {
     let (w, h) = image.dimensions();
     let (mut light, mut dark) = (0usize, 0usize);
     for y in h / 4..3 * h / 4 {
@@ -68,9 +92,5 @@ fn starts_under_x_and_shows_the_mug() {
             }
         }
     }
-    let area = ((w / 4) * (h / 2)) as usize;
-    assert!(
-        light > area / 20 && dark > area / 20,
-        "the 3D view shows a checkerboard ({light} light, {dark} dark of {area})"
-    );
+    (light, dark, ((w / 4) * (h / 2)) as usize)
 }
