@@ -609,6 +609,13 @@ impl UvlabApp {
         let generation = self.scene_generation;
         let camera = self.camera;
         let gpu = self.gpu.as_mut().expect("checked above");
+        let scene = viewport::Scene {
+            render_state: &gpu.render_state,
+            renderer: &gpu.renderer,
+            mesh: &gpu.mesh,
+            generation,
+        };
+        let (uv_view, surface_view) = (&mut gpu.uv_view, &mut gpu.surface_view);
         let uv_input = egui::Panel::right("uv panel")
             .resizable(true)
             .default_size(half)
@@ -618,12 +625,9 @@ impl UvlabApp {
                 if uv_auto && let Some((lo, hi)) = bounds {
                     uv_camera = UvCamera::framing(lo, hi, size.x / size.y.max(1.0));
                 }
-                gpu.uv_view.show(
+                uv_view.show(
                     ui,
-                    &gpu.render_state,
-                    &gpu.renderer,
-                    &gpu.mesh,
-                    generation,
+                    &scene,
                     View::Uv(uv_camera),
                     &style,
                     "UV layout: drag to pan, scroll to zoom",
@@ -633,12 +637,9 @@ impl UvlabApp {
         let surface_input = egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
-                gpu.surface_view.show(
+                surface_view.show(
                     ui,
-                    &gpu.render_state,
-                    &gpu.renderer,
-                    &gpu.mesh,
-                    generation,
+                    &scene,
                     View::Surface(camera),
                     &style,
                     "3D view: drag to orbit, right-drag or shift-drag to pan, scroll to zoom",

@@ -4,6 +4,16 @@
 use crate::render::{GpuMesh, Renderer, Style, Target, View, Viewport};
 use eframe::egui_wgpu::{self, wgpu};
 
+/// What both views draw from: the device, the pipelines and the mesh's vertices, with the
+/// generation that says when they changed.
+#[derive(Clone, Copy)]
+pub struct Scene<'a> {
+    pub render_state: &'a egui_wgpu::RenderState,
+    pub renderer: &'a Renderer,
+    pub mesh: &'a GpuMesh,
+    pub generation: u64,
+}
+
 /// One view's texture, redrawn only when what it shows changed.
 #[derive(Default)]
 pub struct OffscreenView {
@@ -26,14 +36,17 @@ impl OffscreenView {
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
-        render_state: &egui_wgpu::RenderState,
-        renderer: &Renderer,
-        mesh: &GpuMesh,
-        scene_generation: u64,
+        scene: &Scene<'_>,
         view: View,
         style: &Style,
         label: &str,
     ) -> ViewInput {
+        let Scene {
+            render_state,
+            renderer,
+            mesh,
+            generation: scene_generation,
+        } = *scene;
         let (rect, response) =
             ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         let response = response.on_hover_text_at_pointer(label);

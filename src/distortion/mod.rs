@@ -252,6 +252,19 @@ pub fn report(
     with_overlaps: bool,
 ) -> DistortionReport {
     let maps = triangle_maps(mesh, layout);
+    let mut report = report_from_maps(mesh, layout, &maps, options);
+    report.overlapping_pairs = with_overlaps.then(|| overlapping_pairs(mesh, layout).len());
+    report
+}
+
+/// [`report`] from triangle maps already computed (by [`triangle_maps`] on the same layout),
+/// without the overlap count.
+pub fn report_from_maps(
+    mesh: &TriMesh,
+    layout: &UvLayout,
+    maps: &[TriangleMap],
+    options: MeasureOptions,
+) -> DistortionReport {
     let measures = Measure::ALL
         .iter()
         .map(|&m| {
@@ -279,7 +292,7 @@ pub fn report(
         measures,
         flipped_triangles: maps.iter().filter(|t| t.flipped).count(),
         degenerate_triangles: maps.iter().filter(|t| t.degenerate).count(),
-        overlapping_pairs: with_overlaps.then(|| overlapping_pairs(mesh, layout).len()),
+        overlapping_pairs: None,
         uv_area,
         inside_unit_square: inside,
     }

@@ -82,6 +82,23 @@ fn pack_around(
     }
     let margin = options.margin_texels / options.texture_size.max(1) as f64;
     let columns = (options.texture_size as usize / 2).clamp(128, 1024);
+    if charts.len() == 1 && obstacles.is_empty() {
+        // One chart: its smallest box, scaled to fill the square inside the margin (in a
+        // square, turning it changes nothing).
+        let size = charts[0].size;
+        let longest = size.x.max(size.y).max(1e-300);
+        let scale = (1.0 - margin).max(0.0) / longest;
+        let placement = Placement {
+            turned: false,
+            offset: DVec2::ZERO,
+        };
+        apply(layout, &charts, &[placement], scale, 0.5 * margin);
+        return PackReport {
+            utilization: chart_area(&charts[0]) * scale * scale,
+            scale,
+            grid_columns: 0,
+        };
+    }
     let total_area: f64 = charts.iter().map(chart_area).sum();
     let coarse_columns = (columns / 4).max(64);
     let fine_grid = obstacle_grid(obstacles, columns, 0.5 * margin);

@@ -176,7 +176,7 @@ pub fn pinned_charts(method: Method, charts: &[ChartReport]) -> Vec<bool> {
 pub fn describe(mesh: &TriMesh, layout: UvLayout) -> Outcome {
     let maps = distortion::triangle_maps(mesh, &layout);
     let overlapping_pairs = distortion::overlapping_pairs(mesh, &layout);
-    let mut report = distortion::report(mesh, &layout, MeasureOptions::default(), false);
+    let mut report = distortion::report_from_maps(mesh, &layout, &maps, MeasureOptions::default());
     report.overlapping_pairs = Some(overlapping_pairs.len());
     Outcome {
         layout,
