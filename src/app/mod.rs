@@ -45,6 +45,8 @@ pub struct Document {
 
 impl Document {
     pub fn new(name: String, path: Option<PathBuf>, surface: SurfaceWithAttributes) -> Self {
+        let (mut surface, dropped) = surface.without_duplicate_faces();
+        surface.warnings.extend(dropped);
         let topology = Topology::build(&surface.mesh);
         let report = ValidationReport::check(&surface.mesh, &topology);
         Self {
@@ -82,6 +84,8 @@ pub struct Look {
     pub fixed_range: Option<(f64, f64)>,
     pub overlays: Overlays,
     pub pattern_scale: f32,
+    /// The pattern's two colours, sRGB.
+    pub pattern_colors: [[u8; 3]; 2],
 }
 
 impl Default for Look {
@@ -92,6 +96,7 @@ impl Default for Look {
             fixed_range: None,
             overlays: Overlays::default(),
             pattern_scale: 16.0,
+            pattern_colors: Style::default().pattern_colors,
         }
     }
 }
@@ -328,6 +333,7 @@ impl UvlabApp {
             shading: self.look.shading,
             overlays: self.look.overlays,
             pattern_scale: self.look.pattern_scale,
+            pattern_colors: self.look.pattern_colors,
             highlight: self.hover.face,
             ..Default::default()
         }

@@ -201,6 +201,12 @@ pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
                 .logarithmic(true)
                 .text("Pattern scale"),
         );
+        ui.horizontal(|ui| {
+            ui.label("Colours");
+            let [a, b] = &mut app.look.pattern_colors;
+            ui.color_edit_button_srgb(a);
+            ui.color_edit_button_srgb(b);
+        });
     }
     egui::ComboBox::from_label("Measure")
         .selected_text(app.look.measure.name())
@@ -346,6 +352,12 @@ fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {
                 ui.end_row();
             }
         });
+    for warning in &app.document.surface.warnings {
+        ui.colored_label(ui.visuals().warn_fg_color, warning);
+    }
+    for finding in app.document.report.findings().iter().take(6) {
+        ui.colored_label(ui.visuals().warn_fg_color, finding);
+    }
     for note in outcome.notes.iter().take(6) {
         ui.small(note);
     }

@@ -59,57 +59,16 @@ pub struct UnwrapArgs {
     pub report: Option<PathBuf>,
 }
 
-/// Drops faces that repeat an earlier face's vertices (with a warning naming them): they would
-/// otherwise make every edge they touch non-manifold.
+/// Drops duplicate faces, saying so on stderr.
 fn drop_duplicate_faces(
     surface: crate::mesh::SurfaceWithAttributes,
     input: &std::path::Path,
 ) -> crate::mesh::SurfaceWithAttributes {
-    let topology = Topology::build(&surface.mesh);
-    let duplicates = crate::mesh::ValidationReport::check(&surface.mesh, &topology).duplicate_faces;
-    if duplicates.is_empty() {
-        return surface;
+    let (surface, warning) = surface.without_duplicate_faces();
+    if let Some(warning) = warning {
+        eprintln!("warning: {}: {warning}", input.display());
     }
-    let shown: Vec<String> = duplicates.iter().take(8).map(|f| f.to_string()).collect();
-    eprintln!(
-        "warning: {}: dropped {} duplicate faces (faces {}{}); the output has {} faces",
-        input.display(),
-        duplicates.len(),
-        shown.join(", "),
-        if duplicates.len() > 8 { ", …" } else { "" },
-        surface.mesh.face_count() - duplicates.len()
-    );
-    let mut keep = vec![true; surface.mesh.face_count()];
-    for &f in &duplicates {
-        keep[f as usize] = false;
-    }
-    fn kept<T: Copy>(values: &[T], keep: &[bool]) -> Vec<T> {
-        values
-            .chunks(3)
-            .zip(keep)
-            .filter(|(_, k)| **k)
-            .flat_map(|(c, _)| c.iter().copied())
-            .collect()
-    }
-    crate::mesh::SurfaceWithAttributes {
-        mesh: crate::mesh::TriMesh::new(
-            surface.mesh.positions.clone(),
-            surface
-                .mesh
-                .triangles
-                .iter()
-                .zip(&keep)
-                .filter(|(_, k)| **k)
-                .map(|(t, _)| *t)
-                .collect(),
-        ),
-        corner_uvs: surface.corner_uvs.as_deref().map(|uvs| kept(uvs, &keep)),
-        corner_normals: surface
-            .corner_normals
-            .as_deref()
-            .map(|normals| kept(normals, &keep)),
-        warnings: surface.warnings,
-    }
+    surface
 }
 
 /// The seams the user asked for.

@@ -96,3 +96,51 @@ pub struct SurfaceWithAttributes {
     /// faces had them).
     pub warnings: Vec<String>,
 }
+
+impl SurfaceWithAttributes {
+    /// Drops faces that repeat an earlier face's vertices: they would otherwise make every edge
+    /// they touch non-manifold. Returns the surface and, when faces were dropped, a warning
+    /// naming them.
+    pub fn without_duplicate_faces(self) -> (Self, Option<String>) {
+        let topology = Topology::build(&self.mesh);
+        let duplicates = ValidationReport::check(&self.mesh, &topology).duplicate_faces;
+        if duplicates.is_empty() {
+            return (self, None);
+        }
+        let shown: Vec<String> = duplicates.iter().take(8).map(|f| f.to_string()).collect();
+        let warning = format!(
+            "dropped {} duplicate faces (faces {}{}); {} faces remain",
+            duplicates.len(),
+            shown.join(", "),
+            if duplicates.len() > 8 { ", …" } else { "" },
+            self.mesh.face_count() - duplicates.len()
+        );
+        let mut keep = vec![true; self.mesh.face_count()];
+        for &f in &duplicates {
+            keep[f as usize] = false;
+        }
+        fn kept<T: Copy>(values: &[T], keep: &[bool]) -> Vec<T> {
+            values
+                .chunks(3)
+                .zip(keep)
+                .filter(|(_, k)| **k)
+                .flat_map(|(c, _)| c.iter().copied())
+                .collect()
+        }
+        let triangles = self
+            .mesh
+            .triangles
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(t, _)| *t)
+            .collect();
+        let surface = Self {
+            mesh: TriMesh::new(self.mesh.positions.clone(), triangles),
+            corner_uvs: self.corner_uvs.as_deref().map(|uvs| kept(uvs, &keep)),
+            corner_normals: self.corner_normals.as_deref().map(|n| kept(n, &keep)),
+            warnings: self.warnings,
+        };
+        (surface, Some(warning))
+    }
+}

@@ -212,6 +212,9 @@ pub fn load(path: &Path) -> Result<LoadedSession, SessionError> {
             )
         })
     });
+    // As the editor and `unwrap` do: duplicate faces are dropped, with a warning.
+    let (mut surface, dropped) = surface.without_duplicate_faces();
+    surface.warnings.extend(dropped);
     let topology = Topology::build(&surface.mesh);
     let settings = settings_of(path, &file, &surface.mesh, &topology)?;
     Ok(LoadedSession {
