@@ -185,7 +185,11 @@ impl UvlabApp {
         else {
             return;
         };
-        let partners: Vec<Pin> = self.partner_pins(chart, vertex);
+        let partners = if self.user_pins_in(chart).is_empty() {
+            self.automatic_partner(chart, vertex)
+        } else {
+            Vec::new()
+        };
         self.settings.pins.push(Pin { vertex, uv });
         self.settings.pins.extend(partners);
         self.settings.pins.sort_by_key(|p| p.vertex);
@@ -194,25 +198,18 @@ impl UvlabApp {
         }
     }
 
-    /// When `chart` has fewer than two user pins, its automatic pins other than `except`, at
-    /// their current UVs.
-    fn partner_pins(&self, chart: usize, except: u32) -> Vec<Pin> {
-        let user = self
-            .settings
-            .pins
-            .iter()
-            .filter(|p| self.chart_of_vertex(p.vertex) == Some(chart))
-            .count();
-        if user >= 1 {
-            return Vec::new();
-        }
+    /// One automatic pin of `chart` other than `except` and not pinned by the user yet, at its
+    /// current UV: the partner that keeps a chart with a single user pin from jumping.
+    fn automatic_partner(&self, chart: usize, except: u32) -> Vec<Pin> {
         let Some(chart_pins) = self.outcome.as_ref().and_then(|o| o.chart_pins.get(chart)) else {
             return Vec::new();
         };
         chart_pins
             .pins
             .iter()
-            .filter(|p| p.vertex != except)
+            .filter(|p| {
+                p.vertex != except && !self.settings.pins.iter().any(|q| q.vertex == p.vertex)
+            })
             .filter_map(|p| {
                 self.current_uv(p.vertex).map(|uv| Pin {
                     vertex: p.vertex,
@@ -220,6 +217,15 @@ impl UvlabApp {
                 })
             })
             .take(1)
+            .collect()
+    }
+
+    fn user_pins_in(&self, chart: usize) -> Vec<Pin> {
+        self.settings
+            .pins
+            .iter()
+            .filter(|p| self.chart_of_vertex(p.vertex) == Some(chart))
+            .copied()
             .collect()
     }
 
@@ -264,16 +270,10 @@ impl UvlabApp {
             return false;
         };
         let chart = &chart_set.charts[chart_index];
-        let mut pins: Vec<Pin> = self
-            .settings
-            .pins
-            .iter()
-            .filter(|p| self.chart_of_vertex(p.vertex) == Some(chart_index))
-            .copied()
-            .collect();
+        let mut pins = self.user_pins_in(chart_index);
         if pins.len() < 2 {
             // A single pin drags the chart along with it: its partner stays fixed.
-            let partners = self.partner_pins_for_drag(chart_index, vertex);
+            let partners = self.automatic_partner(chart_index, vertex);
             pins.extend(partners.iter().copied());
             self.settings.pins.extend(partners);
             self.settings.pins.sort_by_key(|p| p.vertex);
@@ -299,28 +299,6 @@ impl UvlabApp {
             dragged,
         });
         true
-    }
-
-    /// The automatic pins of a chart other than `except`, at their current UVs (whatever the
-    /// user pins say).
-    fn partner_pins_for_drag(&self, chart: usize, except: u32) -> Vec<Pin> {
-        let Some(chart_pins) = self.outcome.as_ref().and_then(|o| o.chart_pins.get(chart)) else {
-            return Vec::new();
-        };
-        chart_pins
-            .pins
-            .iter()
-            .filter(|p| {
-                p.vertex != except && !self.settings.pins.iter().any(|q| q.vertex == p.vertex)
-            })
-            .filter_map(|p| {
-                self.current_uv(p.vertex).map(|uv| Pin {
-                    vertex: p.vertex,
-                    uv,
-                })
-            })
-            .take(1)
-            .collect()
     }
 
     /// Moves the dragged pin to `uv` and re-solves its chart by back-substitution.
