@@ -159,17 +159,21 @@ fn pin_drag_frame(c: &mut Criterion) {
     };
     let colors = vec![[0.5f32; 3]; mesh.face_count()];
     let marks = FaceMarks::default();
-    group.bench_function("back-substitution + UV write + vertex buffer", |b| {
+    // What the app does each frame of a drag: solve, write the chart's corner UVs into the
+    // layout and into the kept vertices (the buffer upload is the GPU's, not measured here).
+    let mut vertices = scene::build_vertices(&mesh, &topology, &layout, &colors, &marks);
+    let mut layout = layout.clone();
+    group.bench_function("back-substitution + corner UVs + vertex UVs", |b| {
         b.iter(|| {
             step += 1e-3;
             let uvs = solver.solve(&[DVec2::ZERO, DVec2::new(1.0 + step, 0.2)]);
-            let mut layout = layout.clone();
             for (f, t) in mesh.triangles.iter().enumerate() {
                 for k in 0..3 {
-                    layout.corner_uvs[3 * f + k] = uvs[t[k] as usize];
+                    let uv = uvs[t[k] as usize];
+                    layout.corner_uvs[3 * f + k] = uv;
+                    vertices[3 * f + k].uv = uv.as_vec2().to_array();
                 }
             }
-            scene::build_vertices(&mesh, &topology, &layout, &colors, &marks)
         })
     });
     group.finish();

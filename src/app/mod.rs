@@ -136,6 +136,8 @@ pub struct UvlabApp {
     gpu: Option<Gpu>,
     /// Bumped whenever the vertices change; the views redraw when it does.
     scene_generation: u64,
+    /// The vertices on the GPU, kept to update a dragged chart's UVs in place.
+    vertices: Vec<crate::render::Vertex>,
     scene_stale: bool,
     pub legend: Option<HeatScale>,
     pub camera: OrbitCamera,
@@ -187,6 +189,7 @@ impl UvlabApp {
             worker: worker::Worker::start(wake),
             gpu: None,
             scene_generation: 0,
+            vertices: Vec::new(),
             scene_stale: true,
             legend: None,
             uv_camera: UvCamera::default(),
@@ -324,8 +327,29 @@ impl UvlabApp {
         );
         let state = &gpu.render_state;
         gpu.mesh.update(&state.device, &state.queue, &vertices);
+        self.vertices = vertices;
         self.scene_generation += 1;
         self.scene_stale = false;
+    }
+
+    /// Rewrites the UVs of `faces` in the vertices on the GPU from the outcome's layout (a
+    /// dragged chart), without rebuilding the rest.
+    fn refresh_face_uvs(&mut self, faces: &[u32]) {
+        let (Some(gpu), Some(outcome)) = (&mut self.gpu, &self.outcome) else {
+            return;
+        };
+        if self.vertices.len() != outcome.layout.corner_uvs.len() {
+            self.scene_stale = true;
+            return;
+        }
+        for &f in faces {
+            for k in 3 * f as usize..3 * f as usize + 3 {
+                self.vertices[k].uv = outcome.layout.corner_uvs[k].as_vec2().to_array();
+            }
+        }
+        let state = &gpu.render_state;
+        gpu.mesh.update(&state.device, &state.queue, &self.vertices);
+        self.scene_generation += 1;
     }
 
     fn style(&self) -> Style {
@@ -588,8 +612,11 @@ impl UvlabApp {
                 &self.document.topology,
             ));
         }
+        // (Not during a pin drag: nothing is picked then, and a rebuild per frame would cost
+        // more than the solve.)
         if let (Some(picking), Some(outcome)) = (&mut self.picking, &self.outcome)
             && picking.uv_generation != self.scene_generation
+            && self.pin_drag.is_none()
         {
             picking.uv = crate::mesh::bvh::TriangleBvh::from_layout(&outcome.layout);
             picking.uv_generation = self.scene_generation;

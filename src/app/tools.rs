@@ -322,7 +322,8 @@ impl UvlabApp {
                     local_uvs[triangle[corner] as usize];
             }
         }
-        self.scene_stale = true;
+        let faces = chart.faces.clone();
+        self.refresh_face_uvs(&faces);
     }
 
     /// Ends the drag: the pins' new places become the edit state (one undo step), and the
