@@ -46,7 +46,7 @@ fn a_seam_stroke_follows_the_surface_and_undoes() {
     harness.run_steps(1);
     assert_eq!(harness.state().tool, Tool::Seams);
     let before = harness.state().outcome.as_ref().unwrap().seam_edges.clone();
-    let (view, _) = harness.state().view_rects.unwrap();
+    let (view, _, _) = harness.state().view_rects.unwrap();
     // Across the front of the mug, left to right, a little downwards.
     let points: Vec<egui::Pos2> = (0..=12)
         .map(|k| {
@@ -108,7 +108,7 @@ fn dragging_a_pin_moves_its_chart_live() {
     let mut harness = harness();
     harness.state_mut().send(Command::SetTool(Tool::Pins));
     harness.run_steps(1);
-    let (_, uv_rect) = harness.state().view_rects.unwrap();
+    let (_, uv_rect, _) = harness.state().view_rects.unwrap();
     // Pin a vertex in the middle of the body's chart: its automatic partner is pinned with it.
     let spot = uv_rect.lerp_inside(egui::vec2(0.55, 0.55));
     harness.hover_at(spot);

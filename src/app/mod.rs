@@ -146,8 +146,9 @@ pub struct UvlabApp {
     pub uv_auto_frame: bool,
     autosave: sessions::Autosave,
     pub tool: tools::Tool,
-    /// Where the 3D view and the UV panel were drawn last frame, in points.
-    pub view_rects: Option<(egui::Rect, egui::Rect)>,
+    /// Where the 3D view and the UV panel were drawn last frame, in points, and the UV panel's
+    /// texture size in pixels.
+    pub view_rects: Option<(egui::Rect, egui::Rect, [u32; 2])>,
     /// The angle of the "sharp edges" seam command, degrees.
     pub sharp_angle: f64,
     picking: Option<tools::Picking>,
@@ -238,18 +239,20 @@ impl UvlabApp {
 
     /// The point of the UV panel (in points) that shows `uv`.
     pub fn uv_to_screen(&self, uv: glam::DVec2) -> Option<egui::Pos2> {
-        let (_, rect) = self.view_rects?;
-        let per_point = 2.0 * self.uv_camera.half_height / rect.height().max(1.0);
-        let d = (uv.as_vec2() - self.uv_camera.center) / per_point;
-        Some(rect.center() + egui::vec2(d.x, -d.y))
+        let (_, rect, size) = self.view_rects?;
+        let [w, h] = size.map(|v| v as f32);
+        let per_pixel = 2.0 * self.uv_camera.half_height / h.max(1.0);
+        let d = (uv.as_vec2() - self.uv_camera.center) / per_pixel;
+        let texel = egui::vec2(0.5 * w + d.x, 0.5 * h - d.y);
+        Some(viewport::from_texel(texel, rect, size))
     }
 
     /// The UV shown at `point` (in points) of the UV panel.
     pub fn screen_to_uv(&self, point: egui::Pos2) -> Option<glam::DVec2> {
-        let (_, rect) = self.view_rects?;
-        let per_point = 2.0 * self.uv_camera.half_height / rect.height().max(1.0);
-        let d = point - rect.center();
-        Some((self.uv_camera.center + glam::Vec2::new(d.x, -d.y) * per_point).as_dvec2())
+        let (_, rect, size) = self.view_rects?;
+        let texel = viewport::to_texel(point, rect, size);
+        let [w, h] = size.map(|v| v as f32);
+        Some(self.uv_camera.uv_at(texel.x, texel.y, w, h).as_dvec2())
     }
 
     pub fn is_solving(&self) -> bool {
@@ -739,8 +742,8 @@ impl UvlabApp {
         if self.pin_drag.is_some()
             && let Some(p) = ui.input(|i| i.pointer.interact_pos())
         {
-            let local = (p - uv_response.rect.min) * ppp;
-            pointer_uv = Some(self.uv_camera.uv_at(local.x, local.y, uw, uh).as_dvec2());
+            let texel = viewport::to_texel(p, uv_response.rect, uv_input.size_pixels);
+            pointer_uv = Some(self.uv_camera.uv_at(texel.x, texel.y, uw, uh).as_dvec2());
         }
 
         // What was under the pointer when the button went down: a drag starts there, though
@@ -823,7 +826,11 @@ impl UvlabApp {
             }
         }
         self.hover = hover;
-        self.view_rects = Some((surface_input.response.rect, uv_input.response.rect));
+        self.view_rects = Some((
+            surface_input.response.rect,
+            uv_input.response.rect,
+            uv_input.size_pixels,
+        ));
         self.draw_pins(ui, &surface_input, &uv_input);
     }
 
@@ -838,7 +845,6 @@ impl UvlabApp {
         if markers.is_empty() && hovered_vertex.is_none() {
             return;
         }
-        let ppp = ui.ctx().pixels_per_point();
         let fill = egui::Color32::from_rgb(230, 40, 60);
         let ring = egui::Stroke::new(1.5, egui::Color32::WHITE);
         // 3D: project, and test visibility with a ray back to the eye.
@@ -863,7 +869,8 @@ impl UvlabApp {
                     .is_none_or(|hit| hit.t > distance * (1.0 - 1e-4))
             });
             visible.then(|| {
-                rect.min + egui::vec2((ndc.x + 1.0) * 0.5 * w, (1.0 - ndc.y) * 0.5 * h) / ppp
+                let texel = egui::vec2((ndc.x + 1.0) * 0.5 * w, (1.0 - ndc.y) * 0.5 * h);
+                viewport::from_texel(texel, rect, surface.size_pixels)
             })
         };
         for &(vertex, _, automatic) in &markers {
@@ -879,15 +886,8 @@ impl UvlabApp {
             painter.circle_stroke(at, 6.0, egui::Stroke::new(1.5, egui::Color32::YELLOW));
         }
         // UV.
-        let rect = uv.response.rect;
-        let [w, h] = uv.size_pixels.map(|v| v as f32);
-        let painter = ui.painter().with_clip_rect(rect);
-        let camera = self.uv_camera;
-        let to_screen = |p: glam::DVec2| {
-            let per_pixel = 2.0 * camera.half_height / h.max(1.0);
-            let d = (p.as_vec2() - camera.center) / per_pixel;
-            rect.min + egui::vec2(0.5 * w + d.x, 0.5 * h - d.y) / ppp
-        };
+        let painter = ui.painter().with_clip_rect(uv.response.rect);
+        let to_screen = |p: glam::DVec2| self.uv_to_screen(p).unwrap_or_default();
         for &(_, at, automatic) in &markers {
             let at = to_screen(at);
             if automatic {

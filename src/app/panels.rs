@@ -124,7 +124,11 @@ pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
         }
     });
     ui.horizontal(|ui| {
-        ui.add(egui::Slider::new(&mut app.sharp_angle, 10.0..=120.0).suffix("°"));
+        ui.add(
+            egui::Slider::new(&mut app.sharp_angle, 10.0..=120.0)
+                .suffix("°")
+                .text("Angle"),
+        );
         if ui
             .button("Sharp edges")
             .on_hover_text("Seams on every edge sharper than the angle")

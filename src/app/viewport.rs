@@ -106,13 +106,27 @@ impl OffscreenView {
                 egui::Color32::WHITE,
             );
         }
-        let hover_pixel = response
-            .hover_pos()
-            .map(|p| (p - rect.min) * pixels_per_point);
+        let hover_pixel = response.hover_pos().map(|p| to_texel(p, rect, size));
         ViewInput {
             response,
             hover_pixel,
             size_pixels: size,
         }
     }
+}
+
+/// The texel of a view's texture under `point`, for a texture of `size` pixels shown in `rect`
+/// (the image is stretched over the rect, which need not be a whole number of pixels).
+pub fn to_texel(point: egui::Pos2, rect: egui::Rect, size: [u32; 2]) -> egui::Vec2 {
+    let t = (point - rect.min) / rect.size().max(egui::vec2(1.0, 1.0));
+    egui::vec2(t.x * size[0] as f32, t.y * size[1] as f32)
+}
+
+/// The point of `rect` that shows `texel` (the inverse of [`to_texel`]).
+pub fn from_texel(texel: egui::Vec2, rect: egui::Rect, size: [u32; 2]) -> egui::Pos2 {
+    let t = egui::vec2(
+        texel.x / size[0].max(1) as f32,
+        texel.y / size[1].max(1) as f32,
+    );
+    rect.min + t * rect.size()
 }
