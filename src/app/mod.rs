@@ -300,8 +300,30 @@ impl UvlabApp {
     /// Rebuilds the vertices from the outcome and the look.
     fn rebuild_scene(&mut self) {
         let Some(gpu) = &mut self.gpu else { return };
-        let Some(outcome) = &self.outcome else { return };
         let mesh = &self.document.mesh;
+        let Some(outcome) = &self.outcome else {
+            // No layout yet (or the unwrap failed): the surface alone, every UV at the origin,
+            // so that a newly opened mesh never shows the previous one's layout.
+            let layout = crate::mesh::UvLayout {
+                corner_uvs: vec![glam::DVec2::ZERO; 3 * mesh.face_count()],
+                face_chart: vec![0; mesh.face_count()],
+                chart_count: 1,
+            };
+            let vertices = scene::build_vertices(
+                mesh,
+                &self.document.topology,
+                &layout,
+                &[],
+                &FaceMarks::default(),
+            );
+            let state = &gpu.render_state;
+            gpu.mesh.update(&state.device, &state.queue, &vertices);
+            self.vertices = vertices;
+            self.legend = None;
+            self.scene_generation += 1;
+            self.scene_stale = false;
+            return;
+        };
         let (colors, legend) = match self.look.shading {
             Shading::Heatmap => {
                 let values = scene::face_values(&outcome.maps, self.look.measure);
@@ -524,6 +546,7 @@ impl UvlabApp {
         self.undoer = Default::default();
         self.outcome = None;
         self.requested = None;
+        self.scene_stale = true;
     }
 
     fn save(&mut self, path: &Path) {
