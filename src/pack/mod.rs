@@ -227,32 +227,56 @@ pub fn pack_keeping(
     })
 }
 
-/// Bisection for the largest scale in `(low, high)` at which `place` succeeds, to a relative
+/// Search for the largest scale in `(low, high)` at which `place` succeeds, to a relative
 /// tolerance; `low` is known to fit (or is 0). Returns the best fitting scale tried and its
 /// placements, or `None` if no trial fitted.
+///
+/// Once the bracket is known, two trials at its thirds run at once, one per thread, and cut
+/// it to a third per step instead of a half. The trials depend only on the bracket, never on
+/// which thread finishes first, so the result is the same on any number of cores.
 fn largest_fitting_scale(
     mut low: f64,
     mut high: f64,
     tolerance: f64,
-    place: impl Fn(f64) -> Option<Vec<Placement>>,
+    place: impl Fn(f64) -> Option<Vec<Placement>> + Sync,
 ) -> Option<(f64, Vec<Placement>)> {
     let mut best = None;
     for _ in 0..24 {
-        // From nothing, try half the bound first: most layouts fit there.
-        let trial = if low == 0.0 {
-            0.5 * high
-        } else {
-            0.5 * (low + high)
-        };
-        match place(trial) {
-            Some(placements) => {
-                low = trial;
-                best = Some((trial, placements));
-            }
-            None => high = trial,
-        }
         if (high - low) / high < tolerance && (best.is_some() || low > 0.0) {
             break;
+        }
+        if low == 0.0 {
+            // From nothing, try half the bound first: most layouts fit there.
+            let trial = 0.5 * high;
+            match place(trial) {
+                Some(placements) => {
+                    low = trial;
+                    best = Some((trial, placements));
+                }
+                None => high = trial,
+            }
+            continue;
+        }
+        let (near, far) = (low + (high - low) / 3.0, low + 2.0 * (high - low) / 3.0);
+        let (at_near, at_far) = std::thread::scope(|scope| {
+            let far_trial = scope.spawn(|| place(far));
+            let near_trial = place(near);
+            (
+                near_trial,
+                far_trial.join().expect("a packing trial panicked"),
+            )
+        });
+        match (at_near, at_far) {
+            (_, Some(placements)) => {
+                low = far;
+                best = Some((far, placements));
+            }
+            (Some(placements), None) => {
+                low = near;
+                high = far;
+                best = Some((near, placements));
+            }
+            (None, None) => high = near,
         }
     }
     best
