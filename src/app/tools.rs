@@ -198,25 +198,37 @@ impl UvlabApp {
         }
     }
 
-    /// One automatic pin of `chart` other than `except` and not pinned by the user yet, at its
-    /// current UV: the partner that keeps a chart with a single user pin from jumping.
+    /// A partner pin for a chart that gets its first user pin at `except`: the chart's vertex
+    /// farthest from it in UV (pinned at its current UV), among the vertices whose own copy lies
+    /// in this chart. Two pins where they are reproduce the chart (LSCM is invariant to a
+    /// similarity of its pins), so nothing jumps. The automatic pins are not used for this:
+    /// they sit on the boundary, often on a seam vertex's other copy.
     fn automatic_partner(&self, chart: usize, except: u32) -> Vec<Pin> {
-        let Some(chart_pins) = self.outcome.as_ref().and_then(|o| o.chart_pins.get(chart)) else {
+        let (Some(origin), Some(outcome)) = (self.current_uv(except), &self.outcome) else {
             return Vec::new();
         };
-        chart_pins
-            .pins
-            .iter()
-            .filter(|p| {
-                p.vertex != except && !self.settings.pins.iter().any(|q| q.vertex == p.vertex)
-            })
-            .filter_map(|p| {
-                self.current_uv(p.vertex).map(|uv| Pin {
-                    vertex: p.vertex,
-                    uv,
-                })
-            })
-            .take(1)
+        let layout = &outcome.layout;
+        let mesh = &self.document.mesh;
+        let mut best: Option<(f64, u32, DVec2)> = None;
+        for (f, tri) in mesh.triangles.iter().enumerate() {
+            if layout.face_chart[f] as usize != chart {
+                continue;
+            }
+            for (k, &v) in tri.iter().enumerate() {
+                // Only the copy a pin on `v` would take: the one on `v`'s smallest face.
+                if v == except || self.pin_face(v) != Some(f as u32) {
+                    continue;
+                }
+                let uv = layout.corner_uvs[3 * f + k];
+                let d = uv.distance_squared(origin);
+                if best.is_none_or(|b| d > b.0 || (d == b.0 && v < b.1)) {
+                    best = Some((d, v, uv));
+                }
+            }
+        }
+        best.filter(|b| b.0 > 0.0)
+            .map(|(_, vertex, uv)| Pin { vertex, uv })
+            .into_iter()
             .collect()
     }
 
@@ -245,15 +257,30 @@ impl UvlabApp {
             }
         }
         if let Some(outcome) = &self.outcome {
-            for chart in outcome.chart_pins.iter().filter(|c| c.automatic) {
-                for pin in &chart.pins {
-                    if let Some(uv) = self.current_uv(pin.vertex) {
+            for (chart, pins) in outcome.chart_pins.iter().enumerate() {
+                if !pins.automatic {
+                    continue;
+                }
+                for (pin, &copy) in pins.pins.iter().zip(&pins.cut_vertices) {
+                    if let Some(uv) = self.uv_of_copy(chart, copy) {
                         markers.push((pin.vertex, uv, true));
                     }
                 }
             }
         }
         markers
+    }
+
+    /// The UV of vertex `copy` of the cut mesh, which belongs to `chart`.
+    fn uv_of_copy(&self, chart: usize, copy: u32) -> Option<DVec2> {
+        let outcome = self.outcome.as_ref()?;
+        let chart_set = outcome.chart_set.as_ref()?;
+        let faces = &chart_set.charts.get(chart)?.faces;
+        faces.iter().find_map(|&f| {
+            let tri = chart_set.cut_mesh.triangles[f as usize];
+            let k = tri.iter().position(|&v| v == copy)?;
+            Some(outcome.layout.corner_uvs[3 * f as usize + k])
+        })
     }
 
     /// Starts dragging the user pin on `vertex`: factorizes its chart's LSCM system once.

@@ -81,7 +81,11 @@ pub struct Outcome {
 /// The pins of one chart.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ChartPins {
+    /// The pins, by vertex of the whole mesh.
     pub pins: Vec<Pin>,
+    /// The same pins by vertex of the cut mesh: the copy that was pinned, where a seam split
+    /// the vertex.
+    pub cut_vertices: Vec<u32>,
     pub automatic: bool,
 }
 
@@ -145,6 +149,7 @@ pub fn compute(
                     uv: p.uv,
                 })
                 .collect(),
+            cut_vertices: c.diagnostics.pins.iter().map(|p| p.vertex).collect(),
             automatic: c.diagnostics.automatic_pins,
         })
         .collect();
