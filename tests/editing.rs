@@ -185,6 +185,24 @@ fn dragging_a_pin_moves_its_chart_live() {
         .any(|f| (before.corner_uvs[3 * f] - after.corner_uvs[3 * f]).length() > 1e-6);
     assert!(changed, "the chart moved with its pin");
     snapshot(&mut harness, "pin_dragged");
+
+    // A click a few points off the pin's marker (closer to another vertex) takes that pin away.
+    let marker = harness.state().uv_to_screen(moved).unwrap() + egui::vec2(6.0, -4.0);
+    harness.hover_at(marker);
+    harness.run_steps(1);
+    harness.drag_at(marker);
+    harness.run_steps(1);
+    harness.drop_at(marker);
+    harness.run_steps(1);
+    assert!(
+        !harness
+            .state()
+            .settings
+            .pins
+            .iter()
+            .any(|p| p.vertex == vertex),
+        "clicking the marker unpins its vertex"
+    );
 }
 
 #[test]

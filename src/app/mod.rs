@@ -840,8 +840,10 @@ impl UvlabApp {
                     if in_uv && response.drag_stopped() {
                         self.end_pin_drag();
                     }
+                    // A click near a pin marker in the UV panel means that pin.
+                    let near_pin = if in_uv { press_pin } else { None };
                     if response.clicked()
-                        && let Some(v) = hover.vertex
+                        && let Some(v) = near_pin.or(hover.vertex)
                     {
                         self.toggle_pin(v);
                     }
