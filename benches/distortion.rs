@@ -10,16 +10,7 @@ use uvlab::param;
 fn armadillo(c: &mut Criterion) {
     let (mesh, topology) = common::armadillo_cut();
     let uvs = param::lscm(&mesh, &topology, &[]).unwrap().uvs;
-    let layout = uvlab::mesh::UvLayout {
-        corner_uvs: mesh
-            .triangles
-            .iter()
-            .flatten()
-            .map(|&v| uvs[v as usize])
-            .collect(),
-        face_chart: vec![0; mesh.face_count()],
-        chart_count: 1,
-    };
+    let layout = uvlab::mesh::UvLayout::single_chart(&mesh, &uvs);
     let mut group = c.benchmark_group("armadillo cut, 86k faces");
     group.sample_size(20);
     group.bench_function("distortion summary (no overlaps)", |b| {

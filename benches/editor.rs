@@ -147,16 +147,7 @@ fn pin_drag_frame(c: &mut Criterion) {
         })
     });
     let uvs = solver.solve(&[DVec2::ZERO, DVec2::new(1.0, 0.2)]);
-    let layout = uvlab::mesh::UvLayout {
-        corner_uvs: mesh
-            .triangles
-            .iter()
-            .flatten()
-            .map(|&v| uvs[v as usize])
-            .collect(),
-        face_chart: vec![0; mesh.face_count()],
-        chart_count: 1,
-    };
+    let layout = uvlab::mesh::UvLayout::single_chart(&mesh, &uvs);
     let colors = vec![[0.5f32; 3]; mesh.face_count()];
     let marks = FaceMarks::default();
     // What the app does each frame of a drag: solve, write the chart's corner UVs into the

@@ -13,30 +13,8 @@ use uvlab::unwrap::pipeline::Seams;
 
 /// The vertices touched by `edges`, and whether the edges form one connected piece.
 fn connected(topology: &Topology, edges: &[u32]) -> (Vec<u32>, bool) {
-    let mut vertices: Vec<u32> = edges
-        .iter()
-        .flat_map(|&e| topology.edges[e as usize])
-        .collect();
-    vertices.sort_unstable();
-    vertices.dedup();
-    let index = |v: u32| vertices.binary_search(&v).unwrap() as u32;
-    let mut parent: Vec<u32> = (0..vertices.len() as u32).collect();
-    fn find(parent: &mut [u32], mut v: u32) -> u32 {
-        while parent[v as usize] != v {
-            parent[v as usize] = parent[parent[v as usize] as usize];
-            v = parent[v as usize];
-        }
-        v
-    }
-    for &e in edges {
-        let [a, b] = topology.edges[e as usize];
-        let (ra, rb) = (find(&mut parent, index(a)), find(&mut parent, index(b)));
-        parent[ra as usize] = rb;
-    }
-    let roots = (0..vertices.len() as u32)
-        .filter(|&v| find(&mut parent, v) == v)
-        .count();
-    (vertices, roots == 1)
+    let (vertices, components) = common::edge_graph(topology, edges);
+    (vertices, components == 1)
 }
 
 #[test]

@@ -52,16 +52,7 @@ fn cone_patch(n: usize) -> TriMesh {
 }
 
 fn layout_of(mesh: &TriMesh, uvs: &[DVec2]) -> UvLayout {
-    UvLayout {
-        corner_uvs: mesh
-            .triangles
-            .iter()
-            .flatten()
-            .map(|&v| uvs[v as usize])
-            .collect(),
-        face_chart: vec![0; mesh.face_count()],
-        chart_count: 1,
-    }
+    UvLayout::single_chart(mesh, uvs)
 }
 
 fn flipped(mesh: &TriMesh, uvs: &[DVec2]) -> usize {

@@ -55,28 +55,7 @@ fn every_shared_mesh_cuts_into_disks_and_tutte_never_flips() {
 
 /// The seam edges as a graph: (vertices, edges, connected components).
 fn cut_graph(topology: &Topology, edges: &[u32]) -> (usize, usize, usize) {
-    let mut vertices: Vec<u32> = edges
-        .iter()
-        .flat_map(|&e| topology.edges[e as usize])
-        .collect();
-    vertices.sort_unstable();
-    vertices.dedup();
-    let index = |v: u32| vertices.binary_search(&v).unwrap();
-    let mut parent: Vec<usize> = (0..vertices.len()).collect();
-    fn find(parent: &mut [usize], mut x: usize) -> usize {
-        while parent[x] != x {
-            x = parent[x];
-        }
-        x
-    }
-    for &e in edges {
-        let [a, b] = topology.edges[e as usize];
-        let (ra, rb) = (find(&mut parent, index(a)), find(&mut parent, index(b)));
-        parent[ra.max(rb)] = ra.min(rb);
-    }
-    let components = (0..vertices.len())
-        .filter(|&i| find(&mut parent, i) == i)
-        .count();
+    let (vertices, components) = common::edge_graph(topology, edges);
     (vertices.len(), edges.len(), components)
 }
 

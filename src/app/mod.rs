@@ -37,8 +37,12 @@ pub struct Document {
     pub name: String,
     /// Where it was loaded from (none for the built-in mesh).
     pub path: Option<PathBuf>,
-    pub surface: SurfaceWithAttributes,
+    /// Shared with the solver thread.
     pub mesh: Arc<TriMesh>,
+    /// Normals per corner from the file, carried through to export.
+    pub corner_normals: Option<Vec<glam::DVec3>>,
+    /// What the loader noticed (and duplicate faces dropped).
+    pub warnings: Vec<String>,
     pub topology: Arc<Topology>,
     pub report: ValidationReport,
 }
@@ -52,9 +56,10 @@ impl Document {
         Self {
             name,
             path,
-            mesh: Arc::new(surface.mesh.clone()),
+            mesh: Arc::new(surface.mesh),
+            corner_normals: surface.corner_normals,
+            warnings: surface.warnings,
             topology: Arc::new(topology),
-            surface,
             report,
         }
     }
@@ -304,11 +309,8 @@ impl UvlabApp {
         let Some(outcome) = &self.outcome else {
             // No layout yet (or the unwrap failed): the surface alone, every UV at the origin,
             // so that a newly opened mesh never shows the previous one's layout.
-            let layout = crate::mesh::UvLayout {
-                corner_uvs: vec![glam::DVec2::ZERO; 3 * mesh.face_count()],
-                face_chart: vec![0; mesh.face_count()],
-                chart_count: 1,
-            };
+            let origin = vec![glam::DVec2::ZERO; mesh.vertex_count()];
+            let layout = crate::mesh::UvLayout::single_chart(mesh, &origin);
             let vertices = scene::build_vertices(
                 mesh,
                 &self.document.topology,
@@ -558,7 +560,7 @@ impl UvlabApp {
             mesh: &self.document.mesh,
             corner_uvs: Some(&outcome.layout.corner_uvs),
             face_charts: Some(&outcome.layout.face_chart),
-            corner_normals: self.document.surface.corner_normals.as_deref(),
+            corner_normals: self.document.corner_normals.as_deref(),
         };
         match io::save(path, &data) {
             Ok(()) => {
@@ -658,10 +660,7 @@ impl UvlabApp {
         };
         let half = ui.available_width() * 0.5;
         // Until the user pans or zooms it, the UV view keeps the whole layout framed.
-        let bounds = self
-            .outcome
-            .as_ref()
-            .map(|o| crate::cli::render::uv_bounds(&o.layout));
+        let bounds = self.outcome.as_ref().map(|o| o.layout.uv_bounds());
         let mut uv_camera = self.uv_camera;
         // Not while a pin is dragged: the panel would move under the pointer.
         let uv_auto = self.uv_auto_frame && self.pin_drag.is_none();

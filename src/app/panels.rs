@@ -356,7 +356,7 @@ fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {
                 ui.end_row();
             }
         });
-    for warning in &app.document.surface.warnings {
+    for warning in &app.document.warnings {
         ui.colored_label(ui.visuals().warn_fg_color, warning);
     }
     for finding in app.document.report.findings().iter().take(6) {

@@ -138,7 +138,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     }
     let surface_view = View::Surface(camera);
     let uv_view = |viewport: Viewport| {
-        let (lo, hi) = uv_bounds(&outcome.layout);
+        let (lo, hi) = outcome.layout.uv_bounds();
         View::Uv(UvCamera::framing(lo, hi, viewport.aspect()))
     };
     let views = match args.view {
@@ -227,23 +227,6 @@ fn full(width: u32, height: u32) -> Viewport {
         y: 0,
         width,
         height,
-    }
-}
-
-/// The bounding box of all UVs (the unit square when there are none).
-pub fn uv_bounds(layout: &UvLayout) -> (glam::Vec2, glam::Vec2) {
-    let mut lo = glam::Vec2::splat(f32::INFINITY);
-    let mut hi = glam::Vec2::splat(f32::NEG_INFINITY);
-    for uv in &layout.corner_uvs {
-        if uv.is_finite() {
-            lo = lo.min(uv.as_vec2());
-            hi = hi.max(uv.as_vec2());
-        }
-    }
-    if lo.x > hi.x {
-        (glam::Vec2::ZERO, glam::Vec2::ONE)
-    } else {
-        (lo, hi)
     }
 }
 

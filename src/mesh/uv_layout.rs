@@ -19,6 +19,37 @@ pub struct UvLayout {
 }
 
 impl UvLayout {
+    /// One chart with the per-vertex `uvs` on every corner (a chart solved on its own).
+    pub fn single_chart(mesh: &TriMesh, uvs: &[DVec2]) -> Self {
+        Self {
+            corner_uvs: mesh
+                .triangles
+                .iter()
+                .flatten()
+                .map(|&v| uvs[v as usize])
+                .collect(),
+            face_chart: vec![0; mesh.face_count()],
+            chart_count: 1,
+        }
+    }
+
+    /// The bounding box of all finite UVs (the unit square when there are none).
+    pub fn uv_bounds(&self) -> (glam::Vec2, glam::Vec2) {
+        let mut lo = glam::Vec2::splat(f32::INFINITY);
+        let mut hi = glam::Vec2::splat(f32::NEG_INFINITY);
+        for uv in &self.corner_uvs {
+            if uv.is_finite() {
+                lo = lo.min(uv.as_vec2());
+                hi = hi.max(uv.as_vec2());
+            }
+        }
+        if lo.x > hi.x {
+            (glam::Vec2::ZERO, glam::Vec2::ONE)
+        } else {
+            (lo, hi)
+        }
+    }
+
     /// Derives charts from corner UVs: faces sharing a manifold edge whose both endpoints have
     /// bit-identical UVs on both sides belong to the same chart.
     pub fn from_corner_uvs(mesh: &TriMesh, topology: &Topology, corner_uvs: Vec<DVec2>) -> Self {

@@ -33,7 +33,8 @@ const PURPLE_ORANGE: [[f32; 3]; 11] = [
     [0.498, 0.231, 0.031],
 ];
 
-fn srgb_to_linear(c: f32) -> f32 {
+/// The sRGB transfer function, decoded: an sRGB value in [0, 1] to linear.
+pub fn srgb_to_linear(c: f32) -> f32 {
     if c <= 0.04045 {
         c / 12.92
     } else {

@@ -282,14 +282,7 @@ pub struct Renderer {
 }
 
 fn srgb8_to_linear(c: [u8; 3]) -> [f32; 4] {
-    let [r, g, b] = c.map(|v| {
-        let v = v as f32 / 255.0;
-        if v <= 0.04045 {
-            v / 12.92
-        } else {
-            ((v + 0.055) / 1.055).powf(2.4)
-        }
-    });
+    let [r, g, b] = c.map(|v| colormap::srgb_to_linear(v as f32 / 255.0));
     [r, g, b, 1.0]
 }
 

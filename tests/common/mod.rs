@@ -32,3 +32,31 @@ pub fn stdout(output: &Output) -> String {
 pub fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
+
+/// The graph of `edges` (ids of `topology`): its vertices, sorted, and its number of connected
+/// components.
+pub fn edge_graph(topology: &uvlab::mesh::Topology, edges: &[u32]) -> (Vec<u32>, usize) {
+    let mut vertices: Vec<u32> = edges
+        .iter()
+        .flat_map(|&e| topology.edges[e as usize])
+        .collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    let index = |v: u32| vertices.binary_search(&v).unwrap();
+    let mut parent: Vec<usize> = (0..vertices.len()).collect();
+    fn find(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            x = parent[x];
+        }
+        x
+    }
+    for &e in edges {
+        let [a, b] = topology.edges[e as usize];
+        let (ra, rb) = (find(&mut parent, index(a)), find(&mut parent, index(b)));
+        parent[ra.max(rb)] = ra.min(rb);
+    }
+    let components = (0..vertices.len())
+        .filter(|&i| find(&mut parent, i) == i)
+        .count();
+    (vertices, components)
+}
