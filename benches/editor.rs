@@ -4,23 +4,25 @@
 
 mod common;
 
-use std::sync::atomic::AtomicBool;
-
 use criterion::{Criterion, criterion_group, criterion_main};
 use eframe::egui_wgpu::wgpu;
 use uvlab::distortion::Measure;
 use uvlab::mesh::{Topology, TriMesh};
 use uvlab::render::headless::Headless;
-use uvlab::render::scene::{self, FaceMarks, HeatRange, HeatScale};
+use uvlab::render::scene::{self, FaceMarks, HeatRange};
 use uvlab::render::{GpuMesh, OrbitCamera, Shading, Style, Target, View, Viewport};
 use uvlab::unwrap::Method;
-use uvlab::unwrap::pipeline::{self, Outcome, Settings};
+use uvlab::unwrap::Settings;
+use uvlab::unwrap::pipeline::{self, Outcome, Progress};
 
 fn heatmap_vertices(mesh: &TriMesh, topology: &Topology, outcome: &Outcome) -> Vec<scene::Vertex> {
-    let values = scene::face_values(&outcome.maps, Measure::ConformalRatio);
-    let weights: Vec<f64> = outcome.maps.iter().map(|m| m.area).collect();
-    let scale = HeatScale::new(Measure::ConformalRatio, &values, &weights, HeatRange::Auto);
-    let colors: Vec<[f32; 3]> = values.iter().map(|&v| scale.color(v)).collect();
+    let (colors, _) = scene::face_colors(
+        &outcome.maps,
+        &outcome.layout,
+        Shading::Heatmap,
+        Measure::ConformalRatio,
+        HeatRange::Auto,
+    );
     let marks = FaceMarks::new(mesh.face_count(), &outcome.maps, &outcome.overlapping_pairs);
     scene::build_vertices(mesh, topology, &outcome.layout, &colors, &marks)
 }
@@ -38,8 +40,7 @@ fn method_change(c: &mut Criterion) {
         group.bench_function(format!("{name}, harmonic, cut, packed"), |b| {
             b.iter(|| {
                 let outcome =
-                    pipeline::compute(&mesh, &topology, &settings, &AtomicBool::new(false))
-                        .unwrap();
+                    pipeline::compute(&mesh, &topology, &settings, &Progress::none()).unwrap();
                 heatmap_vertices(&mesh, &topology, &outcome)
             })
         });
@@ -54,13 +55,8 @@ fn frame(c: &mut Criterion) {
     };
     let mesh = common::shared_mesh("armadillo.obj");
     let topology = Topology::build(&mesh);
-    let outcome = pipeline::compute(
-        &mesh,
-        &topology,
-        &Settings::default(),
-        &AtomicBool::new(false),
-    )
-    .unwrap();
+    let outcome =
+        pipeline::compute(&mesh, &topology, &Settings::default(), &Progress::none()).unwrap();
     let vertices = heatmap_vertices(&mesh, &topology, &outcome);
     let gpu_mesh = GpuMesh::new(&headless.device, &vertices);
     let target = Target::new(&headless.device, 1280, 800);

@@ -11,6 +11,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod app;
+pub mod choice;
 pub mod cli;
 pub mod distortion;
 pub mod io;

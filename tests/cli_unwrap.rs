@@ -166,6 +166,8 @@ fn closed_and_multi_boundary_meshes_need_seams() {
             shared_mesh(mesh).to_str().unwrap(),
             "-o",
             out.to_str().unwrap(),
+            "--seams",
+            "none",
         ]);
         let err = stderr(&run);
         assert_eq!(run.status.code(), Some(2), "{mesh}: {err}");

@@ -9,7 +9,7 @@ use support::{drag, harness, harness_with, settle, snapshot};
 use uvlab::app::Command;
 use uvlab::app::tools::Tool;
 use uvlab::mesh::Topology;
-use uvlab::unwrap::pipeline::Seams;
+use uvlab::unwrap::SeamChoice;
 
 /// The vertices touched by `edges`, and whether the edges form one connected piece.
 fn connected(topology: &Topology, edges: &[u32]) -> (Vec<u32>, bool) {
@@ -47,7 +47,7 @@ fn a_seam_stroke_follows_the_surface_and_undoes() {
         .vertex
         .expect("the stroke ends on the mug");
     drag(&mut harness, &points);
-    let Seams::Edges(edges) = harness.state().settings.seams.clone() else {
+    let SeamChoice::Edges { edges } = harness.state().settings.seams.clone() else {
         panic!("painting makes the seams editable");
     };
     let painted: Vec<u32> = edges
@@ -75,10 +75,10 @@ fn a_seam_stroke_follows_the_surface_and_undoes() {
     harness.run_steps(6);
     harness.state_mut().send(Command::Undo);
     harness.run_steps(1);
-    assert_eq!(harness.state().settings.seams, Seams::Auto);
+    assert_eq!(harness.state().settings.seams, SeamChoice::Auto);
     harness.state_mut().send(Command::Redo);
     harness.run_steps(1);
-    assert_eq!(harness.state().settings.seams, Seams::Edges(edges));
+    assert_eq!(harness.state().settings.seams, SeamChoice::Edges { edges });
 }
 
 #[test]

@@ -9,7 +9,8 @@ use uvlab::distortion::{overlapping_pairs, triangle_maps};
 use uvlab::mesh::{Topology, TriMesh};
 use uvlab::seams::cut_to_disk::{crease_costs, cut_to_disk};
 use uvlab::seams::paths::EdgeGraph;
-use uvlab::unwrap::{self, Method, SeamSource, UnwrapOptions};
+use uvlab::unwrap::pipeline::{self, Progress};
+use uvlab::unwrap::{self, Method, SeamChoice, Settings};
 
 const MESHES: [&str; 6] = [
     "decimated-knight.obj",
@@ -29,13 +30,14 @@ fn every_shared_mesh_cuts_into_disks_and_tutte_never_flips() {
     for name in MESHES {
         let mesh = load(name);
         let topology = Topology::build(&mesh);
-        let options = UnwrapOptions {
+        let settings = Settings {
             method: Method::Tutte,
+            seams: SeamChoice::Auto,
+            pack: None,
             ..Default::default()
         };
-        let (chart_set, result) =
-            unwrap::unwrap_with_seams(&mesh, &topology, &SeamSource::Auto, &options).unwrap();
-        for chart in &chart_set.charts {
+        let result = pipeline::compute(&mesh, &topology, &settings, &Progress::none()).unwrap();
+        for chart in &result.chart_set.as_ref().unwrap().charts {
             let component = &chart.topology.components[0];
             assert_eq!(chart.topology.components.len(), 1, "{name}");
             assert_eq!(
@@ -89,7 +91,7 @@ fn holes_are_joined_to_one_boundary() {
     // Three loops, genus 0: two paths join them, and the cut is a forest of two trees or one.
     let (v, e, c) = cut_graph(&topology, &cut);
     assert_eq!(e + c, v, "no cycle in the joining paths");
-    let chart_set = unwrap::cut_into_charts(&mesh, &topology, &SeamSource::Auto).unwrap();
+    let chart_set = unwrap::charts::cut_into_charts(&mesh, &topology, &SeamChoice::Auto).unwrap();
     assert_eq!(chart_set.charts.len(), 1);
     assert!(chart_set.charts[0].topology.components[0].is_disk());
 }
@@ -239,10 +241,13 @@ fn the_same_input_gives_the_same_bytes() {
 fn segmentation_gives_low_distortion_without_overlaps() {
     let mesh = load("spot.obj");
     let topology = Topology::build(&mesh);
-    let source = SeamSource::Charts(unwrap::Segmentation::default());
-    let (chart_set, result) =
-        unwrap::unwrap_with_seams(&mesh, &topology, &source, &UnwrapOptions::default()).unwrap();
-    assert!(chart_set.charts.len() > 1);
+    let settings = Settings {
+        seams: SeamChoice::Charts(unwrap::Segmentation::default()),
+        pack: None,
+        ..Default::default()
+    };
+    let result = pipeline::compute(&mesh, &topology, &settings, &Progress::none()).unwrap();
+    assert!(result.layout.chart_count > 1);
     assert!(overlapping_pairs(&mesh, &result.layout).is_empty());
     let report = uvlab::distortion::report(&mesh, &result.layout, Default::default(), false);
     let symmetric_dirichlet = report

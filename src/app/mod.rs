@@ -26,7 +26,8 @@ use crate::io::{self, ExportData};
 use crate::mesh::{SurfaceWithAttributes, Topology, TriMesh, ValidationReport};
 use crate::render::scene::{self, FaceMarks, HeatRange, HeatScale};
 use crate::render::{GpuMesh, OrbitCamera, Overlays, Renderer, Shading, Style, UvCamera, View};
-use crate::unwrap::pipeline::{Outcome, Seams, Settings};
+use crate::unwrap::pipeline::Outcome;
+use crate::unwrap::{SeamChoice, Settings};
 
 /// The mesh that opens when no file is given: a mug modelled for uvlab (see assets/README.md).
 pub const DEFAULT_MESH_OBJ: &[u8] = crate::io::BUILTIN_MUG_OBJ;
@@ -49,9 +50,7 @@ pub struct Document {
 
 impl Document {
     pub fn new(name: String, path: Option<PathBuf>, surface: SurfaceWithAttributes) -> Self {
-        let (mut surface, dropped) = surface.without_duplicate_faces();
-        surface.warnings.extend(dropped);
-        let topology = Topology::build(&surface.mesh);
+        let (surface, topology) = crate::unwrap::pipeline::prepare(surface);
         let report = ValidationReport::check(&surface.mesh, &topology);
         Self {
             name,
@@ -281,7 +280,7 @@ impl UvlabApp {
         match reply.result {
             Ok(outcome) => {
                 let time = if self.show_timings {
-                    format!(" in {:.0} ms", outcome.total_ms)
+                    format!(" in {:.0} ms", outcome.timings.total)
                 } else {
                     String::new()
                 };
@@ -326,23 +325,17 @@ impl UvlabApp {
             self.scene_stale = false;
             return;
         };
-        let (colors, legend) = match self.look.shading {
-            Shading::Heatmap => {
-                let values = scene::face_values(&outcome.maps, self.look.measure);
-                let weights: Vec<f64> = outcome.maps.iter().map(|m| m.area).collect();
-                let range = match self.look.fixed_range {
-                    Some((low, high)) => HeatRange::Fixed { low, high },
-                    None => HeatRange::Auto,
-                };
-                let scale = HeatScale::new(self.look.measure, &values, &weights, range);
-                (
-                    values.iter().map(|&v| scale.color(v)).collect(),
-                    Some(scale),
-                )
-            }
-            Shading::Charts => (scene::chart_colors(&outcome.layout), None),
-            _ => (Vec::new(), None),
+        let range = match self.look.fixed_range {
+            Some((low, high)) => HeatRange::Fixed { low, high },
+            None => HeatRange::Auto,
         };
+        let (colors, legend) = scene::face_colors(
+            &outcome.maps,
+            &outcome.layout,
+            self.look.shading,
+            self.look.measure,
+            range,
+        );
         self.legend = legend;
         let marks = FaceMarks::new(mesh.face_count(), &outcome.maps, &outcome.overlapping_pairs);
         let vertices = scene::build_vertices(
@@ -478,11 +471,11 @@ impl UvlabApp {
                     &self.document.topology,
                     angle,
                 );
-                self.settings.seams = Seams::Edges(edges);
+                self.settings.seams = SeamChoice::Edges { edges };
             }
-            Command::ClearSeams => self.settings.seams = Seams::Edges(Vec::new()),
-            Command::CutToDisk => self.settings.seams = Seams::Auto,
-            Command::SegmentCharts => self.settings.seams = Seams::Charts,
+            Command::ClearSeams => self.settings.seams = SeamChoice::Edges { edges: Vec::new() },
+            Command::CutToDisk => self.settings.seams = SeamChoice::Auto,
+            Command::SegmentCharts => self.settings.seams = SeamChoice::Charts(Default::default()),
             Command::ClearPins => self.settings.pins.clear(),
             Command::OpenSession => {
                 if self.is_dirty() {

@@ -8,7 +8,7 @@ use crate::param::{BoundaryShape, BoundarySpacing};
 use crate::render::Shading;
 use crate::render::scene::HeatScale;
 use crate::unwrap::Method;
-use crate::unwrap::pipeline::Seams;
+use crate::unwrap::SeamChoice;
 
 /// A menu entry that sends `command`, with its shortcut shown.
 fn command_button(ui: &mut egui::Ui, app: &mut UvlabApp, command: Command) {
@@ -174,10 +174,13 @@ pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
         });
     }
     ui.label(match &app.settings.seams {
-        Seams::Auto => "Seams: only the cuts needed".to_string(),
-        Seams::Charts => "Seams: segmentation into charts".to_string(),
-        Seams::Sharp(angle) => format!("Seams: sharp edges over {angle:.0}°"),
-        Seams::Edges(edges) => format!("Seams: {} edges by hand, then what is needed", edges.len()),
+        SeamChoice::None => "Seams: none".to_string(),
+        SeamChoice::Auto => "Seams: only the cuts needed".to_string(),
+        SeamChoice::Charts(_) => "Seams: segmentation into charts".to_string(),
+        SeamChoice::Sharp { angle } => format!("Seams: sharp edges over {angle:.0}°"),
+        SeamChoice::Edges { edges } => {
+            format!("Seams: {} edges by hand, then what is needed", edges.len())
+        }
     });
     let mut packed = app.settings.pack.is_some();
     if ui
@@ -333,8 +336,8 @@ fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {
         );
         row("Seam length", format!("{:.3}", outcome.seam_length));
         if app.show_timings {
-            row("Solve", format!("{:.1} ms", outcome.solve_ms));
-            row("Whole unwrap", format!("{:.1} ms", outcome.total_ms));
+            row("Solve", format!("{:.1} ms", outcome.timings.solve));
+            row("Whole unwrap", format!("{:.1} ms", outcome.timings.total));
             if let Some(latency) = app.last_latency_ms {
                 row("Change to result", format!("{latency:.0} ms"));
             }
@@ -349,8 +352,8 @@ fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {
             ui.strong("Mean");
             ui.strong("Max");
             ui.end_row();
-            for (name, summary) in &report.measures {
-                ui.label(name);
+            for (measure, summary) in &report.measures {
+                ui.label(measure.name());
                 ui.label(format!("{:.4}", summary.mean));
                 ui.label(format!("{:.4}", summary.max));
                 ui.end_row();

@@ -28,7 +28,7 @@ pub fn default_recovery_path() -> Option<PathBuf> {
 pub struct Autosave {
     pub path: Option<PathBuf>,
     /// The settings last written (or loaded), and when the current ones started to differ.
-    written: Option<crate::unwrap::pipeline::Settings>,
+    written: Option<crate::unwrap::Settings>,
     changed_at: Option<Instant>,
     /// A recovery file found at start, waiting for the user's answer.
     pub offered: Option<PathBuf>,
@@ -51,6 +51,10 @@ impl UvlabApp {
             pitch: self.camera.pitch,
             uv_center: self.uv_camera.center.to_array(),
             uv_half_height: self.uv_camera.half_height,
+            shading: Some(crate::choice::Choice::name(self.look.shading).to_string()),
+            measure: Some(self.look.measure),
+            fixed_range: self.look.fixed_range.map(|(low, high)| [low, high]),
+            pattern_scale: Some(self.look.pattern_scale),
         }
     }
 
@@ -96,6 +100,9 @@ impl UvlabApp {
         ));
         self.settings = loaded.settings;
         self.saved_settings = Some(self.settings.clone());
+        if let Some(view) = &loaded.view {
+            self.apply_saved_look(view);
+        }
         if let Some(view) = loaded.view.filter(|v| v.distance > 0.0) {
             self.camera.target = glam::Vec3::from_array(view.target);
             self.camera.distance = view.distance;
@@ -112,6 +119,24 @@ impl UvlabApp {
             self.error = Some(warning);
         }
         self.request_solve_if_changed();
+    }
+
+    /// The shading, measure, range and pattern scale a session saved (what it left out stays).
+    fn apply_saved_look(&mut self, view: &SessionView) {
+        if let Some(shading) = view.shading.as_deref().and_then(|s| s.parse().ok()) {
+            self.look.shading = shading;
+        }
+        if let Some(measure) = view.measure {
+            self.look.measure = measure;
+        }
+        self.look.fixed_range = view
+            .fixed_range
+            .filter(|[low, high]| low.is_finite() && high.is_finite() && low < high)
+            .map(|[low, high]| (low, high));
+        if let Some(scale) = view.pattern_scale.filter(|s| s.is_finite() && *s > 0.0) {
+            self.look.pattern_scale = scale;
+        }
+        self.scene_stale = true;
     }
 
     /// Writes the recovery file once the edit state has rested for [`AUTOSAVE_DELAY`].

@@ -11,7 +11,7 @@ use crate::param::Pin;
 use crate::param::lscm::{LscmOrdering, LscmSolver};
 use crate::seams::paths::{EdgeGraph, shortest_path_nearby};
 use crate::unwrap::Method;
-use crate::unwrap::pipeline::Seams;
+use crate::unwrap::SeamChoice;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Tool {
@@ -104,16 +104,16 @@ impl UvlabApp {
     /// The user's seam list, made editable: starting from the seams on screen when they came
     /// from another source (automatic cuts, segmentation, sharp edges).
     fn editable_seams(&mut self) -> &mut Vec<u32> {
-        if !matches!(self.settings.seams, Seams::Edges(_)) {
+        if !matches!(self.settings.seams, SeamChoice::Edges { .. }) {
             let current = self
                 .outcome
                 .as_ref()
                 .map(|o| o.seam_edges.clone())
                 .unwrap_or_default();
-            self.settings.seams = Seams::Edges(current);
+            self.settings.seams = SeamChoice::Edges { edges: current };
         }
         match &mut self.settings.seams {
-            Seams::Edges(edges) => edges,
+            SeamChoice::Edges { edges } => edges,
             _ => unreachable!("set just above"),
         }
     }

@@ -7,7 +7,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
 
 use crate::mesh::{Topology, TriMesh};
-use crate::unwrap::pipeline::{self, Outcome, PipelineError, Settings};
+use crate::unwrap::Settings;
+use crate::unwrap::pipeline::{self, Outcome, PipelineError, Progress};
 
 pub struct Request {
     pub generation: u64,
@@ -53,7 +54,7 @@ impl Worker {
                         &request.mesh,
                         &request.topology,
                         &request.settings,
-                        &request.cancel,
+                        &Progress::cancellable(&request.cancel),
                     );
                     let result = match result {
                         Ok(outcome) => Ok(outcome),

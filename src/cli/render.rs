@@ -9,14 +9,13 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 
+use super::settings_args::{SettingsArgs, choice};
 use crate::distortion::Measure;
-use crate::io;
-use crate::mesh::{Topology, UvLayout};
+use crate::mesh::UvLayout;
 use crate::render::headless::Headless;
-use crate::render::scene::{self, FaceMarks, HeatRange, HeatScale};
+use crate::render::scene::{self, FaceMarks, HeatRange};
 use crate::render::{GpuMesh, OrbitCamera, Shading, Style, UvCamera, View, Viewport};
-use crate::unwrap::Method;
-use crate::unwrap::pipeline::{self, Seams, Settings};
+use crate::unwrap::pipeline::{self, Progress};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum ViewChoice {
@@ -31,7 +30,7 @@ pub struct RenderArgs {
     /// The mesh (.obj, .gltf, .glb).
     #[arg(required_unless_present = "session")]
     pub input: Option<PathBuf>,
-    /// Render a session (.uvlab): its mesh, seams, pins, method, options and cameras.
+    /// Render a session (.uvlab): its mesh, seams, pins, method, options, cameras and look.
     #[arg(long, conflicts_with = "input")]
     pub session: Option<PathBuf>,
     /// The PNG to write.
@@ -39,29 +38,20 @@ pub struct RenderArgs {
     pub output: PathBuf,
     #[arg(long, value_enum, default_value_t = ViewChoice::Split)]
     pub view: ViewChoice,
-    #[arg(long, value_enum, default_value_t = Shading::Checker)]
-    pub shading: Shading,
-    /// The measure of the heatmap.
-    #[arg(long, value_enum, default_value_t = Measure::ConformalRatio)]
-    pub measure: Measure,
-    /// Unwrap with this method (default: the file's own UVs when it has them, else LSCM).
-    #[arg(long, value_enum)]
-    pub method: Option<Method>,
-    /// Seams when unwrapping: auto, charts, sharp, or a seams file.
-    #[arg(long, default_value = "auto")]
-    pub seams: String,
-    /// Dihedral angle for --seams sharp, degrees.
-    #[arg(long, default_value_t = 60.0)]
-    pub angle: f64,
+    /// Face colouring [default: a session's own, else checker].
+    #[arg(long, value_parser = choice::<Shading>())]
+    pub shading: Option<Shading>,
+    /// The measure of the heatmap [default: a session's own, else conformal-ratio].
+    #[arg(long, value_parser = choice::<Measure>())]
+    pub measure: Option<Measure>,
+    #[command(flatten)]
+    pub settings: SettingsArgs,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, default_value = "1600x800")]
     pub size: String,
     /// Draw every edge.
     #[arg(long)]
     pub wireframe: bool,
-    /// Leave the charts where the method put them (no packing into the unit square).
-    #[arg(long)]
-    pub no_pack: bool,
 }
 
 fn parse_size(text: &str) -> anyhow::Result<(u32, u32)> {
@@ -78,51 +68,43 @@ fn parse_size(text: &str) -> anyhow::Result<(u32, u32)> {
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let (width, height) = parse_size(&args.size)?;
-    let mut session_view = None;
-    let (surface, topology, outcome) = match (&args.session, &args.input) {
-        (Some(session_path), _) => {
-            let loaded = crate::unwrap::session::load(session_path)?;
-            if let Some(warning) = &loaded.mesh_changed {
-                eprintln!("warning: {warning}");
-            }
-            let outcome = pipeline::compute(
-                &loaded.surface.mesh,
-                &loaded.topology,
-                &loaded.settings,
-                &Default::default(),
-            )
-            .with_context(|| format!("{}: cannot unwrap", session_path.display()))?;
-            session_view = loaded.view;
-            (loaded.surface, loaded.topology, outcome)
-        }
-        (None, Some(input)) => {
-            let surface = io::load(input)?;
-            for warning in &surface.warnings {
-                eprintln!("warning: {}: {warning}", input.display());
-            }
-            let topology = Topology::build(&surface.mesh);
-            let outcome = unwrap_for_render(args, input, &surface, &topology)?;
-            (surface, topology, outcome)
-        }
-        (None, None) => anyhow::bail!("give a mesh to render, or --session FILE"),
+    let loaded = super::load_input(
+        args.input.as_deref(),
+        args.session.as_deref(),
+        |surface, topology, input| args.settings.settings(input, surface, topology),
+    )?;
+    let shown = loaded.shown_path();
+    let mesh = &loaded.surface.mesh;
+    let topology = &loaded.topology;
+    // A file's own UVs, when it has them and no method is asked for (and no session gives one).
+    let own_uvs = loaded
+        .surface
+        .corner_uvs
+        .clone()
+        .filter(|_| args.settings.method.is_none() && loaded.session.is_none());
+    let outcome = match own_uvs {
+        Some(uvs) => pipeline::describe(mesh, UvLayout::from_corner_uvs(mesh, topology, uvs)),
+        None => pipeline::compute(mesh, topology, &loaded.settings, &Progress::none())
+            .with_context(|| format!("{}: cannot unwrap", shown.display()))?,
     };
-    let mesh = &surface.mesh;
-
-    let (colors, legend) = match args.shading {
-        Shading::Heatmap => {
-            let values = scene::face_values(&outcome.maps, args.measure);
-            let weights: Vec<f64> = outcome.maps.iter().map(|m| m.area).collect();
-            let scale = HeatScale::new(args.measure, &values, &weights, HeatRange::Auto);
-            (
-                values.iter().map(|&v| scale.color(v)).collect(),
-                Some(scale),
-            )
-        }
-        Shading::Charts => (scene::chart_colors(&outcome.layout), None),
-        _ => (Vec::new(), None),
+    let session_view = loaded.view.clone();
+    let look = session_view.as_ref();
+    let shading = args
+        .shading
+        .or_else(|| look?.shading.as_deref()?.parse().ok())
+        .unwrap_or_default();
+    let measure = args
+        .measure
+        .or_else(|| look?.measure)
+        .unwrap_or(Measure::ConformalRatio);
+    let range = match look.and_then(|v| v.fixed_range) {
+        Some([low, high]) => HeatRange::Fixed { low, high },
+        None => HeatRange::Auto,
     };
+    let (colors, legend) =
+        scene::face_colors(&outcome.maps, &outcome.layout, shading, measure, range);
     let marks = FaceMarks::new(mesh.face_count(), &outcome.maps, &outcome.overlapping_pairs);
-    let vertices = scene::build_vertices(mesh, &topology, &outcome.layout, &colors, &marks);
+    let vertices = scene::build_vertices(mesh, topology, &outcome.layout, &colors, &marks);
 
     let headless = Headless::new()?;
     let gpu_mesh = GpuMesh::new(&headless.device, &vertices);
@@ -130,7 +112,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         .bounding_box()
         .unwrap_or((glam::DVec3::ZERO, glam::DVec3::ONE));
     let mut camera = OrbitCamera::framing(min.as_vec3(), max.as_vec3());
-    if let Some(view) = session_view.filter(|v| v.distance > 0.0) {
+    if let Some(view) = session_view.as_ref().filter(|v| v.distance > 0.0) {
         camera.target = glam::Vec3::from_array(view.target);
         camera.distance = view.distance;
         camera.yaw = view.yaw;
@@ -161,7 +143,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         }
     };
     let style = Style {
-        shading: args.shading,
+        shading,
+        pattern_scale: look
+            .and_then(|v| v.pattern_scale)
+            .unwrap_or(Style::default().pattern_scale),
         overlays: crate::render::Overlays {
             wireframe: args.wireframe,
             ..Default::default()
@@ -175,50 +160,13 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         .unwrap_or_default();
     println!(
         "{}: {width}×{height}, {} charts, {} flipped, {} overlapping pairs{legend}; {}",
-        args.output.display(),
+        super::shown(&args.output).display(),
         outcome.layout.chart_count,
         outcome.report.flipped_triangles,
         outcome.overlapping_pairs.len(),
         headless.adapter_info,
     );
     Ok(())
-}
-
-/// The file's own UVs when it has them and no method is asked for; otherwise the unwrap the
-/// options describe.
-fn unwrap_for_render(
-    args: &RenderArgs,
-    input: &std::path::Path,
-    surface: &crate::mesh::SurfaceWithAttributes,
-    topology: &Topology,
-) -> anyhow::Result<pipeline::Outcome> {
-    let mesh = &surface.mesh;
-    if let (None, Some(uvs)) = (args.method, &surface.corner_uvs) {
-        let layout = UvLayout::from_corner_uvs(mesh, topology, uvs.clone());
-        return Ok(pipeline::describe(mesh, layout));
-    }
-    let seams = match args.seams.as_str() {
-        "auto" => Seams::Auto,
-        "charts" => Seams::Charts,
-        "sharp" => Seams::Sharp(args.angle),
-        "none" => anyhow::bail!(
-            "--seams none: rendering unwraps the mesh, which needs seams on closed parts; use \
-             auto, charts, sharp or a seams file"
-        ),
-        file => Seams::Edges(io::seams_file::load(
-            std::path::Path::new(file),
-            topology,
-            mesh.vertex_count(),
-        )?),
-    };
-    let settings = Settings {
-        method: args.method.unwrap_or(Method::Lscm),
-        seams,
-        pack: (!args.no_pack).then(Default::default),
-        ..Default::default()
-    };
-    pipeline::compute(mesh, topology, &settings, &Default::default())
-        .with_context(|| format!("{}: cannot unwrap", input.display()))
 }
 
 fn full(width: u32, height: u32) -> Viewport {
@@ -240,7 +188,7 @@ fn save_png(image: &image::RgbaImage, path: &std::path::Path) -> anyhow::Result<
             image::ImageFormat::Png,
         )
         .context("encoding the PNG")?;
-    io::write_atomically(path, &bytes)
+    crate::io::write_atomically(path, &bytes)
         .with_context(|| format!("{}: cannot write the image", path.display()))?;
     Ok(())
 }

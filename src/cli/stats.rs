@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use serde_json::json;
 
-use crate::distortion::{self, Direction, DistortionReport, MeasureOptions};
+use super::settings_args::choice;
+use crate::distortion::{self, Direction, MeasureOptions};
 use crate::mesh::{Topology, UvLayout};
 
 #[derive(Debug, clap::Args)]
@@ -14,29 +15,11 @@ pub struct StatsArgs {
     #[arg(long)]
     pub json: bool,
     /// Which map the measures are evaluated on.
-    #[arg(long, value_enum, default_value_t = Direction::UvToSurface)]
+    #[arg(long, value_parser = choice::<Direction>(), default_value = "uv-to-surface")]
     pub direction: Direction,
     /// Exponent θ of the area-preserving MIPS energy.
     #[arg(long, default_value_t = 1.0)]
     pub amips_theta: f64,
-}
-
-pub fn report_json(report: &DistortionReport) -> serde_json::Value {
-    let measures: serde_json::Map<String, serde_json::Value> = report
-        .measures
-        .iter()
-        .map(|(name, summary)| (name.clone(), json!(summary)))
-        .collect();
-    json!({
-        "charts": report.charts,
-        "direction": report.direction,
-        "flipped_triangles": report.flipped_triangles,
-        "degenerate_triangles": report.degenerate_triangles,
-        "overlapping_pairs": report.overlapping_pairs,
-        "uv_area": report.uv_area,
-        "inside_unit_square": report.inside_unit_square,
-        "measures": measures,
-    })
 }
 
 pub fn run(args: &StatsArgs) -> anyhow::Result<()> {
@@ -55,7 +38,7 @@ pub fn run(args: &StatsArgs) -> anyhow::Result<()> {
     };
     let report = distortion::report(&surface.mesh, &layout, options, true);
     if args.json {
-        let mut value = report_json(&report);
+        let mut value = serde_json::to_value(&report)?;
         value["file"] = json!(args.file.display().to_string());
         value["faces"] = json!(surface.mesh.face_count());
         println!("{}", serde_json::to_string_pretty(&value)?);
@@ -63,7 +46,7 @@ pub fn run(args: &StatsArgs) -> anyhow::Result<()> {
     }
     println!(
         "{}: {} faces in {} charts",
-        args.file.display(),
+        super::shown(&args.file).display(),
         surface.mesh.face_count(),
         report.charts
     );
@@ -83,10 +66,14 @@ pub fn run(args: &StatsArgs) -> anyhow::Result<()> {
         "  {:<20} {:>12} {:>12} {:>12} {:>12}",
         "measure", "mean", "median", "p95", "max"
     );
-    for (name, s) in &report.measures {
+    for (measure, s) in &report.measures {
         println!(
-            "  {name:<20} {:>12.6} {:>12.6} {:>12.6} {:>12.6}",
-            s.mean, s.median, s.p95, s.max
+            "  {:<20} {:>12.6} {:>12.6} {:>12.6} {:>12.6}",
+            measure.name(),
+            s.mean,
+            s.median,
+            s.p95,
+            s.max
         );
     }
     Ok(())

@@ -19,17 +19,7 @@
 use super::TriangleMap;
 
 /// Which map a measure is evaluated on.
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    Default,
-    PartialEq,
-    Eq,
-    serde::Serialize,
-    serde::Deserialize,
-    clap::ValueEnum,
-)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Direction {
     /// The parametrization P: UV → surface, as the lecture and Sander's stretch define them
@@ -39,6 +29,18 @@ pub enum Direction {
     /// The flattening f: surface → UV (the inverse; σ of f are 1/σ of P).
     SurfaceToUv,
 }
+
+impl crate::choice::Choice for Direction {
+    const ALL: &'static [Self] = &[Direction::UvToSurface, Direction::SurfaceToUv];
+    const WHAT: &'static str = "direction";
+    fn name(self) -> &'static str {
+        match self {
+            Direction::UvToSurface => "uv-to-surface",
+            Direction::SurfaceToUv => "surface-to-uv",
+        }
+    }
+}
+crate::choice_text!(Direction);
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct MeasureOptions {
@@ -57,7 +59,7 @@ impl Default for MeasureOptions {
 }
 
 #[derive(
-    Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
 )]
 #[serde(rename_all = "kebab-case")]
 pub enum Measure {
@@ -74,6 +76,15 @@ pub enum Measure {
     SymmetricDirichlet,
     AngleDistortion,
 }
+
+impl crate::choice::Choice for Measure {
+    const ALL: &'static [Self] = &Measure::ALL;
+    const WHAT: &'static str = "measure";
+    fn name(self) -> &'static str {
+        Measure::name(self)
+    }
+}
+crate::choice_text!(Measure);
 
 impl Measure {
     pub const ALL: [Measure; 12] = [

@@ -222,8 +222,8 @@ pub struct DistortionReport {
     pub charts: usize,
     /// Direction the measures are evaluated in.
     pub direction: Direction,
-    /// Summary per measure, by the measure's name, in [`Measure::ALL`] order.
-    pub measures: Vec<(String, Summary)>,
+    /// Summary per measure (in [`Measure::ALL`] order, serialized by the measure's name).
+    pub measures: std::collections::BTreeMap<Measure, Summary>,
     pub flipped_triangles: usize,
     pub degenerate_triangles: usize,
     /// Pairs of UV triangles whose interiors overlap (`None` when not computed).
@@ -236,11 +236,7 @@ pub struct DistortionReport {
 
 impl DistortionReport {
     pub fn measure(&self, measure: Measure) -> Summary {
-        self.measures
-            .iter()
-            .find(|(name, _)| name == measure.name())
-            .map(|m| m.1)
-            .unwrap_or_default()
+        self.measures.get(&measure).copied().unwrap_or_default()
     }
 }
 
@@ -273,7 +269,7 @@ pub fn report_from_maps(
                 .filter(|t| !t.degenerate)
                 .map(|t| (m.evaluate(t, options), t.area))
                 .collect();
-            (m.name().to_string(), summarize(samples))
+            (m, summarize(samples))
         })
         .collect();
     let uv_area = (0..mesh.face_count())

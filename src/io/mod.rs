@@ -20,7 +20,7 @@ use crate::mesh::{SurfaceWithAttributes, TriMesh};
 #[derive(Debug, thiserror::Error)]
 pub enum LoadErrorKind {
     #[error("cannot read the file: {0}")]
-    Read(#[from] std::io::Error),
+    Read(std::io::Error),
     #[error("the file is empty")]
     Empty,
     #[error(
@@ -43,10 +43,10 @@ pub struct LoadError {
 
 #[derive(Debug, thiserror::Error)]
 pub enum SaveError {
-    #[error("{}: cannot write the file: {source}", path.display())]
+    #[error("{}: cannot write the file: {cause}", path.display())]
     Write {
         path: PathBuf,
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     #[error("{}: unknown file type: uvlab writes .obj, .gltf and .glb", path.display())]
     UnknownFormat { path: PathBuf },
@@ -109,7 +109,7 @@ pub fn load(path: &Path) -> Result<SurfaceWithAttributes, LoadError> {
                 .unwrap_or_default(),
         ))
     })?;
-    let bytes = std::fs::read(path).map_err(|e| with_path(LoadErrorKind::Read(e)))?;
+    let bytes = read_capped(path, MAX_MESH_BYTES).map_err(|e| with_path(LoadErrorKind::Read(e)))?;
     if bytes.is_empty() {
         return Err(with_path(LoadErrorKind::Empty));
     }
@@ -128,6 +128,8 @@ pub fn obj_from_bytes(bytes: &[u8]) -> Result<SurfaceWithAttributes, LoadErrorKi
     if let Some(nul) = bytes.iter().position(|&b| b == 0) {
         return Err(LoadErrorKind::NotText(nul));
     }
+    // A UTF-8 byte-order mark (some Windows tools write one) is not part of the first line.
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let text = std::str::from_utf8(bytes).map_err(|e| LoadErrorKind::NotText(e.valid_up_to()))?;
     obj::parse(text)
 }
@@ -144,9 +146,89 @@ pub fn save(path: &Path, data: &ExportData<'_>) -> Result<(), SaveError> {
             });
         }
     };
-    write_atomically(path, &bytes).map_err(|source| SaveError::Write {
+    write_atomically(path, &bytes).map_err(|cause| SaveError::Write {
         path: path.to_path_buf(),
-        source,
+        cause,
+    })
+}
+
+/// `path` with `.` and `..` resolved lexically, for messages and titles: `a/../b/./m.obj` is
+/// `b/m.obj`. A `..` that climbs above the start is kept (`../m.obj`).
+pub fn normalized_path(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut parts: Vec<Component> = Vec::new();
+    for component in path.components() {
+        match component {
+            Component::CurDir => {}
+            Component::ParentDir => match parts.last() {
+                Some(Component::Normal(_)) => {
+                    parts.pop();
+                }
+                Some(Component::RootDir | Component::Prefix(_)) => {}
+                _ => parts.push(component),
+            },
+            other => parts.push(other),
+        }
+    }
+    if parts.is_empty() {
+        return PathBuf::from(".");
+    }
+    parts.iter().collect()
+}
+
+/// Largest mesh file read (OBJ, glTF, GLB): far above any real scan, far below what would
+/// exhaust memory.
+pub const MAX_MESH_BYTES: u64 = 4 << 30;
+/// Largest pins or seams file read.
+pub const MAX_LIST_BYTES: u64 = 256 << 20;
+
+/// Reads a whole regular file of at most `max_bytes`. Devices, FIFOs and folders are refused
+/// (`/dev/zero` would be read until memory runs out), and so is a larger file, with the limit
+/// named.
+pub fn read_capped(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read as _;
+    let metadata = std::fs::metadata(path)?;
+    if !metadata.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file (a folder, device or pipe); give a file",
+        ));
+    }
+    let too_large = || {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "the file is larger than uvlab reads ({} MiB)",
+                max_bytes >> 20
+            ),
+        )
+    };
+    if metadata.len() > max_bytes {
+        return Err(too_large());
+    }
+    let mut bytes = Vec::with_capacity(metadata.len() as usize);
+    // The file may grow while it is read: never read past the cap.
+    std::fs::File::open(path)?
+        .take(max_bytes + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_large());
+    }
+    Ok(bytes)
+}
+
+/// [`read_capped`], as UTF-8 text (a byte-order mark at the start is dropped).
+pub fn read_text_capped(path: &Path, max_bytes: u64) -> std::io::Result<String> {
+    let bytes = read_capped(path, max_bytes)?;
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
+    String::from_utf8(bytes.to_vec()).map_err(|e| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "not UTF-8 text (invalid byte near byte {})",
+                e.utf8_error().valid_up_to()
+            ),
+        )
     })
 }
 
@@ -161,4 +243,37 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&temporary, path).inspect_err(|_| {
         let _ = std::fs::remove_file(&temporary);
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_are_normalized_lexically() {
+        let n = |p: &str| normalized_path(Path::new(p)).display().to_string();
+        assert_eq!(n("a/../../b/./m.obj"), "../b/m.obj");
+        assert_eq!(n("./a/b/../m.obj"), "a/m.obj");
+        assert_eq!(n("/x/../y/m.obj"), "/y/m.obj");
+        assert_eq!(n("/../m.obj"), "/m.obj");
+        assert_eq!(n("."), ".");
+    }
+
+    #[test]
+    fn a_byte_order_mark_keeps_the_first_vertex() {
+        let surface = obj_from_bytes(b"\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        assert_eq!(surface.mesh.vertex_count(), 3);
+        assert_eq!(surface.mesh.face_count(), 1);
+    }
+
+    #[test]
+    fn devices_and_oversized_files_are_refused() {
+        let error = read_capped(Path::new("/dev/zero"), 1 << 20).unwrap_err();
+        assert!(error.to_string().contains("not a regular file"), "{error}");
+        let dir = tempfile::tempdir().unwrap();
+        let big = dir.path().join("big.txt");
+        std::fs::write(&big, vec![b'x'; 2048]).unwrap();
+        let error = read_capped(&big, 1024).unwrap_err();
+        assert!(error.to_string().contains("larger than"), "{error}");
+    }
 }

@@ -58,6 +58,7 @@ pub fn load(path: &std::path::Path, vertex_count: usize) -> Result<Vec<Pin>, sup
         path: path.to_path_buf(),
         kind,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| with_path(LoadErrorKind::Read(e)))?;
+    let text = super::read_text_capped(path, super::MAX_LIST_BYTES)
+        .map_err(|e| with_path(LoadErrorKind::Read(e)))?;
     parse(&text, vertex_count).map_err(with_path)
 }

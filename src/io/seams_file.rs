@@ -60,6 +60,7 @@ pub fn load(
         path: path.to_path_buf(),
         kind,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| with_path(LoadErrorKind::Read(e)))?;
+    let text = super::read_text_capped(path, super::MAX_LIST_BYTES)
+        .map_err(|e| with_path(LoadErrorKind::Read(e)))?;
     parse(&text, topology, vertex_count).map_err(with_path)
 }

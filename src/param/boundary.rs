@@ -5,17 +5,7 @@
 
 use glam::{DVec2, DVec3};
 
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    Default,
-    PartialEq,
-    Eq,
-    serde::Serialize,
-    serde::Deserialize,
-    clap::ValueEnum,
-)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BoundaryShape {
     /// The unit-diameter circle centred at (0.5, 0.5).
@@ -25,17 +15,7 @@ pub enum BoundaryShape {
     Square,
 }
 
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    Default,
-    PartialEq,
-    Eq,
-    serde::Serialize,
-    serde::Deserialize,
-    clap::ValueEnum,
-)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BoundarySpacing {
     /// Equal steps per boundary vertex.
@@ -44,6 +24,30 @@ pub enum BoundarySpacing {
     #[default]
     ArcLength,
 }
+
+impl crate::choice::Choice for BoundaryShape {
+    const ALL: &'static [Self] = &[BoundaryShape::Circle, BoundaryShape::Square];
+    const WHAT: &'static str = "boundary shape";
+    fn name(self) -> &'static str {
+        match self {
+            BoundaryShape::Circle => "circle",
+            BoundaryShape::Square => "square",
+        }
+    }
+}
+crate::choice_text!(BoundaryShape);
+
+impl crate::choice::Choice for BoundarySpacing {
+    const ALL: &'static [Self] = &[BoundarySpacing::Uniform, BoundarySpacing::ArcLength];
+    const WHAT: &'static str = "boundary spacing";
+    fn name(self) -> &'static str {
+        match self {
+            BoundarySpacing::Uniform => "uniform",
+            BoundarySpacing::ArcLength => "arc-length",
+        }
+    }
+}
+crate::choice_text!(BoundarySpacing);
 
 /// UVs for the vertices of `boundary_loop` (positions of the loop's vertices in 3D given).
 pub fn map_boundary(

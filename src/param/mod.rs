@@ -69,7 +69,7 @@ pub enum ParamError {
     DuplicatePin(u32),
     #[error("the two pins lie at the same UV position; LSCM needs two distinct pins")]
     CoincidentPins,
-    #[error("{0}")]
+    #[error(transparent)]
     Solve(#[from] SolveError),
 }
 

@@ -21,7 +21,7 @@ pub const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// How faces are coloured.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Shading {
     /// Checkerboard in UV space.
     #[default]
@@ -37,6 +37,22 @@ pub enum Shading {
     /// Grey.
     Plain,
 }
+
+impl crate::choice::Choice for Shading {
+    const ALL: &'static [Self] = &Shading::ALL;
+    const WHAT: &'static str = "shading";
+    fn name(self) -> &'static str {
+        match self {
+            Shading::Checker => "checker",
+            Shading::Grid => "grid",
+            Shading::Circles => "circles",
+            Shading::Heatmap => "heatmap",
+            Shading::Charts => "charts",
+            Shading::Plain => "plain",
+        }
+    }
+}
+crate::choice_text!(Shading);
 
 impl Shading {
     pub const ALL: [Shading; 6] = [

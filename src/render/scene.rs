@@ -237,6 +237,29 @@ impl HeatScale {
 }
 
 /// Per-face values of `measure` (NaN for degenerate triangles).
+/// The per-face colours of `shading` (empty where the shader computes them from the UVs) and,
+/// for the heatmap, its scale for the legend. The app, `uvlab render` and the benches colour
+/// faces through this one function.
+pub fn face_colors(
+    maps: &[TriangleMap],
+    layout: &UvLayout,
+    shading: super::Shading,
+    measure: Measure,
+    range: HeatRange,
+) -> (Vec<[f32; 3]>, Option<HeatScale>) {
+    match shading {
+        super::Shading::Heatmap => {
+            let values = face_values(maps, measure);
+            let weights: Vec<f64> = maps.iter().map(|m| m.area).collect();
+            let scale = HeatScale::new(measure, &values, &weights, range);
+            let colors = values.iter().map(|&v| scale.color(v)).collect();
+            (colors, Some(scale))
+        }
+        super::Shading::Charts => (chart_colors(layout), None),
+        _ => (Vec::new(), None),
+    }
+}
+
 pub fn face_values(maps: &[TriangleMap], measure: Measure) -> Vec<f64> {
     maps.iter()
         .map(|m| {

@@ -1,62 +1,67 @@
-//! The whole unwrap of one mesh as the editor and `uvlab render` run it: seams, charts,
-//! method, packing, then the distortion data the views show.
+//! The whole unwrap of one mesh, as every caller runs it: seams, charts, method, packing, then
+//! the distortion data the views, the statistics and the report show.
 //!
-//! One function, [`compute`], from a [`Settings`] value (small, comparable: what undo and the
-//! worker's "newest request wins" compare) to an [`Outcome`]. A cancel flag is checked
-//! between stages, so a stale request stops early.
+//! One function, [`compute`], from a [`Settings`] value to an [`Outcome`] with the time of each
+//! stage. The command line's `unwrap` and `render`, sessions and the editor's worker all call
+//! it, so for the same settings they give the same UVs, byte for byte. A cancel flag in the
+//! [`Progress`] is checked between stages, so a stale request stops early.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use super::{
-    ChartReport, ChartSet, Method, SeamSource, Segmentation, UnwrapError, UnwrapOptions,
-    unwrap_with_seams,
-};
+use super::charts::{ChartCache, ChartReport, ChartSet, cut_into_charts, solve_charts};
+use super::segmentation::segment_and_solve;
+use super::{Method, SeamChoice, Settings, UnwrapError};
 use crate::distortion::{self, DistortionReport, MeasureOptions, TriangleMap};
-use crate::mesh::{Topology, TriMesh, UvLayout};
-use crate::pack::{self, PackOptions, PackReport};
-use crate::param::{BoundaryShape, BoundarySpacing, Pin};
+use crate::mesh::{SurfaceWithAttributes, Topology, TriMesh, UvLayout};
+use crate::pack::{self, PackReport};
+use crate::param::Pin;
 
-/// Where seams come from, as the user chooses them.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Seams {
-    /// Cut only what is needed to make disks.
-    Auto,
-    /// Sharp edges above the angle (degrees), then what else is needed.
-    Sharp(f64),
-    /// Segmentation into charts.
-    Charts,
-    /// These edges (topology ids), then what else is needed.
-    Edges(Vec<u32>),
+/// Per-chart notes shown to the user; the report lists all of them.
+const CHARTS_WITH_NOTES_SHOWN: usize = 8;
+
+/// What the caller wants to hear while [`compute`] runs, and how it stops it.
+#[derive(Clone, Copy, Default)]
+pub struct Progress<'a> {
+    /// Set by the caller to stop the computation at the next check.
+    pub cancel: Option<&'a AtomicBool>,
 }
 
-/// Everything that determines the layout.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
-    pub method: Method,
-    pub boundary: BoundaryShape,
-    pub spacing: BoundarySpacing,
-    pub seams: Seams,
-    pub pins: Vec<Pin>,
-    /// Pack into the unit square after unwrapping.
-    pub pack: Option<PackOptions>,
-}
+impl<'a> Progress<'a> {
+    /// No cancellation, no reports.
+    pub fn none() -> Self {
+        Self::default()
+    }
 
-impl Default for Settings {
-    fn default() -> Self {
-        Self {
-            method: Method::Lscm,
-            boundary: BoundaryShape::Circle,
-            spacing: BoundarySpacing::ArcLength,
-            seams: Seams::Auto,
-            pins: Vec::new(),
-            pack: Some(PackOptions::default()),
+    /// Stops when `flag` is set.
+    pub fn cancellable(flag: &'a AtomicBool) -> Self {
+        Self { cancel: Some(flag) }
+    }
+
+    fn check(&self) -> Result<(), PipelineError> {
+        match self.cancel {
+            Some(flag) if flag.load(Ordering::Relaxed) => Err(PipelineError::Cancelled),
+            _ => Ok(()),
         }
     }
 }
 
-/// A layout and what the views and statistics need of it.
+/// Wall time of each stage of [`compute`], in milliseconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct StageTimings {
+    /// Cutting along seams, cut to disk and segmentation (without the solves inside it).
+    pub seams: f64,
+    /// Every chart's solve (assembly, factorization, back-substitution), summed.
+    pub solve: f64,
+    pub pack: f64,
+    /// Triangle maps, every measure's summary and the overlap check.
+    pub distortion: f64,
+    /// All of [`compute`].
+    pub total: f64,
+}
+
+/// A layout and what the views, statistics and report need of it.
 #[derive(Clone, Debug)]
 pub struct Outcome {
     pub layout: UvLayout,
@@ -67,15 +72,17 @@ pub struct Outcome {
     pub overlapping_pairs: Vec<(u32, u32)>,
     pub report: DistortionReport,
     pub packing: Option<PackReport>,
-    /// Notes for the user (cuts added, pins chosen, weights clamped).
+    /// Notes for the user (cuts added, pins chosen, weights clamped), under one rule: every
+    /// note of the seams stage, then the notes of the first charts that have any.
     pub notes: Vec<String>,
+    /// Each chart's size and its method's diagnostics (pins numbered as in the input mesh).
+    pub charts: Vec<ChartReport>,
     /// The pins each chart was solved with (vertices of the whole mesh), and whether they were
     /// chosen automatically. Empty for a file's own layout.
     pub chart_pins: Vec<ChartPins>,
     /// The cut mesh and its charts (for live pin drags), when the layout was computed here.
     pub chart_set: Option<Arc<ChartSet>>,
-    pub solve_ms: f64,
-    pub total_ms: f64,
+    pub timings: StageTimings,
 }
 
 /// The pins of one chart.
@@ -97,46 +104,94 @@ pub enum PipelineError {
     Cancelled,
 }
 
-/// Unwraps `mesh` under `settings`. `cancel` is polled between stages.
+/// A loaded surface made ready for [`compute`]: duplicate faces dropped (with a warning, added
+/// to the surface's warnings) and the topology built. Every caller loads through this, so they
+/// all unwrap the same faces.
+pub fn prepare(surface: SurfaceWithAttributes) -> (SurfaceWithAttributes, Topology) {
+    let (mut surface, dropped) = surface.without_duplicate_faces();
+    surface.warnings.extend(dropped);
+    let topology = Topology::build(&surface.mesh);
+    (surface, topology)
+}
+
+/// The seams of a file's own UVs (`--seams keep`): the edges whose two sides have different
+/// corner UVs.
+pub fn seams_of_uvs(
+    mesh: &TriMesh,
+    topology: &Topology,
+    corner_uvs: Vec<glam::DVec2>,
+) -> SeamChoice {
+    let layout = UvLayout::from_corner_uvs(mesh, topology, corner_uvs);
+    SeamChoice::Edges {
+        edges: layout.seam_edges(mesh, topology),
+    }
+}
+
+/// Unwraps `mesh` under `settings`: seams, charts, each chart's method, packing, distortion.
+///
+/// Errors: settings out of range, pins on missing vertices, parts that are not disks under
+/// [`SeamChoice::None`], a chart its method cannot solve; [`PipelineError::Cancelled`] when
+/// `progress` says stop.
 pub fn compute(
     mesh: &TriMesh,
     topology: &Topology,
     settings: &Settings,
-    cancel: &AtomicBool,
+    progress: &Progress,
 ) -> Result<Outcome, PipelineError> {
     let start = Instant::now();
-    let check = || {
-        if cancel.load(Ordering::Relaxed) {
-            Err(PipelineError::Cancelled)
-        } else {
-            Ok(())
+    settings.validate().map_err(UnwrapError::from)?;
+    let (chart_set, mut solved) = match &settings.seams {
+        SeamChoice::Charts(segmentation) => {
+            segment_and_solve(mesh, topology, segmentation, settings)?
+        }
+        seams => {
+            let chart_set = cut_into_charts(mesh, topology, seams)?;
+            progress.check()?;
+            let (solved, _) = solve_charts(
+                &chart_set.cut_mesh,
+                &chart_set.charts,
+                settings,
+                &mut ChartCache::new(),
+            )?;
+            (chart_set, solved)
         }
     };
-    let source = match &settings.seams {
-        Seams::Auto => SeamSource::Auto,
-        Seams::Sharp(angle) => SeamSource::Sharp(*angle),
-        Seams::Charts => SeamSource::Charts(Segmentation::default()),
-        Seams::Edges(edges) => SeamSource::Edges(edges.clone()),
-    };
-    let options = UnwrapOptions {
-        method: settings.method,
-        boundary: settings.boundary,
-        spacing: settings.spacing,
-        pins: settings.pins.clone(),
-    };
-    let (chart_set, mut result) = unwrap_with_seams(mesh, topology, &source, &options)?;
-    check()?;
-    let keep = pinned_charts(settings.method, &result.charts);
+    let seams_ms = elapsed_ms(start) - solved.solve_ms;
+    progress.check()?;
+
+    let pack_start = Instant::now();
+    let keep = pinned_charts(settings.method, &solved.charts);
     let packing = settings
         .pack
-        .and_then(|options| pack::pack_keeping(mesh, &mut result.layout, options, &keep));
-    check()?;
-    let mut outcome = describe(mesh, result.layout);
+        .and_then(|options| pack::pack_keeping(mesh, &mut solved.layout, options, &keep));
+    let pack_ms = elapsed_ms(pack_start);
+    progress.check()?;
+
+    let distortion_start = Instant::now();
+    let mut outcome = describe(mesh, solved.layout);
+    let distortion_ms = elapsed_ms(distortion_start);
     outcome.seam_edges = chart_set.seam_edges.clone();
     outcome.seam_length = chart_set.seam_length;
     outcome.packing = packing;
     outcome.notes = chart_set.notes.clone();
-    outcome.chart_pins = result
+    let with_notes: Vec<(usize, &ChartReport)> = solved
+        .charts
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| !c.diagnostics.notes.is_empty())
+        .collect();
+    for (i, chart) in with_notes.iter().take(CHARTS_WITH_NOTES_SHOWN) {
+        for note in &chart.diagnostics.notes {
+            outcome.notes.push(format!("chart {i}: {note}"));
+        }
+    }
+    if with_notes.len() > CHARTS_WITH_NOTES_SHOWN {
+        outcome.notes.push(format!(
+            "{} more charts have notes; the report (--report) lists them",
+            with_notes.len() - CHARTS_WITH_NOTES_SHOWN
+        ));
+    }
+    outcome.chart_pins = solved
         .charts
         .iter()
         .map(|c| ChartPins {
@@ -153,36 +208,43 @@ pub fn compute(
             automatic: c.diagnostics.automatic_pins,
         })
         .collect();
-    outcome.chart_set = Some(Arc::new(chart_set));
-    for (i, chart) in result.charts.iter().enumerate().take(8) {
-        for note in &chart.diagnostics.notes {
-            outcome.notes.push(format!("chart {i}: {note}"));
+    // Reports name pins by vertex of the input mesh, as the user gave them.
+    outcome.charts = solved.charts;
+    for chart in &mut outcome.charts {
+        for pin in &mut chart.diagnostics.pins {
+            pin.vertex = chart_set.original_vertex[pin.vertex as usize];
         }
     }
-    outcome.solve_ms = result.solve_ms;
-    outcome.total_ms = start.elapsed().as_secs_f64() * 1e3;
+    outcome.chart_set = Some(Arc::new(chart_set));
+    outcome.timings = StageTimings {
+        seams: seams_ms,
+        solve: solved.solve_ms,
+        pack: pack_ms,
+        distortion: distortion_ms,
+        total: elapsed_ms(start),
+    };
     Ok(outcome)
 }
 
-/// Which charts the user pinned: those stay where their pins put them when packing. Only LSCM
-/// honours pins.
+/// Which charts the user pinned: those stay where their pins put them when packing. Only
+/// methods that use pins honour them.
 pub fn pinned_charts(method: Method, charts: &[ChartReport]) -> Vec<bool> {
     charts
         .iter()
         .map(|c| {
-            method == Method::Lscm
-                && !c.diagnostics.automatic_pins
-                && !c.diagnostics.pins.is_empty()
+            method.uses_pins() && !c.diagnostics.automatic_pins && !c.diagnostics.pins.is_empty()
         })
         .collect()
 }
 
 /// The distortion data of an existing layout (a file's own UVs).
 pub fn describe(mesh: &TriMesh, layout: UvLayout) -> Outcome {
+    let start = Instant::now();
     let maps = distortion::triangle_maps(mesh, &layout);
     let overlapping_pairs = distortion::overlapping_pairs(mesh, &layout);
     let mut report = distortion::report_from_maps(mesh, &layout, &maps, MeasureOptions::default());
     report.overlapping_pairs = Some(overlapping_pairs.len());
+    let distortion_ms = elapsed_ms(start);
     Outcome {
         layout,
         seam_edges: Vec::new(),
@@ -192,9 +254,17 @@ pub fn describe(mesh: &TriMesh, layout: UvLayout) -> Outcome {
         report,
         packing: None,
         notes: Vec::new(),
+        charts: Vec::new(),
         chart_pins: Vec::new(),
         chart_set: None,
-        solve_ms: 0.0,
-        total_ms: 0.0,
+        timings: StageTimings {
+            distortion: distortion_ms,
+            total: distortion_ms,
+            ..Default::default()
+        },
     }
+}
+
+fn elapsed_ms(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64() * 1e3
 }

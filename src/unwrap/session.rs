@@ -17,60 +17,22 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::Method;
-use super::pipeline::{Seams, Settings};
+use super::{Method, SeamChoice, Settings};
+use crate::distortion::Measure;
 use crate::mesh::{SurfaceWithAttributes, Topology, TriMesh};
 use crate::pack::PackOptions;
 use crate::param::{BoundaryShape, BoundarySpacing, Pin};
 
-pub const VERSION: u32 = 1;
+/// The version this uvlab writes. Version 1 (method at the top level, flat options) is still
+/// read.
+pub const VERSION: u32 = 2;
 /// The name a session uses for the editor's built-in mesh.
 pub const BUILTIN_MESH: &str = "builtin:mug.obj";
+/// Largest session file read: sessions are small, and a larger file is not one.
+pub const MAX_SESSION_BYTES: u64 = 256 << 20;
 
-/// How seams beyond the listed ones are chosen.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum SeamMode {
-    /// The listed seams, then whatever cuts are needed to make disks.
-    #[default]
-    Edges,
-    /// Only the cuts needed to make disks (the list is ignored).
-    Auto,
-    /// Segmentation into charts (the list is ignored).
-    Charts,
-    /// Sharp edges above `sharp_angle` (the list is ignored).
-    Sharp,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct SessionOptions {
-    pub boundary: BoundaryShape,
-    pub spacing: BoundarySpacing,
-    pub seam_mode: SeamMode,
-    pub sharp_angle: f64,
-    pub pack: bool,
-    pub margin: f64,
-    pub texture_size: u32,
-}
-
-impl Default for SessionOptions {
-    fn default() -> Self {
-        let pack = PackOptions::default();
-        Self {
-            boundary: BoundaryShape::default(),
-            spacing: BoundarySpacing::default(),
-            seam_mode: SeamMode::Edges,
-            sharp_angle: 60.0,
-            pack: true,
-            margin: pack.margin_texels,
-            texture_size: pack.texture_size,
-        }
-    }
-}
-
-/// The cameras, as the editor left them.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// The cameras and the look, as the editor left them.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct SessionView {
     pub target: [f32; 3],
@@ -79,45 +41,190 @@ pub struct SessionView {
     pub pitch: f32,
     pub uv_center: [f32; 2],
     pub uv_half_height: f32,
+    /// The shading's name (`checker`, `heatmap`, …; the renderer's names), if saved.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shading: Option<String>,
+    /// The heatmap's measure.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measure: Option<Measure>,
+    /// A fixed heatmap range `[low, high]` shared by every method (absent: automatic).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fixed_range: Option<[f64; 2]>,
+    /// Pattern repeats per unit of UV.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pattern_scale: Option<f32>,
 }
 
-/// The file as stored.
+/// The file as stored (version 2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SessionFile {
     pub version: u32,
     pub mesh: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh_hash: Option<String>,
+    /// Hand seams as vertex pairs (used when `options.seams` is `edges`).
     #[serde(default)]
     pub seams: Vec<[u32; 2]>,
     #[serde(default)]
     pub pins: Vec<(u32, f64, f64)>,
+    /// Everything else that determines the layout: the serde form of [`Settings`].
     #[serde(default)]
-    pub method: Method,
-    #[serde(default)]
-    pub options: SessionOptions,
+    pub options: Settings,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub view: Option<SessionView>,
 }
 
+/// Version 1's options, read and turned into [`Settings`].
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(default)]
+struct OptionsV1 {
+    boundary: BoundaryShape,
+    spacing: BoundarySpacing,
+    seam_mode: SeamModeV1,
+    sharp_angle: f64,
+    pack: bool,
+    margin: f64,
+    texture_size: u32,
+}
+
+impl Default for OptionsV1 {
+    fn default() -> Self {
+        let pack = PackOptions::default();
+        Self {
+            boundary: BoundaryShape::default(),
+            spacing: BoundarySpacing::default(),
+            seam_mode: SeamModeV1::Edges,
+            sharp_angle: 60.0,
+            pack: true,
+            margin: pack.margin_texels,
+            texture_size: pack.texture_size,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+enum SeamModeV1 {
+    #[default]
+    Edges,
+    Auto,
+    Charts,
+    Sharp,
+}
+
+/// A version-1 file.
+#[derive(Clone, Debug, Deserialize)]
+struct SessionFileV1 {
+    mesh: String,
+    #[serde(default)]
+    mesh_hash: Option<String>,
+    #[serde(default)]
+    seams: Vec<[u32; 2]>,
+    #[serde(default)]
+    pins: Vec<(u32, f64, f64)>,
+    #[serde(default)]
+    method: Method,
+    #[serde(default)]
+    options: OptionsV1,
+    #[serde(default)]
+    view: Option<SessionView>,
+}
+
+impl SessionFileV1 {
+    fn into_current(self) -> SessionFile {
+        let o = self.options;
+        let seams = match o.seam_mode {
+            SeamModeV1::Edges => SeamChoice::Edges { edges: Vec::new() },
+            SeamModeV1::Auto => SeamChoice::Auto,
+            SeamModeV1::Charts => SeamChoice::Charts(Default::default()),
+            SeamModeV1::Sharp => SeamChoice::Sharp {
+                angle: o.sharp_angle,
+            },
+        };
+        SessionFile {
+            version: VERSION,
+            mesh: self.mesh,
+            mesh_hash: self.mesh_hash,
+            seams: self.seams,
+            pins: self.pins,
+            options: Settings {
+                method: self.method,
+                boundary: o.boundary,
+                spacing: o.spacing,
+                seams,
+                pack: o.pack.then_some(PackOptions {
+                    margin_texels: o.margin,
+                    texture_size: o.texture_size,
+                    allow_rotation: true,
+                }),
+                pins: Vec::new(),
+            },
+            view: self.view,
+        }
+    }
+}
+
+/// Why a session's text could not be read.
+#[derive(Debug)]
+pub enum ParseFailure {
+    /// Not JSON, or not a session's fields.
+    Syntax(serde_json::Error),
+    /// A version this uvlab does not read.
+    Version(u32),
+}
+
+/// Parses a session file's text, of any version this uvlab reads.
+pub fn parse(text: &str) -> Result<SessionFile, ParseFailure> {
+    #[derive(Deserialize)]
+    struct Version {
+        version: u32,
+    }
+    let version = serde_json::from_str::<Version>(text)
+        .map_err(ParseFailure::Syntax)?
+        .version;
+    match version {
+        1 => serde_json::from_str::<SessionFileV1>(text)
+            .map(SessionFileV1::into_current)
+            .map_err(ParseFailure::Syntax),
+        VERSION => {
+            let mut value: serde_json::Value =
+                serde_json::from_str(text).map_err(ParseFailure::Syntax)?;
+            // Without a seam choice, a session means its listed seams (then the needed cuts),
+            // as version 1 did; with no seams listed that is the same as `auto`.
+            if let Some(object) = value.as_object_mut() {
+                let options = object
+                    .entry("options")
+                    .or_insert_with(|| serde_json::json!({}));
+                if let Some(options) = options.as_object_mut() {
+                    options
+                        .entry("seams")
+                        .or_insert_with(|| serde_json::json!({"mode": "edges"}));
+                }
+            }
+            serde_json::from_value::<SessionFile>(value).map_err(ParseFailure::Syntax)
+        }
+        other => Err(ParseFailure::Version(other)),
+    }
+}
+
 #[derive(Debug, thiserror::Error)]
 pub enum SessionError {
-    #[error("{}: cannot read the session: {source}", path.display())]
+    #[error("{}: cannot read the session: {cause}", path.display())]
     Read {
         path: PathBuf,
-        source: std::io::Error,
+        cause: std::io::Error,
     },
-    #[error("{}: not a valid session file: {source}", path.display())]
+    #[error("{}: not a valid session file: {cause}", path.display())]
     Parse {
         path: PathBuf,
-        source: serde_json::Error,
+        cause: serde_json::Error,
     },
-    #[error("{}: session version {found}, but this uvlab reads version {VERSION}", path.display())]
+    #[error("{}: session version {found}, but this uvlab reads versions 1 to {VERSION}", path.display())]
     Version { path: PathBuf, found: u32 },
-    #[error("{}: {source}", path.display())]
+    #[error("{}: its mesh: {cause}", path.display())]
     Mesh {
         path: PathBuf,
-        source: crate::io::LoadError,
+        cause: crate::io::LoadError,
     },
     #[error(
         "{}: seam {index} ({a}, {b}) is not an edge of the mesh{hint}",
@@ -140,12 +247,17 @@ pub enum SessionError {
         vertex: u32,
         count: usize,
     },
-    #[error("{}: pin {index} has a UV that is not a finite number", path.display())]
+    #[error("{}: pin {index} has a UV that is not a finite number within ±1e6", path.display())]
     PinNotFinite { path: PathBuf, index: usize },
-    #[error("{}: cannot write the session: {source}", path.display())]
+    #[error("{}: {cause}", path.display())]
+    Settings {
+        path: PathBuf,
+        cause: super::SettingsError,
+    },
+    #[error("{}: cannot write the session: {cause}", path.display())]
     Write {
         path: PathBuf,
-        source: std::io::Error,
+        cause: std::io::Error,
     },
 }
 
@@ -173,20 +285,27 @@ pub fn content_hash(bytes: &[u8]) -> String {
 
 /// Reads the session at `path` and applies it to its mesh.
 pub fn load(path: &Path) -> Result<LoadedSession, SessionError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SessionError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let file: SessionFile = serde_json::from_str(&text).map_err(|source| SessionError::Parse {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    if file.version != VERSION {
-        return Err(SessionError::Version {
+    let text = crate::io::read_text_capped(path, MAX_SESSION_BYTES).map_err(|cause| {
+        SessionError::Read {
             path: path.to_path_buf(),
-            found: file.version,
-        });
-    }
+            cause,
+        }
+    })?;
+    let file = match parse(&text) {
+        Ok(file) => file,
+        Err(ParseFailure::Version(found)) => {
+            return Err(SessionError::Version {
+                path: path.to_path_buf(),
+                found,
+            });
+        }
+        Err(ParseFailure::Syntax(cause)) => {
+            return Err(SessionError::Parse {
+                path: path.to_path_buf(),
+                cause,
+            });
+        }
+    };
     let (mesh_path, surface, bytes) = if file.mesh == BUILTIN_MESH {
         let bytes = crate::io::BUILTIN_MUG_OBJ;
         let surface = crate::io::obj_from_bytes(bytes).expect("the built-in mesh is valid");
@@ -195,9 +314,9 @@ pub fn load(path: &Path) -> Result<LoadedSession, SessionError> {
         let base = path.parent().unwrap_or(Path::new("."));
         let mesh_path = base.join(&file.mesh);
         let bytes = std::fs::read(&mesh_path).unwrap_or_default();
-        let surface = crate::io::load(&mesh_path).map_err(|source| SessionError::Mesh {
+        let surface = crate::io::load(&mesh_path).map_err(|cause| SessionError::Mesh {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         (Some(mesh_path), surface, bytes)
     };
@@ -212,10 +331,8 @@ pub fn load(path: &Path) -> Result<LoadedSession, SessionError> {
             )
         })
     });
-    // As the editor and `unwrap` do: duplicate faces are dropped, with a warning.
-    let (mut surface, dropped) = surface.without_duplicate_faces();
-    surface.warnings.extend(dropped);
-    let topology = Topology::build(&surface.mesh);
+    // As every caller does: duplicate faces are dropped, with a warning.
+    let (surface, topology) = super::pipeline::prepare(surface);
     let settings = settings_of(path, &file, &surface.mesh, &topology)?;
     Ok(LoadedSession {
         mesh_path,
@@ -234,43 +351,33 @@ pub fn settings_of(
     mesh: &TriMesh,
     topology: &Topology,
 ) -> Result<Settings, SessionError> {
-    let options = &file.options;
-    let seams = match options.seam_mode {
-        SeamMode::Auto => Seams::Auto,
-        SeamMode::Charts => Seams::Charts,
-        SeamMode::Sharp => Seams::Sharp(options.sharp_angle),
-        SeamMode::Edges => {
-            let mut edges = Vec::with_capacity(file.seams.len());
-            for (index, &[a, b]) in file.seams.iter().enumerate() {
-                match topology.find_edge(a, b) {
-                    Some(e) => edges.push(e),
-                    None => {
-                        let count = mesh.vertex_count() as u32;
-                        let hint = if a >= count || b >= count {
-                            format!(" (the mesh has {count} vertices, numbered from 0)")
-                        } else {
-                            String::new()
-                        };
-                        return Err(SessionError::NotAnEdge {
-                            path: path.to_path_buf(),
-                            index,
-                            a,
-                            b,
-                            hint,
-                        });
-                    }
+    let mut settings = file.options.clone();
+    if let SeamChoice::Edges { edges } = &mut settings.seams {
+        edges.clear();
+        for (index, &[a, b]) in file.seams.iter().enumerate() {
+            match topology.find_edge(a, b) {
+                Some(e) => edges.push(e),
+                None => {
+                    let count = mesh.vertex_count() as u32;
+                    let hint = if a >= count || b >= count {
+                        format!(" (the mesh has {count} vertices, numbered from 0)")
+                    } else {
+                        String::new()
+                    };
+                    return Err(SessionError::NotAnEdge {
+                        path: path.to_path_buf(),
+                        index,
+                        a,
+                        b,
+                        hint,
+                    });
                 }
             }
-            edges.sort_unstable();
-            edges.dedup();
-            if edges.is_empty() {
-                Seams::Auto
-            } else {
-                Seams::Edges(edges)
-            }
         }
-    };
-    let mut pins = Vec::with_capacity(file.pins.len());
+        edges.sort_unstable();
+        edges.dedup();
+    }
+    settings.pins = Vec::with_capacity(file.pins.len());
     for (index, &(vertex, u, v)) in file.pins.iter().enumerate() {
         if vertex as usize >= mesh.vertex_count() {
             return Err(SessionError::PinOutOfRange {
@@ -280,29 +387,25 @@ pub fn settings_of(
                 count: mesh.vertex_count(),
             });
         }
-        if !(u.is_finite() && v.is_finite()) {
+        let ok = |x: f64| x.is_finite() && x.abs() <= super::settings::MAX_PIN_COORDINATE;
+        if !(ok(u) && ok(v)) {
             return Err(SessionError::PinNotFinite {
                 path: path.to_path_buf(),
                 index,
             });
         }
-        pins.push(Pin {
+        settings.pins.push(Pin {
             vertex,
             uv: glam::DVec2::new(u, v),
         });
     }
-    Ok(Settings {
-        method: file.method,
-        boundary: options.boundary,
-        spacing: options.spacing,
-        seams,
-        pins,
-        pack: options.pack.then_some(PackOptions {
-            margin_texels: options.margin,
-            texture_size: options.texture_size,
-            allow_rotation: true,
-        }),
-    })
+    settings
+        .validate()
+        .map_err(|cause| SessionError::Settings {
+            path: path.to_path_buf(),
+            cause,
+        })?;
+    Ok(settings)
 }
 
 /// The session of `settings` on the mesh at `mesh_path` (`None`: the built-in mesh), to be
@@ -325,17 +428,12 @@ pub fn describe(
             (relative_path(base, mesh_path), hash)
         }
     };
-    let (seam_mode, sharp_angle, seams) = match &settings.seams {
-        Seams::Auto => (SeamMode::Auto, 60.0, Vec::new()),
-        Seams::Charts => (SeamMode::Charts, 60.0, Vec::new()),
-        Seams::Sharp(angle) => (SeamMode::Sharp, *angle, Vec::new()),
-        Seams::Edges(edges) => (
-            SeamMode::Edges,
-            60.0,
-            edges.iter().map(|&e| topology.edges[e as usize]).collect(),
-        ),
-    };
-    let pack = settings.pack.unwrap_or_default();
+    let seams = settings
+        .seams
+        .edges()
+        .iter()
+        .map(|&e| topology.edges[e as usize])
+        .collect();
     SessionFile {
         version: VERSION,
         mesh,
@@ -346,16 +444,7 @@ pub fn describe(
             .iter()
             .map(|p| (p.vertex, p.uv.x, p.uv.y))
             .collect(),
-        method: settings.method,
-        options: SessionOptions {
-            boundary: settings.boundary,
-            spacing: settings.spacing,
-            seam_mode,
-            sharp_angle,
-            pack: settings.pack.is_some(),
-            margin: pack.margin_texels,
-            texture_size: pack.texture_size,
-        },
+        options: settings.clone(),
         view,
     }
 }
@@ -364,9 +453,9 @@ pub fn describe(
 pub fn save(path: &Path, file: &SessionFile) -> Result<(), SessionError> {
     let mut text = serde_json::to_string_pretty(file).expect("sessions serialize");
     text.push('\n');
-    crate::io::write_atomically(path, text.as_bytes()).map_err(|source| SessionError::Write {
+    crate::io::write_atomically(path, text.as_bytes()).map_err(|cause| SessionError::Write {
         path: path.to_path_buf(),
-        source,
+        cause,
     })
 }
 
@@ -416,10 +505,30 @@ mod tests {
 
     #[test]
     fn a_hand_written_session_needs_only_mesh_and_version() {
-        let file: SessionFile =
-            serde_json::from_str(r#"{"version": 1, "mesh": "m.obj", "later_key": 3}"#).unwrap();
-        assert_eq!(file.method, Method::Lscm);
-        assert!(file.options.pack);
+        let file = parse(r#"{"version": 2, "mesh": "m.obj", "later_key": 3}"#).unwrap();
+        let expected = Settings {
+            seams: SeamChoice::Edges { edges: vec![] },
+            ..Default::default()
+        };
+        assert_eq!(file.options, expected);
         assert!(file.view.is_none());
+    }
+
+    #[test]
+    fn version_one_reads_into_the_same_settings() {
+        let text = r#"{"version": 1, "mesh": "m.obj", "method": "harmonic",
+            "options": {"boundary": "square", "seam_mode": "sharp", "sharp_angle": 45,
+                        "pack": true, "margin": 2, "texture_size": 512}}"#;
+        let file = parse(text).unwrap();
+        assert_eq!(file.version, VERSION);
+        let o = &file.options;
+        assert_eq!(o.method, Method::Harmonic);
+        assert_eq!(o.boundary, BoundaryShape::Square);
+        assert_eq!(o.seams, SeamChoice::Sharp { angle: 45.0 });
+        let pack = o.pack.unwrap();
+        assert_eq!((pack.margin_texels, pack.texture_size), (2.0, 512));
+        // Version 1 without a seam mode meant "the listed edges, then what is needed".
+        let bare = parse(r#"{"version": 1, "mesh": "m.obj"}"#).unwrap();
+        assert_eq!(bare.options.seams, SeamChoice::Edges { edges: vec![] });
     }
 }

@@ -1,0 +1,361 @@
+//! Charts: cutting the mesh along its seams into disks, and solving each disk with the chosen
+//! method.
+//!
+//! Charts are solved one after the other in chart order, so the output does not depend on
+//! thread scheduling. Solved charts are kept by their face list in a [`ChartCache`], so that a
+//! segmentation round (or a later request) solves only the charts that changed.
+
+use std::time::Instant;
+
+use glam::DVec2;
+
+use super::{Method, SeamChoice, Settings};
+use crate::mesh::{Topology, TriMesh, UvLayout};
+use crate::param::{self, Diagnostics, ParamError, Pin};
+
+use super::UnwrapError;
+
+/// One chart's outcome.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ChartReport {
+    pub faces: usize,
+    pub vertices: usize,
+    /// Diagnostics of the method. Pins are numbered as in the cut mesh here; the pipeline's
+    /// [`super::pipeline::Outcome::charts`] numbers them as in the input mesh.
+    pub diagnostics: Diagnostics,
+}
+
+/// A chart as its own small mesh, with the map back to the whole mesh.
+#[derive(Debug)]
+pub struct Chart {
+    /// The chart's faces in the whole mesh, in increasing order.
+    pub faces: Vec<u32>,
+    /// The chart's vertices in the whole mesh (chart vertex `i` is `vertices[i]`).
+    pub vertices: Vec<u32>,
+    pub mesh: TriMesh,
+    pub topology: Topology,
+}
+
+impl Chart {
+    /// Extracts the faces `faces` of `mesh` as a chart, vertices numbered in increasing order of
+    /// their index in the whole mesh.
+    pub fn extract(mesh: &TriMesh, faces: Vec<u32>) -> Self {
+        let mut vertices: Vec<u32> = faces
+            .iter()
+            .flat_map(|&f| mesh.triangles[f as usize])
+            .collect();
+        vertices.sort_unstable();
+        vertices.dedup();
+        let local = |v: u32| vertices.binary_search(&v).unwrap() as u32;
+        let triangles = faces
+            .iter()
+            .map(|&f| mesh.triangles[f as usize].map(local))
+            .collect();
+        let positions = vertices
+            .iter()
+            .map(|&v| mesh.positions[v as usize])
+            .collect();
+        let chart_mesh = TriMesh::new(positions, triangles);
+        let topology = Topology::build(&chart_mesh);
+        Self {
+            faces,
+            vertices,
+            mesh: chart_mesh,
+            topology,
+        }
+    }
+
+    pub fn local_vertex(&self, global: u32) -> Option<u32> {
+        self.vertices.binary_search(&global).ok().map(|i| i as u32)
+    }
+}
+
+/// Each connected component of a mesh without seams as a chart; components that are not disks
+/// are reported together, each with its reason.
+pub fn components_as_charts(
+    mesh: &TriMesh,
+    topology: &Topology,
+) -> Result<Vec<Chart>, UnwrapError> {
+    let mut problems = Vec::new();
+    for (c, info) in topology.components.iter().enumerate() {
+        if let Some(why) = info.why_not_disk() {
+            problems.push(format!(
+                "component {c} ({} faces) is not a disk: {why}",
+                info.faces
+            ));
+        }
+    }
+    if !problems.is_empty() {
+        return Err(UnwrapError::NotDisks(format!(
+            "{}; seams are needed to cut it open",
+            problems.join("; ")
+        )));
+    }
+    let mut faces_of = vec![Vec::new(); topology.components.len()];
+    for (f, &c) in topology.face_component.iter().enumerate() {
+        faces_of[c as usize].push(f as u32);
+    }
+    Ok(faces_of
+        .into_iter()
+        .map(|faces| Chart::extract(mesh, faces))
+        .collect())
+}
+
+/// The mesh cut into charts: the cut mesh (faces in the original order, vertices split along
+/// seams) and its charts.
+#[derive(Debug)]
+pub struct ChartSet {
+    pub cut_mesh: TriMesh,
+    /// For each vertex of the cut mesh, the vertex of the original mesh it copies.
+    pub original_vertex: Vec<u32>,
+    pub charts: Vec<Chart>,
+    /// Seam edges of the original mesh, sorted (given, automatic, non-manifold).
+    pub seam_edges: Vec<u32>,
+    /// Total 3D length of the seams.
+    pub seam_length: f64,
+    /// Things worth telling the user (non-manifold splits, cut-to-disk additions).
+    pub notes: Vec<String>,
+}
+
+/// Cuts `mesh` along the seams of `seams`, then (except for [`SeamChoice::None`]) cuts every
+/// piece that is still not a disk, and extracts the charts. A [`SeamChoice::Charts`] choice
+/// is taken here as no given seams: its segmentation lives in [`super::segmentation`].
+pub fn cut_into_charts(
+    mesh: &TriMesh,
+    topology: &Topology,
+    seams: &SeamChoice,
+) -> Result<ChartSet, UnwrapError> {
+    use crate::seams::{cut::cut_along_seams, cut_to_disk, paths::EdgeGraph, sharp::sharp_edges};
+    let mut notes = Vec::new();
+    let mut is_seam = vec![false; topology.edges.len()];
+    let given: Vec<u32> = match seams {
+        SeamChoice::None | SeamChoice::Auto | SeamChoice::Charts(_) => Vec::new(),
+        SeamChoice::Sharp { angle } => sharp_edges(mesh, topology, *angle),
+        SeamChoice::Edges { edges } => edges.clone(),
+    };
+    for &e in &given {
+        is_seam[e as usize] = true;
+    }
+    let non_manifold: Vec<u32> = (0..topology.edges.len() as u32)
+        .filter(|&e| topology.edge_faces(e).len() > 2)
+        .collect();
+    if !non_manifold.is_empty() {
+        let shown: Vec<String> = non_manifold
+            .iter()
+            .take(5)
+            .map(|&e| format!("{:?}", topology.edges[e as usize]))
+            .collect();
+        notes.push(format!(
+            "{} non-manifold edges were split into manifold pieces (first: {})",
+            non_manifold.len(),
+            shown.join(", ")
+        ));
+        for &e in &non_manifold {
+            is_seam[e as usize] = true;
+        }
+    }
+    let first = cut_along_seams(mesh, topology, &is_seam);
+    let mut cut_mesh = first.mesh;
+    let mut original_vertex = first.original_vertex;
+    let mut cut_topology = Topology::build(&cut_mesh);
+
+    if *seams != SeamChoice::None {
+        let graph = EdgeGraph::new(&cut_mesh, &cut_topology);
+        let costs = cut_to_disk::crease_costs(&cut_mesh, &cut_topology, &graph);
+        let mut extra = vec![false; cut_topology.edges.len()];
+        let mut added = 0;
+        for c in 0..cut_topology.components.len() as u32 {
+            for e in cut_to_disk::cut_to_disk(&cut_mesh, &cut_topology, &graph, &costs, c) {
+                extra[e as usize] = true;
+                added += 1;
+            }
+        }
+        if added > 0 {
+            let second = cut_along_seams(&cut_mesh, &cut_topology, &extra);
+            original_vertex = second
+                .original_vertex
+                .iter()
+                .map(|&v| original_vertex[v as usize])
+                .collect();
+            cut_mesh = second.mesh;
+            cut_topology = Topology::build(&cut_mesh);
+        }
+    }
+    let charts = components_as_charts(&cut_mesh, &cut_topology)?;
+
+    // Seams in the original mesh: interior edges whose two faces ended up in different charts,
+    // or that were cut inside one chart (their endpoints were split).
+    let mut face_chart = vec![0u32; mesh.face_count()];
+    for (c, chart) in charts.iter().enumerate() {
+        for &f in &chart.faces {
+            face_chart[f as usize] = c as u32;
+        }
+    }
+    let seam_edges: Vec<u32> = (0..topology.edges.len() as u32)
+        .filter(|&e| {
+            let faces = topology.edge_faces(e);
+            if faces.len() < 2 {
+                return false;
+            }
+            let [a, b] = topology.edges[e as usize];
+            let copy = |f: u32, v: u32| {
+                let k = mesh.triangles[f as usize]
+                    .iter()
+                    .position(|&x| x == v)
+                    .unwrap();
+                cut_mesh.triangles[f as usize][k]
+            };
+            faces.windows(2).any(|w| {
+                face_chart[w[0] as usize] != face_chart[w[1] as usize]
+                    || copy(w[0], a) != copy(w[1], a)
+                    || copy(w[0], b) != copy(w[1], b)
+            })
+        })
+        .collect();
+    let seam_length = seam_edges
+        .iter()
+        .map(|&e| {
+            let [a, b] = topology.edges[e as usize];
+            mesh.positions[a as usize].distance(mesh.positions[b as usize])
+        })
+        .fold(0.0, |total, length| total + length);
+    Ok(ChartSet {
+        cut_mesh,
+        original_vertex,
+        charts,
+        seam_edges,
+        seam_length,
+        notes,
+    })
+}
+
+/// Charts solved and laid side by side (before packing).
+#[derive(Clone, Debug)]
+pub struct SolvedCharts {
+    pub layout: UvLayout,
+    pub charts: Vec<ChartReport>,
+    /// Wall time of all charts' solves (assembly, factorization, back-substitution).
+    pub solve_ms: f64,
+}
+
+/// Solved charts by their face list: per-corner UVs (before charts are laid side by side) and
+/// diagnostics. Charts whose faces did not change are not solved again.
+pub type ChartCache = std::collections::BTreeMap<Vec<u32>, (Vec<DVec2>, Diagnostics)>;
+
+/// Parametrizes every chart with `settings.method` and assembles the per-corner layout,
+/// taking charts already solved from `cache` and adding the new ones; also returns which
+/// charts were solved now.
+pub fn solve_charts(
+    mesh: &TriMesh,
+    charts: &[Chart],
+    settings: &Settings,
+    cache: &mut ChartCache,
+) -> Result<(SolvedCharts, Vec<bool>), UnwrapError> {
+    for pin in &settings.pins {
+        if pin.vertex as usize >= mesh.vertex_count() {
+            return Err(UnwrapError::PinOutOfRange {
+                vertex: pin.vertex,
+                count: mesh.vertex_count(),
+            });
+        }
+        if !charts.iter().any(|c| c.local_vertex(pin.vertex).is_some()) {
+            return Err(UnwrapError::PinOnUnusedVertex(pin.vertex));
+        }
+    }
+    let start = Instant::now();
+    let mut corner_uvs = vec![DVec2::ZERO; 3 * mesh.face_count()];
+    let mut face_chart = vec![0u32; mesh.face_count()];
+    let mut reports = Vec::with_capacity(charts.len());
+    let mut fresh = Vec::with_capacity(charts.len());
+    let mut offset_x = 0.0;
+    for (index, chart) in charts.iter().enumerate() {
+        let local_pins: Vec<Pin> = settings
+            .pins
+            .iter()
+            .filter_map(|p| {
+                chart.local_vertex(p.vertex).map(|v| Pin {
+                    vertex: v,
+                    uv: p.uv,
+                })
+            })
+            .collect();
+        let fresh_now = !cache.contains_key(&chart.faces);
+        if fresh_now {
+            let result =
+                solve_chart(chart, settings, &local_pins).map_err(|cause| UnwrapError::Chart {
+                    chart: index,
+                    faces: chart.faces.len(),
+                    cause,
+                })?;
+            let corners: Vec<DVec2> = chart
+                .mesh
+                .triangles
+                .iter()
+                .flatten()
+                .map(|&v| result.uvs[v as usize])
+                .collect();
+            let mut diagnostics = result.diagnostics;
+            for pin in &mut diagnostics.pins {
+                pin.vertex = chart.vertices[pin.vertex as usize];
+            }
+            cache.insert(chart.faces.clone(), (corners, diagnostics));
+        }
+        fresh.push(fresh_now);
+        let (corners, diagnostics) = &cache[&chart.faces];
+        let mut uvs = corners.clone();
+        // Until packing places charts, lay charts that carry no user pin side by side so they
+        // do not overlap each other.
+        if charts.len() > 1 && local_pins.is_empty() {
+            let lo = uvs.iter().fold(DVec2::INFINITY, |m, uv| m.min(*uv));
+            let hi = uvs.iter().fold(DVec2::NEG_INFINITY, |m, uv| m.max(*uv));
+            let shift = DVec2::new(offset_x - lo.x, -lo.y);
+            uvs.iter_mut().for_each(|uv| *uv += shift);
+            offset_x += (hi.x - lo.x) * 1.05 + 1e-9;
+        }
+        for (k, &f) in chart.faces.iter().enumerate() {
+            face_chart[f as usize] = index as u32;
+            for corner in 0..3 {
+                corner_uvs[3 * f as usize + corner] = uvs[3 * k + corner];
+            }
+        }
+        let diagnostics = diagnostics.clone();
+        reports.push(ChartReport {
+            faces: chart.faces.len(),
+            vertices: chart.vertices.len(),
+            diagnostics,
+        });
+    }
+    let result = SolvedCharts {
+        layout: UvLayout {
+            corner_uvs,
+            face_chart,
+            chart_count: charts.len(),
+        },
+        charts: reports,
+        solve_ms: start.elapsed().as_secs_f64() * 1e3,
+    };
+    Ok((result, fresh))
+}
+
+fn solve_chart(
+    chart: &Chart,
+    settings: &Settings,
+    pins: &[Pin],
+) -> Result<param::ParamResult, ParamError> {
+    let (mesh, topology) = (&chart.mesh, &chart.topology);
+    let (shape, spacing) = (settings.boundary, settings.spacing);
+    let mut result = match settings.method {
+        Method::Tutte => param::tutte(mesh, topology, shape, spacing)?,
+        Method::MeanValue => param::mean_value(mesh, topology, shape, spacing)?,
+        Method::Harmonic => param::harmonic(mesh, topology, shape, spacing)?,
+        Method::Lscm => param::lscm(mesh, topology, pins)?,
+        Method::Scp => param::spectral_conformal(mesh, topology)?,
+    };
+    if !pins.is_empty() && !settings.method.uses_pins() {
+        result
+            .diagnostics
+            .notes
+            .push(format!("{} pins ignored: only LSCM uses pins", pins.len()));
+    }
+    Ok(result)
+}

@@ -1,0 +1,334 @@
+//! The one settings type: everything that determines a layout.
+//!
+//! Every caller (the command line's `unwrap` and `render`, sessions, the editor's worker)
+//! builds a [`Settings`] and hands it to [`super::pipeline::compute`]. Its serde form is the
+//! session file's `options`; seam edges and pins are kept out of it there (the session lists
+//! them at its top level, by vertex pairs and vertices of the mesh file, which outlive the
+//! edge numbering of one topology).
+
+use serde::{Deserialize, Serialize};
+
+use crate::choice::Choice;
+use crate::pack::PackOptions;
+use crate::param::{BoundaryShape, BoundarySpacing, Pin};
+
+/// The parametrization method of every chart.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Tutte's barycentric embedding (uniform weights, fixed convex boundary).
+    Tutte,
+    /// Floater's mean-value coordinates (fixed convex boundary).
+    MeanValue,
+    /// Harmonic map with cotan weights (fixed convex boundary).
+    Harmonic,
+    /// Least squares conformal maps (free boundary, pins).
+    #[default]
+    Lscm,
+    /// Spectral conformal parametrization (free boundary, no pins).
+    Scp,
+}
+
+impl Choice for Method {
+    const ALL: &'static [Self] = &Method::ALL;
+    const WHAT: &'static str = "method";
+    fn name(self) -> &'static str {
+        Method::name(self)
+    }
+}
+crate::choice_text!(Method);
+
+impl Method {
+    pub const ALL: [Method; 5] = [
+        Method::Tutte,
+        Method::MeanValue,
+        Method::Harmonic,
+        Method::Lscm,
+        Method::Scp,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Tutte => "tutte",
+            Method::MeanValue => "mean-value",
+            Method::Harmonic => "harmonic",
+            Method::Lscm => "lscm",
+            Method::Scp => "scp",
+        }
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Method::Tutte => "Tutte (uniform)",
+            Method::MeanValue => "Mean value",
+            Method::Harmonic => "Harmonic (cotan)",
+            Method::Lscm => "LSCM",
+            Method::Scp => "Spectral conformal",
+        }
+    }
+
+    /// Whether the boundary is fixed to a shape (and boundary options apply).
+    pub fn has_fixed_boundary(self) -> bool {
+        matches!(self, Method::Tutte | Method::MeanValue | Method::Harmonic)
+    }
+
+    /// Whether the method honours pins.
+    pub fn uses_pins(self) -> bool {
+        self == Method::Lscm
+    }
+}
+
+/// Options of the segmentation into charts.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Segmentation {
+    /// Largest angle between a face's normal and its chart's mean normal, in degrees.
+    pub max_angle_degrees: f64,
+    /// Largest area-weighted mean symmetric Dirichlet energy a chart may keep.
+    pub max_symmetric_dirichlet: f64,
+    /// How many times failing charts are split in two and unwrapped again.
+    pub max_rounds: usize,
+    /// Charts smaller than this fraction of the surface are merged into a neighbour when the
+    /// union still fits the normal cone.
+    pub min_chart_area_fraction: f64,
+}
+
+impl Default for Segmentation {
+    fn default() -> Self {
+        Self {
+            max_angle_degrees: 50.0,
+            max_symmetric_dirichlet: 1.1,
+            max_rounds: 16,
+            min_chart_area_fraction: 0.01,
+        }
+    }
+}
+
+/// Where the seams come from.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "kebab-case")]
+pub enum SeamChoice {
+    /// No seams: each component must already be a disk (non-manifold edges are still split).
+    None,
+    /// Only the cuts needed to make every component a disk.
+    #[default]
+    Auto,
+    /// Sharp edges (dihedral angle above `angle`, degrees), then what else is needed.
+    Sharp { angle: f64 },
+    /// Segmentation into charts, each cut to a disk; charts that flip, overlap themselves or
+    /// exceed the distortion bound are segmented again, finer.
+    Charts(Segmentation),
+    /// These edges (ids of the mesh's topology, sorted), then what else is needed. A session
+    /// lists them at its top level, so they are not part of this value's serde form.
+    Edges {
+        #[serde(skip)]
+        edges: Vec<u32>,
+    },
+}
+
+impl SeamChoice {
+    /// The choice's name, as `--seams` takes it (a seams file is `edges`).
+    pub fn mode_name(&self) -> &'static str {
+        match self {
+            SeamChoice::None => "none",
+            SeamChoice::Auto => "auto",
+            SeamChoice::Sharp { .. } => "sharp",
+            SeamChoice::Charts(_) => "charts",
+            SeamChoice::Edges { .. } => "edges",
+        }
+    }
+
+    /// Hand seams (edge ids), empty for the other choices.
+    pub fn edges(&self) -> &[u32] {
+        match self {
+            SeamChoice::Edges { edges } => edges,
+            _ => &[],
+        }
+    }
+}
+
+/// Everything that determines the layout. Small and comparable: undo, the worker's "newest
+/// request wins" and the result cache compare it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    pub method: Method,
+    /// Boundary shape of the fixed-boundary methods.
+    pub boundary: BoundaryShape,
+    /// Boundary spacing of the fixed-boundary methods.
+    pub spacing: BoundarySpacing,
+    pub seams: SeamChoice,
+    /// Pack into the unit square after unwrapping (`None`: charts stay where the method put
+    /// them, side by side).
+    pub pack: Option<PackOptions>,
+    /// Pins by vertex of the input mesh (LSCM only). A session lists them at its top level.
+    #[serde(skip)]
+    pub pins: Vec<Pin>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            method: Method::Lscm,
+            boundary: BoundaryShape::Circle,
+            spacing: BoundarySpacing::ArcLength,
+            seams: SeamChoice::Auto,
+            pins: Vec::new(),
+            pack: Some(PackOptions::default()),
+        }
+    }
+}
+
+/// A setting outside the range it allows.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SettingsError {
+    #[error("{name} is {value}, but it must be a number from {low} to {high}")]
+    OutOfRange {
+        name: &'static str,
+        value: String,
+        low: String,
+        high: String,
+    },
+    #[error("pin {index} (vertex {vertex}) has UV ({u}, {v}); pins need finite UVs within ±1e6")]
+    PinNotFinite {
+        index: usize,
+        vertex: u32,
+        u: f64,
+        v: f64,
+    },
+}
+
+/// Largest texture size the packer takes, in texels.
+pub const MAX_TEXTURE_SIZE: u32 = 65_536;
+/// Largest pin coordinate: beyond it the solve loses every digit of the chart's shape.
+pub const MAX_PIN_COORDINATE: f64 = 1e6;
+
+impl Settings {
+    /// Checks every value against the range it allows, naming the setting and the range.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let range = |name: &'static str, value: f64, low: f64, high: f64| {
+            if value.is_finite() && (low..=high).contains(&value) {
+                Ok(())
+            } else {
+                Err(SettingsError::OutOfRange {
+                    name,
+                    value: value.to_string(),
+                    low: low.to_string(),
+                    high: high.to_string(),
+                })
+            }
+        };
+        if let Some(pack) = &self.pack {
+            range(
+                "the texture size",
+                pack.texture_size as f64,
+                1.0,
+                MAX_TEXTURE_SIZE as f64,
+            )?;
+            // A margin of a quarter of the texture leaves room for at least one chart.
+            let most = pack.texture_size as f64 / 4.0;
+            range("the margin (texels)", pack.margin_texels, 0.0, most)?;
+        }
+        match &self.seams {
+            SeamChoice::Sharp { angle } => {
+                range("the sharp-edge angle (degrees)", *angle, 0.0, 180.0)?
+            }
+            SeamChoice::Charts(segmentation) => {
+                range(
+                    "the segmentation's normal cone (degrees)",
+                    segmentation.max_angle_degrees,
+                    1.0,
+                    180.0,
+                )?;
+                range(
+                    "the segmentation's symmetric Dirichlet bound",
+                    segmentation.max_symmetric_dirichlet,
+                    1.0,
+                    1e6,
+                )?;
+                range(
+                    "the segmentation's smallest chart fraction",
+                    segmentation.min_chart_area_fraction,
+                    0.0,
+                    1.0,
+                )?;
+            }
+            _ => {}
+        }
+        for (index, pin) in self.pins.iter().enumerate() {
+            let ok = |x: f64| x.is_finite() && x.abs() <= MAX_PIN_COORDINATE;
+            if !(ok(pin.uv.x) && ok(pin.uv.y)) {
+                return Err(SettingsError::PinNotFinite {
+                    index,
+                    vertex: pin.vertex,
+                    u: pin.uv.x,
+                    v: pin.uv.y,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn serde_form_keeps_edges_and_pins_out() {
+        let settings = Settings {
+            seams: SeamChoice::Edges { edges: vec![3, 4] },
+            pins: vec![Pin {
+                vertex: 1,
+                uv: glam::DVec2::ONE,
+            }],
+            ..Default::default()
+        };
+        let text = serde_json::to_string(&settings).unwrap();
+        assert!(text.contains(r#""seams":{"mode":"edges"}"#), "{text}");
+        assert!(!text.contains("pins"), "{text}");
+        let back: Settings = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.seams, SeamChoice::Edges { edges: vec![] });
+        assert!(back.pins.is_empty());
+    }
+
+    #[test]
+    fn charts_carry_their_segmentation() {
+        let text = r#"{"seams": {"mode": "charts", "max_angle_degrees": 30}}"#;
+        let settings: Settings = serde_json::from_str(text).unwrap();
+        let SeamChoice::Charts(segmentation) = settings.seams else {
+            panic!("{:?}", settings.seams)
+        };
+        assert_eq!(segmentation.max_angle_degrees, 30.0);
+        assert_eq!(segmentation.max_rounds, Segmentation::default().max_rounds);
+    }
+
+    #[test]
+    fn names_parse_back() {
+        for &method in Method::ALL.iter() {
+            assert_eq!(method.name().parse::<Method>(), Ok(method));
+        }
+        let error = "slim2".parse::<Method>().unwrap_err().to_string();
+        assert!(error.contains("unknown method `slim2`"), "{error}");
+        assert!(error.contains("tutte, mean-value"), "{error}");
+    }
+
+    #[test]
+    fn out_of_range_values_are_named() {
+        let mut settings = Settings::default();
+        settings.pack.as_mut().unwrap().margin_texels = f64::NAN;
+        let error = settings.validate().unwrap_err().to_string();
+        assert!(error.contains("margin"), "{error}");
+        settings.pack.as_mut().unwrap().margin_texels = -50.0;
+        assert!(settings.validate().is_err());
+        settings.pack.as_mut().unwrap().margin_texels = 4.0;
+        settings.pack.as_mut().unwrap().texture_size = 0;
+        assert!(settings.validate().is_err());
+        settings.pack = None;
+        settings.pins.push(Pin {
+            vertex: 0,
+            uv: glam::DVec2::new(1e308, 0.0),
+        });
+        assert!(settings.validate().is_err());
+    }
+}

@@ -1,0 +1,155 @@
+//! One pipeline for every caller: `uvlab unwrap`, `uvlab render`, sessions and the editor give
+//! the same UVs for the same settings, and both kinds of `unwrap` write one report schema.
+
+mod common;
+mod support;
+
+use common::{shared_mesh, stderr, uvlab};
+
+fn corner_uvs(path: &std::path::Path) -> Vec<glam::DVec2> {
+    uvlab::io::load(path)
+        .unwrap()
+        .corner_uvs
+        .expect("the output has UVs")
+}
+
+#[test]
+fn unwrap_render_and_the_editor_give_the_same_uvs() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["camelhead.obj", "spot.obj"] {
+        let mesh = shared_mesh(name);
+        // The command line, with its defaults (auto seams, LSCM, packed).
+        let out = dir.path().join(name);
+        let run = uvlab(&[
+            "unwrap",
+            mesh.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(run.status.success(), "{name}: {}", stderr(&run));
+        let cli = corner_uvs(&out);
+
+        // The editor, opening the same file with its default settings.
+        let mut harness = support::harness();
+        harness.state_mut().open(&mesh);
+        support::settle(&mut harness);
+        let editor = &harness.state().outcome.as_ref().unwrap().layout.corner_uvs;
+        assert!(
+            cli == *editor,
+            "{name}: the editor's UVs differ from `uvlab unwrap`'s"
+        );
+
+        // `render` unwrapping the mesh draws the same picture as `render` of the unwrapped
+        // file's own UVs, pixel for pixel.
+        let png = |input: &std::path::Path, file: &str, extra: &[&str]| {
+            let path = dir.path().join(file);
+            let mut args = vec![
+                "render",
+                input.to_str().unwrap(),
+                "--view",
+                "uv",
+                "--size",
+                "256x256",
+                "-o",
+                path.to_str().unwrap(),
+            ];
+            args.extend_from_slice(extra);
+            let run = uvlab(&args);
+            assert!(run.status.success(), "{name}: {}", stderr(&run));
+            std::fs::read(path).unwrap()
+        };
+        let rendered = png(&mesh, "unwrapped-by-render.png", &["--method", "lscm"]);
+        let from_file = png(&out, "from-file.png", &[]);
+        assert!(
+            rendered == from_file,
+            "{name}: render's own unwrap differs from unwrap's UVs"
+        );
+    }
+}
+
+#[test]
+fn unwrap_with_a_mesh_and_with_a_session_write_one_report_schema() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("spot.obj");
+    let session = dir.path().join("spot.uvlab");
+    std::fs::write(
+        &session,
+        format!(
+            r#"{{"version": 2, "mesh": "{}", "options": {{"method": "harmonic"}}}}"#,
+            mesh.display()
+        ),
+    )
+    .unwrap();
+    let report_of = |args: &[&str], file: &str| -> serde_json::Value {
+        let report = dir.path().join(file);
+        let out = dir.path().join(format!("{file}.obj"));
+        let mut all = vec!["unwrap"];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["-o", out.to_str().unwrap(), "--report"]);
+        all.push(report.to_str().unwrap());
+        let run = uvlab(&all);
+        assert!(run.status.success(), "{}", stderr(&run));
+        serde_json::from_slice(&std::fs::read(report).unwrap()).unwrap()
+    };
+    let direct = report_of(&[mesh.to_str().unwrap(), "--method", "harmonic"], "a.json");
+    let from_session = report_of(&["--session", session.to_str().unwrap()], "b.json");
+    let keys = |v: &serde_json::Value| -> Vec<String> {
+        let mut keys: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        keys.retain(|k| k != "session");
+        keys.sort();
+        keys
+    };
+    assert_eq!(keys(&direct), keys(&from_session));
+    for key in ["timings_ms", "seams", "distortion", "settings"] {
+        assert_eq!(
+            keys(&direct[key]),
+            keys(&from_session[key]),
+            "the `{key}` objects have the same fields"
+        );
+    }
+    assert_eq!(direct["uvlab"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(direct["settings"]["method"], "harmonic");
+    assert_eq!(from_session["settings"]["method"], "harmonic");
+    assert_eq!(from_session["session"], session.display().to_string());
+    // The same settings, so the same layout: the distortion summaries agree exactly.
+    assert_eq!(direct["distortion"], from_session["distortion"]);
+    assert_eq!(direct["chart_count"], from_session["chart_count"]);
+}
+
+/// No module below the line imports the GUI, the renderer or clap (DESIGN.md's layers).
+#[test]
+fn the_core_knows_nothing_of_clap_egui_or_wgpu() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut offenders = Vec::new();
+    for layer in [
+        "mesh",
+        "io",
+        "linalg",
+        "param",
+        "distortion",
+        "seams",
+        "pack",
+        "unwrap",
+    ] {
+        let mut stack = vec![root.join(layer)];
+        while let Some(dir) = stack.pop() {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    stack.push(path);
+                    continue;
+                }
+                let text = std::fs::read_to_string(&path).unwrap();
+                for (n, line) in text.lines().enumerate() {
+                    if ["clap", "egui", "eframe", "wgpu", "rfd"]
+                        .iter()
+                        .any(|word| line.contains(word))
+                    {
+                        offenders.push(format!("{}:{}: {line}", path.display(), n + 1));
+                    }
+                }
+            }
+        }
+    }
+    assert!(offenders.is_empty(), "{}", offenders.join("\n"));
+}
