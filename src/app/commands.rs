@@ -34,6 +34,10 @@ pub enum Command {
     ClearPins,
     OpenSession,
     SaveSession,
+    /// Save over the opened mesh, confirmed (a copy of the original is kept the first time).
+    SaveOverSource,
+    /// Back to the UV panel taking half of the views (after the window was resized small).
+    ResetSplit,
 }
 
 impl Command {
@@ -60,6 +64,8 @@ impl Command {
             Command::ClearPins => "Clear pins".into(),
             Command::OpenSession => "Open session…".into(),
             Command::SaveSession => "Save session…".into(),
+            Command::SaveOverSource => "Overwrite the opened mesh".into(),
+            Command::ResetSplit => "Reset the split between the views".into(),
         }
     }
 
@@ -80,6 +86,20 @@ impl Command {
             Command::SetTool(Tool::Pins) => key(Modifiers::NONE, Key::P),
             _ => None,
         }
+    }
+
+    /// Whether `modifiers` are exactly this shortcut's (Ctrl+Shift+Z is not Ctrl+Z): egui's own
+    /// matching ignores an extra Shift or Alt.
+    pub fn consume_exact(input: &mut egui::InputState, shortcut: &egui::KeyboardShortcut) -> bool {
+        let before = input.events.len();
+        input.events.retain(|event| {
+            !matches!(
+                event,
+                egui::Event::Key { key, modifiers, pressed: true, .. }
+                    if *key == shortcut.logical_key && modifiers.matches_exact(shortcut.modifiers)
+            )
+        });
+        input.events.len() != before
     }
 
     /// The commands with a shortcut, for the key handler and the help window.

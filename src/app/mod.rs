@@ -46,6 +46,20 @@ pub struct Document {
     pub warnings: Vec<String>,
     pub topology: Arc<Topology>,
     pub report: ValidationReport,
+    /// The user agreed to save over the opened mesh (asked once per document).
+    pub overwrite_confirmed: bool,
+    /// The file the mesh was opened from; `path` follows "Save as".
+    pub source: Option<PathBuf>,
+}
+
+impl Document {
+    /// Whether `path` is the file this document was opened from.
+    pub fn is_source(&self, path: &Path) -> bool {
+        let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+        self.source
+            .as_deref()
+            .is_some_and(|source| canonical(source) == canonical(path))
+    }
 }
 
 impl Document {
@@ -54,12 +68,14 @@ impl Document {
         let report = ValidationReport::check(&surface.mesh, &topology);
         Self {
             name,
-            path,
             mesh: Arc::new(surface.mesh),
             corner_normals: surface.corner_normals,
             warnings: surface.warnings,
             topology: Arc::new(topology),
             report,
+            overwrite_confirmed: false,
+            source: path.clone(),
+            path,
         }
     }
 
@@ -72,7 +88,7 @@ impl Document {
     pub fn load(path: &Path) -> Result<Self, io::LoadError> {
         let surface = io::load(path)?;
         Ok(Self::new(
-            path.display().to_string(),
+            io::normalized_path(path).display().to_string(),
             Some(path.to_path_buf()),
             surface,
         ))
@@ -167,8 +183,19 @@ pub struct UvlabApp {
     /// Settings as last saved or loaded: anything else is unsaved work.
     saved_settings: Option<Settings>,
     confirm: Option<Confirm>,
-    recent: Vec<PathBuf>,
+    /// Waiting for the user to confirm saving over the mesh that was opened.
+    pub confirm_overwrite: bool,
+    pub recent: Vec<PathBuf>,
+    /// Where the recent files are kept across runs (none in tests unless asked).
+    recent_file: Option<PathBuf>,
     show_help: bool,
+    /// The UV panel's share of the views' width: kept while the window is resized, so a
+    /// window made tiny and large again gets its split back.
+    pub uv_fraction: f32,
+    /// The views' width last frame, to notice a resize.
+    views_width: f32,
+    /// Set by "Reset the split": the UV panel goes back to half.
+    reset_split: bool,
     pending: Vec<Command>,
     quitting: bool,
 }
@@ -213,8 +240,13 @@ impl UvlabApp {
             error: None,
             saved_settings: None,
             confirm: None,
+            confirm_overwrite: false,
             recent: Vec::new(),
+            recent_file: None,
             show_help: false,
+            uv_fraction: 0.5,
+            views_width: 0.0,
+            reset_split: false,
             pending: Vec::new(),
             quitting: false,
         };
@@ -403,9 +435,27 @@ impl UvlabApp {
             }
             Command::OpenPath(path) => self.open(&path),
             Command::Save => match self.document.path.clone() {
+                // Saving over the mesh that was opened asks once per document.
+                Some(path)
+                    if self.document.is_source(&path) && !self.document.overwrite_confirmed =>
+                {
+                    self.confirm_overwrite = true;
+                }
                 Some(path) => self.save(&path),
                 None => self.apply(ctx, Command::SaveAs),
             },
+            Command::SaveOverSource => {
+                self.confirm_overwrite = false;
+                if let Some(path) = self.document.path.clone() {
+                    match keep_original(&path) {
+                        Ok(()) => {
+                            self.document.overwrite_confirmed = true;
+                            self.save(&path);
+                        }
+                        Err(error) => self.error = Some(error),
+                    }
+                }
+            }
             Command::SaveAs => {
                 let picked = rfd::FileDialog::new()
                     .add_filter("OBJ", &["obj"])
@@ -458,9 +508,13 @@ impl UvlabApp {
                 self.scene_stale = true;
             }
             Command::FrameAll => {
-                self.camera = camera_for(&self.document.mesh);
+                // Framing moves the target and distance; the angle the user chose stays.
+                let framed = camera_for(&self.document.mesh);
+                self.camera.target = framed.target;
+                self.camera.distance = framed.distance;
                 self.uv_auto_frame = true;
             }
+            Command::ResetSplit => self.reset_split = true,
             Command::ToggleWireframe => {
                 self.look.overlays.wireframe = !self.look.overlays.wireframe;
             }
@@ -522,9 +576,7 @@ impl UvlabApp {
                 }
             }
         }
-        self.recent.retain(|p| p != path);
-        self.recent.insert(0, path.to_path_buf());
-        self.recent.truncate(8);
+        self.remember_recent(path);
     }
 
     /// Makes `document` the open one, with default settings and fresh views.
@@ -598,7 +650,7 @@ impl UvlabApp {
                 if plain && ctx.text_edit_focused() {
                     continue;
                 }
-                if ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
+                if ctx.input_mut(|i| Command::consume_exact(i, &shortcut)) {
                     self.pending.push(command);
                 }
             }
@@ -651,7 +703,19 @@ impl UvlabApp {
             },
             ..self.style()
         };
-        let half = ui.available_width() * 0.5;
+        let views_width = ui.available_width();
+        if self.reset_split {
+            self.uv_fraction = 0.5;
+        }
+        // After a resize (or a reset), the UV panel takes its share of the new width; between
+        // resizes the user's divider drags set the share.
+        let resized = (views_width - self.views_width).abs() > 0.5 || self.reset_split;
+        self.reset_split = false;
+        let (least, most) = (
+            120.0f32.min(views_width * 0.3),
+            (views_width - 120.0).max(121.0),
+        );
+        let uv_width = (self.uv_fraction * views_width).clamp(least, most);
         // Until the user pans or zooms it, the UV view keeps the whole layout framed.
         let bounds = self.outcome.as_ref().map(|o| o.layout.uv_bounds());
         let mut uv_camera = self.uv_camera;
@@ -667,34 +731,29 @@ impl UvlabApp {
             generation,
         };
         let (uv_view, surface_view) = (&mut gpu.uv_view, &mut gpu.surface_view);
-        let uv_input = egui::Panel::right("uv panel")
+        let mut uv_panel = egui::Panel::right("uv panel")
             .resizable(true)
-            .default_size(half)
-            .size_range(120.0..=(ui.available_width() - 120.0).max(121.0))
-            .show(ui, |ui| {
-                let size = ui.available_size();
-                if uv_auto && let Some((lo, hi)) = bounds {
-                    uv_camera = UvCamera::framing(lo, hi, size.x / size.y.max(1.0));
-                }
-                uv_view.show(
-                    ui,
-                    &scene,
-                    View::Uv(uv_camera),
-                    &style,
-                    "UV layout: drag to pan, scroll to zoom",
-                )
-            })
-            .inner;
+            .default_size(uv_width)
+            .size_range(least..=most);
+        if resized {
+            uv_panel = uv_panel.exact_size(uv_width);
+        }
+        let uv_shown = uv_panel.show(ui, |ui| {
+            let size = ui.available_size();
+            if uv_auto && let Some((lo, hi)) = bounds {
+                uv_camera = UvCamera::framing(lo, hi, size.x / size.y.max(1.0));
+            }
+            uv_view.show(ui, &scene, View::Uv(uv_camera), &style, "UV layout")
+        });
+        if !resized && views_width > 300.0 {
+            self.uv_fraction = (uv_shown.response.rect.width() / views_width).clamp(0.1, 0.9);
+        }
+        self.views_width = views_width;
+        let uv_input = uv_shown.inner;
         let surface_input = egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
-                surface_view.show(
-                    ui,
-                    &scene,
-                    View::Surface(camera),
-                    &style,
-                    "3D view: drag to orbit, right-drag or shift-drag to pan, scroll to zoom",
-                )
+                surface_view.show(ui, &scene, View::Surface(camera), &style, "3D view")
             })
             .inner;
         self.uv_camera = uv_camera;
@@ -923,6 +982,28 @@ impl UvlabApp {
     }
 }
 
+/// Before the first save over an opened mesh: a copy of it beside it, `NAME.orig.EXT`, unless
+/// one is there already.
+fn keep_original(path: &Path) -> Result<(), String> {
+    let (Some(stem), Some(extension)) = (path.file_stem(), path.extension()) else {
+        return Ok(());
+    };
+    let backup = path.with_file_name(format!(
+        "{}.orig.{}",
+        stem.to_string_lossy(),
+        extension.to_string_lossy()
+    ));
+    if backup.exists() || !path.exists() {
+        return Ok(());
+    }
+    std::fs::copy(path, &backup).map(|_| ()).map_err(|e| {
+        format!(
+            "{}: cannot keep a copy of the original ({e}); nothing was overwritten. Use Save as.",
+            io::normalized_path(&backup).display()
+        )
+    })
+}
+
 fn camera_for(mesh: &TriMesh) -> OrbitCamera {
     let (min, max) = mesh
         .bounding_box()
@@ -972,11 +1053,16 @@ impl eframe::App for UvlabApp {
 
         egui::Panel::top("menu").show(ui, |ui| panels::menu_bar(ui, self));
         egui::Panel::bottom("status").show(ui, |ui| panels::status_bar(ui, self));
+        // A fixed width the user may drag: the numbers inside scroll rather than widen it (a
+        // panel that grew with them shifted and clipped the 3D view).
         egui::Panel::left("method panel")
             .resizable(true)
             .default_size(300.0)
+            .size_range(220.0..=640.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| panels::method_panel(ui, self));
+                egui::ScrollArea::both()
+                    .auto_shrink([false, false])
+                    .show(ui, |ui| panels::method_panel(ui, self));
             });
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
@@ -1030,9 +1116,13 @@ pub fn run(file: Option<PathBuf>) -> anyhow::Result<()> {
         options,
         Box::new(move |cc| {
             let mut app = UvlabApp::new(&cc.egui_ctx, document)
-                .with_recovery(sessions::default_recovery_path());
-            if is_session && let Some(path) = &file {
-                app.open_session(path);
+                .with_recovery(sessions::default_recovery_path())
+                .with_recent_file(sessions::default_recent_path());
+            if let Some(path) = &file {
+                if is_session {
+                    app.open_session(path);
+                }
+                app.remember_recent(path);
             }
             Ok(Box::new(app))
         }),

@@ -49,6 +49,7 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
         ui.menu_button("View", |ui| {
             command_button(ui, app, Command::FrameAll);
             command_button(ui, app, Command::ToggleWireframe);
+            command_button(ui, app, Command::ResetSplit);
             ui.separator();
             for shading in Shading::ALL {
                 command_button(ui, app, Command::SetShading(shading));
@@ -69,6 +70,7 @@ pub fn status_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
             ui.label("Solving…");
         }
         ui.label(&app.status);
+        ui.weak(app.tool.hint());
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
             let dirty = if app.is_dirty() { " (unsaved)" } else { "" };
             ui.label(format!(
@@ -90,11 +92,7 @@ pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
                 .shortcut()
                 .map(|s| format!(" ({})", ui.ctx().format_shortcut(&s)))
                 .unwrap_or_default();
-            let tip = match tool {
-                Tool::Navigate => "Drag to orbit (3D) or pan (UV)",
-                Tool::Seams => "Click an edge to toggle a seam; drag to paint seams along the surface; Ctrl-drag erases. Right-drag orbits.",
-                Tool::Pins => "Click a vertex to pin or unpin it; drag a pin in the UV panel to move it (LSCM). Right-drag orbits.",
-            };
+            let tip = tool.hint();
             if ui
                 .selectable_label(app.tool == tool, tool.label())
                 .on_hover_text(format!("{tip}{hint}"))
@@ -406,6 +404,33 @@ pub fn dialogs(ctx: &egui::Context, app: &mut UvlabApp) {
             app.confirm = None;
         }
     }
+    if app.confirm_overwrite {
+        let name = app
+            .document
+            .path
+            .as_deref()
+            .map(|p| crate::io::normalized_path(p).display().to_string())
+            .unwrap_or_default();
+        egui::Modal::new(egui::Id::unique("overwrite")).show(ctx, |ui| {
+            ui.heading("Save over the opened mesh?");
+            ui.label(format!(
+                "This writes the layout into {name}. The first time, the original is kept \
+                 beside it as a .orig copy."
+            ));
+            ui.horizontal(|ui| {
+                if ui.button("Overwrite").clicked() {
+                    app.send(Command::SaveOverSource);
+                }
+                if ui.button("Save as…").clicked() {
+                    app.confirm_overwrite = false;
+                    app.send(Command::SaveAs);
+                }
+                if ui.button("Cancel").clicked() {
+                    app.confirm_overwrite = false;
+                }
+            });
+        });
+    }
     if let Some(path) = app.recovery_offered().map(|p| p.to_path_buf()) {
         let when = std::fs::metadata(&path)
             .and_then(|m| m.modified())
@@ -417,11 +442,14 @@ pub fn dialogs(ctx: &egui::Context, app: &mut UvlabApp) {
                 m => format!(" {m} minutes ago"),
             })
             .unwrap_or_default();
+        let mesh = app
+            .recovery_mesh_name()
+            .unwrap_or_else(|| "an unknown mesh".into());
         egui::Modal::new(egui::Id::unique("recovery")).show(ctx, |ui| {
             ui.heading("Restore unsaved work?");
             ui.label(format!(
-                "uvlab did not close cleanly. Its work was saved{when} in {}.",
-                path.display()
+                "uvlab did not close cleanly. Its work on {mesh} was saved{when} in {}.",
+                crate::io::normalized_path(&path).display()
             ));
             ui.horizontal(|ui| {
                 if ui.button("Restore").clicked() {

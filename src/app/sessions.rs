@@ -23,6 +23,21 @@ pub fn default_recovery_path() -> Option<PathBuf> {
     Some(state.join("uvlab").join("recovery.uvlab"))
 }
 
+/// The list of recent files: `$UVLAB_RECENT` if set, else `recent.txt` beside the recovery
+/// file's default place.
+pub fn default_recent_path() -> Option<PathBuf> {
+    if let Some(path) = std::env::var_os("UVLAB_RECENT") {
+        return Some(PathBuf::from(path));
+    }
+    let recovery = std::env::var_os("XDG_STATE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/state")))?;
+    Some(recovery.join("uvlab").join("recent.txt"))
+}
+
+/// How many recent files are kept.
+pub const RECENT_FILES: usize = 8;
+
 /// Autosave bookkeeping.
 #[derive(Default)]
 pub struct Autosave {
@@ -35,6 +50,44 @@ pub struct Autosave {
 }
 
 impl UvlabApp {
+    /// Keeps the recent-files list in `path` (one path a line), reading what is there.
+    pub fn with_recent_file(mut self, path: Option<PathBuf>) -> Self {
+        if let Some(text) = path
+            .as_deref()
+            .and_then(|p| crate::io::read_text_capped(p, 1 << 20).ok())
+        {
+            self.recent = text
+                .lines()
+                .filter(|l| !l.trim().is_empty())
+                .map(PathBuf::from)
+                .take(RECENT_FILES)
+                .collect();
+        }
+        self.recent_file = path;
+        self
+    }
+
+    /// Puts `path` first in the recent files, and writes the list.
+    pub fn remember_recent(&mut self, path: &Path) {
+        let path = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+        let path = crate::io::normalized_path(&path);
+        self.recent.retain(|p| *p != path);
+        self.recent.insert(0, path);
+        self.recent.truncate(RECENT_FILES);
+        if let Some(file) = &self.recent_file {
+            let text: String = self
+                .recent
+                .iter()
+                .map(|p| format!("{}\n", p.display()))
+                .collect();
+            if let Some(folder) = file.parent() {
+                let _ = std::fs::create_dir_all(folder);
+            }
+            // Losing the list is no loss of work: a failed write is not worth a dialog.
+            let _ = crate::io::write_atomically(file, text.as_bytes());
+        }
+    }
+
     /// Keeps a recovery file at `path`; a file already there is offered for restoring.
     pub fn with_recovery(mut self, path: Option<PathBuf>) -> Self {
         self.autosave.offered = path.as_ref().filter(|p| p.exists()).cloned();
@@ -91,7 +144,7 @@ impl UvlabApp {
         let name = loaded
             .mesh_path
             .as_ref()
-            .map(|p| p.display().to_string())
+            .map(|p| crate::io::normalized_path(p).display().to_string())
             .unwrap_or_else(|| super::DEFAULT_MESH_NAME.to_string());
         self.replace_document(Document::new(
             name,
@@ -178,6 +231,21 @@ impl UvlabApp {
     }
 
     /// The user's answer to the recovery question.
+    /// The mesh the offered recovery file would restore, as the prompt names it.
+    pub fn recovery_mesh_name(&self) -> Option<String> {
+        let path = self.autosave.offered.as_ref()?;
+        let text = crate::io::read_text_capped(path, session::MAX_SESSION_BYTES).ok()?;
+        let file = session::parse(&text).ok()?;
+        Some(if file.mesh == session::BUILTIN_MESH {
+            super::DEFAULT_MESH_NAME.to_string()
+        } else {
+            let base = path.parent().unwrap_or(Path::new("."));
+            crate::io::normalized_path(&base.join(&file.mesh))
+                .display()
+                .to_string()
+        })
+    }
+
     pub fn answer_recovery(&mut self, restore: bool) {
         let Some(path) = self.autosave.offered.take() else {
             return;

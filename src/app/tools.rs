@@ -33,6 +33,21 @@ impl Tool {
             Tool::Pins => "Pins",
         }
     }
+
+    /// What the buttons do with this tool, for its tooltip and the status bar.
+    pub fn hint(self) -> &'static str {
+        match self {
+            Tool::Navigate => {
+                "3D: drag to orbit, right-drag or shift-drag to pan, scroll to zoom. UV: drag to pan, scroll to zoom."
+            }
+            Tool::Seams => {
+                "Click an edge to toggle a seam; drag to paint seams along the surface; Ctrl-drag erases. Right-drag orbits."
+            }
+            Tool::Pins => {
+                "Click a vertex to pin or unpin it; drag a pin in the UV panel to move it (LSCM). Right-drag orbits."
+            }
+        }
+    }
 }
 
 /// Acceleration structures for one document (the surface) and one layout (the UVs).
@@ -297,6 +312,9 @@ impl UvlabApp {
             return false;
         };
         let chart = &chart_set.charts[chart_index];
+        // The panel stays where it is from now on: re-framing to the dragged layout would move
+        // the pin away from the pointer.
+        self.uv_auto_frame = false;
         let mut pins = self.user_pins_in(chart_index);
         if pins.len() < 2 {
             // A single pin drags the chart along with it: its partner stays fixed.

@@ -49,7 +49,9 @@ impl OffscreenView {
         } = *scene;
         let (rect, response) =
             ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
-        let response = response.on_hover_text_at_pointer(label);
+        // Named for screen readers and tests, but no tooltip: one that pops up on every pause
+        // covers the view (the status bar says what the buttons do).
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, label));
         let pixels_per_point = ui.ctx().pixels_per_point();
         let size = [
             (rect.width() * pixels_per_point).round().max(1.0) as u32,

@@ -239,7 +239,21 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let temporary = path.with_file_name(format!(".{file_name}.uvlab-tmp"));
+    // The rename would replace a read-only file (and make it writable): refuse instead.
+    let existing = std::fs::metadata(path).ok();
+    if let Some(metadata) = &existing
+        && metadata.permissions().readonly()
+    {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::PermissionDenied,
+            "the file is read-only; save under another name",
+        ));
+    }
     std::fs::write(&temporary, bytes)?;
+    if let Some(metadata) = existing {
+        // The new file keeps the old one's permissions.
+        let _ = std::fs::set_permissions(&temporary, metadata.permissions());
+    }
     std::fs::rename(&temporary, path).inspect_err(|_| {
         let _ = std::fs::remove_file(&temporary);
     })

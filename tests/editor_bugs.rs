@@ -1,0 +1,290 @@
+//! The editor bugs a new user found (issue 9), each held by a test in the editor harness.
+
+mod support;
+
+use egui::{Key, Modifiers};
+use egui_kittest::kittest::Queryable as _;
+use support::{harness, harness_with, settle};
+use uvlab::app::Command;
+use uvlab::unwrap::Method;
+
+#[test]
+fn ctrl_shift_z_redoes_and_ctrl_z_undoes() {
+    let mut harness = harness();
+    harness.get_by_label("Harmonic (cotan)").click();
+    harness.run_steps(8);
+    std::thread::sleep(std::time::Duration::from_millis(1100));
+    harness.run_steps(2);
+    assert_eq!(harness.state().settings.method, Method::Harmonic);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    harness.run_steps(2);
+    assert_eq!(
+        harness.state().settings.method,
+        Method::Lscm,
+        "Ctrl+Z undoes"
+    );
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    harness.run_steps(2);
+    assert_eq!(
+        harness.state().settings.method,
+        Method::Harmonic,
+        "Ctrl+Shift+Z redoes (it used to undo again)"
+    );
+}
+
+#[test]
+fn ctrl_shift_s_never_writes_over_the_opened_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let copy = dir.path().join("t.obj");
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/spot.obj"),
+        &copy,
+    )
+    .unwrap();
+    let original = std::fs::read(&copy).unwrap();
+    let mut readonly = std::fs::metadata(&copy).unwrap().permissions();
+    readonly.set_readonly(true);
+    std::fs::set_permissions(&copy, readonly).unwrap();
+
+    let mut harness = harness();
+    harness.state_mut().open(&copy);
+    settle(&mut harness);
+    harness.get_by_label("Tutte (uniform)").click();
+    settle(&mut harness);
+    // Save as: a dialog (none here), never Save.
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::S);
+    harness.run_steps(3);
+    assert_eq!(std::fs::read(&copy).unwrap(), original);
+    assert!(!harness.state().confirm_overwrite);
+    // Save asks before writing over the opened mesh...
+    harness.state_mut().send(Command::Save);
+    harness.run_steps(2);
+    assert!(
+        harness.state().confirm_overwrite,
+        "saving in place asks first"
+    );
+    // Cancel (the modal's buttons fade in over several frames; the state is what counts).
+    harness.state_mut().confirm_overwrite = false;
+    harness.run_steps(2);
+    assert_eq!(std::fs::read(&copy).unwrap(), original);
+    // ...and a read-only file is refused even when confirmed, and stays read-only.
+    harness.state_mut().send(Command::SaveOverSource);
+    harness.run_steps(2);
+    assert_eq!(std::fs::read(&copy).unwrap(), original);
+    assert!(std::fs::metadata(&copy).unwrap().permissions().readonly());
+    let error = harness.state().error.clone().unwrap_or_default();
+    assert!(error.contains("read-only"), "{error}");
+}
+
+#[test]
+fn saving_over_the_opened_mesh_keeps_the_original_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let copy = dir.path().join("m.obj");
+    std::fs::copy(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../shared/meshes/camelhead.obj"
+        ),
+        &copy,
+    )
+    .unwrap();
+    // shared/ is laid read-only: the copy is made writable, as a user's own file would be.
+    let mut writable = std::fs::metadata(&copy).unwrap().permissions();
+    #[allow(clippy::permissions_set_readonly_false)]
+    writable.set_readonly(false);
+    std::fs::set_permissions(&copy, writable).unwrap();
+    let original = std::fs::read(&copy).unwrap();
+    let mut harness = harness();
+    harness.state_mut().open(&copy);
+    settle(&mut harness);
+    harness.state_mut().send(Command::Save);
+    harness.run_steps(2);
+    assert!(
+        harness.state().confirm_overwrite,
+        "saving in place asks first"
+    );
+    assert_eq!(
+        std::fs::read(&copy).unwrap(),
+        original,
+        "nothing written yet"
+    );
+    harness.state_mut().send(Command::SaveOverSource);
+    harness.run_steps(3);
+    assert_eq!(harness.state().error, None);
+    let backup = dir.path().join("m.orig.obj");
+    assert_eq!(std::fs::read(&backup).unwrap(), original);
+    let saved = std::fs::read_to_string(&copy).unwrap();
+    assert!(saved.contains("\nvt "), "the layout was saved in place");
+    // Asked once per document: the second save writes without a question.
+    harness.state_mut().send(Command::Save);
+    harness.run_steps(2);
+    assert!(!harness.state().confirm_overwrite);
+}
+
+#[test]
+fn framing_keeps_the_orbit_angle() {
+    let mut harness = harness();
+    let (view, _, _) = harness.state().view_rects.unwrap();
+    let c = view.center();
+    support::drag(&mut harness, &[c, c + egui::vec2(60.0, 25.0)]);
+    let turned = harness.state().camera;
+    harness.key_press(Key::F);
+    harness.run_steps(2);
+    let framed = harness.state().camera;
+    assert_eq!((framed.yaw, framed.pitch), (turned.yaw, turned.pitch));
+}
+
+#[test]
+fn the_uv_panel_comes_back_after_the_window_is_made_tiny() {
+    let mut harness = harness();
+    // The UV panel's share of the two views.
+    let width_of_uv = |h: &egui_kittest::Harness<'static, uvlab::app::UvlabApp>| {
+        let (surface, uv, _) = h.state().view_rects.unwrap();
+        uv.width() / (uv.width() + surface.width())
+    };
+    let before = width_of_uv(&harness);
+    harness.set_size(egui::vec2(200.0, 150.0));
+    harness.run_steps(3);
+    harness.set_size(egui::vec2(support::WINDOW[0], support::WINDOW[1]));
+    harness.run_steps(3);
+    let after = width_of_uv(&harness);
+    assert!(
+        after > 0.4 && (after - before).abs() < 0.05,
+        "UV panel share {before} before, {after} after"
+    );
+    // And the split can be reset from the View menu.
+    harness.state_mut().uv_fraction = 0.2;
+    harness.state_mut().send(Command::ResetSplit);
+    harness.run_steps(3);
+    let (surface, uv, _) = harness.state().view_rects.unwrap();
+    let share = uv.width() / (uv.width() + surface.width());
+    assert!((share - 0.5).abs() < 0.02, "{share}");
+}
+
+#[test]
+fn the_side_panel_keeps_its_width() {
+    let mut harness = harness();
+    let left = |h: &egui_kittest::Harness<'static, uvlab::app::UvlabApp>| {
+        h.state().view_rects.unwrap().0.left()
+    };
+    let before = left(&harness);
+    for label in ["Tutte (uniform)", "Heatmap", "Spectral conformal"] {
+        harness.get_by_label(label).click();
+        settle(&mut harness);
+        assert_eq!(left(&harness), before, "after {label}");
+    }
+}
+
+#[test]
+fn the_recovery_prompt_names_the_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let recovery = dir.path().join("recovery.uvlab");
+    std::fs::write(
+        &recovery,
+        r#"{"version": 2, "mesh": "builtin:mug.obj", "options": {"method": "harmonic"}}"#,
+    )
+    .unwrap();
+    let harness = harness_with(Some(recovery));
+    let prompt = harness.get_by_label_contains("did not close cleanly");
+    let text = format!("{prompt:?}");
+    assert!(text.contains("mug.obj"), "{text}");
+}
+
+#[test]
+fn the_3d_view_shows_no_tooltip() {
+    let mut harness = harness();
+    let (view, _, _) = harness.state().view_rects.unwrap();
+    harness.hover_at(view.center());
+    for _ in 0..20 {
+        harness.step();
+        std::thread::sleep(std::time::Duration::from_millis(40));
+    }
+    // The status bar says it once; a tooltip would say it a second time.
+    assert_eq!(
+        harness.query_all_by_label_contains("drag to orbit").count(),
+        1,
+        "no tooltip over the view"
+    );
+}
+
+#[test]
+fn recent_files_include_the_command_line_and_outlive_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let list = dir.path().join("recent.txt");
+    // As `uvlab a/../shared/meshes/spot.obj` names it.
+    let mesh = std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/../../shared/meshes/spot.obj"
+    ));
+    let new_app = || {
+        uvlab::app::UvlabApp::new(
+            &egui::Context::default(),
+            uvlab::app::Document::default_mesh(),
+        )
+        .with_recent_file(Some(list.clone()))
+    };
+    let mut first = new_app();
+    first.remember_recent(&mesh);
+    drop(first);
+    let second = new_app();
+    assert_eq!(second.recent.len(), 1);
+    assert!(
+        second.recent[0].ends_with("shared/meshes/spot.obj"),
+        "{:?}",
+        second.recent
+    );
+    assert!(!second.recent[0].to_string_lossy().contains(".."));
+}
+
+#[test]
+fn a_session_reopens_with_its_shading_and_measure() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("look.uvlab");
+    let mut harness = harness();
+    harness
+        .state_mut()
+        .send(Command::SetMeasure(uvlab::distortion::Measure::AreaRatio));
+    harness.run_steps(2);
+    harness.state_mut().look.pattern_scale = 24.0;
+    harness.state_mut().save_session(&path);
+    let mut reopened = support::harness();
+    reopened.state_mut().open_session(&path);
+    settle(&mut reopened);
+    let look = reopened.state().look;
+    assert_eq!(look.shading, uvlab::render::Shading::Heatmap);
+    assert_eq!(look.measure, uvlab::distortion::Measure::AreaRatio);
+    assert_eq!(look.pattern_scale, 24.0);
+}
+
+#[test]
+fn errors_say_their_cause_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o.obj");
+    let cases = [
+        (
+            "truncated.uvlab",
+            r#"{"version": 2, "mesh": "#,
+            "EOF while parsing",
+        ),
+        (
+            "missing.uvlab",
+            r#"{"version": 2, "mesh": "gone.obj"}"#,
+            "No such file",
+        ),
+    ];
+    for (name, text, cause) in cases {
+        let session = dir.path().join(name);
+        std::fs::write(&session, text).unwrap();
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_uvlab"))
+            .args(["unwrap", "--session"])
+            .arg(&session)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let message = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{message}");
+        assert_eq!(message.matches(cause).count(), 1, "{name}: {message}");
+        assert_eq!(message.lines().count(), 1, "{name}: one line: {message}");
+    }
+}
