@@ -15,10 +15,22 @@
 //!    is found by bisection.
 //!
 //! Everything is ordered by chart index on ties: the same input gives the same layout.
+//!
+//! The parts, one file each: [`footprint`] (charts normalized and measured per column),
+//! [`hull`] (convex hull and the minimal box), [`placement`] (the grid and bottom-left
+//! placement), [`scale_search`] (the largest scale that fits).
+
+mod footprint;
+mod hull;
+mod placement;
+mod scale_search;
 
 use glam::DVec2;
 
 use crate::mesh::{TriMesh, UvLayout};
+use footprint::{PreparedChart, chart_area, prepare};
+use placement::{Column, Placement, obstacle_grid, place_all};
+use scale_search::largest_fitting_scale;
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PackOptions {
@@ -50,19 +62,6 @@ pub struct PackReport {
     pub grid_columns: usize,
 }
 
-/// A chart normalized to 3D scale and rotated to its smallest bounding box, corner at (0, 0).
-struct PreparedChart {
-    /// Triangles of the chart in the normalized frame.
-    triangles: Vec<[DVec2; 3]>,
-    size: DVec2,
-}
-
-/// A chart's footprint on the grid: per column, the lowest and highest occupied cell.
-struct Footprint {
-    bottom: Vec<i64>,
-    top: Vec<i64>,
-}
-
 /// Packs all charts of `layout` into [0, 1]² and returns the report. `mesh` supplies the 3D
 /// areas; faces and corners are those of the layout.
 pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> PackReport {
@@ -80,7 +79,14 @@ fn pack_around(
     if charts.is_empty() {
         return PackReport::default();
     }
+    // Settings are validated before they get here; a direct caller's NaN or negative margin
+    // still must not loop or write garbage.
     let margin = options.margin_texels / options.texture_size.max(1) as f64;
+    let margin = if margin.is_finite() {
+        margin.clamp(0.0, 0.25)
+    } else {
+        0.0
+    };
     let columns = (options.texture_size as usize / 2).clamp(128, 1024);
     if charts.len() == 1 && obstacles.is_empty() {
         // One chart: its smallest box, scaled to fill the square inside the margin (in a
@@ -227,452 +233,6 @@ pub fn pack_keeping(
     })
 }
 
-/// Search for the largest scale in `(low, high)` at which `place` succeeds, to a relative
-/// tolerance; `low` is known to fit (or is 0). Returns the best fitting scale tried and its
-/// placements, or `None` if no trial fitted.
-///
-/// Once the bracket is known, two trials at its thirds run at once, one per thread, and cut
-/// it to a third per step instead of a half. The trials depend only on the bracket, never on
-/// which thread finishes first, so the result is the same on any number of cores.
-fn largest_fitting_scale(
-    mut low: f64,
-    mut high: f64,
-    tolerance: f64,
-    place: impl Fn(f64) -> Option<Vec<Placement>> + Sync,
-) -> Option<(f64, Vec<Placement>)> {
-    let mut best = None;
-    for _ in 0..24 {
-        if (high - low) / high < tolerance && (best.is_some() || low > 0.0) {
-            break;
-        }
-        if low == 0.0 {
-            // From nothing, try half the bound first: most layouts fit there.
-            let trial = 0.5 * high;
-            match place(trial) {
-                Some(placements) => {
-                    low = trial;
-                    best = Some((trial, placements));
-                }
-                None => high = trial,
-            }
-            continue;
-        }
-        let (near, far) = (low + (high - low) / 3.0, low + 2.0 * (high - low) / 3.0);
-        let (at_near, at_far) = std::thread::scope(|scope| {
-            let far_trial = scope.spawn(|| place(far));
-            let near_trial = place(near);
-            (
-                near_trial,
-                far_trial.join().expect("a packing trial panicked"),
-            )
-        });
-        match (at_near, at_far) {
-            (_, Some(placements)) => {
-                low = far;
-                best = Some((far, placements));
-            }
-            (Some(placements), None) => {
-                low = near;
-                high = far;
-                best = Some((near, placements));
-            }
-            (None, None) => high = near,
-        }
-    }
-    best
-}
-
-fn chart_area(chart: &PreparedChart) -> f64 {
-    chart
-        .triangles
-        .iter()
-        .map(|[a, b, c]| 0.5 * (*b - *a).perp_dot(*c - *a).abs())
-        .sum()
-}
-
-/// Per chart: faces' UVs scaled to 3D area, rotated to the minimal-area bounding box.
-fn prepare(mesh: &TriMesh, layout: &UvLayout) -> Vec<PreparedChart> {
-    let mut faces_of = vec![Vec::new(); layout.chart_count];
-    for (f, &c) in layout.face_chart.iter().enumerate() {
-        faces_of[c as usize].push(f);
-    }
-    faces_of
-        .iter()
-        .map(|faces| {
-            let area_3d: f64 = faces.iter().map(|&f| mesh.triangle_area(f)).sum();
-            let uv = |f: usize, k: usize| layout.corner_uvs[3 * f + k];
-            let area_uv: f64 = faces
-                .iter()
-                .map(|&f| 0.5 * (uv(f, 1) - uv(f, 0)).perp_dot(uv(f, 2) - uv(f, 0)).abs())
-                .sum();
-            let scale = if area_uv > 0.0 {
-                (area_3d / area_uv).sqrt()
-            } else {
-                1.0
-            };
-            let points: Vec<DVec2> = faces
-                .iter()
-                .flat_map(|&f| [uv(f, 0), uv(f, 1), uv(f, 2)])
-                .map(|p| p * scale)
-                .collect();
-            let rotation = minimal_box_rotation(&points);
-            let rotated: Vec<DVec2> = points.iter().map(|p| rotation.rotate(*p)).collect();
-            let lo = rotated.iter().fold(DVec2::INFINITY, |m, p| m.min(*p));
-            let hi = rotated.iter().fold(DVec2::NEG_INFINITY, |m, p| m.max(*p));
-            let triangles = rotated
-                .chunks_exact(3)
-                .map(|t| [t[0] - lo, t[1] - lo, t[2] - lo])
-                .collect();
-            PreparedChart {
-                triangles,
-                size: hi - lo,
-            }
-        })
-        .collect()
-}
-
-/// The rotation (as a unit complex number) that gives `points` their smallest-area bounding box,
-/// wider than tall. Rotating calipers: the best box has a side along a hull edge.
-fn minimal_box_rotation(points: &[DVec2]) -> DVec2 {
-    let hull = convex_hull(points);
-    if hull.len() < 3 {
-        return DVec2::X;
-    }
-    let mut best = (f64::INFINITY, DVec2::X);
-    for k in 0..hull.len() {
-        let edge = hull[(k + 1) % hull.len()] - hull[k];
-        if edge.length_squared() == 0.0 {
-            continue;
-        }
-        let direction = edge.normalize();
-        // Rotating by the conjugate of `direction` lays the edge along +u.
-        let rotation = DVec2::new(direction.x, -direction.y);
-        let (lo, hi) = hull
-            .iter()
-            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
-                let q = rotation.rotate(*p);
-                (lo.min(q), hi.max(q))
-            });
-        let size = hi - lo;
-        let area = size.x * size.y;
-        if area < best.0 * (1.0 - 1e-12) {
-            // Wider than tall: fewer, flatter rows on the horizon.
-            let rotation = if size.y > size.x {
-                rotation.rotate(DVec2::new(0.0, -1.0))
-            } else {
-                rotation
-            };
-            best = (area, rotation);
-        }
-    }
-    best.1
-}
-
-/// Andrew's monotone chain; counter-clockwise, no collinear points.
-fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
-    let mut sorted: Vec<DVec2> = points.to_vec();
-    sorted.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    sorted.dedup();
-    if sorted.len() < 3 {
-        return sorted;
-    }
-    let mut hull: Vec<DVec2> = Vec::with_capacity(2 * sorted.len());
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &DVec2>> = if pass == 0 {
-            Box::new(sorted.iter())
-        } else {
-            Box::new(sorted.iter().rev())
-        };
-        for &p in iter {
-            while hull.len() >= start + 2
-                && (hull[hull.len() - 1] - hull[hull.len() - 2]).perp_dot(p - hull[hull.len() - 2])
-                    <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        hull.pop();
-    }
-    hull
-}
-
-/// A chart's place: its orientation and its lower-left corner in UV.
-#[derive(Clone, Copy, Debug)]
-struct Placement {
-    turned: bool,
-    offset: DVec2,
-}
-
-/// The footprint of a chart at `scale` on a grid of `cell`-sized cells, dilated by `pad` UV.
-fn footprint(chart: &PreparedChart, scale: f64, turned: bool, cell: f64, pad: f64) -> Footprint {
-    let map = |p: DVec2| {
-        let q = if turned {
-            DVec2::new(chart.size.y - p.y, p.x)
-        } else {
-            p
-        };
-        q * scale + DVec2::splat(pad)
-    };
-    let size = if turned {
-        DVec2::new(chart.size.y, chart.size.x)
-    } else {
-        chart.size
-    } * scale
-        + DVec2::splat(2.0 * pad);
-    let width = ((size.x / cell).ceil() as usize).max(1);
-    let mut low = vec![f64::INFINITY; width];
-    let mut high = vec![f64::NEG_INFINITY; width];
-    for t in &chart.triangles {
-        let t = t.map(map);
-        let lo_x = t[0].x.min(t[1].x).min(t[2].x);
-        let hi_x = t[0].x.max(t[1].x).max(t[2].x);
-        let first = ((lo_x / cell).floor().max(0.0) as usize).min(width - 1);
-        let last = ((hi_x / cell).floor().max(0.0) as usize).min(width - 1);
-        for column in first..=last {
-            let (x0, x1) = (column as f64 * cell, (column + 1) as f64 * cell);
-            if let Some((y0, y1)) = clip_to_strip(&t, x0, x1) {
-                low[column] = low[column].min(y0);
-                high[column] = high[column].max(y1);
-            }
-        }
-    }
-    // Dilate by the padding horizontally too: a column takes the extremes of its neighbours
-    // within `pad`.
-    let reach = (pad / cell).ceil() as usize;
-    let (mut bottom, mut top) = (vec![i64::MAX; width], vec![i64::MIN; width]);
-    for column in 0..width {
-        let from = column.saturating_sub(reach);
-        let to = (column + reach).min(width - 1);
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for c in from..=to {
-            lo = lo.min(low[c]);
-            hi = hi.max(high[c]);
-        }
-        if lo.is_finite() {
-            bottom[column] = ((lo - pad) / cell).floor() as i64;
-            top[column] = ((hi + pad) / cell).ceil() as i64;
-        }
-    }
-    // Empty columns (gaps inside a concave chart) neither rest on nor raise the horizon.
-    Footprint { bottom, top }
-}
-
-/// The y range of triangle `t` inside the vertical strip `x0 ≤ x ≤ x1`, if it reaches it.
-fn clip_to_strip(t: &[DVec2; 3], x0: f64, x1: f64) -> Option<(f64, f64)> {
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    let mut take = |y: f64| {
-        lo = lo.min(y);
-        hi = hi.max(y);
-    };
-    for k in 0..3 {
-        let (a, b) = (t[k], t[(k + 1) % 3]);
-        if a.x >= x0 && a.x <= x1 {
-            take(a.y);
-        }
-        for x in [x0, x1] {
-            if (a.x - x) * (b.x - x) < 0.0 {
-                take(a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x));
-            }
-        }
-    }
-    lo.is_finite().then_some((lo, hi))
-}
-
-/// The grid's columns with the cells `obstacles` cover (dilated by `pad`) marked occupied.
-fn obstacle_grid(obstacles: &[[DVec2; 3]], columns: usize, pad: f64) -> Vec<Column> {
-    let mut grid = vec![Column::default(); columns];
-    let cell = 1.0 / columns as f64;
-    let rows = columns as i64;
-    for t in obstacles {
-        let lo_x = t[0].x.min(t[1].x).min(t[2].x) - pad;
-        let hi_x = t[0].x.max(t[1].x).max(t[2].x) + pad;
-        if hi_x < 0.0 || lo_x > 1.0 {
-            continue;
-        }
-        let first = (lo_x / cell).floor().clamp(0.0, (columns - 1) as f64) as usize;
-        let last = (hi_x / cell).floor().clamp(0.0, (columns - 1) as f64) as usize;
-        for column in first..=last {
-            let (x0, x1) = (column as f64 * cell - pad, (column + 1) as f64 * cell + pad);
-            if let Some((y0, y1)) = clip_to_strip(t, x0, x1) {
-                let start = (((y0 - pad) / cell).floor() as i64).clamp(0, rows);
-                let end = (((y1 + pad) / cell).ceil() as i64).clamp(0, rows);
-                if start < end {
-                    grid[column].insert(start, end);
-                }
-            }
-        }
-    }
-    grid
-}
-
-/// Gaps in a column shorter than this many cells are counted as occupied: few charts fit them,
-/// and every gap kept costs each later placement a search step.
-const SMALLEST_GAP: i64 = 3;
-
-/// Occupied cells of one grid column: disjoint half-open row intervals, sorted.
-#[derive(Clone, Default)]
-struct Column {
-    intervals: Vec<(i64, i64)>,
-}
-
-impl Column {
-    /// The end of an occupied interval that overlaps `[start, end)`, if any (the highest one,
-    /// so that a placement can jump past it).
-    fn blocking(&self, start: i64, end: i64) -> Option<i64> {
-        // First interval ending after `start`.
-        let first = self.intervals.partition_point(|&(_, e)| e <= start);
-        let mut blocked = None;
-        for &(s, e) in &self.intervals[first..] {
-            if s >= end {
-                break;
-            }
-            blocked = Some(e);
-        }
-        blocked
-    }
-
-    /// The lowest free row: everything below it is occupied.
-    fn lowest_free(&self) -> i64 {
-        match self.intervals.first() {
-            Some(&(s, e)) if s <= 0 => e,
-            _ => 0,
-        }
-    }
-
-    fn insert(&mut self, start: i64, end: i64) {
-        let at = self.intervals.partition_point(|&(s, _)| s < start);
-        self.intervals.insert(at, (start, end));
-        // Merge touching neighbours so the lists stay short.
-        let mut merged: Vec<(i64, i64)> = Vec::with_capacity(self.intervals.len());
-        for &(s, e) in &self.intervals {
-            match merged.last_mut() {
-                Some(last) if s <= last.1 + SMALLEST_GAP => last.1 = last.1.max(e),
-                _ => merged.push((s, e)),
-            }
-        }
-        self.intervals = merged;
-    }
-}
-
-/// Places every chart at `scale`; `None` if they do not fit in the unit square.
-///
-/// Bottom-left placement on a grid: each chart (largest first) goes to the position with the
-/// lowest top, then leftmost, where its per-column footprint meets no occupied cell. For each
-/// column offset the lowest free height is found by jumping past the blocking intervals, so
-/// charts also drop into gaps left under earlier charts.
-fn place_all(
-    charts: &[PreparedChart],
-    scale: f64,
-    margin: f64,
-    obstacles: &[Column],
-    allow_rotation: bool,
-) -> Option<Vec<Placement>> {
-    let columns = obstacles.len();
-    let cell = 1.0 / columns as f64;
-    let pad = 0.5 * margin;
-    let rows = columns as i64;
-    let mut order: Vec<usize> = (0..charts.len()).collect();
-    order.sort_by(|&a, &b| {
-        chart_area(&charts[b])
-            .total_cmp(&chart_area(&charts[a]))
-            .then(a.cmp(&b))
-    });
-    let mut grid = obstacles.to_vec();
-    let mut placements = vec![
-        Placement {
-            turned: false,
-            offset: DVec2::ZERO
-        };
-        charts.len()
-    ];
-    for &c in &order {
-        let orientations: Vec<(bool, Footprint)> = [false, true]
-            .into_iter()
-            .filter(|&turned| !turned || allow_rotation)
-            .map(|turned| (turned, footprint(&charts[c], scale, turned, cell, pad)))
-            .collect();
-        let lowest_free: Vec<i64> = grid.iter().map(Column::lowest_free).collect();
-        // (top, x, y, orientation)
-        let mut best: Option<(i64, usize, i64, usize)> = None;
-        for (o, (_, print)) in orientations.iter().enumerate() {
-            let width = print.bottom.len();
-            if width > columns {
-                continue;
-            }
-            let used: Vec<usize> = (0..width)
-                .filter(|&i| print.bottom[i] != i64::MAX)
-                .collect();
-            let lowest_bottom = used.iter().map(|&i| print.bottom[i]).min().unwrap_or(0);
-            let height = used.iter().map(|&i| print.top[i]).max().unwrap_or(0);
-            // A few columns spread over the chart, for a quick lower bound on its height.
-            let stride = (used.len() / 8).max(1);
-            let samples: Vec<usize> = used.iter().copied().step_by(stride).collect();
-            for x in 0..=columns - width {
-                // Tops must stay inside the square and below the best top found so far (ties
-                // go to the leftmost, found first).
-                let limit = best.map_or(rows + 1, |b| b.0.min(rows + 1));
-                // Most positions lose on a handful of columns: test those first.
-                let quick_bound = samples
-                    .iter()
-                    .map(|&i| lowest_free[x + i] - print.bottom[i])
-                    .fold(-lowest_bottom, i64::max);
-                if quick_bound + height >= limit {
-                    continue;
-                }
-                // Start where every column clears its solid bottom (cheap, no search), then
-                // jump past whatever else blocks the chart.
-                let mut y = used
-                    .iter()
-                    .map(|&i| lowest_free[x + i] - print.bottom[i])
-                    .fold(-lowest_bottom, i64::max);
-                // Scan the used columns cyclically; a blocked column lifts the chart past its
-                // blocking interval, and the scan ends once every column in a row is clear.
-                let mut clear = 0;
-                let mut k = 0;
-                while clear < used.len() {
-                    if y + height >= limit {
-                        break;
-                    }
-                    let i = used[k];
-                    match grid[x + i].blocking(y + print.bottom[i], y + print.top[i]) {
-                        // Lifted past the block; this column is checked again at the new height.
-                        Some(end) => {
-                            y = end - print.bottom[i];
-                            clear = 0;
-                        }
-                        None => {
-                            clear += 1;
-                            k = if k + 1 == used.len() { 0 } else { k + 1 };
-                        }
-                    }
-                }
-                let top = y + height;
-                if top >= limit {
-                    continue;
-                }
-                if best.is_none_or(|b| (top, x) < (b.0, b.1)) {
-                    best = Some((top, x, y, o));
-                }
-            }
-        }
-        let (_, x, y, o) = best?;
-        let (turned, print) = &orientations[o];
-        for i in 0..print.bottom.len() {
-            if print.bottom[i] != i64::MAX {
-                grid[x + i].insert(y + print.bottom[i], y + print.top[i]);
-            }
-        }
-        placements[c] = Placement {
-            turned: *turned,
-            offset: DVec2::new(x as f64 * cell, y as f64 * cell),
-        };
-    }
-    Some(placements)
-}
-
 /// Writes the packed UVs back into the layout.
 fn apply(
     layout: &mut UvLayout,
@@ -697,5 +257,82 @@ fn apply(
             };
             layout.corner_uvs[3 * f + k] = placement.offset + q * scale + DVec2::splat(pad);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    /// Two unit right triangles in 3D, as two charts side by side in UV.
+    fn two_charts() -> (TriMesh, UvLayout) {
+        let mesh = TriMesh::new(
+            vec![
+                DVec3::ZERO,
+                DVec3::X,
+                DVec3::Y,
+                DVec3::new(5.0, 0.0, 0.0),
+                DVec3::new(6.0, 0.0, 0.0),
+                DVec3::new(5.0, 1.0, 0.0),
+            ],
+            vec![[0, 1, 2], [3, 4, 5]],
+        );
+        let layout = UvLayout {
+            corner_uvs: vec![
+                DVec2::ZERO,
+                DVec2::X,
+                DVec2::Y,
+                DVec2::new(3.0, 0.0),
+                DVec2::new(4.0, 0.0),
+                DVec2::new(3.0, 1.0),
+            ],
+            face_chart: vec![0, 1],
+            chart_count: 2,
+        };
+        (mesh, layout)
+    }
+
+    #[test]
+    fn packed_charts_lie_in_the_square_with_their_margin() {
+        let (mesh, mut layout) = two_charts();
+        let options = PackOptions {
+            margin_texels: 16.0,
+            texture_size: 256,
+            allow_rotation: true,
+        };
+        let report = pack(&mesh, &mut layout, options);
+        let pad = 0.5 * 16.0 / 256.0;
+        for uv in &layout.corner_uvs {
+            assert!(uv.x >= pad - 1e-9 && uv.x <= 1.0 - pad + 1e-9, "{uv}");
+            assert!(uv.y >= pad - 1e-9 && uv.y <= 1.0 - pad + 1e-9, "{uv}");
+        }
+        assert!(report.utilization > 0.3, "{report:?}");
+    }
+
+    #[test]
+    fn bad_margins_from_a_direct_caller_neither_hang_nor_write_nan() {
+        for margin in [f64::NAN, f64::INFINITY, -50.0, 1e308] {
+            let (mesh, mut layout) = two_charts();
+            let options = PackOptions {
+                margin_texels: margin,
+                texture_size: 0,
+                allow_rotation: true,
+            };
+            pack(&mesh, &mut layout, options);
+            assert!(
+                layout.corner_uvs.iter().all(|uv| uv.is_finite()),
+                "margin {margin}"
+            );
+        }
+    }
+
+    #[test]
+    fn kept_charts_stay_and_the_others_avoid_them() {
+        let (mesh, mut layout) = two_charts();
+        let kept = layout.corner_uvs[..3].to_vec();
+        let report = pack_keeping(&mesh, &mut layout, PackOptions::default(), &[true, false]);
+        assert!(report.is_some());
+        assert_eq!(&layout.corner_uvs[..3], kept.as_slice());
     }
 }
