@@ -1,6 +1,6 @@
 //! Distortion benches at 86k faces: the summary of every measure, and the overlap check.
 
-mod common;
+use uvlab::fixtures;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use uvlab::distortion::{self, MeasureOptions};
@@ -8,7 +8,7 @@ use uvlab::mesh::Topology;
 use uvlab::param;
 
 fn armadillo(c: &mut Criterion) {
-    let (mesh, topology) = common::armadillo_cut();
+    let (mesh, topology) = fixtures::armadillo_cut();
     let uvs = param::lscm(&mesh, &topology, &[]).unwrap().uvs;
     let layout = uvlab::mesh::UvLayout::single_chart(&mesh, &uvs);
     let mut group = c.benchmark_group("armadillo cut, 86k faces");

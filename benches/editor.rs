@@ -2,7 +2,7 @@
 //! distortion, overlaps, colours), and the time to draw one frame of the 3D view on whatever
 //! adapter the headless renderer picks (the software rasterizer on a machine without a GPU).
 
-mod common;
+use uvlab::fixtures;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use eframe::egui_wgpu::wgpu;
@@ -31,7 +31,7 @@ fn method_change(c: &mut Criterion) {
     let mut group = c.benchmark_group("method change to heatmap");
     group.sample_size(10);
     for name in ["camelhead.obj", "armadillo.obj"] {
-        let mesh = common::shared_mesh(name);
+        let mesh = fixtures::shared_mesh(name);
         let topology = Topology::build(&mesh);
         let settings = Settings {
             method: Method::Harmonic,
@@ -53,7 +53,7 @@ fn frame(c: &mut Criterion) {
         eprintln!("no graphics adapter: frame bench skipped");
         return;
     };
-    let mesh = common::shared_mesh("armadillo.obj");
+    let mesh = fixtures::shared_mesh("armadillo.obj");
     let topology = Topology::build(&mesh);
     let outcome =
         pipeline::compute(&mesh, &topology, &Settings::default(), &Progress::none()).unwrap();
@@ -100,7 +100,7 @@ fn frame(c: &mut Criterion) {
 /// Picking on 86k faces: the BVH build (once per mesh or layout) and one ray (per pointer move).
 fn picking(c: &mut Criterion) {
     use uvlab::mesh::bvh::TriangleBvh;
-    let mesh = common::shared_mesh("armadillo.obj");
+    let mesh = fixtures::shared_mesh("armadillo.obj");
     let mut group = c.benchmark_group("picking, armadillo 86k faces");
     group.bench_function("BVH build", |b| b.iter(|| TriangleBvh::from_mesh(&mesh)));
     let bvh = TriangleBvh::from_mesh(&mesh);
@@ -129,7 +129,7 @@ fn picking(c: &mut Criterion) {
 fn pin_drag_frame(c: &mut Criterion) {
     use glam::DVec2;
     use uvlab::param::lscm::{LscmOrdering, LscmSolver};
-    let (mesh, topology) = common::armadillo_cut();
+    let (mesh, topology) = fixtures::armadillo_cut();
     let boundary = &topology.boundary_loops[0];
     let pins = [boundary[0], boundary[boundary.len() / 2]];
     let solver = LscmSolver::new(&mesh, &topology, &pins, LscmOrdering::default()).unwrap();

@@ -1,7 +1,7 @@
 //! Parametrization benches: the targets of the parametrization-core issue, side by side with
 //! the libigl figures in docs/PERFORMANCE.md.
 
-mod common;
+use uvlab::fixtures;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec2;
@@ -10,7 +10,7 @@ use uvlab::param::lscm::{LscmOrdering, LscmSolver};
 use uvlab::param::{self, BoundaryShape, BoundarySpacing, Pin};
 
 fn camelhead(c: &mut Criterion) {
-    let mesh = common::shared_mesh("camelhead.obj");
+    let mesh = fixtures::shared_mesh("camelhead.obj");
     let topology = Topology::build(&mesh);
     let pins = [
         Pin {
@@ -74,7 +74,7 @@ fn camelhead(c: &mut Criterion) {
 }
 
 fn armadillo(c: &mut Criterion) {
-    let (mesh, topology) = common::armadillo_cut();
+    let (mesh, topology) = fixtures::armadillo_cut();
     let boundary = &topology.boundary_loops[0];
     let (a, b) = (boundary[0], boundary[boundary.len() / 2]);
     let mut group = c.benchmark_group("armadillo cut");

@@ -14,6 +14,7 @@ pub mod app;
 pub mod choice;
 pub mod cli;
 pub mod distortion;
+pub mod fixtures;
 pub mod io;
 pub mod linalg;
 pub mod mesh;

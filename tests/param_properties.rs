@@ -9,47 +9,7 @@ use uvlab::linalg::operators::EdgeWeights;
 use uvlab::mesh::{Topology, TriMesh, UvLayout};
 use uvlab::param::{self, BoundaryShape, BoundarySpacing, Pin};
 
-/// A grid of `n × n` squares over [0, 1]², each split in two along alternating diagonals,
-/// mapped into 3D by `shape`.
-fn grid(n: usize, shape: impl Fn(f64, f64) -> DVec3) -> TriMesh {
-    let mut positions = Vec::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            positions.push(shape(i as f64 / n as f64, j as f64 / n as f64));
-        }
-    }
-    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
-    let mut triangles = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            if (i + j) % 2 == 0 {
-                triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-                triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-            } else {
-                triangles.push([id(i, j), id(i + 1, j), id(i, j + 1)]);
-                triangles.push([id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
-            }
-        }
-    }
-    TriMesh::new(positions, triangles)
-}
-
-/// Half a cylinder of radius 1, height 2: developable.
-fn cylinder_patch(n: usize) -> TriMesh {
-    grid(n, |s, t| {
-        let angle = std::f64::consts::PI * s;
-        DVec3::new(angle.cos(), 2.0 * t, angle.sin())
-    })
-}
-
-/// A patch of a cone (apex excluded): developable.
-fn cone_patch(n: usize) -> TriMesh {
-    grid(n, |s, t| {
-        let angle = 1.5 * s;
-        let r = 0.5 + t;
-        DVec3::new(r * angle.cos(), r * angle.sin(), 0.8 * r)
-    })
-}
+use uvlab::fixtures::{cone_patch, cylinder_patch, grid, obtuse_strip, perturbed_planar};
 
 fn layout_of(mesh: &TriMesh, uvs: &[DVec2]) -> UvLayout {
     UvLayout::single_chart(mesh, uvs)
@@ -197,35 +157,6 @@ fn dragging_a_pin_only_back_substitutes_and_matches_a_fresh_solve() {
     }
 }
 
-/// A deterministic pseudo-random number in [−0.5, 0.5).
-fn noise(state: &mut u64) -> f64 {
-    *state ^= *state << 13;
-    *state ^= *state >> 7;
-    *state ^= *state << 17;
-    (*state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-}
-
-fn perturbed_planar(n: usize, seed: u64, amount: f64) -> TriMesh {
-    let mut state = seed;
-    let mut mesh = grid(n, |s, t| DVec3::new(s, t, 0.0));
-    for (k, p) in mesh.positions.iter_mut().enumerate() {
-        let (i, j) = (k % (n + 1), k / (n + 1));
-        if i > 0 && i < n && j > 0 && j < n {
-            p.x += amount * noise(&mut state) / n as f64;
-            p.y += amount * noise(&mut state) / n as f64;
-            p.z = 0.3 * noise(&mut state) / n as f64;
-        }
-    }
-    mesh
-}
-
-/// A strip of very obtuse triangles: cotan weights go negative on the long diagonals.
-fn obtuse_mesh() -> TriMesh {
-    grid(8, |s, t| {
-        DVec3::new(s * 8.0 + 0.45 * (t * 8.0).round() % 2.0, t * 0.6, 0.0)
-    })
-}
-
 #[test]
 fn tutte_and_mean_value_never_flip_with_a_convex_boundary() {
     let camelhead = uvlab::io::load(&common::shared_mesh("camelhead.obj"))
@@ -233,7 +164,7 @@ fn tutte_and_mean_value_never_flip_with_a_convex_boundary() {
         .mesh;
     let mut meshes: Vec<(String, TriMesh)> = vec![
         ("camelhead".into(), camelhead),
-        ("obtuse".into(), obtuse_mesh()),
+        ("obtuse".into(), obtuse_strip()),
     ];
     for seed in 1..=6u64 {
         meshes.push((
@@ -264,7 +195,7 @@ fn tutte_and_mean_value_never_flip_with_a_convex_boundary() {
 
 #[test]
 fn negative_cotan_weights_are_reported() {
-    let mesh = obtuse_mesh();
+    let mesh = obtuse_strip();
     let topology = Topology::build(&mesh);
     let harmonic = param::harmonic(
         &mesh,
@@ -389,10 +320,7 @@ fn lscm_is_resolution_independent() {
 
 #[test]
 fn non_disk_charts_are_refused_with_a_reason() {
-    let tetrahedron = TriMesh::new(
-        vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
-        vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]],
-    );
+    let tetrahedron = uvlab::fixtures::tetrahedron();
     let topology = Topology::build(&tetrahedron);
     let error = param::lscm(&tetrahedron, &topology, &[])
         .unwrap_err()

@@ -6,15 +6,7 @@ use std::process::{Command, Output};
 
 /// `../shared/meshes/NAME` beside the checkout (CI lays a copy of shared/ there).
 pub fn shared_mesh(name: &str) -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/meshes")
-        .join(name);
-    assert!(
-        path.exists(),
-        "test mesh {} is missing: shared/ must sit beside the checkout",
-        path.display()
-    );
-    path
+    uvlab::fixtures::shared_mesh_path(name)
 }
 
 /// Runs the uvlab binary with `args`.
