@@ -39,7 +39,7 @@ pub fn grid(n: usize, shape: impl Fn(f64, f64) -> DVec3) -> TriMesh {
 /// The two triangles of one grid cell (corners counter-clockwise), split along the diagonal
 /// that alternates with `parity`.
 fn grid_cell(a: u32, b: u32, c: u32, d: u32, parity: usize) -> [[u32; 3]; 2] {
-    if parity % 2 == 0 {
+    if parity.is_multiple_of(2) {
         [[a, b, c], [a, c, d]]
     } else {
         [[a, b, d], [b, c, d]]
@@ -257,7 +257,7 @@ mod tests {
         let c = &topology.components[0];
         (
             topology.components.len(),
-            c.euler_characteristic as i64,
+            c.euler_characteristic,
             c.boundary_loops,
         )
     }
