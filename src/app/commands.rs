@@ -5,7 +5,8 @@ use std::path::PathBuf;
 
 use super::tools::Tool;
 use crate::distortion::Measure;
-use crate::render::Shading;
+use crate::param::{BoundaryShape, BoundarySpacing};
+use crate::render::{Overlays, Shading};
 use crate::unwrap::Method;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -32,8 +33,35 @@ pub enum Command {
     /// Segmentation into charts.
     SegmentCharts,
     ClearPins,
+    /// The angle of the "sharp edges" seam command, degrees.
+    SetSharpAngle(f64),
+    SetBoundary(BoundaryShape),
+    SetSpacing(BoundarySpacing),
+    /// Pack into the unit square (with the default margin) or not.
+    SetPacking(bool),
+    SetPatternScale(f32),
+    SetPatternColors([[u8; 3]; 2]),
+    SetOverlays(Overlays),
+    /// A heatmap range shared by every method, or `None` for automatic.
+    SetFixedRange(Option<(f64, f64)>),
+    /// The seam brush: toggle one edge.
+    ToggleSeam(u32),
+    /// The seam brush: paint (or erase) the shortest edge path between two vertices.
+    PaintSeams {
+        from: u32,
+        to: u32,
+        erase: bool,
+    },
+    /// The pin tool: pin or unpin a vertex.
+    TogglePin(u32),
     OpenSession,
     SaveSession,
+    /// Save the mesh with its UVs at this path (what Save as picked).
+    SaveTo(PathBuf),
+    /// Export the UV layout as a PNG at this path.
+    ExportPngTo(PathBuf),
+    /// Save the session at this path.
+    SaveSessionTo(PathBuf),
     /// Save over the opened mesh, confirmed (a copy of the original is kept the first time).
     SaveOverSource,
     /// Back to the UV panel taking half of the views (after the window was resized small).
@@ -62,10 +90,53 @@ impl Command {
             Command::CutToDisk => "Automatic: cut to disks".into(),
             Command::SegmentCharts => "Automatic: segment into charts".into(),
             Command::ClearPins => "Clear pins".into(),
+            Command::SetSharpAngle(angle) => format!("Sharp-edge angle {angle:.0}°"),
+            Command::SetBoundary(shape) => {
+                format!("Boundary: {}", crate::choice::Choice::name(*shape))
+            }
+            Command::SetSpacing(spacing) => {
+                format!("Spacing: {}", crate::choice::Choice::name(*spacing))
+            }
+            Command::SetPacking(true) => "Pack into the unit square".into(),
+            Command::SetPacking(false) => "Do not pack".into(),
+            Command::SetPatternScale(_) => "Pattern scale".into(),
+            Command::SetPatternColors(_) => "Pattern colours".into(),
+            Command::SetOverlays(_) => "Overlays".into(),
+            Command::SetFixedRange(Some(_)) => "Fixed colour range".into(),
+            Command::SetFixedRange(None) => "Automatic colour range".into(),
+            Command::ToggleSeam(edge) => format!("Toggle seam on edge {edge}"),
+            Command::PaintSeams { erase: false, .. } => "Paint seams".into(),
+            Command::PaintSeams { erase: true, .. } => "Erase seams".into(),
+            Command::TogglePin(vertex) => format!("Toggle pin on vertex {vertex}"),
             Command::OpenSession => "Open session…".into(),
             Command::SaveSession => "Save session…".into(),
+            Command::SaveTo(path) => format!("Save as {}", path.display()),
+            Command::ExportPngTo(path) => format!("Export the UV layout to {}", path.display()),
+            Command::SaveSessionTo(path) => format!("Save the session as {}", path.display()),
             Command::SaveOverSource => "Overwrite the opened mesh".into(),
             Command::ResetSplit => "Reset the split between the views".into(),
+        }
+    }
+
+    /// A shorter label for buttons in the side panel.
+    pub fn short_label(&self) -> String {
+        match self {
+            Command::CutToDisk => "Cut to disks".into(),
+            Command::SegmentCharts => "Segment".into(),
+            other => other.label(),
+        }
+    }
+
+    /// What the command does, for tooltips.
+    pub fn tooltip(&self) -> String {
+        match self {
+            Command::CutToDisk => "Only the cuts needed to flatten".into(),
+            Command::SegmentCharts => "Automatic charts".into(),
+            Command::ClearSeams => "Remove every seam".into(),
+            Command::SeamsFromSharp(_) => "Seams on every edge sharper than the angle".into(),
+            Command::ClearPins => "Remove every pin".into(),
+            Command::ResetSplit => "The UV panel back to half of the views".into(),
+            other => other.label(),
         }
     }
 

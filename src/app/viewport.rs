@@ -58,31 +58,7 @@ impl OffscreenView {
             (rect.height() * pixels_per_point).round().max(1.0) as u32,
         ];
         let device = &render_state.device;
-        if self
-            .target
-            .as_ref()
-            .is_none_or(|t| [t.width, t.height] != size)
-        {
-            let target = Target::new(device, size[0], size[1]);
-            let mut egui_renderer = render_state.renderer.write();
-            match self.texture {
-                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
-                    device,
-                    &target.view,
-                    wgpu::FilterMode::Nearest,
-                    id,
-                ),
-                None => {
-                    self.texture = Some(egui_renderer.register_native_texture(
-                        device,
-                        &target.view,
-                        wgpu::FilterMode::Nearest,
-                    ))
-                }
-            }
-            self.target = Some(target);
-            self.drawn = None;
-        }
+        self.ensure_target(render_state, size);
         let target = self.target.as_ref().expect("created above");
         let state = (view, *style, scene_generation, size);
         if self.drawn.as_ref() != Some(&state) {
@@ -113,6 +89,36 @@ impl OffscreenView {
             response,
             hover_pixel,
             size_pixels: size,
+        }
+    }
+
+    /// A texture of `size` pixels registered with egui, made anew when the size changes.
+    fn ensure_target(&mut self, render_state: &egui_wgpu::RenderState, size: [u32; 2]) {
+        let device = &render_state.device;
+        if self
+            .target
+            .as_ref()
+            .is_none_or(|t| [t.width, t.height] != size)
+        {
+            let target = Target::new(device, size[0], size[1]);
+            let mut egui_renderer = render_state.renderer.write();
+            match self.texture {
+                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
+                    device,
+                    &target.view,
+                    wgpu::FilterMode::Nearest,
+                    id,
+                ),
+                None => {
+                    self.texture = Some(egui_renderer.register_native_texture(
+                        device,
+                        &target.view,
+                        wgpu::FilterMode::Nearest,
+                    ))
+                }
+            }
+            self.target = Some(target);
+            self.drawn = None;
         }
     }
 }

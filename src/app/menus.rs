@@ -1,0 +1,77 @@
+//! The menu bar and the status bar. Every entry is a [`Command`], with its shortcut shown.
+
+use super::{Command, UvlabApp};
+use crate::render::Shading;
+
+/// A menu entry that sends `command`, with its shortcut shown.
+pub(super) fn command_button(ui: &mut egui::Ui, app: &mut UvlabApp, command: Command) {
+    let mut button = egui::Button::new(command.label());
+    if let Some(shortcut) = command.shortcut() {
+        button = button.shortcut_text(ui.ctx().format_shortcut(&shortcut));
+    }
+    if ui.add(button).clicked() {
+        app.send(command);
+    }
+}
+
+pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    egui::MenuBar::new().ui(ui, |ui| {
+        ui.menu_button("File", |ui| {
+            command_button(ui, app, Command::Open);
+            ui.menu_button("Open recent", |ui| {
+                if app.recent.is_empty() {
+                    ui.label("No recent files");
+                }
+                for path in app.recent.clone() {
+                    command_button(ui, app, Command::OpenPath(path));
+                }
+            });
+            command_button(ui, app, Command::Save);
+            command_button(ui, app, Command::SaveAs);
+            command_button(ui, app, Command::ExportLayoutPng);
+            ui.separator();
+            command_button(ui, app, Command::OpenSession);
+            command_button(ui, app, Command::SaveSession);
+            ui.separator();
+            command_button(ui, app, Command::Quit);
+        });
+        ui.menu_button("Edit", |ui| {
+            command_button(ui, app, Command::Undo);
+            command_button(ui, app, Command::Redo);
+        });
+        ui.menu_button("View", |ui| {
+            command_button(ui, app, Command::FrameAll);
+            command_button(ui, app, Command::ToggleWireframe);
+            command_button(ui, app, Command::ResetSplit);
+            ui.separator();
+            for shading in Shading::ALL {
+                command_button(ui, app, Command::SetShading(shading));
+            }
+        });
+        ui.menu_button("Help", |ui| {
+            if ui.button("Keyboard shortcuts").clicked() {
+                app.show_help = true;
+            }
+        });
+    });
+}
+
+pub fn status_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    ui.horizontal(|ui| {
+        if app.is_solving() {
+            ui.add(egui::Spinner::new());
+            ui.label("Solving…");
+        }
+        ui.label(&app.status);
+        ui.weak(app.tool.hint());
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            let dirty = if app.is_dirty() { " (unsaved)" } else { "" };
+            ui.label(format!(
+                "{}{dirty}: {} vertices, {} faces",
+                app.document.name,
+                app.document.mesh.vertex_count(),
+                app.document.mesh.face_count()
+            ));
+        });
+    });
+}

@@ -1,0 +1,326 @@
+//! The side panel: tools, method and its options, display, legend and statistics. Every change
+//! goes out as a [`Command`]; the panel reads the app but never writes its state.
+
+use super::menus::command_button;
+use super::tools::Tool;
+use super::{Command, UvlabApp};
+use crate::distortion::Measure;
+use crate::param::{BoundaryShape, BoundarySpacing};
+use crate::render::Shading;
+use crate::render::scene::HeatScale;
+use crate::unwrap::{Method, SeamChoice};
+
+pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    tools_section(ui, app);
+    ui.separator();
+    method_section(ui, app);
+    ui.separator();
+    display_section(ui, app);
+    ui.separator();
+    ui.heading("Statistics");
+    statistics(ui, app);
+}
+
+fn tools_section(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    ui.heading("Tools");
+    ui.horizontal(|ui| {
+        for tool in [Tool::Navigate, Tool::Seams, Tool::Pins] {
+            let command = Command::SetTool(tool);
+            let hint = command
+                .shortcut()
+                .map(|s| format!(" ({})", ui.ctx().format_shortcut(&s)))
+                .unwrap_or_default();
+            if ui
+                .selectable_label(app.tool == tool, tool.label())
+                .on_hover_text(format!("{}{hint}", tool.hint()))
+                .clicked()
+            {
+                app.send(command);
+            }
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        for command in [
+            Command::CutToDisk,
+            Command::SegmentCharts,
+            Command::ClearSeams,
+        ] {
+            let tip = command.tooltip();
+            if ui
+                .button(command.short_label())
+                .on_hover_text(tip)
+                .clicked()
+            {
+                app.send(command);
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        let mut angle = app.sharp_angle;
+        let slider = egui::Slider::new(&mut angle, 10.0..=120.0)
+            .suffix("°")
+            .text("Angle");
+        if ui.add(slider).changed() {
+            app.send(Command::SetSharpAngle(angle));
+        }
+        let command = Command::SeamsFromSharp(app.sharp_angle);
+        if ui
+            .button("Sharp edges")
+            .on_hover_text(command.tooltip())
+            .clicked()
+        {
+            app.send(command);
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label(format!("{} pins", app.settings.pins.len()));
+        command_button(ui, app, Command::ClearPins);
+    });
+}
+
+fn method_section(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    ui.heading("Method");
+    for method in Method::ALL {
+        if ui
+            .selectable_label(app.settings.method == method, method.label())
+            .clicked()
+        {
+            app.send(Command::SetMethod(method));
+        }
+    }
+    if app.settings.method.has_fixed_boundary() {
+        ui.horizontal(|ui| {
+            ui.label("Boundary");
+            for (shape, label) in [
+                (BoundaryShape::Circle, "Circle"),
+                (BoundaryShape::Square, "Square"),
+            ] {
+                if ui
+                    .selectable_label(app.settings.boundary == shape, label)
+                    .clicked()
+                {
+                    app.send(Command::SetBoundary(shape));
+                }
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("Spacing");
+            for (spacing, label) in [
+                (BoundarySpacing::ArcLength, "Arc length"),
+                (BoundarySpacing::Uniform, "Uniform"),
+            ] {
+                if ui
+                    .selectable_label(app.settings.spacing == spacing, label)
+                    .clicked()
+                {
+                    app.send(Command::SetSpacing(spacing));
+                }
+            }
+        });
+    }
+    ui.label(match &app.settings.seams {
+        SeamChoice::None => "Seams: none".to_string(),
+        SeamChoice::Auto => "Seams: only the cuts needed".to_string(),
+        SeamChoice::Charts(_) => "Seams: segmentation into charts".to_string(),
+        SeamChoice::Sharp { angle } => format!("Seams: sharp edges over {angle:.0}°"),
+        SeamChoice::Edges { edges } => {
+            format!("Seams: {} edges by hand, then what is needed", edges.len())
+        }
+    });
+    let mut packed = app.settings.pack.is_some();
+    if ui
+        .checkbox(&mut packed, "Pack into the unit square")
+        .changed()
+    {
+        app.send(Command::SetPacking(packed));
+    }
+}
+
+fn display_section(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    ui.heading("Display");
+    ui.horizontal_wrapped(|ui| {
+        for shading in Shading::ALL {
+            if ui
+                .selectable_label(app.look.shading == shading, shading.label())
+                .clicked()
+            {
+                app.send(Command::SetShading(shading));
+            }
+        }
+    });
+    if !app.look.shading.uses_face_colors() && app.look.shading != Shading::Plain {
+        let mut scale = app.look.pattern_scale;
+        let slider = egui::Slider::new(&mut scale, 1.0..=128.0)
+            .logarithmic(true)
+            .text("Pattern scale");
+        if ui.add(slider).changed() {
+            app.send(Command::SetPatternScale(scale));
+        }
+        ui.horizontal(|ui| {
+            ui.label("Colours");
+            let mut colors = app.look.pattern_colors;
+            let [a, b] = &mut colors;
+            let changed =
+                ui.color_edit_button_srgb(a).changed() | ui.color_edit_button_srgb(b).changed();
+            if changed {
+                app.send(Command::SetPatternColors(colors));
+            }
+        });
+    }
+    egui::ComboBox::from_label("Measure")
+        .selected_text(app.look.measure.name())
+        .show_ui(ui, |ui| {
+            for measure in Measure::ALL {
+                if ui
+                    .selectable_label(app.look.measure == measure, measure.name())
+                    .clicked()
+                {
+                    app.send(Command::SetMeasure(measure));
+                }
+            }
+        });
+    range_controls(ui, app);
+    let mut overlays = app.look.overlays;
+    let changed = ui
+        .horizontal_wrapped(|ui| {
+            let o = &mut overlays;
+            ui.checkbox(&mut o.wireframe, "Wireframe").changed()
+                | ui.checkbox(&mut o.seams, "Seams").changed()
+                | ui.checkbox(&mut o.boundaries, "Boundaries").changed()
+                | ui.checkbox(&mut o.flipped, "Flipped").changed()
+                | ui.checkbox(&mut o.overlaps, "Overlaps").changed()
+        })
+        .inner;
+    if changed {
+        app.send(Command::SetOverlays(overlays));
+    }
+    if let Some(legend) = app.legend {
+        legend_bar(ui, &legend);
+    }
+}
+
+/// The fixed colour range: a checkbox, then its two ends.
+fn range_controls(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    let mut fixed = app.look.fixed_range.is_some();
+    if ui
+        .checkbox(&mut fixed, "Fixed colour range (shared by all methods)")
+        .changed()
+    {
+        let range = fixed.then(|| app.legend.map(|l| (l.low, l.high)).unwrap_or((1.0, 2.0)));
+        app.send(Command::SetFixedRange(range));
+    }
+    if let Some((mut low, mut high)) = app.look.fixed_range {
+        ui.horizontal(|ui| {
+            let a = ui.add(egui::DragValue::new(&mut low).speed(0.01).prefix("from "));
+            let b = ui.add(egui::DragValue::new(&mut high).speed(0.01).prefix("to "));
+            if a.changed() || b.changed() {
+                app.send(Command::SetFixedRange(Some((low, high))));
+            }
+        });
+    }
+}
+
+/// The heatmap's colour bar with five ticks.
+fn legend_bar(ui: &mut egui::Ui, scale: &HeatScale) {
+    ui.label(format!(
+        "{}{}",
+        scale.measure.name(),
+        if scale.diverging_log {
+            " (log scale)"
+        } else {
+            ""
+        }
+    ));
+    let width = ui.available_width().min(260.0);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(width, 16.0), egui::Sense::hover());
+    let steps = 64;
+    for i in 0..steps {
+        let t = (i as f32 + 0.5) / steps as f32;
+        let [r, g, b] = scale.color_at(t);
+        let color = egui::Rgba::from_rgb(r, g, b);
+        let x0 = rect.left() + rect.width() * i as f32 / steps as f32;
+        let x1 = rect.left() + rect.width() * (i + 1) as f32 / steps as f32;
+        ui.painter().rect_filled(
+            egui::Rect::from_min_max(
+                egui::pos2(x0, rect.top()),
+                egui::pos2(x1 + 0.5, rect.bottom()),
+            ),
+            0.0,
+            egui::Color32::from(color),
+        );
+    }
+    ui.horizontal(|ui| {
+        ui.spacing_mut().item_spacing.x = 0.0;
+        let tick_width = width / 5.0;
+        for k in 0..5 {
+            let value = scale.value_at(k as f64 / 4.0);
+            ui.add_sized(
+                [tick_width, 14.0],
+                egui::Label::new(egui::RichText::new(format!("{value:.3}")).small()),
+            );
+        }
+    });
+}
+
+fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {
+    if let Some(error) = &app.solve_error {
+        ui.colored_label(ui.visuals().error_fg_color, error);
+    }
+    let Some(outcome) = &app.outcome else {
+        ui.label("Unwrapping…");
+        return;
+    };
+    let report = &outcome.report;
+    egui::Grid::new("summary").num_columns(2).show(ui, |ui| {
+        let mut row = |label: &str, value: String| {
+            ui.label(label);
+            ui.label(value);
+            ui.end_row();
+        };
+        row("Chart count", outcome.layout.chart_count.to_string());
+        row("Flipped triangles", report.flipped_triangles.to_string());
+        row(
+            "Overlapping pairs",
+            outcome.overlapping_pairs.len().to_string(),
+        );
+        row(
+            "Utilization",
+            outcome
+                .packing
+                .map_or("not packed".into(), |p| format!("{:.3}", p.utilization)),
+        );
+        row("Seam length", format!("{:.3}", outcome.seam_length));
+        if app.show_timings {
+            row("Solve", format!("{:.1} ms", outcome.timings.solve));
+            row("Whole unwrap", format!("{:.1} ms", outcome.timings.total));
+            if let Some(latency) = app.last_latency_ms {
+                row("Change to result", format!("{latency:.0} ms"));
+            }
+        }
+    });
+    ui.add_space(4.0);
+    egui::Grid::new("measures")
+        .num_columns(3)
+        .striped(true)
+        .show(ui, |ui| {
+            ui.strong("Measure");
+            ui.strong("Mean");
+            ui.strong("Max");
+            ui.end_row();
+            for (measure, summary) in &report.measures {
+                ui.label(measure.name());
+                ui.label(format!("{:.4}", summary.mean));
+                ui.label(format!("{:.4}", summary.max));
+                ui.end_row();
+            }
+        });
+    for warning in &app.document.warnings {
+        ui.colored_label(ui.visuals().warn_fg_color, warning);
+    }
+    for finding in app.document.report.findings().iter().take(6) {
+        ui.colored_label(ui.visuals().warn_fg_color, finding);
+    }
+    for note in outcome.notes.iter().take(6) {
+        ui.small(note);
+    }
+}
