@@ -288,3 +288,45 @@ fn errors_say_their_cause_once() {
         assert_eq!(message.lines().count(), 1, "{name}: one line: {message}");
     }
 }
+
+#[test]
+fn placing_pins_where_the_vertices_are_keeps_the_chart() {
+    let mut harness = harness();
+    let mesh = uvlab::fixtures::shared_mesh_path("camelhead.obj");
+    harness.state_mut().open(&mesh);
+    settle(&mut harness);
+    let before = harness.state().outcome.clone().unwrap();
+    let boundary = harness.state().document.topology.boundary_loops[0][10];
+    // An interior vertex (the first one not on the boundary), then a boundary vertex.
+    let on_boundary = |v: u32| harness.state().document.topology.boundary_loops[0].contains(&v);
+    let interior = (0..before.layout.corner_uvs.len() as u32 / 3)
+        .find(|&v| !on_boundary(v))
+        .unwrap();
+    for vertex in [interior, boundary] {
+        harness.state_mut().send(Command::TogglePin(vertex));
+        harness.run_steps(2);
+        settle(&mut harness);
+        let app = harness.state();
+        let after = app.outcome.as_ref().unwrap();
+        let moved = before
+            .layout
+            .corner_uvs
+            .iter()
+            .zip(&after.layout.corner_uvs)
+            .map(|(a, b)| a.distance(*b))
+            .fold(0.0, f64::max);
+        assert!(moved < 1e-6, "pin on {vertex}: the chart moved by {moved}");
+        assert_eq!(
+            after.report.flipped_triangles,
+            before.report.flipped_triangles
+        );
+        assert_eq!(
+            after.overlapping_pairs.len(),
+            before.overlapping_pairs.len()
+        );
+        assert!(app.settings.pins.iter().any(|p| p.vertex == vertex));
+    }
+    // The automatic partners are shown as the user's pins now (filled markers).
+    let app = harness.state();
+    assert!(app.settings.pins.len() >= 3, "{:?}", app.settings.pins);
+}

@@ -93,14 +93,49 @@ impl UvlabApp {
         }
     }
 
-    /// A partner pin for a chart that gets its first user pin at `except`: the chart's vertex
-    /// farthest from it in UV (pinned at its current UV), among the vertices whose own copy lies
-    /// in this chart. Two pins where they are reproduce the chart (LSCM is invariant to a
-    /// similarity of its pins), so nothing jumps. The automatic pins are not used for this:
-    /// they sit on the boundary, often on a seam vertex's other copy.
+    /// Partner pins for a chart that gets its first user pin at `except`, each at its current
+    /// UV, so that nothing moves.
+    ///
+    /// The chart's own automatic pins come first: the layout on screen is the LSCM minimizer
+    /// with those two held, so holding them where they are and adding the new pin where its
+    /// vertex already is leaves that minimizer unchanged. (Two other pins would not: LSCM with
+    /// different pins is a different map, with its own stretch and flips.) An automatic pin on
+    /// a seam vertex's other copy cannot be named by an input vertex; then the partner is the
+    /// chart's vertex farthest from `except` in UV.
     fn automatic_partner(&self, chart: usize, except: u32) -> Vec<Pin> {
+        if let Some(pins) = self.automatic_pins_of(chart, except) {
+            return pins;
+        }
+        self.farthest_partner(chart, except).into_iter().collect()
+    }
+
+    /// The chart's automatic pins at their UVs on screen, when each sits on the copy its input
+    /// vertex names (and none is `except`).
+    fn automatic_pins_of(&self, chart: usize, except: u32) -> Option<Vec<Pin>> {
+        let chart_pins = self.outcome.as_ref()?.chart_pins.get(chart)?;
+        if !chart_pins.automatic || chart_pins.pins.is_empty() {
+            return None;
+        }
+        let mut pins = Vec::with_capacity(chart_pins.pins.len());
+        for (pin, &copy) in chart_pins.pins.iter().zip(&chart_pins.cut_vertices) {
+            if copy != pin.vertex {
+                return None;
+            }
+            if pin.vertex != except {
+                pins.push(Pin {
+                    vertex: pin.vertex,
+                    uv: self.uv_of_copy(chart, copy)?,
+                });
+            }
+        }
+        Some(pins)
+    }
+
+    /// The chart's vertex farthest from `except` in UV, among the vertices whose own copy lies
+    /// in this chart, pinned at its current UV.
+    fn farthest_partner(&self, chart: usize, except: u32) -> Option<Pin> {
         let (Some(origin), Some(outcome)) = (self.current_uv(except), &self.outcome) else {
-            return Vec::new();
+            return None;
         };
         let layout = &outcome.layout;
         let mesh = &self.document.mesh;
@@ -123,8 +158,6 @@ impl UvlabApp {
         }
         best.filter(|b| b.0 > 0.0)
             .map(|(_, vertex, uv)| Pin { vertex, uv })
-            .into_iter()
-            .collect()
     }
 
     fn user_pins_in(&self, chart: usize) -> Vec<Pin> {
