@@ -87,7 +87,8 @@ fn dragging_a_pin_moves_its_chart_live() {
     harness.state_mut().send(Command::SetTool(Tool::Pins));
     harness.run_steps(1);
     let (_, uv_rect, _) = harness.state().view_rects.unwrap();
-    // Pin a vertex in the middle of the body's chart: its automatic partner is pinned with it.
+    // Pin a vertex in the middle of the body's chart: the chart's two automatic pins are pinned
+    // with it, where they are.
     let spot = uv_rect.lerp_inside(egui::vec2(0.55, 0.55));
     harness.hover_at(spot);
     harness.run_steps(1);
@@ -101,10 +102,15 @@ fn dragging_a_pin_moves_its_chart_live() {
     harness.run_steps(1);
     settle(&mut harness);
     let pins = harness.state().settings.pins.clone();
-    assert_eq!(pins.len(), 2, "the pin and its partner: {pins:?}");
-    let partner = *pins.iter().find(|p| p.vertex != vertex).unwrap();
+    assert_eq!(pins.len(), 3, "the pin and its two partners: {pins:?}");
+    let partners: Vec<_> = pins
+        .iter()
+        .filter(|p| p.vertex != vertex)
+        .copied()
+        .collect();
     let pinned_uv = pins.iter().find(|p| p.vertex == vertex).unwrap().uv;
-    // Nothing moved yet: LSCM through two pins where they were reproduces the chart.
+    // Nothing moved yet: LSCM with its own pins held, and one more pin where its vertex is,
+    // reproduces the chart.
     let app = harness.state();
     assert!((app.current_uv(vertex).unwrap() - pinned_uv).length() < 1e-9);
     let before = app.outcome.as_ref().unwrap().layout.clone();
@@ -147,15 +153,17 @@ fn dragging_a_pin_moves_its_chart_live() {
     );
     // After the whole layout is solved again, the pins are honoured exactly.
     assert!((app.current_uv(vertex).unwrap() - moved).length() < 1e-9);
-    let stayed = app
-        .settings
-        .pins
-        .iter()
-        .find(|p| p.vertex == partner.vertex)
-        .unwrap()
-        .uv;
-    assert_eq!(stayed, partner.uv, "the other pin stayed");
-    assert!((app.current_uv(partner.vertex).unwrap() - partner.uv).length() < 1e-9);
+    for partner in &partners {
+        let stayed = app
+            .settings
+            .pins
+            .iter()
+            .find(|p| p.vertex == partner.vertex)
+            .unwrap()
+            .uv;
+        assert_eq!(stayed, partner.uv, "the other pins stayed");
+        assert!((app.current_uv(partner.vertex).unwrap() - partner.uv).length() < 1e-9);
+    }
     let after = &app.outcome.as_ref().unwrap().layout;
     let chart = before.face_chart[app.document.topology.vertex_faces(vertex)[0] as usize];
     let changed = (0..before.face_chart.len())
@@ -207,7 +215,11 @@ fn a_session_round_trips_and_the_cli_reproduces_it() {
     let settings = app.settings.clone();
     let uvs = app.outcome.as_ref().unwrap().layout.corner_uvs.clone();
     assert!(app.error.is_none(), "{:?}", app.error);
-    assert_eq!(settings.pins.len(), 2);
+    assert_eq!(
+        settings.pins.len(),
+        3,
+        "the pin and the chart's two automatic pins"
+    );
 
     let mut reopened = support::harness();
     reopened.state_mut().open(&session);
