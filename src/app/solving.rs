@@ -108,8 +108,8 @@ impl UvlabApp {
             return;
         }
         for &f in faces {
-            for k in 3 * f as usize..3 * f as usize + 3 {
-                self.vertices[k].uv = outcome.layout.corner_uvs[k].as_vec2().to_array();
+            for corner in crate::mesh::FaceId(f).corners() {
+                self.vertices[corner.index()].uv = outcome.layout.uv(corner).as_vec2().to_array();
             }
         }
         let state = &gpu.render_state;

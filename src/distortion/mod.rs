@@ -76,7 +76,7 @@ pub fn triangle_maps(mesh: &TriMesh, layout: &UvLayout) -> Vec<TriangleMap> {
     let mut signed_uv = vec![0.0; layout.chart_count];
     let mut unsigned_uv = vec![0.0; layout.chart_count];
     let uv_triangle =
-        |f: usize| -> [DVec2; 3] { std::array::from_fn(|k| layout.corner_uvs[3 * f + k]) };
+        |f: usize| -> [DVec2; 3] { layout.face_uvs(crate::mesh::FaceId::from_index(f)) };
     let face_area: Vec<f64> = (0..face_count).map(|f| mesh.triangle_area(f)).collect();
     for f in 0..face_count {
         let chart = layout.face_chart[f] as usize;
@@ -274,7 +274,7 @@ pub fn report_from_maps(
         .collect();
     let uv_area = (0..mesh.face_count())
         .map(|f| {
-            let [a, b, c]: [DVec2; 3] = std::array::from_fn(|k| layout.corner_uvs[3 * f + k]);
+            let [a, b, c] = layout.face_uvs(crate::mesh::FaceId::from_index(f));
             0.5 * (b - a).perp_dot(c - a).abs()
         })
         .sum();

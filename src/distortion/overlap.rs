@@ -111,8 +111,7 @@ pub fn overlapping_pairs_among(
     faces: &[u32],
 ) -> Vec<(u32, u32)> {
     let face_count = mesh.face_count();
-    let triangle =
-        |f: usize| -> [DVec2; 3] { std::array::from_fn(|k| layout.corner_uvs[3 * f + k]) };
+    let triangle = |f: usize| -> [DVec2; 3] { layout.face_uvs(crate::mesh::FaceId::from_index(f)) };
     let mut boxes: Vec<(DVec2, DVec2)> = Vec::with_capacity(face_count);
     let mut orientation = vec![0i8; face_count];
     let mut active = Vec::with_capacity(face_count);

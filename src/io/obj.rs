@@ -334,7 +334,7 @@ pub fn write(data: &ExportData<'_>) -> String {
     for (face, tri) in mesh.triangles.iter().enumerate() {
         out.push('f');
         for (corner, &v) in tri.iter().enumerate() {
-            let c = 3 * face + corner;
+            let c = crate::mesh::FaceId::from_index(face).corner(corner).index();
             let _ = match (&uv_index, &normal_index) {
                 (None, None) => write!(out, " {}", v + 1),
                 (Some(t), None) => write!(out, " {}/{}", v + 1, t[c] + 1),

@@ -6,6 +6,7 @@
 //! silently here.
 
 pub mod bvh;
+pub mod ids;
 mod topology;
 mod uv_layout;
 mod validation;
@@ -15,6 +16,7 @@ pub(crate) mod union_find {
     pub(crate) use super::topology::{find, relabel, union};
 }
 
+pub use ids::{ChartId, ChartVertexId, CornerId, CutVertexId, FaceId, VertexId};
 pub use topology::{ComponentInfo, EdgeId, NO_EDGE, Topology};
 pub use uv_layout::UvLayout;
 pub use validation::ValidationReport;
@@ -45,6 +47,14 @@ impl TriMesh {
 
     pub fn face_count(&self) -> usize {
         self.triangles.len()
+    }
+
+    /// The corner of `face` that holds `vertex`, if it does.
+    pub fn corner_of(&self, face: FaceId, vertex: u32) -> Option<CornerId> {
+        let slot = self.triangles[face.index()]
+            .iter()
+            .position(|&v| v == vertex)?;
+        Some(face.corner(slot))
     }
 
     /// The three corner positions of a triangle.
@@ -84,7 +94,8 @@ impl TriMesh {
 
 /// A mesh as a file brings it: the welded geometry plus what the file said per corner.
 ///
-/// Corner attributes are indexed `3 * face + corner`, in the order of [`TriMesh::triangles`].
+/// Corner attributes are indexed by [`CornerId`] (`3 · face + slot`), in the order of
+/// [`TriMesh::triangles`].
 #[derive(Clone, Debug, Default)]
 pub struct SurfaceWithAttributes {
     pub mesh: TriMesh,

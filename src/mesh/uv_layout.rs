@@ -7,11 +7,11 @@
 use glam::DVec2;
 
 use super::topology;
-use super::{Topology, TriMesh};
+use super::{ChartId, CornerId, FaceId, Topology, TriMesh};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct UvLayout {
-    /// UV of each corner, indexed `3 * face + corner`.
+    /// UV of each corner, indexed by [`CornerId`] (see [`UvLayout::uv`], [`UvLayout::face_uvs`]).
     pub corner_uvs: Vec<DVec2>,
     /// Chart of each face, numbered from 0 in order of each chart's first face.
     pub face_chart: Vec<u32>,
@@ -19,6 +19,27 @@ pub struct UvLayout {
 }
 
 impl UvLayout {
+    /// The UV of `corner`.
+    pub fn uv(&self, corner: CornerId) -> DVec2 {
+        self.corner_uvs[corner.index()]
+    }
+
+    /// The UVs of `face`'s three corners.
+    pub fn face_uvs(&self, face: FaceId) -> [DVec2; 3] {
+        face.corners().map(|c| self.uv(c))
+    }
+
+    /// The UVs of `face`'s three corners, to write.
+    pub fn face_uvs_mut(&mut self, face: FaceId) -> &mut [DVec2] {
+        let first = face.corner(0).index();
+        &mut self.corner_uvs[first..first + 3]
+    }
+
+    /// The chart `face` belongs to.
+    pub fn chart_of(&self, face: FaceId) -> ChartId {
+        ChartId(self.face_chart[face.index()])
+    }
+
     /// One chart with the per-vertex `uvs` on every corner (a chart solved on its own).
     pub fn single_chart(mesh: &TriMesh, uvs: &[DVec2]) -> Self {
         Self {
@@ -56,8 +77,9 @@ impl UvLayout {
         assert_eq!(corner_uvs.len(), 3 * mesh.face_count(), "one UV per corner");
         let mut parent: Vec<u32> = (0..mesh.face_count() as u32).collect();
         let corner_of = |face: u32, vertex: u32| -> usize {
-            let tri = mesh.triangles[face as usize];
-            3 * face as usize + tri.iter().position(|&v| v == vertex).unwrap()
+            mesh.corner_of(FaceId(face), vertex)
+                .expect("an edge's faces hold its vertices")
+                .index()
         };
         for edge in 0..topology.edges.len() as u32 {
             let faces = topology.edge_faces(edge);
@@ -92,8 +114,9 @@ impl UvLayout {
                 }
                 topology.edges[e as usize].iter().any(|&v| {
                     let uv = |f: u32| {
-                        let tri = mesh.triangles[f as usize];
-                        self.corner_uvs[3 * f as usize + tri.iter().position(|&x| x == v).unwrap()]
+                        self.uv(mesh
+                            .corner_of(FaceId(f), v)
+                            .expect("an edge's faces hold its vertices"))
                     };
                     uv(faces[0]) != uv(faces[1])
                 })

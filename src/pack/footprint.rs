@@ -4,7 +4,7 @@
 use glam::DVec2;
 
 use super::hull::minimal_box_rotation;
-use crate::mesh::{TriMesh, UvLayout};
+use crate::mesh::{FaceId, TriMesh, UvLayout};
 
 /// A chart normalized to 3D scale and rotated to its smallest bounding box, corner at (0, 0).
 pub(super) struct PreparedChart {
@@ -38,7 +38,7 @@ pub(super) fn prepare(mesh: &TriMesh, layout: &UvLayout) -> Vec<PreparedChart> {
         .iter()
         .map(|faces| {
             let area_3d: f64 = faces.iter().map(|&f| mesh.triangle_area(f)).sum();
-            let uv = |f: usize, k: usize| layout.corner_uvs[3 * f + k];
+            let uv = |f: usize, k: usize| layout.uv(FaceId::from_index(f).corner(k));
             let area_uv: f64 = faces
                 .iter()
                 .map(|&f| 0.5 * (uv(f, 1) - uv(f, 0)).perp_dot(uv(f, 2) - uv(f, 0)).abs())

@@ -27,7 +27,7 @@ mod scale_search;
 
 use glam::DVec2;
 
-use crate::mesh::{TriMesh, UvLayout};
+use crate::mesh::{FaceId, TriMesh, UvLayout};
 use footprint::{PreparedChart, chart_area, prepare};
 use placement::{Column, Placement, obstacle_grid, place_all};
 use scale_search::largest_fitting_scale;
@@ -199,7 +199,7 @@ pub fn pack_keeping(
             next += 1;
         }
         face_chart.push(new_chart[old]);
-        corner_uvs.extend_from_slice(&layout.corner_uvs[3 * f..3 * f + 3]);
+        corner_uvs.extend_from_slice(&layout.face_uvs(FaceId::from_index(f)));
         triangles.push(mesh.triangles[f]);
     }
     let sub_mesh = TriMesh::new(mesh.positions.clone(), triangles);
@@ -214,12 +214,14 @@ pub fn pack_keeping(
                 .copied()
                 .unwrap_or(false)
         })
-        .map(|f| [0, 1, 2].map(|k| layout.corner_uvs[3 * f + k]))
+        .map(|f| layout.face_uvs(FaceId::from_index(f)))
         .collect();
     let report = pack_around(&sub_mesh, &mut sub_layout, options, &obstacles);
     for (k, &f) in moving.iter().enumerate() {
-        layout.corner_uvs[3 * f..3 * f + 3]
-            .copy_from_slice(&sub_layout.corner_uvs[3 * k..3 * k + 3]);
+        let packed = sub_layout.face_uvs(FaceId::from_index(k));
+        layout
+            .face_uvs_mut(FaceId::from_index(f))
+            .copy_from_slice(&packed);
     }
     // Utilization counts every chart, kept ones included.
     let uv_area: f64 = layout
@@ -255,7 +257,8 @@ fn apply(
             } else {
                 p
             };
-            layout.corner_uvs[3 * f + k] = placement.offset + q * scale + DVec2::splat(pad);
+            layout.face_uvs_mut(FaceId::from_index(f))[k] =
+                placement.offset + q * scale + DVec2::splat(pad);
         }
     }
 }

@@ -101,7 +101,7 @@ pub fn build_vertices(
         }
         let [r, g, b] = face_colors.get(f).copied().unwrap_or([0.7; 3]);
         for (corner, point) in p.iter().enumerate() {
-            let uv = layout.corner_uvs[3 * f + corner];
+            let uv = layout.uv(crate::mesh::FaceId::from_index(f).corner(corner));
             vertices.push(Vertex {
                 position: point.as_vec3().to_array(),
                 uv: uv.as_vec2().to_array(),

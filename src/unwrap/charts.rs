@@ -10,7 +10,7 @@ use std::time::Instant;
 use glam::DVec2;
 
 use super::{Method, SeamChoice, Settings};
-use crate::mesh::{Topology, TriMesh, UvLayout};
+use crate::mesh::{ChartVertexId, CutVertexId, FaceId, Topology, TriMesh, UvLayout, VertexId};
 use crate::param::{self, Diagnostics, ParamError, Pin};
 
 use super::UnwrapError;
@@ -30,8 +30,8 @@ pub struct ChartReport {
 pub struct Chart {
     /// The chart's faces in the whole mesh, in increasing order.
     pub faces: Vec<u32>,
-    /// The chart's vertices in the whole mesh (chart vertex `i` is `vertices[i]`).
-    pub vertices: Vec<u32>,
+    /// The chart's vertices in the cut mesh, sorted (chart vertex `i` is `vertices[i]`).
+    pub vertices: Vec<CutVertexId>,
     pub mesh: TriMesh,
     pub topology: Topology,
 }
@@ -40,20 +40,21 @@ impl Chart {
     /// Extracts the faces `faces` of `mesh` as a chart, vertices numbered in increasing order of
     /// their index in the whole mesh.
     pub fn extract(mesh: &TriMesh, faces: Vec<u32>) -> Self {
-        let mut vertices: Vec<u32> = faces
+        let mut vertices: Vec<CutVertexId> = faces
             .iter()
             .flat_map(|&f| mesh.triangles[f as usize])
+            .map(CutVertexId)
             .collect();
         vertices.sort_unstable();
         vertices.dedup();
-        let local = |v: u32| vertices.binary_search(&v).unwrap() as u32;
+        let local = |v: u32| vertices.binary_search(&CutVertexId(v)).unwrap() as u32;
         let triangles = faces
             .iter()
             .map(|&f| mesh.triangles[f as usize].map(local))
             .collect();
         let positions = vertices
             .iter()
-            .map(|&v| mesh.positions[v as usize])
+            .map(|&v| mesh.positions[v.index()])
             .collect();
         let chart_mesh = TriMesh::new(positions, triangles);
         let topology = Topology::build(&chart_mesh);
@@ -65,8 +66,17 @@ impl Chart {
         }
     }
 
-    pub fn local_vertex(&self, global: u32) -> Option<u32> {
-        self.vertices.binary_search(&global).ok().map(|i| i as u32)
+    /// The chart's own number for a vertex of the cut mesh, if the chart has it.
+    pub fn local_vertex(&self, vertex: CutVertexId) -> Option<ChartVertexId> {
+        self.vertices
+            .binary_search(&vertex)
+            .ok()
+            .map(ChartVertexId::from_index)
+    }
+
+    /// The cut-mesh vertex of chart vertex `vertex`.
+    pub fn cut_vertex(&self, vertex: ChartVertexId) -> CutVertexId {
+        self.vertices[vertex.index()]
     }
 }
 
@@ -106,8 +116,8 @@ pub fn components_as_charts(
 #[derive(Debug)]
 pub struct ChartSet {
     pub cut_mesh: TriMesh,
-    /// For each vertex of the cut mesh, the vertex of the original mesh it copies.
-    pub original_vertex: Vec<u32>,
+    /// For each vertex of the cut mesh, the vertex of the input mesh it copies.
+    pub original_vertex: Vec<VertexId>,
     pub charts: Vec<Chart>,
     /// Seam edges of the original mesh, sorted (given, automatic, non-manifold).
     pub seam_edges: Vec<u32>,
@@ -115,6 +125,13 @@ pub struct ChartSet {
     pub seam_length: f64,
     /// Things worth telling the user (non-manifold splits, cut-to-disk additions).
     pub notes: Vec<String>,
+}
+
+impl ChartSet {
+    /// The input-mesh vertex that cut vertex `vertex` copies.
+    pub fn input_vertex(&self, vertex: CutVertexId) -> VertexId {
+        self.original_vertex[vertex.index()]
+    }
 }
 
 /// Cuts `mesh` along the seams of `seams`, then (except for [`SeamChoice::None`]) cuts every
@@ -221,7 +238,7 @@ pub fn cut_into_charts(
         .fold(0.0, |total, length| total + length);
     Ok(ChartSet {
         cut_mesh,
-        original_vertex,
+        original_vertex: original_vertex.into_iter().map(VertexId).collect(),
         charts,
         seam_edges,
         seam_length,
@@ -258,7 +275,9 @@ pub fn solve_charts(
                 count: mesh.vertex_count(),
             });
         }
-        if !charts.iter().any(|c| c.local_vertex(pin.vertex).is_some()) {
+        // A pin names an input vertex: it holds the copy that kept that number.
+        let copy = CutVertexId::kept_copy_of(VertexId(pin.vertex));
+        if !charts.iter().any(|c| c.local_vertex(copy).is_some()) {
             return Err(UnwrapError::PinOnUnusedVertex(pin.vertex));
         }
     }
@@ -273,8 +292,9 @@ pub fn solve_charts(
             .pins
             .iter()
             .filter_map(|p| {
-                chart.local_vertex(p.vertex).map(|v| Pin {
-                    vertex: v,
+                let copy = CutVertexId::kept_copy_of(VertexId(p.vertex));
+                chart.local_vertex(copy).map(|v| Pin {
+                    vertex: v.0,
                     uv: p.uv,
                 })
             })
@@ -296,7 +316,7 @@ pub fn solve_charts(
                 .collect();
             let mut diagnostics = result.diagnostics;
             for pin in &mut diagnostics.pins {
-                pin.vertex = chart.vertices[pin.vertex as usize];
+                pin.vertex = chart.cut_vertex(ChartVertexId(pin.vertex)).0;
             }
             cache.insert(chart.faces.clone(), (corners, diagnostics));
         }
@@ -315,7 +335,8 @@ pub fn solve_charts(
         for (k, &f) in chart.faces.iter().enumerate() {
             face_chart[f as usize] = index as u32;
             for corner in 0..3 {
-                corner_uvs[3 * f as usize + corner] = uvs[3 * k + corner];
+                corner_uvs[FaceId(f).corner(corner).index()] =
+                    uvs[FaceId::from_index(k).corner(corner).index()];
             }
         }
         let diagnostics = diagnostics.clone();

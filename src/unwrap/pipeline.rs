@@ -14,7 +14,7 @@ use super::charts::{ChartCache, ChartReport, ChartSet, cut_into_charts, solve_ch
 use super::segmentation::segment_and_solve;
 use super::{Method, SeamChoice, Settings, UnwrapError};
 use crate::distortion::{self, DistortionReport, MeasureOptions, TriangleMap};
-use crate::mesh::{SurfaceWithAttributes, Topology, TriMesh, UvLayout};
+use crate::mesh::{CutVertexId, SurfaceWithAttributes, Topology, TriMesh, UvLayout};
 use crate::pack::{self, PackReport};
 use crate::param::Pin;
 
@@ -92,7 +92,7 @@ pub struct ChartPins {
     pub pins: Vec<Pin>,
     /// The same pins by vertex of the cut mesh: the copy that was pinned, where a seam split
     /// the vertex.
-    pub cut_vertices: Vec<u32>,
+    pub cut_vertices: Vec<CutVertexId>,
     pub automatic: bool,
 }
 
@@ -200,11 +200,16 @@ pub fn compute(
                 .pins
                 .iter()
                 .map(|p| Pin {
-                    vertex: chart_set.original_vertex[p.vertex as usize],
+                    vertex: chart_set.input_vertex(CutVertexId(p.vertex)).0,
                     uv: p.uv,
                 })
                 .collect(),
-            cut_vertices: c.diagnostics.pins.iter().map(|p| p.vertex).collect(),
+            cut_vertices: c
+                .diagnostics
+                .pins
+                .iter()
+                .map(|p| CutVertexId(p.vertex))
+                .collect(),
             automatic: c.diagnostics.automatic_pins,
         })
         .collect();
@@ -212,7 +217,7 @@ pub fn compute(
     outcome.charts = solved.charts;
     for chart in &mut outcome.charts {
         for pin in &mut chart.diagnostics.pins {
-            pin.vertex = chart_set.original_vertex[pin.vertex as usize];
+            pin.vertex = chart_set.input_vertex(CutVertexId(pin.vertex)).0;
         }
     }
     outcome.chart_set = Some(Arc::new(chart_set));

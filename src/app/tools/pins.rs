@@ -6,6 +6,7 @@ use glam::DVec2;
 
 use super::super::{Command, UvlabApp};
 use super::{Hover, PinDrag};
+use crate::mesh::{CutVertexId, FaceId, VertexId};
 use crate::param::Pin;
 use crate::param::lscm::{LscmOrdering, LscmSolver};
 use crate::unwrap::Method;
@@ -56,12 +57,9 @@ impl UvlabApp {
 
     /// The UV of `vertex` on its pin face's side, in the layout on screen.
     pub fn current_uv(&self, vertex: u32) -> Option<DVec2> {
-        let face = self.pin_face(vertex)? as usize;
+        let face = FaceId(self.pin_face(vertex)?);
         let layout = &self.outcome.as_ref()?.layout;
-        let corner = self.document.mesh.triangles[face]
-            .iter()
-            .position(|&v| v == vertex)?;
-        Some(layout.corner_uvs[3 * face + corner])
+        Some(layout.uv(self.document.mesh.corner_of(face, vertex)?))
     }
 
     fn chart_of_vertex(&self, vertex: u32) -> Option<usize> {
@@ -118,7 +116,7 @@ impl UvlabApp {
         }
         let mut pins = Vec::with_capacity(chart_pins.pins.len());
         for (pin, &copy) in chart_pins.pins.iter().zip(&chart_pins.cut_vertices) {
-            if copy != pin.vertex {
+            if copy != CutVertexId::kept_copy_of(VertexId(pin.vertex)) {
                 return None;
             }
             if pin.vertex != except {
@@ -149,7 +147,7 @@ impl UvlabApp {
                 if v == except || self.pin_face(v) != Some(f as u32) {
                     continue;
                 }
-                let uv = layout.corner_uvs[3 * f + k];
+                let uv = layout.uv(FaceId::from_index(f).corner(k));
                 let d = uv.distance_squared(origin);
                 if best.is_none_or(|b| d > b.0 || (d == b.0 && v < b.1)) {
                     best = Some((d, v, uv));
@@ -200,14 +198,13 @@ impl UvlabApp {
     }
 
     /// The UV of vertex `copy` of the cut mesh, which belongs to `chart`.
-    fn uv_of_copy(&self, chart: usize, copy: u32) -> Option<DVec2> {
+    fn uv_of_copy(&self, chart: usize, copy: CutVertexId) -> Option<DVec2> {
         let outcome = self.outcome.as_ref()?;
         let chart_set = outcome.chart_set.as_ref()?;
         let faces = &chart_set.charts.get(chart)?.faces;
         faces.iter().find_map(|&f| {
-            let tri = chart_set.cut_mesh.triangles[f as usize];
-            let k = tri.iter().position(|&v| v == copy)?;
-            Some(outcome.layout.corner_uvs[3 * f as usize + k])
+            let corner = chart_set.cut_mesh.corner_of(FaceId(f), copy.0)?;
+            Some(outcome.layout.uv(corner))
         })
     }
 
@@ -236,7 +233,14 @@ impl UvlabApp {
             self.settings.pins.extend(partners);
             self.settings.pins.sort_by_key(|p| p.vertex);
         }
-        let local: Option<Vec<u32>> = pins.iter().map(|p| chart.local_vertex(p.vertex)).collect();
+        // Pins name input vertices; each holds the copy that kept its number.
+        let local: Option<Vec<u32>> = pins
+            .iter()
+            .map(|p| {
+                let copy = CutVertexId::kept_copy_of(VertexId(p.vertex));
+                chart.local_vertex(copy).map(|v| v.0)
+            })
+            .collect();
         let Some(local) = local.filter(|l| l.len() >= 2) else {
             return false;
         };
@@ -275,9 +279,9 @@ impl UvlabApp {
         let chart = &chart_set.charts[drag.chart];
         for (k, &f) in chart.faces.iter().enumerate() {
             let triangle = chart.mesh.triangles[k];
-            for corner in 0..3 {
-                outcome.layout.corner_uvs[3 * f as usize + corner] =
-                    local_uvs[triangle[corner] as usize];
+            let uvs = outcome.layout.face_uvs_mut(FaceId(f));
+            for (uv, &v) in uvs.iter_mut().zip(&triangle) {
+                *uv = local_uvs[v as usize];
             }
         }
         let faces = chart.faces.clone();
