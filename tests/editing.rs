@@ -135,10 +135,13 @@ fn dragging_a_pin_moves_its_chart_live() {
     }
     // The UV under the pointer when it lets go.
     let expected = harness.state().screen_to_uv(end).unwrap();
+    let camera_during_drag = harness.state().uv_camera;
     harness.drop_at(end);
     harness.run_steps(1);
     assert!(!harness.state().is_dragging_pin());
     settle(&mut harness);
+    // The UV panel does not re-frame on release: the pin stays under the pointer.
+    assert_eq!(harness.state().uv_camera, camera_during_drag);
     let app = harness.state();
     let moved = app
         .settings

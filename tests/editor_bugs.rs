@@ -330,3 +330,86 @@ fn placing_pins_where_the_vertices_are_keeps_the_chart() {
     let app = harness.state();
     assert!(app.settings.pins.len() >= 3, "{:?}", app.settings.pins);
 }
+
+#[test]
+fn where_no_file_dialog_shows_the_app_asks_for_a_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut harness = harness();
+    // No desktop portal here: the dialog returns at once, and the app offers a path field.
+    harness.state_mut().send(Command::SaveAs);
+    harness.run_steps(2);
+    let prompt = harness
+        .state()
+        .path_prompt
+        .clone()
+        .expect("a path field is offered");
+    assert_eq!(prompt.purpose, uvlab::app::PathPurpose::SaveMesh);
+    // (Windows fade in over a few frames.)
+    harness.run_steps(10);
+    harness.get_by_label_contains("No file dialog could be shown");
+    let target = dir.path().join("typed.obj");
+    harness
+        .state_mut()
+        .send(prompt.purpose.command(target.clone()));
+    harness.run_steps(2);
+    assert!(target.exists(), "the typed path was saved");
+}
+
+#[test]
+fn messages_show_paths_normalized() {
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_uvlab"))
+        .args(["info", "/tmp/./no-such-folder/../missing.obj"])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&run.stderr);
+    assert!(message.contains("/tmp/missing.obj"), "{message}");
+    assert!(
+        !message.contains("/./") && !message.contains(".."),
+        "{message}"
+    );
+}
+
+/// DESIGN.md's size limits for the editor: files under 400 lines, functions under 80.
+#[test]
+fn the_editor_is_split_into_small_rooms() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/app");
+    let mut stack = vec![root];
+    let mut problems = Vec::new();
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            let lines: Vec<&str> = text.lines().collect();
+            if lines.len() > 400 {
+                problems.push(format!("{}: {} lines", path.display(), lines.len()));
+            }
+            for (i, line) in lines.iter().enumerate() {
+                let trimmed = line.trim_start();
+                let indent = &line[..line.len() - trimmed.len()];
+                let is_fn = ["fn ", "pub fn ", "pub(super) fn ", "pub(in crate::app) fn "]
+                    .iter()
+                    .any(|p| trimmed.starts_with(p));
+                if !is_fn || trimmed.ends_with(';') {
+                    continue;
+                }
+                let closing = format!("{indent}}}");
+                let length = lines[i..]
+                    .iter()
+                    .position(|l| *l == closing)
+                    .map_or(0, |end| end + 1);
+                if length > 80 {
+                    problems.push(format!(
+                        "{}:{}: {length}-line function",
+                        path.display(),
+                        i + 1
+                    ));
+                }
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}

@@ -35,7 +35,7 @@ pub enum LoadErrorKind {
 
 /// A loading error with the file it concerns. Displays as `path: what is wrong`.
 #[derive(Debug, thiserror::Error)]
-#[error("{}: {kind}", path.display())]
+#[error("{}: {kind}", normalized_path(path).display())]
 pub struct LoadError {
     pub path: PathBuf,
     pub kind: LoadErrorKind,
