@@ -5,7 +5,7 @@ use uvlab::fixtures;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec2;
-use uvlab::mesh::Topology;
+use uvlab::mesh::{ChartVertexId, Topology};
 use uvlab::param::lscm::{LscmOrdering, LscmSolver};
 use uvlab::param::{self, BoundaryShape, BoundarySpacing, Pin};
 
@@ -14,11 +14,11 @@ fn camelhead(c: &mut Criterion) {
     let topology = Topology::build(&mesh);
     let pins = [
         Pin {
-            vertex: 3261,
+            vertex: ChartVertexId(3261),
             uv: DVec2::ZERO,
         },
         Pin {
-            vertex: 4359,
+            vertex: ChartVertexId(4359),
             uv: DVec2::X,
         },
     ];
@@ -81,11 +81,11 @@ fn armadillo(c: &mut Criterion) {
     group.sample_size(10);
     let pins = [
         Pin {
-            vertex: a,
+            vertex: ChartVertexId(a),
             uv: DVec2::ZERO,
         },
         Pin {
-            vertex: b,
+            vertex: ChartVertexId(b),
             uv: DVec2::X,
         },
     ];

@@ -64,7 +64,7 @@ fn a_seam_stroke_follows_the_surface_and_undoes() {
     );
     assert!(one_piece, "the stroke is one connected path along edges");
     assert!(
-        vertices.contains(&first) && vertices.contains(&last),
+        vertices.contains(&first.0) && vertices.contains(&last.0),
         "it joins the ends"
     );
     settle(&mut harness);
@@ -168,7 +168,7 @@ fn dragging_a_pin_moves_its_chart_live() {
         assert!((app.current_uv(partner.vertex).unwrap() - partner.uv).length() < 1e-9);
     }
     let after = &app.outcome.as_ref().unwrap().layout;
-    let chart = before.face_chart[app.document.topology.vertex_faces(vertex)[0] as usize];
+    let chart = before.face_chart[app.document.topology.vertex_faces(vertex.0)[0] as usize];
     let changed = (0..before.face_chart.len())
         .filter(|&f| before.face_chart[f] == chart)
         .any(|f| (before.corner_uvs[3 * f] - after.corner_uvs[3 * f]).length() > 1e-6);
@@ -211,7 +211,7 @@ fn a_session_round_trips_and_the_cli_reproduces_it() {
     settle(&mut harness);
     let app = harness.state_mut();
     let some_vertex = app.document.mesh.triangles[100][0];
-    app.toggle_pin(some_vertex);
+    app.toggle_pin(uvlab::mesh::VertexId(some_vertex));
     settle(&mut harness);
     let app = harness.state_mut();
     app.save_session(&session);

@@ -303,7 +303,9 @@ fn placing_pins_where_the_vertices_are_keeps_the_chart() {
         .find(|&v| !on_boundary(v))
         .unwrap();
     for vertex in [interior, boundary] {
-        harness.state_mut().send(Command::TogglePin(vertex));
+        harness
+            .state_mut()
+            .send(Command::TogglePin(uvlab::mesh::VertexId(vertex)));
         harness.run_steps(2);
         settle(&mut harness);
         let app = harness.state();
@@ -324,7 +326,12 @@ fn placing_pins_where_the_vertices_are_keeps_the_chart() {
             after.overlapping_pairs.len(),
             before.overlapping_pairs.len()
         );
-        assert!(app.settings.pins.iter().any(|p| p.vertex == vertex));
+        assert!(
+            app.settings
+                .pins
+                .iter()
+                .any(|p| p.vertex == uvlab::mesh::VertexId(vertex))
+        );
     }
     // The automatic partners are shown as the user's pins now (filled markers).
     let app = harness.state();

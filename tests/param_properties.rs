@@ -6,7 +6,7 @@ mod common;
 use glam::{DVec2, DVec3};
 use uvlab::distortion::{Measure, MeasureOptions, triangle_maps};
 use uvlab::linalg::operators::EdgeWeights;
-use uvlab::mesh::{Topology, TriMesh, UvLayout};
+use uvlab::mesh::{ChartVertexId, Topology, TriMesh, UvLayout};
 use uvlab::param::{self, BoundaryShape, BoundarySpacing, Pin};
 
 use uvlab::fixtures::{cone_patch, cylinder_patch, grid, obtuse_strip, perturbed_planar};
@@ -69,18 +69,18 @@ fn lscm_is_invariant_to_a_similarity_of_its_pins_and_honours_them() {
     let topology = Topology::build(&mesh);
     let pins = [
         Pin {
-            vertex: 0,
+            vertex: ChartVertexId(0),
             uv: DVec2::new(0.1, 0.2),
         },
         Pin {
-            vertex: 120,
+            vertex: ChartVertexId(120),
             uv: DVec2::new(1.3, 0.9),
         },
     ];
     let base = param::lscm(&mesh, &topology, &pins).unwrap();
     assert!(!base.diagnostics.automatic_pins);
     for pin in &pins {
-        assert_eq!(base.uvs[pin.vertex as usize], pin.uv, "pinned vertex moved");
+        assert_eq!(base.uvs[pin.vertex.index()], pin.uv, "pinned vertex moved");
     }
     // Rotate by 40°, scale by 2.5, translate: the whole result must follow.
     let similarity =
@@ -125,11 +125,11 @@ fn dragging_a_pin_only_back_substitutes_and_matches_a_fresh_solve() {
             &topology,
             &[
                 Pin {
-                    vertex: 0,
+                    vertex: ChartVertexId(0),
                     uv: DVec2::ZERO,
                 },
                 Pin {
-                    vertex: 168,
+                    vertex: ChartVertexId(168),
                     uv: target,
                 },
             ],
@@ -279,11 +279,11 @@ fn lscm_is_resolution_independent() {
     let run = |mesh: &TriMesh, n: usize| {
         let pins = [
             Pin {
-                vertex: 0,
+                vertex: ChartVertexId(0),
                 uv: DVec2::ZERO,
             },
             Pin {
-                vertex: corner(n),
+                vertex: ChartVertexId(corner(n)),
                 uv: DVec2::ONE,
             },
         ];

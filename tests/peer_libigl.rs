@@ -54,6 +54,14 @@ fn lscm_matches_libigl_with_the_same_pins() {
         mesh.vertex_count(),
     )
     .unwrap();
+    // The whole mesh is the chart: its vertices are the chart's.
+    let pins: Vec<param::Pin> = pins
+        .iter()
+        .map(|p| param::Pin {
+            vertex: uvlab::mesh::ChartVertexId(p.vertex.0),
+            uv: p.uv,
+        })
+        .collect();
     let ours = param::lscm(&mesh, &topology, &pins).unwrap();
     assert_close(&ours.uvs, &reference_uv(&reference(), "lscm_uv"), "LSCM");
 }
@@ -69,7 +77,7 @@ fn harmonic_matches_libigl_with_the_same_boundary() {
         mesh.vertex_count(),
     )
     .unwrap();
-    let fixed: Vec<(u32, DVec2)> = boundary.iter().map(|p| (p.vertex, p.uv)).collect();
+    let fixed: Vec<(u32, DVec2)> = boundary.iter().map(|p| (p.vertex.0, p.uv)).collect();
     let ours = param::fixed_boundary(&mesh, &topology, EdgeWeights::Cotan, &fixed).unwrap();
     assert_close(
         &ours.uvs,

@@ -53,7 +53,7 @@ pub enum Command {
         erase: bool,
     },
     /// The pin tool: pin or unpin a vertex.
-    TogglePin(u32),
+    TogglePin(crate::mesh::VertexId),
     OpenSession,
     SaveSession,
     /// Save the mesh with its UVs at this path (what Save as picked).

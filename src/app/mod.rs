@@ -158,7 +158,7 @@ pub struct UvlabApp {
     hover: tools::Hover,
     /// The hover, and the pin near the pointer, when the primary button last went down.
     press_hover: tools::Hover,
-    press_pin: Option<u32>,
+    press_pin: Option<crate::mesh::VertexId>,
     stroke: Option<tools::Stroke>,
     pin_drag: Option<tools::PinDrag>,
     pub status: String,

@@ -28,8 +28,8 @@ impl UvlabApp {
         let view_proj = self.camera.view_proj(w / h.max(1.0));
         let eye = self.camera.eye().as_dvec3();
         let painter = ui.painter().with_clip_rect(rect);
-        let project = |vertex: u32| -> Option<egui::Pos2> {
-            let p = self.document.mesh.positions[vertex as usize];
+        let project = |vertex: crate::mesh::VertexId| -> Option<egui::Pos2> {
+            let p = self.document.mesh.positions[vertex.index()];
             let clip = view_proj * p.as_vec3().extend(1.0);
             if clip.w <= 0.0 {
                 return None;

@@ -4,11 +4,12 @@
 use glam::DVec2;
 
 use super::LoadErrorKind;
+use crate::mesh::VertexId;
 use crate::param::Pin;
 
 /// Parses a pins file; `vertex_count` bounds the indices.
-pub fn parse(text: &str, vertex_count: usize) -> Result<Vec<Pin>, LoadErrorKind> {
-    let mut pins: Vec<Pin> = Vec::new();
+pub fn parse(text: &str, vertex_count: usize) -> Result<Vec<Pin<VertexId>>, LoadErrorKind> {
+    let mut pins: Vec<Pin<VertexId>> = Vec::new();
     for (index, raw) in text.lines().enumerate() {
         let line = index + 1;
         let content = raw.split('#').next().unwrap_or("").trim();
@@ -41,6 +42,7 @@ pub fn parse(text: &str, vertex_count: usize) -> Result<Vec<Pin>, LoadErrorKind>
                 .ok_or_else(|| invalid(format!("'{w}' is not a finite number")))
         };
         let uv = DVec2::new(number(words[1])?, number(words[2])?);
+        let vertex = VertexId(vertex);
         if let Some(previous) = pins.iter().find(|p| p.vertex == vertex) {
             return Err(invalid(format!(
                 "vertex {vertex} is pinned twice (first at {}, {})",
@@ -53,7 +55,10 @@ pub fn parse(text: &str, vertex_count: usize) -> Result<Vec<Pin>, LoadErrorKind>
 }
 
 /// Reads a pins file from disk, errors naming the file.
-pub fn load(path: &std::path::Path, vertex_count: usize) -> Result<Vec<Pin>, super::LoadError> {
+pub fn load(
+    path: &std::path::Path,
+    vertex_count: usize,
+) -> Result<Vec<Pin<VertexId>>, super::LoadError> {
     let with_path = |kind| super::LoadError {
         path: path.to_path_buf(),
         kind,

@@ -27,7 +27,7 @@ use crate::linalg::{
     CholeskyOrdering, SparseCholesky, SparseMatrix, matrix_from_triplets,
     matrix_from_triplets_rect, multiply_add,
 };
-use crate::mesh::{Topology, TriMesh};
+use crate::mesh::{ChartVertexId, Topology, TriMesh};
 
 /// How the free unknowns are ordered for the factorization.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -287,22 +287,22 @@ pub fn automatic_pins(mesh: &TriMesh, boundary: &[u32], given: &[Pin]) -> Vec<Pi
             let b = farthest_from(a);
             vec![
                 Pin {
-                    vertex: a,
+                    vertex: ChartVertexId(a),
                     uv: DVec2::ZERO,
                 },
                 Pin {
-                    vertex: b,
+                    vertex: ChartVertexId(b),
                     uv: DVec2::new(distance(a, b), 0.0),
                 },
             ]
         }
         [first] => {
-            let b = farthest_from(first.vertex);
+            let b = farthest_from(first.vertex.0);
             vec![
                 *first,
                 Pin {
-                    vertex: b,
-                    uv: first.uv + DVec2::new(distance(first.vertex, b), 0.0),
+                    vertex: ChartVertexId(b),
+                    uv: first.uv + DVec2::new(distance(first.vertex.0, b), 0.0),
                 },
             ]
         }
@@ -319,7 +319,7 @@ pub fn lscm(mesh: &TriMesh, topology: &Topology, pins: &[Pin]) -> Result<ParamRe
     if pins.len() == 2 && pins[0].uv == pins[1].uv {
         return Err(ParamError::CoincidentPins);
     }
-    let vertices: Vec<u32> = pins.iter().map(|p| p.vertex).collect();
+    let vertices: Vec<u32> = pins.iter().map(|p| p.vertex.0).collect();
     let solver = LscmSolver::new(mesh, topology, &vertices, LscmOrdering::default())?;
     let solve_start = Instant::now();
     let pin_uvs: Vec<DVec2> = pins.iter().map(|p| p.uv).collect();

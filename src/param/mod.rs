@@ -18,12 +18,14 @@ pub use lscm::{LscmSolver, lscm};
 pub use spectral_conformal::spectral_conformal;
 
 use crate::linalg::SolveError;
-use crate::mesh::{Topology, TriMesh};
+use crate::mesh::{ChartVertexId, Topology, TriMesh};
 
-/// A vertex of the chart held at a UV position.
+/// A vertex held at a UV position. `V` says which numbering the vertex is in: a method's pins
+/// are the chart's own ([`ChartVertexId`], the default); the user's are the input mesh's
+/// ([`crate::mesh::VertexId`]).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Pin {
-    pub vertex: u32,
+pub struct Pin<V = ChartVertexId> {
+    pub vertex: V,
     pub uv: DVec2,
 }
 

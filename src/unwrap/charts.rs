@@ -20,9 +20,11 @@ use super::UnwrapError;
 pub struct ChartReport {
     pub faces: usize,
     pub vertices: usize,
-    /// Diagnostics of the method. Pins are numbered as in the cut mesh here; the pipeline's
-    /// [`super::pipeline::Outcome::charts`] numbers them as in the input mesh.
+    /// Diagnostics of the method (its pins numbered within the chart).
     pub diagnostics: Diagnostics,
+    /// The vertex of the cut mesh each of the method's pins held (the copy, where a seam
+    /// split the vertex).
+    pub pin_copies: Vec<CutVertexId>,
 }
 
 /// A chart as its own small mesh, with the map back to the whole mesh.
@@ -269,14 +271,14 @@ pub fn solve_charts(
     cache: &mut ChartCache,
 ) -> Result<(SolvedCharts, Vec<bool>), UnwrapError> {
     for pin in &settings.pins {
-        if pin.vertex as usize >= mesh.vertex_count() {
+        if pin.vertex.index() >= mesh.vertex_count() {
             return Err(UnwrapError::PinOutOfRange {
                 vertex: pin.vertex,
                 count: mesh.vertex_count(),
             });
         }
         // A pin names an input vertex: it holds the copy that kept that number.
-        let copy = CutVertexId::kept_copy_of(VertexId(pin.vertex));
+        let copy = CutVertexId::kept_copy_of(pin.vertex);
         if !charts.iter().any(|c| c.local_vertex(copy).is_some()) {
             return Err(UnwrapError::PinOnUnusedVertex(pin.vertex));
         }
@@ -292,11 +294,10 @@ pub fn solve_charts(
             .pins
             .iter()
             .filter_map(|p| {
-                let copy = CutVertexId::kept_copy_of(VertexId(p.vertex));
-                chart.local_vertex(copy).map(|v| Pin {
-                    vertex: v.0,
-                    uv: p.uv,
-                })
+                let copy = CutVertexId::kept_copy_of(p.vertex);
+                chart
+                    .local_vertex(copy)
+                    .map(|vertex| Pin { vertex, uv: p.uv })
             })
             .collect();
         let fresh_now = !cache.contains_key(&chart.faces);
@@ -314,11 +315,7 @@ pub fn solve_charts(
                 .flatten()
                 .map(|&v| result.uvs[v as usize])
                 .collect();
-            let mut diagnostics = result.diagnostics;
-            for pin in &mut diagnostics.pins {
-                pin.vertex = chart.cut_vertex(ChartVertexId(pin.vertex)).0;
-            }
-            cache.insert(chart.faces.clone(), (corners, diagnostics));
+            cache.insert(chart.faces.clone(), (corners, result.diagnostics));
         }
         fresh.push(fresh_now);
         let (corners, diagnostics) = &cache[&chart.faces];
@@ -339,11 +336,15 @@ pub fn solve_charts(
                     uvs[FaceId::from_index(k).corner(corner).index()];
             }
         }
-        let diagnostics = diagnostics.clone();
         reports.push(ChartReport {
             faces: chart.faces.len(),
             vertices: chart.vertices.len(),
-            diagnostics,
+            pin_copies: diagnostics
+                .pins
+                .iter()
+                .map(|p| chart.cut_vertex(p.vertex))
+                .collect(),
+            diagnostics: diagnostics.clone(),
         });
     }
     let result = SolvedCharts {

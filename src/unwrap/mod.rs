@@ -24,9 +24,12 @@ pub enum UnwrapError {
     #[error("{0}")]
     NotDisks(String),
     #[error("pin on vertex {vertex}, but the mesh has {count} vertices")]
-    PinOutOfRange { vertex: u32, count: usize },
+    PinOutOfRange {
+        vertex: crate::mesh::VertexId,
+        count: usize,
+    },
     #[error("pin on vertex {0}, which no face uses")]
-    PinOnUnusedVertex(u32),
+    PinOnUnusedVertex(crate::mesh::VertexId),
     #[error("chart {chart} ({faces} faces): {cause}")]
     Chart {
         chart: usize,

@@ -14,7 +14,7 @@ use super::charts::{ChartCache, ChartReport, ChartSet, cut_into_charts, solve_ch
 use super::segmentation::segment_and_solve;
 use super::{Method, SeamChoice, Settings, UnwrapError};
 use crate::distortion::{self, DistortionReport, MeasureOptions, TriangleMap};
-use crate::mesh::{CutVertexId, SurfaceWithAttributes, Topology, TriMesh, UvLayout};
+use crate::mesh::{CutVertexId, SurfaceWithAttributes, Topology, TriMesh, UvLayout, VertexId};
 use crate::pack::{self, PackReport};
 use crate::param::Pin;
 
@@ -88,8 +88,8 @@ pub struct Outcome {
 /// The pins of one chart.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ChartPins {
-    /// The pins, by vertex of the whole mesh.
-    pub pins: Vec<Pin>,
+    /// The pins, by vertex of the input mesh.
+    pub pins: Vec<Pin<VertexId>>,
     /// The same pins by vertex of the cut mesh: the copy that was pinned, where a seam split
     /// the vertex.
     pub cut_vertices: Vec<CutVertexId>,
@@ -199,27 +199,17 @@ pub fn compute(
                 .diagnostics
                 .pins
                 .iter()
-                .map(|p| Pin {
-                    vertex: chart_set.input_vertex(CutVertexId(p.vertex)).0,
+                .zip(&c.pin_copies)
+                .map(|(p, &copy)| Pin {
+                    vertex: chart_set.input_vertex(copy),
                     uv: p.uv,
                 })
                 .collect(),
-            cut_vertices: c
-                .diagnostics
-                .pins
-                .iter()
-                .map(|p| CutVertexId(p.vertex))
-                .collect(),
+            cut_vertices: c.pin_copies.clone(),
             automatic: c.diagnostics.automatic_pins,
         })
         .collect();
-    // Reports name pins by vertex of the input mesh, as the user gave them.
     outcome.charts = solved.charts;
-    for chart in &mut outcome.charts {
-        for pin in &mut chart.diagnostics.pins {
-            pin.vertex = chart_set.input_vertex(CutVertexId(pin.vertex)).0;
-        }
-    }
     outcome.chart_set = Some(Arc::new(chart_set));
     outcome.timings = StageTimings {
         seams: seams_ms,

@@ -395,7 +395,7 @@ pub fn settings_of(
             });
         }
         settings.pins.push(Pin {
-            vertex,
+            vertex: crate::mesh::VertexId(vertex),
             uv: glam::DVec2::new(u, v),
         });
     }
@@ -442,7 +442,7 @@ pub fn describe(
         pins: settings
             .pins
             .iter()
-            .map(|p| (p.vertex, p.uv.x, p.uv.y))
+            .map(|p| (p.vertex.0, p.uv.x, p.uv.y))
             .collect(),
         options: settings.clone(),
         view,

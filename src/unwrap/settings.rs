@@ -9,6 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::choice::Choice;
+use crate::mesh::VertexId;
 use crate::pack::PackOptions;
 use crate::param::{BoundaryShape, BoundarySpacing, Pin};
 
@@ -163,7 +164,7 @@ pub struct Settings {
     pub pack: Option<PackOptions>,
     /// Pins by vertex of the input mesh (LSCM only). A session lists them at its top level.
     #[serde(skip)]
-    pub pins: Vec<Pin>,
+    pub pins: Vec<Pin<VertexId>>,
 }
 
 impl Default for Settings {
@@ -192,7 +193,7 @@ pub enum SettingsError {
     #[error("pin {index} (vertex {vertex}) has UV ({u}, {v}); pins need finite UVs within ±1e6")]
     PinNotFinite {
         index: usize,
-        vertex: u32,
+        vertex: VertexId,
         u: f64,
         v: f64,
     },
@@ -279,7 +280,7 @@ mod tests {
         let settings = Settings {
             seams: SeamChoice::Edges { edges: vec![3, 4] },
             pins: vec![Pin {
-                vertex: 1,
+                vertex: VertexId(1),
                 uv: glam::DVec2::ONE,
             }],
             ..Default::default()
@@ -326,7 +327,7 @@ mod tests {
         assert!(settings.validate().is_err());
         settings.pack = None;
         settings.pins.push(Pin {
-            vertex: 0,
+            vertex: VertexId(0),
             uv: glam::DVec2::new(1e308, 0.0),
         });
         assert!(settings.validate().is_err());

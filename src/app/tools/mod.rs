@@ -8,7 +8,7 @@ mod seams;
 use glam::DVec2;
 
 use crate::mesh::bvh::{Hit, TriangleBvh};
-use crate::mesh::{Topology, TriMesh};
+use crate::mesh::{Topology, TriMesh, VertexId};
 use crate::param::lscm::LscmSolver;
 use crate::seams::paths::EdgeGraph;
 
@@ -74,7 +74,7 @@ impl Picking {
 pub struct Hover {
     pub face: Option<u32>,
     /// The face's corner nearest the pointer.
-    pub vertex: Option<u32>,
+    pub vertex: Option<VertexId>,
     /// The face's edge nearest the pointer.
     pub edge: Option<u32>,
 }
@@ -92,7 +92,7 @@ impl Hover {
         let edge = topology.face_edges[face][(farthest + 1) % 3];
         Self {
             face: Some(hit.face),
-            vertex: Some(mesh.triangles[face][nearest]),
+            vertex: Some(VertexId(mesh.triangles[face][nearest])),
             edge: (edge != crate::mesh::NO_EDGE).then_some(edge),
         }
     }
@@ -100,7 +100,7 @@ impl Hover {
 
 /// A brush stroke in progress.
 pub struct Stroke {
-    pub last_vertex: Option<u32>,
+    pub last_vertex: Option<VertexId>,
     pub erase: bool,
 }
 
@@ -109,7 +109,7 @@ pub struct PinDrag {
     chart: usize,
     solver: LscmSolver,
     /// Pinned vertices of the whole mesh, in the solver's order, and their UVs.
-    vertices: Vec<u32>,
+    vertices: Vec<VertexId>,
     uvs: Vec<DVec2>,
     dragged: usize,
 }

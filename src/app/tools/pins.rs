@@ -46,30 +46,30 @@ impl UvlabApp {
 
     /// The face a pin on `vertex` belongs to: the smallest face around it, whose side of a
     /// seam keeps the vertex's own number when the mesh is cut.
-    fn pin_face(&self, vertex: u32) -> Option<u32> {
+    fn pin_face(&self, vertex: VertexId) -> Option<u32> {
         self.document
             .topology
-            .vertex_faces(vertex)
+            .vertex_faces(vertex.0)
             .iter()
             .copied()
             .min()
     }
 
     /// The UV of `vertex` on its pin face's side, in the layout on screen.
-    pub fn current_uv(&self, vertex: u32) -> Option<DVec2> {
+    pub fn current_uv(&self, vertex: VertexId) -> Option<DVec2> {
         let face = FaceId(self.pin_face(vertex)?);
         let layout = &self.outcome.as_ref()?.layout;
-        Some(layout.uv(self.document.mesh.corner_of(face, vertex)?))
+        Some(layout.uv(self.document.mesh.corner_of(face, vertex.0)?))
     }
 
-    fn chart_of_vertex(&self, vertex: u32) -> Option<usize> {
+    fn chart_of_vertex(&self, vertex: VertexId) -> Option<usize> {
         let face = self.pin_face(vertex)?;
         Some(self.outcome.as_ref()?.layout.face_chart[face as usize] as usize)
     }
 
     /// Pins or unpins `vertex`. A chart that gets its first user pin also keeps its automatic
     /// partner pin where it is now, so nothing moves until a pin is dragged.
-    pub fn toggle_pin(&mut self, vertex: u32) {
+    pub fn toggle_pin(&mut self, vertex: VertexId) {
         if let Some(i) = self.settings.pins.iter().position(|p| p.vertex == vertex) {
             self.settings.pins.remove(i);
             return;
@@ -100,7 +100,7 @@ impl UvlabApp {
     /// different pins is a different map, with its own stretch and flips.) An automatic pin on
     /// a seam vertex's other copy cannot be named by an input vertex; then the partner is the
     /// chart's vertex farthest from `except` in UV.
-    fn automatic_partner(&self, chart: usize, except: u32) -> Vec<Pin> {
+    fn automatic_partner(&self, chart: usize, except: VertexId) -> Vec<Pin<VertexId>> {
         if let Some(pins) = self.automatic_pins_of(chart, except) {
             return pins;
         }
@@ -109,14 +109,14 @@ impl UvlabApp {
 
     /// The chart's automatic pins at their UVs on screen, when each sits on the copy its input
     /// vertex names (and none is `except`).
-    fn automatic_pins_of(&self, chart: usize, except: u32) -> Option<Vec<Pin>> {
+    fn automatic_pins_of(&self, chart: usize, except: VertexId) -> Option<Vec<Pin<VertexId>>> {
         let chart_pins = self.outcome.as_ref()?.chart_pins.get(chart)?;
         if !chart_pins.automatic || chart_pins.pins.is_empty() {
             return None;
         }
         let mut pins = Vec::with_capacity(chart_pins.pins.len());
         for (pin, &copy) in chart_pins.pins.iter().zip(&chart_pins.cut_vertices) {
-            if copy != CutVertexId::kept_copy_of(VertexId(pin.vertex)) {
+            if copy != CutVertexId::kept_copy_of(pin.vertex) {
                 return None;
             }
             if pin.vertex != except {
@@ -131,18 +131,19 @@ impl UvlabApp {
 
     /// The chart's vertex farthest from `except` in UV, among the vertices whose own copy lies
     /// in this chart, pinned at its current UV.
-    fn farthest_partner(&self, chart: usize, except: u32) -> Option<Pin> {
+    fn farthest_partner(&self, chart: usize, except: VertexId) -> Option<Pin<VertexId>> {
         let (Some(origin), Some(outcome)) = (self.current_uv(except), &self.outcome) else {
             return None;
         };
         let layout = &outcome.layout;
         let mesh = &self.document.mesh;
-        let mut best: Option<(f64, u32, DVec2)> = None;
+        let mut best: Option<(f64, VertexId, DVec2)> = None;
         for (f, tri) in mesh.triangles.iter().enumerate() {
             if layout.face_chart[f] as usize != chart {
                 continue;
             }
             for (k, &v) in tri.iter().enumerate() {
+                let v = VertexId(v);
                 // Only the copy a pin on `v` would take: the one on `v`'s smallest face.
                 if v == except || self.pin_face(v) != Some(f as u32) {
                     continue;
@@ -158,7 +159,7 @@ impl UvlabApp {
             .map(|(_, vertex, uv)| Pin { vertex, uv })
     }
 
-    fn user_pins_in(&self, chart: usize) -> Vec<Pin> {
+    fn user_pins_in(&self, chart: usize) -> Vec<Pin<VertexId>> {
         self.settings
             .pins
             .iter()
@@ -168,8 +169,8 @@ impl UvlabApp {
     }
 
     /// Pins to draw: (vertex, UV, chosen automatically).
-    pub fn pin_markers(&self) -> Vec<(u32, DVec2, bool)> {
-        let mut markers: Vec<(u32, DVec2, bool)> = self
+    pub fn pin_markers(&self) -> Vec<(VertexId, DVec2, bool)> {
+        let mut markers: Vec<(VertexId, DVec2, bool)> = self
             .settings
             .pins
             .iter()
@@ -209,7 +210,7 @@ impl UvlabApp {
     }
 
     /// Starts dragging the user pin on `vertex`: factorizes its chart's LSCM system once.
-    pub fn start_pin_drag(&mut self, vertex: u32) -> bool {
+    pub fn start_pin_drag(&mut self, vertex: VertexId) -> bool {
         if self.settings.method != Method::Lscm
             || !self.settings.pins.iter().any(|p| p.vertex == vertex)
         {
@@ -237,7 +238,7 @@ impl UvlabApp {
         let local: Option<Vec<u32>> = pins
             .iter()
             .map(|p| {
-                let copy = CutVertexId::kept_copy_of(VertexId(p.vertex));
+                let copy = CutVertexId::kept_copy_of(p.vertex);
                 chart.local_vertex(copy).map(|v| v.0)
             })
             .collect();

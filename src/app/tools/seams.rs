@@ -28,8 +28,8 @@ impl UvlabApp {
             stroke.last_vertex = Some(v);
             if let Some(u) = last.filter(|&u| u != v) {
                 self.send(Command::PaintSeams {
-                    from: u,
-                    to: v,
+                    from: u.0,
+                    to: v.0,
                     erase,
                 });
             }
