@@ -148,6 +148,13 @@ fn the_uv_panel_comes_back_after_the_window_is_made_tiny() {
     harness.set_size(egui::vec2(support::WINDOW[0], support::WINDOW[1]));
     harness.run_steps(3);
     let after = width_of_uv(&harness);
+    // The side panel gets its width back too.
+    let (surface, _, _) = harness.state().view_rects.unwrap();
+    assert!(
+        surface.left() >= 290.0,
+        "side panel {} px wide",
+        surface.left()
+    );
     assert!(
         after > 0.4 && (after - before).abs() < 0.05,
         "UV panel share {before} before, {after} after"

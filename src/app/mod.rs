@@ -179,6 +179,9 @@ pub struct UvlabApp {
     pub uv_fraction: f32,
     /// The views' width last frame, to notice a resize.
     views_width: f32,
+    /// The side panel's preferred width, and the window's width last frame.
+    side_width: f32,
+    window_width: f32,
     /// Set by "Reset the split": the UV panel goes back to half.
     reset_split: bool,
     pending: Vec<Command>,
@@ -233,6 +236,8 @@ impl UvlabApp {
             uv_fraction: 0.5,
             views_width: 0.0,
             reset_split: false,
+            side_width: 300.0,
+            window_width: 0.0,
             pending: Vec::new(),
             quitting: false,
         };
@@ -281,17 +286,7 @@ impl eframe::App for UvlabApp {
 
         egui::Panel::top("menu").show(ui, |ui| menus::menu_bar(ui, self));
         egui::Panel::bottom("status").show(ui, |ui| menus::status_bar(ui, self));
-        // A fixed width the user may drag: the numbers inside scroll rather than widen it (a
-        // panel that grew with them shifted and clipped the 3D view).
-        egui::Panel::left("method panel")
-            .resizable(true)
-            .default_size(300.0)
-            .size_range(220.0..=640.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::both()
-                    .auto_shrink([false, false])
-                    .show(ui, |ui| method_panel::method_panel(ui, self));
-            });
+        self.side_panel(ui);
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.show_views(ui));
@@ -315,6 +310,34 @@ impl eframe::App for UvlabApp {
             // Keep the spinner turning; the worker also wakes the UI when it is done.
             ctx.request_repaint_after(std::time::Duration::from_millis(100));
         }
+    }
+}
+
+impl UvlabApp {
+    /// The side panel: a fixed width the user may drag; the numbers inside scroll rather than
+    /// widen it (a panel that grew with them shifted and clipped the 3D view). A window made
+    /// small squeezes it; made large again, the panel gets its width back.
+    fn side_panel(&mut self, ui: &mut egui::Ui) {
+        let window_width = ui.available_width();
+        let resized = (window_width - self.window_width).abs() > 0.5;
+        let width = self.side_width.min((0.4 * window_width).max(120.0));
+        let mut panel = egui::Panel::left("method panel")
+            .resizable(true)
+            .default_size(width)
+            .size_range(120.0..=640.0);
+        if resized {
+            panel = panel.exact_size(width);
+        }
+        let shown = panel.show(ui, |ui| {
+            egui::ScrollArea::both()
+                .auto_shrink([false, false])
+                .show(ui, |ui| method_panel::method_panel(ui, self));
+        });
+        // Only a drag of the divider in a window wide enough sets the preferred width.
+        if !resized && window_width > 600.0 {
+            self.side_width = shown.response.rect.width().clamp(220.0, 640.0);
+        }
+        self.window_width = window_width;
     }
 }
 
