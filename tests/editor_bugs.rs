@@ -1,5 +1,6 @@
 //! The editor bugs a new user found (issue 9), each held by a test in the editor harness.
 
+mod common;
 mod support;
 
 use egui::{Key, Modifiers};
@@ -387,41 +388,33 @@ fn messages_show_paths_normalized() {
 #[test]
 fn the_editor_is_split_into_small_rooms() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/app");
-    let mut stack = vec![root];
     let mut problems = Vec::new();
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
+    for path in common::files_below(&root) {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        if lines.len() > 400 {
+            problems.push(format!("{}: {} lines", path.display(), lines.len()));
+        }
+        for (i, line) in lines.iter().enumerate() {
+            let trimmed = line.trim_start();
+            let indent = &line[..line.len() - trimmed.len()];
+            let is_fn = ["fn ", "pub fn ", "pub(super) fn ", "pub(in crate::app) fn "]
+                .iter()
+                .any(|p| trimmed.starts_with(p));
+            if !is_fn || trimmed.ends_with(';') {
                 continue;
             }
-            let text = std::fs::read_to_string(&path).unwrap();
-            let lines: Vec<&str> = text.lines().collect();
-            if lines.len() > 400 {
-                problems.push(format!("{}: {} lines", path.display(), lines.len()));
-            }
-            for (i, line) in lines.iter().enumerate() {
-                let trimmed = line.trim_start();
-                let indent = &line[..line.len() - trimmed.len()];
-                let is_fn = ["fn ", "pub fn ", "pub(super) fn ", "pub(in crate::app) fn "]
-                    .iter()
-                    .any(|p| trimmed.starts_with(p));
-                if !is_fn || trimmed.ends_with(';') {
-                    continue;
-                }
-                let closing = format!("{indent}}}");
-                let length = lines[i..]
-                    .iter()
-                    .position(|l| *l == closing)
-                    .map_or(0, |end| end + 1);
-                if length > 80 {
-                    problems.push(format!(
-                        "{}:{}: {length}-line function",
-                        path.display(),
-                        i + 1
-                    ));
-                }
+            let closing = format!("{indent}}}");
+            let length = lines[i..]
+                .iter()
+                .position(|l| *l == closing)
+                .map_or(0, |end| end + 1);
+            if length > 80 {
+                problems.push(format!(
+                    "{}:{}: {length}-line function",
+                    path.display(),
+                    i + 1
+                ));
             }
         }
     }

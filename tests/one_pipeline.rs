@@ -131,22 +131,14 @@ fn the_core_knows_nothing_of_clap_egui_or_wgpu() {
         "pack",
         "unwrap",
     ] {
-        let mut stack = vec![root.join(layer)];
-        while let Some(dir) = stack.pop() {
-            for entry in std::fs::read_dir(&dir).unwrap() {
-                let path = entry.unwrap().path();
-                if path.is_dir() {
-                    stack.push(path);
-                    continue;
-                }
-                let text = std::fs::read_to_string(&path).unwrap();
-                for (n, line) in text.lines().enumerate() {
-                    if ["clap", "egui", "eframe", "wgpu", "rfd"]
-                        .iter()
-                        .any(|word| line.contains(word))
-                    {
-                        offenders.push(format!("{}:{}: {line}", path.display(), n + 1));
-                    }
+        for path in common::files_below(&root.join(layer)) {
+            let text = std::fs::read_to_string(&path).unwrap();
+            for (n, line) in text.lines().enumerate() {
+                if ["clap", "egui", "eframe", "wgpu", "rfd"]
+                    .iter()
+                    .any(|word| line.contains(word))
+                {
+                    offenders.push(format!("{}:{}: {line}", path.display(), n + 1));
                 }
             }
         }

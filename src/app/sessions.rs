@@ -11,28 +11,30 @@ use crate::unwrap::session::{self, SessionView};
 /// How long the edit state must rest before it is autosaved.
 pub const AUTOSAVE_DELAY: Duration = Duration::from_secs(3);
 
-/// The recovery file: `$UVLAB_RECOVERY` if set, else `$XDG_STATE_HOME/uvlab/recovery.uvlab`,
-/// else `~/.local/state/uvlab/recovery.uvlab`.
-pub fn default_recovery_path() -> Option<PathBuf> {
-    if let Some(path) = std::env::var_os("UVLAB_RECOVERY") {
-        return Some(PathBuf::from(path));
-    }
+/// uvlab's state folder: `$XDG_STATE_HOME/uvlab`, else `~/.local/state/uvlab`.
+fn state_folder() -> Option<PathBuf> {
     let state = std::env::var_os("XDG_STATE_HOME")
         .map(PathBuf::from)
         .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/state")))?;
-    Some(state.join("uvlab").join("recovery.uvlab"))
+    Some(state.join("uvlab"))
 }
 
-/// The list of recent files: `$UVLAB_RECENT` if set, else `recent.txt` beside the recovery
-/// file's default place.
-pub fn default_recent_path() -> Option<PathBuf> {
-    if let Some(path) = std::env::var_os("UVLAB_RECENT") {
-        return Some(PathBuf::from(path));
+/// The file named by `variable` if it is set, else `name` in the state folder.
+fn state_file(variable: &str, name: &str) -> Option<PathBuf> {
+    match std::env::var_os(variable) {
+        Some(path) => Some(PathBuf::from(path)),
+        None => Some(state_folder()?.join(name)),
     }
-    let recovery = std::env::var_os("XDG_STATE_HOME")
-        .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/state")))?;
-    Some(recovery.join("uvlab").join("recent.txt"))
+}
+
+/// The recovery file: `$UVLAB_RECOVERY` if set, else `recovery.uvlab` in the state folder.
+pub fn default_recovery_path() -> Option<PathBuf> {
+    state_file("UVLAB_RECOVERY", "recovery.uvlab")
+}
+
+/// The list of recent files: `$UVLAB_RECENT` if set, else `recent.txt` in the state folder.
+pub fn default_recent_path() -> Option<PathBuf> {
+    state_file("UVLAB_RECENT", "recent.txt")
 }
 
 /// How many recent files are kept.

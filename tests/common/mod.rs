@@ -52,3 +52,21 @@ pub fn edge_graph(topology: &uvlab::mesh::Topology, edges: &[u32]) -> (Vec<u32>,
         .count();
     (vertices, components)
 }
+
+/// Every file below `folder` (a source tree), in a stable order.
+pub fn files_below(folder: &std::path::Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let mut stack = vec![folder.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+}
