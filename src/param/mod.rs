@@ -3,6 +3,7 @@
 //! Every method takes the chart as a [`TriMesh`] with its [`Topology`] and returns per-vertex
 //! UVs with [`Diagnostics`]: the time of each stage, the solver's residual, the pins used.
 
+pub mod arap;
 pub mod boundary;
 pub mod fixed_boundary;
 pub mod lscm;
@@ -42,6 +43,9 @@ pub struct Diagnostics {
     pub residual: f64,
     /// Iterations of an iterative method (0 for direct ones).
     pub iterations: usize,
+    /// The energy after each iteration of an iterative method, over the chart's area.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub energies: Vec<f64>,
     /// Edges with a negative cotan weight (harmonic only): where a flip may occur.
     pub negative_cotan_weights: usize,
     /// Pins the solve used (LSCM), in chart vertex numbering.
@@ -71,6 +75,8 @@ pub enum ParamError {
     DuplicatePin(u32),
     #[error("the two pins lie at the same UV position; LSCM needs two distinct pins")]
     CoincidentPins,
+    #[error("the start map cannot be used: {0}")]
+    BadStart(String),
     #[error(transparent)]
     Solve(#[from] SolveError),
 }
