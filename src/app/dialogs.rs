@@ -134,7 +134,8 @@ fn recovery_offer(ctx: &egui::Context, app: &mut UvlabApp) {
             .unwrap_or_default();
         let mesh = app
             .recovery_mesh_name()
-            .unwrap_or_else(|| "an unknown mesh".into());
+            .unwrap_or("an unknown mesh")
+            .to_string();
         egui::Modal::new(egui::Id::unique("recovery")).show(ctx, |ui| {
             ui.heading("Restore unsaved work?");
             ui.label(format!(

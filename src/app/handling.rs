@@ -175,6 +175,15 @@ impl UvlabApp {
 
     /// How the views look and which tool is active: not undone.
     fn apply_view_command(&mut self, command: Command) {
+        // Colours come from the look: a look change rebuilds them (cheap next to a solve); the
+        // camera, the split and the tool need no rebuild.
+        let look_changed = !matches!(
+            command,
+            Command::FrameAll
+                | Command::ResetSplit
+                | Command::SetTool(_)
+                | Command::SetSharpAngle(_)
+        );
         match command {
             Command::SetShading(shading) => self.look.shading = shading,
             Command::SetMeasure(measure) => {
@@ -200,8 +209,9 @@ impl UvlabApp {
             Command::SetSharpAngle(angle) => self.sharp_angle = angle,
             _ => unreachable!("only view commands are sent here"),
         }
-        // Colours come from the look: rebuild them (cheap next to a solve).
-        self.scene_stale = true;
+        if look_changed {
+            self.scene_stale = true;
+        }
     }
 
     pub(super) fn handle_shortcuts(&mut self, ctx: &egui::Context) {

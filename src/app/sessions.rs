@@ -49,6 +49,8 @@ pub struct Autosave {
     changed_at: Option<Instant>,
     /// A recovery file found at start, waiting for the user's answer.
     pub offered: Option<PathBuf>,
+    /// The mesh that offered file names.
+    offered_mesh: Option<String>,
 }
 
 impl UvlabApp {
@@ -93,6 +95,11 @@ impl UvlabApp {
     /// Keeps a recovery file at `path`; a file already there is offered for restoring.
     pub fn with_recovery(mut self, path: Option<PathBuf>) -> Self {
         self.autosave.offered = path.as_ref().filter(|p| p.exists()).cloned();
+        self.autosave.offered_mesh = self
+            .autosave
+            .offered
+            .as_deref()
+            .and_then(Self::mesh_named_by);
         self.autosave.path = path;
         self.autosave.written = Some(self.settings.clone());
         self
@@ -232,10 +239,14 @@ impl UvlabApp {
         self.autosave.offered.as_deref()
     }
 
-    /// The user's answer to the recovery question.
-    /// The mesh the offered recovery file would restore, as the prompt names it.
-    pub fn recovery_mesh_name(&self) -> Option<String> {
-        let path = self.autosave.offered.as_ref()?;
+    /// The mesh the offered recovery file would restore, as the prompt names it (read once,
+    /// when the file is offered, not on every frame the prompt is drawn).
+    pub fn recovery_mesh_name(&self) -> Option<&str> {
+        self.autosave.offered_mesh.as_deref()
+    }
+
+    /// The mesh the recovery file at `path` names.
+    fn mesh_named_by(path: &Path) -> Option<String> {
         let text = crate::io::read_text_capped(path, session::MAX_SESSION_BYTES).ok()?;
         let file = session::parse(&text).ok()?;
         Some(if file.mesh == session::BUILTIN_MESH {
@@ -248,6 +259,7 @@ impl UvlabApp {
         })
     }
 
+    /// The user's answer to the recovery question.
     pub fn answer_recovery(&mut self, restore: bool) {
         let Some(path) = self.autosave.offered.take() else {
             return;

@@ -88,12 +88,12 @@ impl LoadedInput {
     }
 }
 
-/// Loads `input` (settings from `settings_of`) or `session` (its own settings) the one way
+/// Loads `input` (settings from `settings_args`) or `session` (its own settings) the one way
 /// both commands do: warnings on stderr, duplicate faces dropped, topology built.
 pub fn load_input(
     input: Option<&Path>,
     session_path: Option<&Path>,
-    settings_of: impl FnOnce(&SurfaceWithAttributes, &Topology, &Path) -> anyhow::Result<Settings>,
+    settings_args: &settings_args::SettingsArgs,
 ) -> anyhow::Result<LoadedInput> {
     let start = Instant::now();
     if let Some(session_path) = session_path {
@@ -131,7 +131,7 @@ pub fn load_input(
     for warning in &surface.warnings {
         eprintln!("warning: {mesh_name}: {warning}");
     }
-    let settings = settings_of(&surface, &topology, input)?;
+    let settings = settings_args.settings(input, &surface, &topology)?;
     Ok(LoadedInput {
         mesh_name,
         session: None,

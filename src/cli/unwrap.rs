@@ -38,7 +38,7 @@ pub fn run(args: &UnwrapArgs) -> anyhow::Result<()> {
     let loaded = super::load_input(
         args.input.as_deref(),
         args.session.as_deref(),
-        |surface, topology, input| args.settings.settings(input, surface, topology),
+        &args.settings,
     )?;
     let shown = loaded.shown_path();
     let mesh = &loaded.surface.mesh;
