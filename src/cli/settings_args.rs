@@ -14,9 +14,10 @@ use crate::choice::Choice;
 use crate::io;
 use crate::mesh::{SurfaceWithAttributes, Topology};
 use crate::pack::PackOptions;
+use crate::param::slim::SlimEnergy;
 use crate::param::{BoundaryShape, BoundarySpacing};
 use crate::unwrap::pipeline;
-use crate::unwrap::{Method, SeamChoice, Segmentation, Settings};
+use crate::unwrap::{Iterative, Method, SeamChoice, Segmentation, Settings};
 
 /// A clap parser for a core choice: its names, parsed with [`Choice::from_name`].
 pub fn choice<T: Choice + Send + Sync + Clone>() -> impl TypedValueParser<Value = T> {
@@ -62,7 +63,17 @@ pub struct SettingsArgs {
     /// Dihedral angle in degrees above which an edge counts as sharp (--seams sharp).
     #[arg(long, default_value_t = 60.0, value_parser = finite_in(0.0, 180.0))]
     pub angle: f64,
-    /// Pins for LSCM: one `VERTEX U V` a line, vertices 0-based in the input's order.
+    /// Iterations of slim (default 20) and arap (default 100), 1 to 10000; each also stops
+    /// once its energy stops falling.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub iterations: Option<u32>,
+    /// The energy slim minimizes.
+    #[arg(long, value_parser = choice::<SlimEnergy>(), default_value = "symmetric-dirichlet")]
+    pub energy: SlimEnergy,
+    /// ARAP's rigidity, 0 (as similar as possible: conformal) to 1 (as rigid as possible).
+    #[arg(long, default_value_t = 1.0, value_parser = finite_in(0.0, 1.0))]
+    pub rigidity: f64,
+    /// Pins for lscm and slim: one `VERTEX U V` a line, vertices 0-based in the input's order.
     #[arg(long)]
     pub pins: Option<PathBuf>,
     /// Pack the charts into the unit square, scaled to a uniform texel density (the default).
@@ -118,6 +129,11 @@ impl SettingsArgs {
             spacing: self.spacing,
             seams,
             pins,
+            iterative: Iterative {
+                iterations: self.iterations.map(|n| n as usize),
+                energy: self.energy,
+                rigidity: self.rigidity,
+            },
             pack: (!self.no_pack).then_some(PackOptions {
                 margin_texels: self.margin,
                 texture_size: self.texture_size,

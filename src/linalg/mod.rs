@@ -8,6 +8,7 @@
 pub mod cholesky;
 pub mod lu;
 pub mod operators;
+pub mod ordering;
 
 pub use cholesky::{CholeskyOrdering, SparseCholesky};
 pub use lu::SparseLu;

@@ -27,10 +27,10 @@
 
 use std::time::Instant;
 
-use glam::{DVec2, DVec3};
+use glam::DVec2;
 
-use super::{Diagnostics, ParamError, ParamResult, disk_boundary, elapsed_ms};
-use crate::linalg::operators::cotangent;
+use super::flat_triangles::{FlatTriangle, flatten_all, is_mirrored};
+use super::{Diagnostics, Iterate, ParamError, ParamResult, disk_boundary, elapsed_ms};
 use crate::linalg::{CholeskyOrdering, SparseCholesky, matrix_from_triplets};
 use crate::mesh::{Topology, TriMesh};
 
@@ -54,45 +54,6 @@ impl Default for ArapOptions {
     }
 }
 
-/// One accepted iterate, as a stream reports it.
-#[derive(Clone, Copy, Debug)]
-pub struct Iterate<'a> {
-    /// 1 for the first iteration.
-    pub iteration: usize,
-    pub uvs: &'a [DVec2],
-    /// The energy after this iteration, over the chart's area.
-    pub energy: f64,
-    /// Since the method started.
-    pub elapsed_ms: f64,
-}
-
-/// A triangle laid flat: its local 2D corners and the cotangent opposite each edge `(k, k+1)`.
-struct FlatTriangle {
-    corners: [DVec2; 3],
-    /// `cot[k]`: the cotangent of the angle opposite the edge from corner k to corner k + 1.
-    cot: [f64; 3],
-}
-
-fn flatten(mesh: &TriMesh, face: usize) -> FlatTriangle {
-    let [a, b, c]: [DVec3; 3] = mesh.triangles[face].map(|v| mesh.positions[v as usize]);
-    let (ab, ac) = (b - a, c - a);
-    let length = ab.length();
-    let x_axis = if length > 0.0 { ab / length } else { DVec3::X };
-    let normal = ab.cross(ac);
-    let y_axis = normal.cross(x_axis).normalize_or_zero();
-    let corners = [
-        DVec2::ZERO,
-        DVec2::new(length, 0.0),
-        DVec2::new(ac.dot(x_axis), ac.dot(y_axis)),
-    ];
-    let p = [a, b, c];
-    let cot = [0, 1, 2].map(|k| {
-        let opposite = p[(k + 2) % 3];
-        cotangent(p[k] - opposite, p[(k + 1) % 3] - opposite)
-    });
-    FlatTriangle { corners, cot }
-}
-
 /// ARAP (or the ASAP–ARAP blend) from `start`, calling `on_iterate` after every iteration; it
 /// returns `false` to stop (a cancelled stream keeps the last iterate).
 pub fn arap(
@@ -110,26 +71,10 @@ pub fn arap(
             "the start map must give every vertex a finite UV".into(),
         ));
     }
-    let mut triangles: Vec<FlatTriangle> =
-        (0..mesh.face_count()).map(|f| flatten(mesh, f)).collect();
-    // The local frames follow the surface's orientation; a start map laid out mirrored (as
-    // free-boundary methods may) is met with mirrored frames, or every rotation would fight it.
-    let signed_area: f64 = mesh
-        .triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| start[v as usize]);
-            (b - a).perp_dot(c - a)
-        })
-        .sum();
-    if signed_area < 0.0 {
-        for triangle in &mut triangles {
-            for corner in &mut triangle.corners {
-                corner.y = -corner.y;
-            }
-        }
-    }
-    let area: f64 = (0..mesh.face_count()).map(|f| mesh.triangle_area(f)).sum();
+    // The local frames follow the start's orientation, or every rotation would fight it.
+    let triangles = flatten_all(mesh, is_mirrored(mesh, start));
+    let cotangents: Vec<[f64; 3]> = triangles.iter().map(FlatTriangle::cotangents).collect();
+    let area: f64 = triangles.iter().map(|t| t.area).sum();
     if area.is_nan() || area <= 0.0 {
         return Err(ParamError::BadStart("the chart has no area".into()));
     }
@@ -139,7 +84,7 @@ pub fn arap(
     for (f, tri) in mesh.triangles.iter().enumerate() {
         for k in 0..3 {
             let (i, j) = (tri[k], tri[(k + 1) % 3]);
-            let w = 0.5 * triangles[f].cot[k];
+            let w = 0.5 * cotangents[f][k];
             for (a, b, value) in [(i, i, w), (j, j, w), (i, j, -w), (j, i, -w)] {
                 if a > 0 && b > 0 && a >= b {
                     triplets.push((a - 1, b - 1, value));
@@ -159,14 +104,22 @@ pub fn arap(
     let mut previous = f64::INFINITY;
     let solve_start = Instant::now();
     for iteration in 1..=options.iterations {
-        local_step(mesh, &triangles, &uvs, options.rigidity, &mut maps);
-        global_step(mesh, &triangles, &maps, &solver, &mut uvs);
-        let energy = energy(mesh, &triangles, &uvs, &maps) / area;
+        local_step(
+            mesh,
+            &triangles,
+            &cotangents,
+            &uvs,
+            options.rigidity,
+            &mut maps,
+        );
+        global_step(mesh, &triangles, &cotangents, &maps, &solver, &mut uvs);
+        let energy = energy(mesh, &triangles, &cotangents, &uvs, &maps) / area;
         energies.push(energy);
         let keep_going = on_iterate(&Iterate {
             iteration,
             uvs: &uvs,
             energy,
+            step: 1.0,
             elapsed_ms: elapsed_ms(begin),
         });
         let converged = previous.is_finite()
@@ -205,6 +158,7 @@ pub fn arap(
 fn local_step(
     mesh: &TriMesh,
     triangles: &[FlatTriangle],
+    cotangents: &[[f64; 3]],
     uvs: &[DVec2],
     rigidity: f64,
     maps: &mut [[[f64; 2]; 2]],
@@ -218,7 +172,7 @@ fn local_step(
             let l = (k + 1) % 3;
             let du = uvs[tri[k] as usize] - uvs[tri[l] as usize];
             let dx = flat.corners[k] - flat.corners[l];
-            let w = flat.cot[k];
+            let w = cotangents[f][k];
             s[0][0] += w * du.x * dx.x;
             s[0][1] += w * du.x * dx.y;
             s[1][0] += w * du.y * dx.x;
@@ -251,6 +205,7 @@ fn closest_rotation(s: [[f64; 2]; 2]) -> ([[f64; 2]; 2], f64) {
 fn global_step(
     mesh: &TriMesh,
     triangles: &[FlatTriangle],
+    cotangents: &[[f64; 3]],
     maps: &[[[f64; 2]; 2]],
     solver: &SparseCholesky,
     uvs: &mut [DVec2],
@@ -265,7 +220,7 @@ fn global_step(
             let l = (k + 1) % 3;
             let (i, j) = (tri[k] as usize, tri[l] as usize);
             let target = apply(triangles[f].corners[k] - triangles[f].corners[l]);
-            let w = 0.5 * triangles[f].cot[k];
+            let w = 0.5 * cotangents[f][k];
             rhs[i] += w * target;
             rhs[j] -= w * target;
         }
@@ -275,7 +230,7 @@ fn global_step(
     for (f, tri) in mesh.triangles.iter().enumerate() {
         for k in 0..3 {
             let (i, j) = (tri[k] as usize, tri[(k + 1) % 3] as usize);
-            let w = 0.5 * triangles[f].cot[k];
+            let w = 0.5 * cotangents[f][k];
             if j == 0 && i != 0 {
                 rhs[i] += w * held;
             }
@@ -297,6 +252,7 @@ fn global_step(
 fn energy(
     mesh: &TriMesh,
     triangles: &[FlatTriangle],
+    cotangents: &[[f64; 3]],
     uvs: &[DVec2],
     maps: &[[[f64; 2]; 2]],
 ) -> f64 {
@@ -311,7 +267,7 @@ fn energy(
                 m[1][0] * dx.x + m[1][1] * dx.y,
             );
             let du = uvs[tri[k] as usize] - uvs[tri[l] as usize];
-            total += 0.5 * triangles[f].cot[k] * (du - target).length_squared();
+            total += 0.5 * cotangents[f][k] * (du - target).length_squared();
         }
     }
     total

@@ -14,15 +14,13 @@
 
 use std::time::Instant;
 
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::SymbolicSparseColMat;
-use faer::sparse::linalg::amd;
 use glam::DVec2;
 
 use super::{
     Diagnostics, ParamError, ParamResult, Pin, boundary_half_edges, disk_boundary, elapsed_ms,
 };
 use crate::linalg::operators::conformal_energy_triplets;
+use crate::linalg::ordering::vertex_graph_amd;
 use crate::linalg::{
     CholeskyOrdering, SparseCholesky, SparseMatrix, matrix_from_triplets,
     matrix_from_triplets_rect, multiply_add,
@@ -205,45 +203,7 @@ fn vertex_graph_ordering(
     on_boundary: &[bool],
     m: usize,
 ) -> Result<Vec<u32>, ParamError> {
-    let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(6 * mesh.face_count() + m);
-    for tri in &mesh.triangles {
-        for k in 0..3 {
-            let (a, b) = (
-                free_index[tri[k] as usize],
-                free_index[tri[(k + 1) % 3] as usize],
-            );
-            if a != u32::MAX && b != u32::MAX {
-                pairs.push((a, b));
-                pairs.push((b, a));
-            }
-        }
-    }
-    pairs.extend((0..m as u32).map(|i| (i, i)));
-    pairs.sort_unstable();
-    pairs.dedup();
-    let mut col_ptr = vec![0u32; m + 1];
-    for &(_, col) in &pairs {
-        col_ptr[col as usize + 1] += 1;
-    }
-    for i in 0..m {
-        col_ptr[i + 1] += col_ptr[i];
-    }
-    // Sorted by (row, col); CSC needs per column sorted rows: re-sort by (col, row).
-    pairs.sort_unstable_by_key(|&(r, c)| (c, r));
-    let row_idx: Vec<u32> = pairs.iter().map(|&(r, _)| r).collect();
-    let nnz = row_idx.len();
-    let pattern = SymbolicSparseColMat::<u32>::new_checked(m, m, col_ptr, None, row_idx);
-    let mut perm = vec![0u32; m];
-    let mut perm_inv = vec![0u32; m];
-    let mut buffer = MemBuffer::new(amd::order_scratch::<u32>(m, nnz));
-    amd::order(
-        &mut perm,
-        &mut perm_inv,
-        pattern.as_ref(),
-        amd::Control::default(),
-        MemStack::new(&mut buffer),
-    )
-    .map_err(|e| ParamError::Solve(crate::linalg::SolveError::Internal(format!("{e:?}"))))?;
+    let perm = vertex_graph_amd(&mesh.triangles, free_index, m)?;
     let mut free_on_boundary = vec![false; m];
     for (v, &f) in free_index.iter().enumerate() {
         if f != u32::MAX {

@@ -6,7 +6,9 @@
 pub mod arap;
 pub mod boundary;
 pub mod fixed_boundary;
+mod flat_triangles;
 pub mod lscm;
+pub mod slim;
 pub mod spectral_conformal;
 
 use std::time::Instant;
@@ -30,6 +32,20 @@ pub struct Pin<V = ChartVertexId> {
     pub uv: DVec2,
 }
 
+/// One accepted iterate of an iterative method, as its stream reports it.
+#[derive(Clone, Copy, Debug)]
+pub struct Iterate<'a> {
+    /// 1 for the first iteration.
+    pub iteration: usize,
+    pub uvs: &'a [DVec2],
+    /// The energy after this iteration, over the chart's area.
+    pub energy: f64,
+    /// The fraction of the solve's step that was taken (1 for methods without a line search).
+    pub step: f64,
+    /// Since the method started.
+    pub elapsed_ms: f64,
+}
+
 /// What a method reports besides the UVs.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct Diagnostics {
@@ -46,6 +62,12 @@ pub struct Diagnostics {
     /// The energy after each iteration of an iterative method, over the chart's area.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub energies: Vec<f64>,
+    /// The fraction of each iteration's step that its line search took.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub steps: Vec<f64>,
+    /// The time of each iteration, in milliseconds.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub iteration_ms: Vec<f64>,
     /// Edges with a negative cotan weight (harmonic only): where a flip may occur.
     pub negative_cotan_weights: usize,
     /// Pins the solve used (LSCM), in chart vertex numbering.
@@ -108,6 +130,23 @@ pub(crate) fn boundary_half_edges(topology: &Topology) -> Vec<(u32, u32)> {
         .iter()
         .flat_map(|lp| (0..lp.len()).map(move |k| (lp[k], lp[(k + 1) % lp.len()])))
         .collect()
+}
+
+/// Triangles that `uvs` fold or collapse: signed area zero, or of the sign opposite to the
+/// layout's (a mirrored layout is not folded).
+pub fn folded_triangles(mesh: &TriMesh, uvs: &[DVec2]) -> usize {
+    let orientation = if flat_triangles::is_mirrored(mesh, uvs) {
+        -1.0
+    } else {
+        1.0
+    };
+    mesh.triangles
+        .iter()
+        .filter(|t| {
+            let [a, b, c] = t.map(|v| uvs[v as usize]);
+            orientation * (b - a).perp_dot(c - a) <= 0.0
+        })
+        .count()
 }
 
 /// Milliseconds since `start`.

@@ -9,9 +9,11 @@ use std::time::Instant;
 
 use glam::DVec2;
 
-use super::{Method, SeamChoice, Settings};
+use super::methods::solve_chart;
+use super::pipeline::{ChartIterate, Progress};
+use super::{SeamChoice, Settings};
 use crate::mesh::{ChartVertexId, CutVertexId, FaceId, Topology, TriMesh, UvLayout, VertexId};
-use crate::param::{self, Diagnostics, ParamError, Pin};
+use crate::param::{Diagnostics, Iterate, Pin};
 
 use super::UnwrapError;
 
@@ -269,6 +271,7 @@ pub fn solve_charts(
     charts: &[Chart],
     settings: &Settings,
     cache: &mut ChartCache,
+    progress: &Progress,
 ) -> Result<(SolvedCharts, Vec<bool>), UnwrapError> {
     for pin in &settings.pins {
         if pin.vertex.index() >= mesh.vertex_count() {
@@ -302,12 +305,40 @@ pub fn solve_charts(
             .collect();
         let fresh_now = !cache.contains_key(&chart.faces);
         if fresh_now {
-            let result =
-                solve_chart(chart, settings, &local_pins).map_err(|cause| UnwrapError::Chart {
-                    chart: index,
-                    faces: chart.faces.len(),
-                    cause,
+            let iterations = settings.iterative.iterations_for(settings.method);
+            let mut stopped = false;
+            let mut on_iterate = |iterate: &Iterate| {
+                if let Some(report) = progress.on_iterate {
+                    report(&ChartIterate {
+                        chart: index,
+                        charts: charts.len(),
+                        faces: &chart.faces,
+                        chart_mesh: &chart.mesh,
+                        iterations,
+                        iterate,
+                    });
+                }
+                stopped = progress.iterations_stopped();
+                !stopped
+            };
+            let mut result =
+                solve_chart(chart, settings, &local_pins, &mut on_iterate).map_err(|cause| {
+                    UnwrapError::Chart {
+                        chart: index,
+                        faces: chart.faces.len(),
+                        cause,
+                    }
                 })?;
+            // A cancelled chart's partial result must not be kept as its solution.
+            if progress.cancelled() {
+                return Err(UnwrapError::Cancelled);
+            }
+            if stopped {
+                result.diagnostics.notes.push(format!(
+                    "stopped after {} of {iterations} iterations",
+                    result.diagnostics.iterations
+                ));
+            }
             let corners: Vec<DVec2> = chart
                 .mesh
                 .triangles
@@ -357,27 +388,4 @@ pub fn solve_charts(
         solve_ms: start.elapsed().as_secs_f64() * 1e3,
     };
     Ok((result, fresh))
-}
-
-fn solve_chart(
-    chart: &Chart,
-    settings: &Settings,
-    pins: &[Pin],
-) -> Result<param::ParamResult, ParamError> {
-    let (mesh, topology) = (&chart.mesh, &chart.topology);
-    let (shape, spacing) = (settings.boundary, settings.spacing);
-    let mut result = match settings.method {
-        Method::Tutte => param::tutte(mesh, topology, shape, spacing)?,
-        Method::MeanValue => param::mean_value(mesh, topology, shape, spacing)?,
-        Method::Harmonic => param::harmonic(mesh, topology, shape, spacing)?,
-        Method::Lscm => param::lscm(mesh, topology, pins)?,
-        Method::Scp => param::spectral_conformal(mesh, topology)?,
-    };
-    if !pins.is_empty() && !settings.method.uses_pins() {
-        result
-            .diagnostics
-            .notes
-            .push(format!("{} pins ignored: only LSCM uses pins", pins.len()));
-    }
-    Ok(result)
 }

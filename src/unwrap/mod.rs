@@ -8,6 +8,7 @@
 //! - [`session`]: session files (`.uvlab`).
 
 pub mod charts;
+mod methods;
 pub mod pipeline;
 pub mod report;
 pub mod segmentation;
@@ -15,7 +16,7 @@ pub mod session;
 pub mod settings;
 
 pub use charts::{Chart, ChartReport, ChartSet};
-pub use settings::{Method, SeamChoice, Segmentation, Settings, SettingsError};
+pub use settings::{Iterative, Method, SeamChoice, Segmentation, Settings, SettingsError};
 
 use crate::param::ParamError;
 
@@ -38,4 +39,7 @@ pub enum UnwrapError {
     },
     #[error(transparent)]
     Settings(#[from] SettingsError),
+    /// The caller cancelled the computation (between charts or between iterations).
+    #[error("cancelled")]
+    Cancelled,
 }

@@ -16,16 +16,35 @@ use super::{Method, SeamChoice, Settings, UnwrapError};
 use crate::distortion::{self, DistortionReport, MeasureOptions, TriangleMap};
 use crate::mesh::{CutVertexId, SurfaceWithAttributes, Topology, TriMesh, UvLayout, VertexId};
 use crate::pack::{self, PackReport};
-use crate::param::Pin;
+use crate::param::{Iterate, Pin};
 
 /// Per-chart notes shown to the user; the report lists all of them.
 const CHARTS_WITH_NOTES_SHOWN: usize = 8;
 
+/// One iterate of an iterative method on one chart, as [`Progress::on_iterate`] hears it.
+pub struct ChartIterate<'a> {
+    /// Which chart, of how many.
+    pub chart: usize,
+    pub charts: usize,
+    /// The chart's faces (input face ids) and its own mesh, which `iterate.uvs` is per vertex of.
+    pub faces: &'a [u32],
+    pub chart_mesh: &'a TriMesh,
+    /// The iterations the method runs at most.
+    pub iterations: usize,
+    pub iterate: &'a Iterate<'a>,
+}
+
 /// What the caller wants to hear while [`compute`] runs, and how it stops it.
 #[derive(Clone, Copy, Default)]
 pub struct Progress<'a> {
-    /// Set by the caller to stop the computation at the next check.
+    /// Set by the caller to stop the computation at the next check (between stages, charts
+    /// and iterations): [`compute`] then returns [`PipelineError::Cancelled`].
     pub cancel: Option<&'a AtomicBool>,
+    /// Set by the caller to end the iterations early: each iterative method keeps the iterate
+    /// it has, and [`compute`] finishes with it.
+    pub stop_iterating: Option<&'a AtomicBool>,
+    /// Called after every accepted iterate of an iterative method.
+    pub on_iterate: Option<&'a dyn Fn(&ChartIterate)>,
 }
 
 impl<'a> Progress<'a> {
@@ -36,13 +55,29 @@ impl<'a> Progress<'a> {
 
     /// Stops when `flag` is set.
     pub fn cancellable(flag: &'a AtomicBool) -> Self {
-        Self { cancel: Some(flag) }
+        Self {
+            cancel: Some(flag),
+            ..Default::default()
+        }
+    }
+
+    pub fn cancelled(&self) -> bool {
+        self.cancel.is_some_and(|flag| flag.load(Ordering::Relaxed))
+    }
+
+    /// Whether iterations should end now (cancelled, or told to stop).
+    pub fn iterations_stopped(&self) -> bool {
+        self.cancelled()
+            || self
+                .stop_iterating
+                .is_some_and(|f| f.load(Ordering::Relaxed))
     }
 
     fn check(&self) -> Result<(), PipelineError> {
-        match self.cancel {
-            Some(flag) if flag.load(Ordering::Relaxed) => Err(PipelineError::Cancelled),
-            _ => Ok(()),
+        if self.cancelled() {
+            Err(PipelineError::Cancelled)
+        } else {
+            Ok(())
         }
     }
 }
@@ -99,9 +134,18 @@ pub struct ChartPins {
 #[derive(Debug, thiserror::Error)]
 pub enum PipelineError {
     #[error(transparent)]
-    Unwrap(#[from] UnwrapError),
+    Unwrap(UnwrapError),
     #[error("cancelled")]
     Cancelled,
+}
+
+impl From<UnwrapError> for PipelineError {
+    fn from(error: UnwrapError) -> Self {
+        match error {
+            UnwrapError::Cancelled => PipelineError::Cancelled,
+            error => PipelineError::Unwrap(error),
+        }
+    }
 }
 
 /// A loaded surface made ready for [`compute`]: duplicate faces dropped (with a warning, added
@@ -142,7 +186,7 @@ pub fn compute(
     settings.validate().map_err(UnwrapError::from)?;
     let (chart_set, mut solved) = match &settings.seams {
         SeamChoice::Charts(segmentation) => {
-            segment_and_solve(mesh, topology, segmentation, settings)?
+            segment_and_solve(mesh, topology, segmentation, settings, progress)?
         }
         seams => {
             let chart_set = cut_into_charts(mesh, topology, seams)?;
@@ -152,6 +196,7 @@ pub fn compute(
                 &chart_set.charts,
                 settings,
                 &mut ChartCache::new(),
+                progress,
             )?;
             (chart_set, solved)
         }

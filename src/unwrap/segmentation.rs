@@ -5,6 +5,7 @@
 //! only the charts that changed (the [`ChartCache`]), and the solve time reported is the sum.
 
 use super::charts::{ChartCache, ChartSet, SolvedCharts, cut_into_charts, solve_charts};
+use super::pipeline::Progress;
 use super::{SeamChoice, Segmentation, Settings, UnwrapError};
 use crate::distortion::{Measure, MeasureOptions, overlapping_pairs_among, triangle_maps};
 use crate::mesh::{Topology, TriMesh};
@@ -16,6 +17,7 @@ pub fn segment_and_solve(
     topology: &Topology,
     segmentation: &Segmentation,
     settings: &Settings,
+    progress: &Progress,
 ) -> Result<(ChartSet, SolvedCharts), UnwrapError> {
     let all: Vec<u32> = (0..mesh.face_count() as u32).collect();
     let mut labels = grow_charts(mesh, topology, &all, segmentation.max_angle_degrees, 0);
@@ -38,8 +40,13 @@ pub fn segment_and_solve(
             })
             .collect();
         let chart_set = cut_into_charts(mesh, topology, &SeamChoice::Edges { edges: seams })?;
-        let (mut result, fresh) =
-            solve_charts(&chart_set.cut_mesh, &chart_set.charts, settings, &mut cache)?;
+        let (mut result, fresh) = solve_charts(
+            &chart_set.cut_mesh,
+            &chart_set.charts,
+            settings,
+            &mut cache,
+            progress,
+        )?;
         // Each round solves only the new charts; the time that counts is the sum.
         solve_ms += result.solve_ms;
         result.solve_ms = solve_ms;

@@ -158,6 +158,7 @@ impl SessionFileV1 {
                     allow_rotation: true,
                 }),
                 pins: Vec::new(),
+                iterative: Default::default(),
             },
             view: self.view,
         }

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::choice::Choice;
 use crate::mesh::VertexId;
 use crate::pack::PackOptions;
+use crate::param::slim::SlimEnergy;
 use crate::param::{BoundaryShape, BoundarySpacing, Pin};
 
 /// The parametrization method of every chart.
@@ -28,6 +29,12 @@ pub enum Method {
     Lscm,
     /// Spectral conformal parametrization (free boundary, no pins).
     Scp,
+    /// Scalable locally injective mappings: minimizes a distortion energy from Tutte's
+    /// embedding (or LSCM's, with pins), never flipping a triangle.
+    Slim,
+    /// As rigid as possible (local/global) from LSCM; the rigidity blends towards ASAP. Can
+    /// flip triangles.
+    Arap,
 }
 
 impl Choice for Method {
@@ -40,12 +47,14 @@ impl Choice for Method {
 crate::choice_text!(Method);
 
 impl Method {
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 7] = [
         Method::Tutte,
         Method::MeanValue,
         Method::Harmonic,
         Method::Lscm,
         Method::Scp,
+        Method::Slim,
+        Method::Arap,
     ];
 
     pub fn name(self) -> &'static str {
@@ -55,6 +64,8 @@ impl Method {
             Method::Harmonic => "harmonic",
             Method::Lscm => "lscm",
             Method::Scp => "scp",
+            Method::Slim => "slim",
+            Method::Arap => "arap",
         }
     }
 
@@ -65,6 +76,8 @@ impl Method {
             Method::Harmonic => "Harmonic (cotan)",
             Method::Lscm => "LSCM",
             Method::Scp => "Spectral conformal",
+            Method::Slim => "SLIM",
+            Method::Arap => "ARAP",
         }
     }
 
@@ -75,7 +88,47 @@ impl Method {
 
     /// Whether the method honours pins.
     pub fn uses_pins(self) -> bool {
-        self == Method::Lscm
+        matches!(self, Method::Lscm | Method::Slim)
+    }
+
+    /// Whether the method iterates (and [`Iterative`] options apply).
+    pub fn is_iterative(self) -> bool {
+        matches!(self, Method::Slim | Method::Arap)
+    }
+}
+
+/// Options of the iterative methods.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Iterative {
+    /// Iterations at most (each method also stops once its energy stops falling); `None`: the
+    /// method's own default ([`Iterative::iterations_for`]).
+    pub iterations: Option<usize>,
+    /// The energy SLIM minimizes.
+    pub energy: SlimEnergy,
+    /// ARAP's λ: 1 as rigid as possible, 0 as similar as possible (conformal).
+    pub rigidity: f64,
+}
+
+impl Default for Iterative {
+    fn default() -> Self {
+        Self {
+            iterations: None,
+            energy: SlimEnergy::SymmetricDirichlet,
+            rigidity: 1.0,
+        }
+    }
+}
+
+/// Most iterations a request may ask for.
+pub const MAX_ITERATIONS: usize = 10_000;
+
+impl Iterative {
+    /// The iterations `method` runs: the user's, or by default 20 for SLIM (which converges
+    /// in tens) and 100 for ARAP (whose iterations are cheaper and slower to converge).
+    pub fn iterations_for(&self, method: Method) -> usize {
+        self.iterations
+            .unwrap_or(if method == Method::Arap { 100 } else { 20 })
     }
 }
 
@@ -159,6 +212,8 @@ pub struct Settings {
     /// Boundary spacing of the fixed-boundary methods.
     pub spacing: BoundarySpacing,
     pub seams: SeamChoice,
+    /// Iterations, energy and rigidity of SLIM and ARAP.
+    pub iterative: Iterative,
     /// Pack into the unit square after unwrapping (`None`: charts stay where the method put
     /// them, side by side).
     pub pack: Option<PackOptions>,
@@ -175,6 +230,7 @@ impl Default for Settings {
             spacing: BoundarySpacing::ArcLength,
             seams: SeamChoice::Auto,
             pins: Vec::new(),
+            iterative: Iterative::default(),
             pack: Some(PackOptions::default()),
         }
     }
@@ -230,6 +286,15 @@ impl Settings {
             let most = pack.texture_size as f64 / 4.0;
             range("the margin (texels)", pack.margin_texels, 0.0, most)?;
         }
+        if let Some(iterations) = self.iterative.iterations {
+            range(
+                "the iterations",
+                iterations as f64,
+                1.0,
+                MAX_ITERATIONS as f64,
+            )?;
+        }
+        range("the rigidity", self.iterative.rigidity, 0.0, 1.0)?;
         match &self.seams {
             SeamChoice::Sharp { angle } => {
                 range("the sharp-edge angle (degrees)", *angle, 0.0, 180.0)?

@@ -1,0 +1,101 @@
+//! Each chart's method, with the start map the iterative ones need.
+//!
+//! - SLIM starts from Tutte's embedding on a circle (injective by Tutte's theorem, and the
+//!   start libigl's SLIM is usually given). With user pins it starts from LSCM with the same
+//!   pins, which puts them exactly where asked, and holds them hard; when that LSCM map folds a
+//!   triangle, from Tutte with soft pins instead, so the start is still injective.
+//! - ARAP starts from LSCM (free boundary, automatic pins), which is close to the ARAP
+//!   solution in shape.
+
+use glam::DVec2;
+
+use super::{Method, Settings};
+use crate::param::arap::{ArapOptions, arap};
+use crate::param::slim::{SlimOptions, slim};
+use crate::param::{
+    self, BoundaryShape, BoundarySpacing, Iterate, ParamError, ParamResult, Pin, folded_triangles,
+};
+use crate::unwrap::Chart;
+
+/// Weight of a soft pin under SLIM (libigl's default): the pin is met to about 1e-5 of the
+/// chart's size.
+const SOFT_PIN_WEIGHT: f64 = 1e5;
+
+/// Parametrizes one chart with `settings.method`, reporting each iterate of an iterative
+/// method to `on_iterate` (which returns `false` to stop the iterations there).
+pub fn solve_chart(
+    chart: &Chart,
+    settings: &Settings,
+    pins: &[Pin],
+    on_iterate: &mut dyn FnMut(&Iterate) -> bool,
+) -> Result<ParamResult, ParamError> {
+    let (mesh, topology) = (&chart.mesh, &chart.topology);
+    let (shape, spacing) = (settings.boundary, settings.spacing);
+    let iterations = settings.iterative.iterations_for(settings.method);
+    let mut result = match settings.method {
+        Method::Tutte => param::tutte(mesh, topology, shape, spacing)?,
+        Method::MeanValue => param::mean_value(mesh, topology, shape, spacing)?,
+        Method::Harmonic => param::harmonic(mesh, topology, shape, spacing)?,
+        Method::Lscm => param::lscm(mesh, topology, pins)?,
+        Method::Scp => param::spectral_conformal(mesh, topology)?,
+        Method::Slim => {
+            let tutte = || {
+                param::tutte(
+                    mesh,
+                    topology,
+                    BoundaryShape::Circle,
+                    BoundarySpacing::ArcLength,
+                )
+                .map(|r| r.uvs)
+            };
+            let mut options = SlimOptions {
+                iterations,
+                energy: settings.iterative.energy,
+                ..Default::default()
+            };
+            let mut start_note = None;
+            let start: Vec<DVec2> = if pins.is_empty() {
+                tutte()?
+            } else {
+                let lscm = param::lscm(mesh, topology, pins)?.uvs;
+                let folded = folded_triangles(mesh, &lscm);
+                if folded == 0 {
+                    lscm
+                } else {
+                    options.soft_pin_weight = Some(SOFT_PIN_WEIGHT);
+                    start_note = Some(format!(
+                        "SLIM started from Tutte with soft pins: LSCM with these pins folds \
+                         {folded} triangles"
+                    ));
+                    tutte()?
+                }
+            };
+            let mut result = slim(mesh, topology, &start, pins, options, on_iterate)?;
+            result.diagnostics.notes.extend(start_note);
+            result
+        }
+        Method::Arap => {
+            let start = param::lscm(mesh, topology, &[])?.uvs;
+            let options = ArapOptions {
+                iterations,
+                rigidity: settings.iterative.rigidity,
+                ..Default::default()
+            };
+            let mut result = arap(mesh, topology, &start, options, on_iterate)?;
+            let folded = folded_triangles(mesh, &result.uvs);
+            if folded > 0 {
+                result.diagnostics.notes.push(format!(
+                    "ARAP folded {folded} triangles (its energy does not forbid it; SLIM does)"
+                ));
+            }
+            result
+        }
+    };
+    if !pins.is_empty() && !settings.method.uses_pins() {
+        result.diagnostics.notes.push(format!(
+            "{} pins ignored: only LSCM and SLIM use pins",
+            pins.len()
+        ));
+    }
+    Ok(result)
+}
