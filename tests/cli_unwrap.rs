@@ -219,3 +219,80 @@ fn bad_pins_and_files_without_uvs_are_clear_errors() {
     assert_eq!(run.status.code(), Some(2));
     assert!(stderr(&run).contains("has no UVs"), "{}", stderr(&run));
 }
+
+#[test]
+fn slim_and_arap_unwrap_with_their_options_and_report_every_iteration() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("camelhead.obj");
+    let run = |args: &[&str], name: &str| {
+        let out = dir.path().join(format!("{name}.obj"));
+        let report = dir.path().join(format!("{name}.json"));
+        let mut all = vec![
+            "unwrap",
+            mesh.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        all.extend_from_slice(&["--report", report.to_str().unwrap()]);
+        all.extend_from_slice(args);
+        let output = uvlab(&all);
+        assert!(output.status.success(), "{name}: {}", stderr(&output));
+        let report: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
+        (stats_json(&out), report)
+    };
+    let (stats, report) = run(
+        &[
+            "--method",
+            "slim",
+            "--iterations",
+            "6",
+            "--energy",
+            "conformal",
+        ],
+        "slim",
+    );
+    assert_eq!(stats["flipped_triangles"], 0);
+    let energies = report["charts"][0]["diagnostics"]["energies"]
+        .as_array()
+        .unwrap();
+    assert_eq!(energies.len(), 6, "{report}");
+    let first = energies[0].as_f64().unwrap();
+    let last = energies[5].as_f64().unwrap();
+    assert!(last < first && last >= 1.0, "AMIPS from {first} to {last}");
+    // Symmetric Dirichlet (the default energy), the default 20 iterations: far less
+    // distorted than LSCM's 132 on this mesh, and still no flip.
+    let (stats, _) = run(&["--method", "slim"], "slim-default");
+    assert_eq!(stats["flipped_triangles"], 0);
+    let symmetric = stats["measures"]["symmetric-dirichlet"]["mean"]
+        .as_f64()
+        .unwrap();
+    assert!(symmetric < 2.0, "symmetric Dirichlet {symmetric}");
+    // ARAP reports its folds instead of hiding them.
+    let (stats, report) = run(&["--method", "arap", "--iterations", "10"], "arap");
+    assert_eq!(
+        report["charts"][0]["diagnostics"]["iterations"].as_u64(),
+        Some(10)
+    );
+    let folded = stats["flipped_triangles"].as_u64().unwrap();
+    let notes = report["charts"][0]["diagnostics"]["notes"].to_string();
+    assert!(
+        folded == 0 || notes.contains(&format!("folded {folded}")),
+        "{notes}"
+    );
+    // Out-of-range options are refused by name.
+    let output = uvlab(&[
+        "unwrap",
+        mesh.to_str().unwrap(),
+        "-o",
+        "x.obj",
+        "--iterations",
+        "0",
+    ]);
+    assert!(!output.status.success());
+    assert!(
+        stderr(&output).contains("--iterations"),
+        "{}",
+        stderr(&output)
+    );
+}

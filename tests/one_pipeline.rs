@@ -145,3 +145,76 @@ fn the_core_knows_nothing_of_clap_egui_or_wgpu() {
     }
     assert!(offenders.is_empty(), "{}", offenders.join("\n"));
 }
+
+#[test]
+fn iterative_methods_stream_through_compute_and_stop_or_cancel_between_iterations() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use uvlab::mesh::Topology;
+    use uvlab::unwrap::pipeline::{ChartIterate, PipelineError, Progress, compute};
+    use uvlab::unwrap::{Method, Settings};
+
+    let mesh = uvlab::fixtures::sphere_cap(10, 30, 80.0);
+    let topology = Topology::build(&mesh);
+    let settings = Settings {
+        method: Method::Slim,
+        ..Default::default()
+    };
+    for cancel_instead in [false, true] {
+        let flag = AtomicBool::new(false);
+        let seen = std::cell::Cell::new(0);
+        let on_iterate = |it: &ChartIterate| {
+            assert_eq!(it.iterations, 20);
+            assert_eq!(it.iterate.uvs.len(), it.chart_mesh.vertex_count());
+            seen.set(seen.get() + 1);
+            if seen.get() == 2 {
+                flag.store(true, Ordering::Relaxed);
+            }
+        };
+        let progress = Progress {
+            cancel: cancel_instead.then_some(&flag),
+            stop_iterating: (!cancel_instead).then_some(&flag),
+            on_iterate: Some(&on_iterate),
+        };
+        let result = compute(&mesh, &topology, &settings, &progress);
+        assert_eq!(seen.get(), 2, "stops within one iteration");
+        if cancel_instead {
+            assert!(matches!(result, Err(PipelineError::Cancelled)));
+        } else {
+            let outcome = result.unwrap();
+            assert_eq!(outcome.charts[0].diagnostics.energies.len(), 2);
+            assert!(
+                outcome
+                    .notes
+                    .iter()
+                    .any(|n| n.contains("stopped after 2 of 20")),
+                "{:?}",
+                outcome.notes
+            );
+            assert_eq!(outcome.report.flipped_triangles, 0);
+        }
+    }
+}
+
+#[test]
+fn the_editor_streams_slim_keeps_its_iterates_and_recalls_a_method_instantly() {
+    use uvlab::app::Command;
+    use uvlab::unwrap::Method;
+
+    let mut harness = support::harness();
+    harness.state_mut().send(Command::SetMethod(Method::Slim));
+    support::settle(&mut harness);
+    let app = harness.state();
+    assert!(app.history.seen > 0 && !app.history.entries.is_empty());
+    let outcome = app.outcome.as_ref().unwrap();
+    assert_eq!(outcome.report.flipped_triangles, 0);
+    let slim_uvs = outcome.layout.corner_uvs.clone();
+    assert!(app.status.starts_with("SLIM"), "{}", app.status);
+
+    harness.state_mut().send(Command::SetMethod(Method::Lscm));
+    support::settle(&mut harness);
+    harness.state_mut().send(Command::SetMethod(Method::Slim));
+    support::settle(&mut harness);
+    let app = harness.state();
+    assert!(app.status.contains("recalled"), "{}", app.status);
+    assert_eq!(app.outcome.as_ref().unwrap().layout.corner_uvs, slim_uvs);
+}

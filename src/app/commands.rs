@@ -7,7 +7,7 @@ use super::tools::Tool;
 use crate::distortion::Measure;
 use crate::param::{BoundaryShape, BoundarySpacing};
 use crate::render::{Overlays, Shading};
-use crate::unwrap::Method;
+use crate::unwrap::{Iterative, Method};
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
@@ -20,6 +20,10 @@ pub enum Command {
     Undo,
     Redo,
     SetMethod(Method),
+    /// Iterations, energy and rigidity of the iterative methods.
+    SetIterative(Iterative),
+    /// End the running method's iterations with the iterate reached.
+    StopIterating,
     SetShading(Shading),
     SetMeasure(Measure),
     FrameAll,
@@ -80,6 +84,8 @@ impl Command {
             Command::Undo => "Undo".into(),
             Command::Redo => "Redo".into(),
             Command::SetMethod(method) => method.label().into(),
+            Command::SetIterative(_) => "Iteration options".into(),
+            Command::StopIterating => "Stop".into(),
             Command::SetShading(shading) => shading.label().into(),
             Command::SetMeasure(measure) => measure.name().into(),
             Command::FrameAll => "Frame all".into(),
@@ -136,6 +142,9 @@ impl Command {
             Command::SeamsFromSharp(_) => "Seams on every edge sharper than the angle".into(),
             Command::ClearPins => "Remove every pin".into(),
             Command::ResetSplit => "The UV panel back to half of the views".into(),
+            Command::StopIterating => {
+                "End the iterations here and keep the iterate reached (Esc)".into()
+            }
             other => other.label(),
         }
     }
@@ -155,6 +164,7 @@ impl Command {
             Command::SetTool(Tool::Navigate) => key(Modifiers::NONE, Key::N),
             Command::SetTool(Tool::Seams) => key(Modifiers::NONE, Key::S),
             Command::SetTool(Tool::Pins) => key(Modifiers::NONE, Key::P),
+            Command::StopIterating => key(Modifiers::NONE, Key::Escape),
             _ => None,
         }
     }
@@ -187,6 +197,7 @@ impl Command {
             Command::SetTool(Tool::Navigate),
             Command::SetTool(Tool::Seams),
             Command::SetTool(Tool::Pins),
+            Command::StopIterating,
         ]
     }
 }

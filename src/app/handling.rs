@@ -30,6 +30,7 @@ impl UvlabApp {
             Command::Undo
             | Command::Redo
             | Command::SetMethod(_)
+            | Command::SetIterative(_)
             | Command::SetBoundary(_)
             | Command::SetSpacing(_)
             | Command::SetPacking(_)
@@ -151,6 +152,7 @@ impl UvlabApp {
                 }
             }
             Command::SetMethod(method) => self.settings.method = method,
+            Command::SetIterative(iterative) => self.settings.iterative = iterative,
             Command::SetBoundary(shape) => self.settings.boundary = shape,
             Command::SetSpacing(spacing) => self.settings.spacing = spacing,
             Command::SetPacking(pack) => self.settings.pack = pack.then(Default::default),
@@ -183,8 +185,10 @@ impl UvlabApp {
                 | Command::ResetSplit
                 | Command::SetTool(_)
                 | Command::SetSharpAngle(_)
+                | Command::StopIterating
         );
         match command {
+            Command::StopIterating => self.worker.stop_iterating(),
             Command::SetShading(shading) => self.look.shading = shading,
             Command::SetMeasure(measure) => {
                 self.look.measure = measure;
@@ -220,6 +224,10 @@ impl UvlabApp {
                 // Plain-key shortcuts only when no text field has the focus.
                 let plain = shortcut.modifiers.is_none();
                 if plain && ctx.text_edit_focused() {
+                    continue;
+                }
+                // Esc stops a running method, and is left to menus and popups otherwise.
+                if command == Command::StopIterating && !self.worker.busy {
                     continue;
                 }
                 if ctx.input_mut(|i| Command::consume_exact(i, &shortcut)) {

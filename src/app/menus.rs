@@ -60,10 +60,24 @@ pub fn status_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
     ui.horizontal(|ui| {
         if app.is_solving() {
             ui.add(egui::Spinner::new());
-            ui.label("Solving…");
+            match &app.iterating {
+                Some(progress) => {
+                    ui.label(format!(
+                        "{}: {}",
+                        app.settings.method.label(),
+                        progress.describe()
+                    ));
+                    command_button(ui, app, Command::StopIterating);
+                }
+                None => {
+                    ui.label("Solving…");
+                }
+            }
         }
         ui.label(&app.status);
-        ui.weak(app.tool.hint());
+        if app.iterating.is_none() {
+            ui.weak(app.tool.hint());
+        }
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
             let dirty = if app.is_dirty() { " (unsaved)" } else { "" };
             ui.label(format!(

@@ -4,10 +4,13 @@
 use super::menus::command_button;
 use super::tools::Tool;
 use super::{Command, UvlabApp};
+use crate::choice::Choice;
 use crate::distortion::Measure;
+use crate::param::slim::SlimEnergy;
 use crate::param::{BoundaryShape, BoundarySpacing};
 use crate::render::Shading;
 use crate::render::scene::HeatScale;
+use crate::unwrap::settings::MAX_ITERATIONS;
 use crate::unwrap::{Method, SeamChoice};
 
 pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
@@ -118,6 +121,9 @@ fn method_section(ui: &mut egui::Ui, app: &mut UvlabApp) {
             }
         });
     }
+    if app.settings.method.is_iterative() {
+        iterative_options(ui, app);
+    }
     ui.label(match &app.settings.seams {
         SeamChoice::None => "Seams: none".to_string(),
         SeamChoice::Auto => "Seams: only the cuts needed".to_string(),
@@ -133,6 +139,58 @@ fn method_section(ui: &mut egui::Ui, app: &mut UvlabApp) {
         .changed()
     {
         app.send(Command::SetPacking(packed));
+    }
+}
+
+/// Iterations, SLIM's energy or ARAP's rigidity, and while it runs, where it is and Stop.
+fn iterative_options(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    let method = app.settings.method;
+    let mut options = app.settings.iterative;
+    let mut iterations = options.iterations_for(method);
+    let mut changed = ui
+        .horizontal(|ui| {
+            ui.label("Iterations");
+            ui.add(egui::DragValue::new(&mut iterations).range(1..=MAX_ITERATIONS))
+                .changed()
+        })
+        .inner;
+    if changed {
+        options.iterations = Some(iterations);
+    }
+    match method {
+        Method::Slim => {
+            egui::ComboBox::from_label("Energy")
+                .selected_text(options.energy.label())
+                .show_ui(ui, |ui| {
+                    for &energy in SlimEnergy::ALL {
+                        changed |= ui
+                            .selectable_value(&mut options.energy, energy, energy.label())
+                            .changed();
+                    }
+                });
+        }
+        Method::Arap => {
+            let slider = egui::Slider::new(&mut options.rigidity, 0.0..=1.0)
+                .text("Rigidity (0 ASAP, 1 ARAP)");
+            changed |= ui.add(slider).changed();
+        }
+        _ => {}
+    }
+    if changed {
+        app.send(Command::SetIterative(options));
+    }
+    if let Some(progress) = app.iterating {
+        ui.horizontal_wrapped(|ui| {
+            ui.label(progress.describe());
+            command_button(ui, app, Command::StopIterating);
+        });
+    } else if let Some(last) = app.history.entries.last() {
+        ui.weak(format!(
+            "Last run: {} iterates kept of {}, energy {:.4}",
+            app.history.entries.len(),
+            app.history.seen,
+            last.energy
+        ));
     }
 }
 

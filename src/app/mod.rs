@@ -127,6 +127,13 @@ pub struct UvlabApp {
     /// The newest solve's result, and its error if it failed.
     pub outcome: Option<Outcome>,
     pub solve_error: Option<String>,
+    /// Where the running iterative method is, while it runs.
+    pub iterating: Option<solving::IterationProgress>,
+    /// The iterates of the last finished run of an iterative method.
+    pub history: std::sync::Arc<crate::unwrap::iterates::IterateHistory>,
+    /// The layout as it was before the first preview of the running request, put back if
+    /// the request fails.
+    layout_before_preview: Option<crate::mesh::UvLayout>,
     /// Settings of the newest request sent to the worker.
     requested: Option<Settings>,
     requested_at: Instant,
@@ -202,6 +209,9 @@ impl UvlabApp {
             look: Look::default(),
             outcome: None,
             solve_error: None,
+            iterating: None,
+            history: Default::default(),
+            layout_before_preview: None,
             requested: None,
             requested_at: Instant::now(),
             last_latency_ms: None,
@@ -278,6 +288,9 @@ impl eframe::App for UvlabApp {
         }
         if let Some(reply) = self.worker.poll() {
             self.take_reply(reply);
+        }
+        if let Some(preview) = self.worker.take_preview() {
+            self.show_preview(preview);
         }
         if self.scene_stale {
             self.rebuild_scene();

@@ -3,9 +3,38 @@
 
 use std::time::Instant;
 
+use glam::DVec2;
+
 use super::UvlabApp;
 use super::worker;
+use crate::mesh::FaceId;
 use crate::render::scene::{self, FaceMarks, HeatRange};
+
+/// Where a running iterative method is, for the progress line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IterationProgress {
+    pub chart: usize,
+    pub charts: usize,
+    pub iteration: usize,
+    pub iterations: usize,
+    pub energy: f64,
+    pub elapsed_ms: f64,
+}
+
+impl IterationProgress {
+    /// "iteration 7 of 20, energy 1.9312" (with the chart when there are several).
+    pub fn describe(&self) -> String {
+        let chart = if self.charts > 1 {
+            format!("chart {} of {}, ", self.chart + 1, self.charts)
+        } else {
+            String::new()
+        };
+        format!(
+            "{chart}iteration {} of {}, energy {:.4}",
+            self.iteration, self.iterations, self.energy
+        )
+    }
+}
 
 impl UvlabApp {
     pub(super) fn request_solve_if_changed(&mut self) {
@@ -22,6 +51,11 @@ impl UvlabApp {
     }
 
     pub(super) fn take_reply(&mut self, reply: worker::Reply) {
+        self.iterating = None;
+        let before_preview = self.layout_before_preview.take();
+        if !reply.cached {
+            self.history = reply.history;
+        }
         match reply.result {
             Ok(outcome) => {
                 let time = if self.show_timings {
@@ -29,8 +63,9 @@ impl UvlabApp {
                 } else {
                     String::new()
                 };
+                let cached = if reply.cached { " (recalled)" } else { "" };
                 self.status = format!(
-                    "{}: {} charts{time}",
+                    "{}: {} charts{time}{cached}",
                     self.settings.method.label(),
                     outcome.layout.chart_count,
                 );
@@ -38,12 +73,68 @@ impl UvlabApp {
                 self.solve_error = None;
             }
             Err(error) => {
+                if let (Some(outcome), Some(layout)) = (&mut self.outcome, before_preview) {
+                    outcome.layout = layout;
+                }
                 self.status = "The unwrap failed; the previous layout is still shown.".into();
                 self.solve_error = Some(error);
             }
         }
         self.scene_stale = true;
         self.last_latency_ms = Some(self.requested_at.elapsed().as_secs_f64() * 1e3);
+    }
+
+    /// Shows an iterate of the running method: the chart's faces take its UVs, fitted into the
+    /// box those faces had in the layout on screen (so the chart stays where it was while it
+    /// relaxes), and the 3D checkerboard and the UV panel follow.
+    pub(super) fn show_preview(&mut self, preview: worker::Preview) {
+        self.iterating = Some(IterationProgress {
+            chart: preview.chart,
+            charts: preview.charts,
+            iteration: preview.iteration,
+            iterations: preview.iterations,
+            energy: preview.energy,
+            elapsed_ms: preview.elapsed_ms,
+        });
+        let Some(outcome) = &mut self.outcome else {
+            return;
+        };
+        let layout = &mut outcome.layout;
+        if preview
+            .faces
+            .iter()
+            .any(|&f| f as usize >= layout.face_chart.len())
+        {
+            return;
+        }
+        if self.layout_before_preview.is_none() {
+            self.layout_before_preview = Some(layout.clone());
+        }
+        let bounds = |uvs: &mut dyn Iterator<Item = DVec2>| {
+            uvs.fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p), hi.max(p))
+            })
+        };
+        let (old_lo, old_hi) = bounds(
+            &mut preview
+                .faces
+                .iter()
+                .flat_map(|&f| layout.face_uvs(FaceId(f))),
+        );
+        let (new_lo, new_hi) = bounds(&mut preview.corner_uvs.iter().flatten().copied());
+        let scale = ((old_hi - old_lo) / (new_hi - new_lo).max(DVec2::splat(1e-300))).min_element();
+        let scale = if scale.is_finite() && scale > 0.0 {
+            scale
+        } else {
+            1.0
+        };
+        let offset = 0.5 * (old_lo + old_hi) - 0.5 * (new_lo + new_hi) * scale;
+        for (&f, corners) in preview.faces.iter().zip(&preview.corner_uvs) {
+            layout
+                .face_uvs_mut(FaceId(f))
+                .copy_from_slice(&corners.map(|uv| uv * scale + offset));
+        }
+        self.refresh_face_uvs(&preview.faces);
     }
 
     /// Rebuilds the vertices from the outcome and the look.

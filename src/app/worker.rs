@@ -1,14 +1,30 @@
 //! The solver thread. The UI sends a request for every change; the worker always takes the
 //! newest one waiting, and a request that is superseded while it runs is cancelled through
-//! its flag (checked between the pipeline's stages), so the UI never waits on a solve.
+//! its flag (checked between the pipeline's stages, charts and iterations), so the UI never
+//! waits on a solve.
+//!
+//! Iterative methods stream: every accepted iterate goes into the run's [`IterateHistory`],
+//! and at most one preview every [`PREVIEW_INTERVAL`] goes to the UI, which shows it while
+//! the run goes on; [`Worker::stop_iterating`] ends the iterations with the iterate reached.
+//! Finished results are kept per settings ([`CACHED_RESULTS`] of them, for one mesh), so going
+//! back to a method or an option already computed is instant.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
+use std::time::{Duration, Instant};
+
+use glam::DVec2;
 
 use crate::mesh::{Topology, TriMesh};
 use crate::unwrap::Settings;
-use crate::unwrap::pipeline::{self, Outcome, PipelineError, Progress};
+use crate::unwrap::iterates::{IterateHistory, KeptIterate};
+use crate::unwrap::pipeline::{self, ChartIterate, Outcome, PipelineError, Progress};
+
+/// The shortest time between two previews sent to the UI (about 30 a second).
+const PREVIEW_INTERVAL: Duration = Duration::from_millis(33);
+/// Finished results kept for instant recall.
+const CACHED_RESULTS: usize = 8;
 
 pub struct Request {
     pub generation: u64,
@@ -16,120 +32,253 @@ pub struct Request {
     pub topology: Arc<Topology>,
     pub settings: Settings,
     cancel: Arc<AtomicBool>,
+    stop: Arc<AtomicBool>,
 }
 
 pub struct Reply {
     pub generation: u64,
     pub result: Result<Outcome, String>,
+    /// The iterates of the run (empty for direct methods and for results from the cache).
+    pub history: Arc<IterateHistory>,
+    /// Whether the result came from the cache.
+    pub cached: bool,
+}
+
+/// One iterate while a run goes on: the chart's faces and their corners' UVs.
+pub struct Preview {
+    pub generation: u64,
+    pub chart: usize,
+    pub charts: usize,
+    pub iteration: usize,
+    pub iterations: usize,
+    pub energy: f64,
+    pub elapsed_ms: f64,
+    pub faces: Vec<u32>,
+    pub corner_uvs: Vec<[DVec2; 3]>,
+}
+
+enum Message {
+    Preview(Preview),
+    Reply(Box<Reply>),
 }
 
 pub struct Worker {
     requests: Sender<Request>,
-    replies: Receiver<Reply>,
-    /// The cancel flag of the newest request sent.
-    newest_cancel: Option<Arc<AtomicBool>>,
+    replies: Receiver<Message>,
+    /// The cancel and stop flags of the newest request sent.
+    newest_flags: Option<(Arc<AtomicBool>, Arc<AtomicBool>)>,
     /// Generation of the newest request, and whether its reply is still to come.
     pub newest: u64,
     pub busy: bool,
+    /// The newest preview of the newest request, until taken.
+    preview: Option<Preview>,
 }
 
 impl Worker {
-    /// Starts the thread; `wake` is called when a reply is ready (to repaint the UI).
-    pub fn start(wake: impl Fn() + Send + 'static) -> Self {
+    /// Starts the thread; `wake` is called when a reply or a preview is ready (to repaint).
+    pub fn start(wake: impl Fn() + Send + Sync + 'static) -> Self {
         let (requests, inbox) = channel::<Request>();
-        let (outbox, replies) = channel::<Reply>();
+        let (outbox, replies) = channel::<Message>();
         std::thread::Builder::new()
             .name("uvlab solver".into())
-            .spawn(move || {
-                while let Ok(mut request) = inbox.recv() {
-                    // Newest wins: skip everything that queued up behind it.
-                    loop {
-                        match inbox.try_recv() {
-                            Ok(newer) => request = newer,
-                            Err(TryRecvError::Empty) => break,
-                            Err(TryRecvError::Disconnected) => return,
-                        }
-                    }
-                    let result = pipeline::compute(
-                        &request.mesh,
-                        &request.topology,
-                        &request.settings,
-                        &Progress::cancellable(&request.cancel),
-                    );
-                    let result = match result {
-                        Ok(outcome) => Ok(outcome),
-                        Err(PipelineError::Cancelled) => continue,
-                        Err(error) => Err(error.to_string()),
-                    };
-                    if request.cancel.load(Ordering::Relaxed) {
-                        continue;
-                    }
-                    let reply = Reply {
-                        generation: request.generation,
-                        result,
-                    };
-                    if outbox.send(reply).is_err() {
-                        return;
-                    }
-                    wake();
-                }
-            })
+            .spawn(move || serve(inbox, outbox, wake))
             .expect("the solver thread starts");
         Self {
             requests,
             replies,
-            newest_cancel: None,
+            newest_flags: None,
             newest: 0,
             busy: false,
+            preview: None,
         }
     }
 
     /// Asks for a solve; any older request still running is cancelled.
     pub fn request(&mut self, mesh: Arc<TriMesh>, topology: Arc<Topology>, settings: Settings) {
-        if let Some(old) = self.newest_cancel.take() {
-            old.store(true, Ordering::Relaxed);
+        if let Some((cancel, _)) = self.newest_flags.take() {
+            cancel.store(true, Ordering::Relaxed);
         }
         self.newest += 1;
-        let cancel = Arc::new(AtomicBool::new(false));
-        self.newest_cancel = Some(cancel.clone());
+        let (cancel, stop) = (
+            Arc::new(AtomicBool::new(false)),
+            Arc::new(AtomicBool::new(false)),
+        );
+        self.newest_flags = Some((cancel.clone(), stop.clone()));
         self.busy = true;
+        self.preview = None;
         let request = Request {
             generation: self.newest,
             mesh,
             topology,
             settings,
             cancel,
+            stop,
         };
         // The thread only ends with the app.
         let _ = self.requests.send(request);
     }
 
-    /// The reply to the newest request, if it has arrived (older replies are dropped).
+    /// Ends the newest request's iterations with the iterate reached; it then finishes as
+    /// usual (packing, distortion) and replies.
+    pub fn stop_iterating(&self) {
+        if let Some((_, stop)) = &self.newest_flags {
+            stop.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// The reply to the newest request, if it has arrived (older replies are dropped); the
+    /// newest preview waiting is kept for [`Self::take_preview`].
     pub fn poll(&mut self) -> Option<Reply> {
         let mut newest = None;
-        while let Ok(reply) = self.replies.try_recv() {
-            if reply.generation == self.newest {
-                newest = Some(reply);
-            }
-        }
-        if newest.is_some() {
-            self.busy = false;
+        while let Ok(message) = self.replies.try_recv() {
+            self.receive(message, &mut newest);
         }
         newest
     }
 
+    /// The newest preview of the running request, once.
+    pub fn take_preview(&mut self) -> Option<Preview> {
+        self.preview.take()
+    }
+
+    fn receive(&mut self, message: Message, newest: &mut Option<Reply>) {
+        match message {
+            Message::Preview(preview) if preview.generation == self.newest && self.busy => {
+                self.preview = Some(preview);
+            }
+            Message::Reply(reply) if reply.generation == self.newest => {
+                self.busy = false;
+                self.preview = None;
+                *newest = Some(*reply);
+            }
+            _ => {}
+        }
+    }
+
     /// Blocks until the newest request's reply arrives (tests and the headless paths only).
     pub fn wait(&mut self) -> Option<Reply> {
+        let mut newest = None;
         while self.busy {
             match self.replies.recv() {
-                Ok(reply) if reply.generation == self.newest => {
-                    self.busy = false;
-                    return Some(reply);
-                }
-                Ok(_) => {}
+                Ok(message) => self.receive(message, &mut newest),
                 Err(_) => return None,
             }
         }
-        None
+        newest
     }
+}
+
+/// The thread's loop: newest request first, from the cache when it can.
+fn serve(inbox: Receiver<Request>, outbox: Sender<Message>, wake: impl Fn() + Send + Sync) {
+    let mut cache: Vec<(Arc<TriMesh>, Settings, Outcome)> = Vec::new();
+    while let Ok(mut request) = inbox.recv() {
+        // Newest wins: skip everything that queued up behind it.
+        loop {
+            match inbox.try_recv() {
+                Ok(newer) => request = newer,
+                Err(TryRecvError::Empty) => break,
+                Err(TryRecvError::Disconnected) => return,
+            }
+        }
+        cache.retain(|(mesh, _, _)| Arc::ptr_eq(mesh, &request.mesh));
+        let hit = cache.iter().position(|(_, s, _)| *s == request.settings);
+        let (result, history, cached) = match hit {
+            Some(index) => {
+                let entry = cache.remove(index);
+                let outcome = entry.2.clone();
+                cache.push(entry);
+                (Ok(outcome), Arc::default(), true)
+            }
+            None => {
+                let (result, history) = run(&request, &outbox, &wake);
+                let result = match result {
+                    Ok(outcome) => Ok(outcome),
+                    Err(PipelineError::Cancelled) => continue,
+                    Err(error) => Err(error.to_string()),
+                };
+                let stopped = request.stop.load(Ordering::Relaxed);
+                if let (Ok(outcome), false) = (&result, stopped) {
+                    if cache.len() >= CACHED_RESULTS {
+                        cache.remove(0);
+                    }
+                    cache.push((
+                        request.mesh.clone(),
+                        request.settings.clone(),
+                        outcome.clone(),
+                    ));
+                }
+                (result, Arc::new(history), false)
+            }
+        };
+        if request.cancel.load(Ordering::Relaxed) {
+            continue;
+        }
+        let reply = Reply {
+            generation: request.generation,
+            result,
+            history,
+            cached,
+        };
+        if outbox.send(Message::Reply(Box::new(reply))).is_err() {
+            return;
+        }
+        wake();
+    }
+}
+
+/// One request through the pipeline, keeping its iterates and sending previews.
+fn run(
+    request: &Request,
+    outbox: &Sender<Message>,
+    wake: &(impl Fn() + Send + Sync),
+) -> (Result<Outcome, PipelineError>, IterateHistory) {
+    let history = std::cell::RefCell::new(IterateHistory::default());
+    let last_preview = std::cell::Cell::new(None::<Instant>);
+    let on_iterate = |it: &ChartIterate| {
+        history.borrow_mut().push(KeptIterate {
+            chart: it.chart,
+            iteration: it.iterate.iteration,
+            energy: it.iterate.energy,
+            uvs: Arc::new(it.iterate.uvs.to_vec()),
+        });
+        if last_preview
+            .get()
+            .is_some_and(|t| t.elapsed() < PREVIEW_INTERVAL)
+        {
+            return;
+        }
+        last_preview.set(Some(Instant::now()));
+        let corner_uvs = it
+            .chart_mesh
+            .triangles
+            .iter()
+            .map(|t| t.map(|v| it.iterate.uvs[v as usize]))
+            .collect();
+        let preview = Preview {
+            generation: request.generation,
+            chart: it.chart,
+            charts: it.charts,
+            iteration: it.iterate.iteration,
+            iterations: it.iterations,
+            energy: it.iterate.energy,
+            elapsed_ms: it.iterate.elapsed_ms,
+            faces: it.faces.to_vec(),
+            corner_uvs,
+        };
+        if outbox.send(Message::Preview(preview)).is_ok() {
+            wake();
+        }
+    };
+    let progress = Progress {
+        cancel: Some(&request.cancel),
+        stop_iterating: Some(&request.stop),
+        on_iterate: Some(&on_iterate),
+    };
+    let result = pipeline::compute(
+        &request.mesh,
+        &request.topology,
+        &request.settings,
+        &progress,
+    );
+    (result, history.into_inner())
 }

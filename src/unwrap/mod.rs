@@ -8,6 +8,7 @@
 //! - [`session`]: session files (`.uvlab`).
 
 pub mod charts;
+pub mod iterates;
 mod methods;
 pub mod pipeline;
 pub mod report;
