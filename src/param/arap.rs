@@ -239,12 +239,13 @@ fn global_step(
             }
         }
     }
-    for axis in 0..2 {
-        let mut b: Vec<f64> = rhs[1..].iter().map(|v| v[axis]).collect();
-        solver.solve_in_place(&mut b);
-        for (v, value) in b.into_iter().enumerate() {
-            uvs[v + 1][axis] = value;
-        }
+    // Both axes in one back-substitution (two columns, column-major).
+    let m = n - 1;
+    let mut b: Vec<f64> = rhs[1..].iter().map(|v| v.x).collect();
+    b.extend(rhs[1..].iter().map(|v| v.y));
+    solver.solve_in_place(&mut b);
+    for v in 0..m {
+        uvs[v + 1] = DVec2::new(b[v], b[m + v]);
     }
 }
 

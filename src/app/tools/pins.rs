@@ -86,8 +86,8 @@ impl UvlabApp {
         self.settings.pins.push(Pin { vertex, uv });
         self.settings.pins.extend(partners);
         self.settings.pins.sort_by_key(|p| p.vertex);
-        if self.settings.method != Method::Lscm {
-            self.status = "Pins take effect with LSCM.".into();
+        if !self.settings.method.uses_pins() {
+            self.status = "Pins take effect with LSCM and SLIM.".into();
         }
     }
 
