@@ -2,9 +2,10 @@
 //! they can be looked at again after the run (a later scrub bar steps through them).
 //!
 //! Each entry is one chart's UVs after one iteration (per vertex of the chart's own mesh),
-//! with its energy. When the budget would be exceeded, every second entry is dropped (the
-//! first and the newest always stay), so a long run keeps evenly spaced iterates rather than
-//! only its first ones.
+//! with its energy. Iterates are kept at a stride: every one at first; when the budget would
+//! be exceeded, the stride doubles and the iterates off it are dropped. The newest always
+//! stays, so a long run keeps evenly spaced iterates and its end rather than only its first
+//! ones.
 
 use std::sync::Arc;
 
@@ -26,9 +27,13 @@ pub struct KeptIterate {
 #[derive(Clone, Debug, Default)]
 pub struct IterateHistory {
     pub entries: Vec<KeptIterate>,
+    /// Each entry's position among all the iterates seen (0 for the first).
+    positions: Vec<usize>,
     bytes: usize,
     /// Iterates seen, kept or not.
     pub seen: usize,
+    /// Only iterates at positions that are multiples of this are kept (and the newest).
+    stride: usize,
 }
 
 impl IterateHistory {
@@ -37,16 +42,34 @@ impl IterateHistory {
     }
 
     fn push_within(&mut self, iterate: KeptIterate, budget: usize) {
+        let stride = self.stride.max(1);
+        // The newest entry is kept even off the stride, until a newer one comes.
+        if self.positions.last().is_some_and(|&p| p % stride != 0) {
+            self.positions.pop();
+            if let Some(dropped) = self.entries.pop() {
+                self.bytes -= size_of_entry(&dropped);
+            }
+        }
+        self.positions.push(self.seen);
         self.seen += 1;
         self.bytes += size_of_entry(&iterate);
         self.entries.push(iterate);
+        self.stride = stride;
         while self.bytes > budget && self.entries.len() > 2 {
+            self.stride *= 2;
             let last = self.entries.len() - 1;
+            let keep: Vec<bool> = (0..self.entries.len())
+                .map(|i| i == last || self.positions[i] % self.stride == 0)
+                .collect();
             let mut index = 0;
             self.entries.retain(|_| {
-                let keep = index == 0 || index == last || index % 2 == 0;
                 index += 1;
-                keep
+                keep[index - 1]
+            });
+            let mut index = 0;
+            self.positions.retain(|_| {
+                index += 1;
+                keep[index - 1]
             });
             self.bytes = self.entries.iter().map(size_of_entry).sum();
         }
