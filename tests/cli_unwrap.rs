@@ -14,7 +14,7 @@ fn stats_json(path: &std::path::Path) -> serde_json::Value {
 fn every_method_unwraps_camelhead_and_fixed_boundary_ones_never_flip() {
     let dir = tempfile::tempdir().unwrap();
     let mesh = shared_mesh("camelhead.obj");
-    for method in ["tutte", "mean-value", "harmonic", "lscm", "scp"] {
+    for method in ["tutte", "mean-value", "harmonic", "lscm", "scp", "abf"] {
         let out = dir.path().join(format!("{method}.obj"));
         let report = dir.path().join(format!("{method}.json"));
         let run = uvlab(&[

@@ -463,3 +463,84 @@ fn slim_agrees_with_libigl_on_camelhead() {
         "after 20 iterations: ours {ours}, libigl {libigl}"
     );
 }
+
+/// Per-triangle and per-interior-vertex angle sums of ABF++'s angles, worst error of each.
+fn angle_sum_errors(mesh: &TriMesh, topology: &Topology, angles: &[[f64; 3]]) -> (f64, f64) {
+    let mut boundary = vec![false; mesh.vertex_count()];
+    for &v in topology.boundary_loops.iter().flatten() {
+        boundary[v as usize] = true;
+    }
+    let mut sums = vec![0.0; mesh.vertex_count()];
+    let mut triangle = 0.0f64;
+    for (tri, a) in mesh.triangles.iter().zip(angles) {
+        triangle = triangle.max((a.iter().sum::<f64>() - std::f64::consts::PI).abs());
+        for k in 0..3 {
+            sums[tri[k] as usize] += a[k];
+        }
+    }
+    let vertex = (0..mesh.vertex_count())
+        .filter(|&v| !boundary[v])
+        .map(|v| (sums[v] - std::f64::consts::TAU).abs())
+        .fold(0.0, f64::max);
+    (triangle, vertex)
+}
+
+#[test]
+fn abf_angles_close_up_around_every_triangle_and_interior_vertex() {
+    use uvlab::param::abf::{AbfOptions, abf, abf_angles};
+    for (mesh, what) in [
+        (uvlab::fixtures::sphere_cap(12, 36, 70.0), "sphere cap"),
+        (shared_mesh("camelhead.obj"), "camelhead"),
+    ] {
+        let topology = Topology::build(&mesh);
+        let angles = abf_angles(&mesh, &topology, AbfOptions::default()).unwrap();
+        assert!(angles.converged, "{what}: {:?}", angles.residuals);
+        let (triangle, vertex) = angle_sum_errors(&mesh, &topology, &angles.angles);
+        assert!(
+            triangle < 1e-8 && vertex < 1e-8,
+            "{what}: {triangle:e} {vertex:e}"
+        );
+        // The sphere is curved: the angles had to move, so the constraints did something.
+        let result = abf(&mesh, &topology, &[], AbfOptions::default()).unwrap();
+        assert_eq!(folded_triangles(&mesh, &result.uvs), 0, "{what}");
+        assert!(result.uvs.iter().all(|uv| uv.is_finite()));
+    }
+}
+
+#[test]
+fn abf_recovers_a_developable_patch_and_falls_back_when_it_cannot_converge() {
+    use uvlab::param::abf::{AbfOptions, abf, abf_angles};
+    let mesh = cone_patch(10);
+    let topology = Topology::build(&mesh);
+    let angles = abf_angles(&mesh, &topology, AbfOptions::default()).unwrap();
+    for (tri, a) in mesh.triangles.iter().zip(&angles.angles) {
+        for k in 0..3 {
+            let p = tri.map(|v| mesh.positions[v as usize]);
+            let own = (p[(k + 1) % 3] - p[k]).angle_between(p[(k + 2) % 3] - p[k]);
+            assert!((a[k] - own).abs() < 1e-9, "{} vs {own}", a[k]);
+        }
+    }
+    let result = abf(&mesh, &topology, &[], AbfOptions::default()).unwrap();
+    let ratio = mean(&mesh, &result.uvs, Measure::ConformalRatio);
+    let symmetric = mean(&mesh, &result.uvs, Measure::SymmetricDirichlet);
+    assert!(
+        ratio - 1.0 < 1e-6 && symmetric - 1.0 < 1e-6,
+        "{ratio} {symmetric}"
+    );
+
+    // No Newton step allowed on a curved patch: not converged, LSCM instead, and said.
+    let cap = uvlab::fixtures::sphere_cap(8, 24, 60.0);
+    let topology = Topology::build(&cap);
+    let result = abf(&cap, &topology, &[], AbfOptions { iterations: 0 }).unwrap();
+    let lscm = param::lscm(&cap, &topology, &[]).unwrap();
+    assert_eq!(result.uvs, lscm.uvs);
+    assert!(
+        result
+            .diagnostics
+            .notes
+            .iter()
+            .any(|n| n.contains("fell back to LSCM")),
+        "{:?}",
+        result.diagnostics.notes
+    );
+}

@@ -154,10 +154,22 @@ pub fn conformal_energy_triplets(
     boundary_half_edges: &[(u32, u32)],
 ) -> Vec<(u32, u32, f64)> {
     let weights = symmetric_edge_weights(mesh, topology, EdgeWeights::Cotan);
+    conformal_energy_triplets_weighted(mesh, topology, boundary_half_edges, &weights)
+}
+
+/// [`conformal_energy_triplets`] with the Dirichlet part's edge weights given (½ Σ cot of the
+/// angles opposite each edge): the conformal energy depends on the triangles' angles only, so
+/// angles from elsewhere (ABF++) give the angle-based LSCM.
+pub fn conformal_energy_triplets_weighted(
+    mesh: &TriMesh,
+    topology: &Topology,
+    boundary_half_edges: &[(u32, u32)],
+    weights: &[f64],
+) -> Vec<(u32, u32, f64)> {
     let mut diagonal = vec![0.0; 2 * mesh.vertex_count()];
     let mut triplets =
         Vec::with_capacity(4 * weights.len() + diagonal.len() + 4 * boundary_half_edges.len());
-    for (&[i, j], &w) in topology.edges.iter().zip(&weights) {
+    for (&[i, j], &w) in topology.edges.iter().zip(weights) {
         for axis in 0..2 {
             let (a, b) = (2 * i + axis, 2 * j + axis);
             triplets.push((a, b, -w));

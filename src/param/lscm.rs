@@ -19,7 +19,7 @@ use glam::DVec2;
 use super::{
     Diagnostics, ParamError, ParamResult, Pin, boundary_half_edges, disk_boundary, elapsed_ms,
 };
-use crate::linalg::operators::conformal_energy_triplets;
+use crate::linalg::operators::{conformal_energy_triplets, conformal_energy_triplets_weighted};
 use crate::linalg::ordering::vertex_graph_amd;
 use crate::linalg::{
     CholeskyOrdering, SparseCholesky, SparseMatrix, matrix_from_triplets,
@@ -63,6 +63,18 @@ impl LscmSolver {
         pinned_vertices: &[u32],
         ordering: LscmOrdering,
     ) -> Result<Self, ParamError> {
+        Self::with_edge_weights(mesh, topology, pinned_vertices, ordering, None)
+    }
+
+    /// [`Self::new`] with the cotan edge weights given (from angles other than the surface's:
+    /// the angle-based LSCM of ABF++), or computed from the surface when `None`.
+    pub fn with_edge_weights(
+        mesh: &TriMesh,
+        topology: &Topology,
+        pinned_vertices: &[u32],
+        ordering: LscmOrdering,
+        edge_weights: Option<&[f64]>,
+    ) -> Result<Self, ParamError> {
         disk_boundary(mesh, topology)?;
         let start = Instant::now();
         let n = mesh.vertex_count();
@@ -88,7 +100,11 @@ impl LscmSolver {
             }
         }
         let m = free_count as usize;
-        let h = conformal_energy_triplets(mesh, topology, &boundary_half_edges(topology));
+        let boundary = boundary_half_edges(topology);
+        let h = match edge_weights {
+            Some(weights) => conformal_energy_triplets_weighted(mesh, topology, &boundary, weights),
+            None => conformal_energy_triplets(mesh, topology, &boundary),
+        };
         let mut free_block = Vec::with_capacity(h.len() / 2 + m);
         let mut coupling = Vec::new();
         for &(row, col, value) in &h {
@@ -273,6 +289,16 @@ pub fn automatic_pins(mesh: &TriMesh, boundary: &[u32], given: &[Pin]) -> Vec<Pi
 /// LSCM on one disk chart. With fewer than two `pins`, pins are chosen by [`automatic_pins`]
 /// and reported in the diagnostics.
 pub fn lscm(mesh: &TriMesh, topology: &Topology, pins: &[Pin]) -> Result<ParamResult, ParamError> {
+    lscm_with_edge_weights(mesh, topology, pins, None)
+}
+
+/// [`lscm`] with the cotan edge weights given (see [`LscmSolver::with_edge_weights`]).
+pub(crate) fn lscm_with_edge_weights(
+    mesh: &TriMesh,
+    topology: &Topology,
+    pins: &[Pin],
+    edge_weights: Option<&[f64]>,
+) -> Result<ParamResult, ParamError> {
     let boundary = disk_boundary(mesh, topology)?;
     let automatic = pins.len() < 2;
     let pins = automatic_pins(mesh, boundary, pins);
@@ -280,7 +306,13 @@ pub fn lscm(mesh: &TriMesh, topology: &Topology, pins: &[Pin]) -> Result<ParamRe
         return Err(ParamError::CoincidentPins);
     }
     let vertices: Vec<u32> = pins.iter().map(|p| p.vertex.0).collect();
-    let solver = LscmSolver::new(mesh, topology, &vertices, LscmOrdering::default())?;
+    let solver = LscmSolver::with_edge_weights(
+        mesh,
+        topology,
+        &vertices,
+        LscmOrdering::default(),
+        edge_weights,
+    )?;
     let solve_start = Instant::now();
     let pin_uvs: Vec<DVec2> = pins.iter().map(|p| p.uv).collect();
     let uvs = solver.solve(&pin_uvs);

@@ -3,6 +3,7 @@
 //! Every method takes the chart as a [`TriMesh`] with its [`Topology`] and returns per-vertex
 //! UVs with [`Diagnostics`]: the time of each stage, the solver's residual, the pins used.
 
+pub mod abf;
 pub mod arap;
 pub mod boundary;
 pub mod fixed_boundary;

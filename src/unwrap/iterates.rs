@@ -44,7 +44,7 @@ impl IterateHistory {
     fn push_within(&mut self, iterate: KeptIterate, budget: usize) {
         let stride = self.stride.max(1);
         // The newest entry is kept even off the stride, until a newer one comes.
-        if self.positions.last().is_some_and(|&p| p % stride != 0) {
+        if self.positions.last().is_some_and(|&p| !p.is_multiple_of(stride)) {
             self.positions.pop();
             if let Some(dropped) = self.entries.pop() {
                 self.bytes -= size_of_entry(&dropped);
@@ -59,7 +59,7 @@ impl IterateHistory {
             self.stride *= 2;
             let last = self.entries.len() - 1;
             let keep: Vec<bool> = (0..self.entries.len())
-                .map(|i| i == last || self.positions[i] % self.stride == 0)
+                .map(|i| i == last || self.positions[i].is_multiple_of(self.stride))
                 .collect();
             let mut index = 0;
             self.entries.retain(|_| {

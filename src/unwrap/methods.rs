@@ -10,6 +10,7 @@
 use glam::DVec2;
 
 use super::{Method, Settings};
+use crate::param::abf::{AbfOptions, abf};
 use crate::param::arap::{ArapOptions, arap};
 use crate::param::slim::{SlimOptions, slim};
 use crate::param::{
@@ -74,6 +75,12 @@ pub fn solve_chart(
             result.diagnostics.notes.extend(start_note);
             result
         }
+        Method::Abf => {
+            let options = AbfOptions {
+                iterations: settings.iterative.iterations.unwrap_or(20),
+            };
+            abf(mesh, topology, pins, options)?
+        }
         Method::Arap => {
             let start = param::lscm(mesh, topology, &[])?.uvs;
             let options = ArapOptions {
@@ -93,7 +100,7 @@ pub fn solve_chart(
     };
     if !pins.is_empty() && !settings.method.uses_pins() {
         result.diagnostics.notes.push(format!(
-            "{} pins ignored: only LSCM and SLIM use pins",
+            "{} pins ignored: only LSCM, SLIM and ABF++ use pins",
             pins.len()
         ));
     }

@@ -35,6 +35,9 @@ pub enum Method {
     /// As rigid as possible (local/global) from LSCM; the rigidity blends towards ASAP. Can
     /// flip triangles.
     Arap,
+    /// ABF++: the angles closest to the surface's that close up into a flat map, then the
+    /// angle-based LSCM (pins as LSCM's).
+    Abf,
 }
 
 impl Choice for Method {
@@ -47,7 +50,7 @@ impl Choice for Method {
 crate::choice_text!(Method);
 
 impl Method {
-    pub const ALL: [Method; 7] = [
+    pub const ALL: [Method; 8] = [
         Method::Tutte,
         Method::MeanValue,
         Method::Harmonic,
@@ -55,6 +58,7 @@ impl Method {
         Method::Scp,
         Method::Slim,
         Method::Arap,
+        Method::Abf,
     ];
 
     pub fn name(self) -> &'static str {
@@ -66,6 +70,7 @@ impl Method {
             Method::Scp => "scp",
             Method::Slim => "slim",
             Method::Arap => "arap",
+            Method::Abf => "abf",
         }
     }
 
@@ -78,6 +83,7 @@ impl Method {
             Method::Scp => "Spectral conformal",
             Method::Slim => "SLIM",
             Method::Arap => "ARAP",
+            Method::Abf => "ABF++",
         }
     }
 
@@ -88,7 +94,7 @@ impl Method {
 
     /// Whether the method honours pins.
     pub fn uses_pins(self) -> bool {
-        matches!(self, Method::Lscm | Method::Slim)
+        matches!(self, Method::Lscm | Method::Slim | Method::Abf)
     }
 
     /// Whether the method iterates (and [`Iterative`] options apply).

@@ -87,7 +87,7 @@ impl UvlabApp {
         self.settings.pins.extend(partners);
         self.settings.pins.sort_by_key(|p| p.vertex);
         if !self.settings.method.uses_pins() {
-            self.status = "Pins take effect with LSCM and SLIM.".into();
+            self.status = "Pins take effect with LSCM, SLIM and ABF++.".into();
         }
     }
 

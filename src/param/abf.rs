@@ -1,0 +1,373 @@
+//! Angle-based flattening, ABF++.
+//!
+//! Sheffer, Lévy, Mogilnitsky, Bogomyakov, "ABF++: Fast and Robust Angle Based Flattening",
+//! ACM TOG 2005. The unknowns are the UV angles `α` of every corner; they should stay close to
+//! the surface's angles `β` (scaled around interior vertices so that they sum to 2π):
+//!
+//! ```text
+//! minimize ½ Σ_c w_c (α_c − β_c)²,  w_c = 1/β_c²,
+//! subject to, per triangle t:          Σ_{c ∈ t} α_c = π,
+//!            per interior vertex v:    Σ_{c at v} α_c = 2π,
+//!                                      Π sin α_next − Π sin α_prev = 0   (the sine law
+//!                                      around v: the edges out of v close up).
+//! ```
+//!
+//! Newton steps on the Lagrangian, with the Hessian in the angles taken as `Λ = diag(w)`
+//! (ABF++'s simplification). The KKT system `[Λ Jᵀ; J 0]` is reduced twice: `Λ` is diagonal,
+//! and so is `J₁ Λ⁻¹ J₁ᵀ` (each angle is in one triangle), leaving a symmetric positive
+//! definite system in the two multipliers of each interior vertex, assembled per triangle as
+//! `J₂ₜ (Λₜ⁻¹ − Λₜ⁻¹ 1 1ᵀ Λₜ⁻¹ / 1ᵀΛₜ⁻¹1) J₂ₜᵀ`. Its pattern is the vertex graph: analysed once,
+//! refactorized each step.
+//!
+//! The UVs come from the angles by the angle-based LSCM: the conformal energy depends on the
+//! triangles' angles only, so LSCM with cotan weights from `α` gives the map whose triangles
+//! are closest to similar to the angles found.
+//!
+//! When Newton does not converge (the constraints' residual stays above [`CONVERGED`]), or a
+//! step is not finite, the chart falls back to LSCM on the surface's own angles, and the
+//! diagnostics say so.
+
+use std::time::Instant;
+
+use glam::DVec3;
+
+use super::{Diagnostics, ParamError, ParamResult, Pin, disk_boundary, elapsed_ms};
+use crate::linalg::{CholeskyOrdering, SparseCholesky, matrix_from_triplets};
+use crate::mesh::{NO_EDGE, Topology, TriMesh};
+
+/// The constraints are met once no triangle's or vertex's angle sum, nor any sine-law
+/// product, is off by more than this.
+pub const CONVERGED: f64 = 1e-9;
+/// The smallest target angle (radians): a sliver's weight 1/β² stays finite.
+const MIN_ANGLE: f64 = 1e-3;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AbfOptions {
+    /// Newton steps at most.
+    pub iterations: usize,
+}
+
+impl Default for AbfOptions {
+    fn default() -> Self {
+        Self { iterations: 20 }
+    }
+}
+
+/// The angles ABF++ found, per corner (`angles[face][k]` at corner k).
+#[derive(Clone, Debug)]
+pub struct AbfAngles {
+    pub angles: Vec<[f64; 3]>,
+    /// The largest constraint residual after each step (radians, or a sine product).
+    pub residuals: Vec<f64>,
+    /// Whether the constraints were met within [`CONVERGED`].
+    pub converged: bool,
+}
+
+/// The surface's angles per corner, and the targets: clamped away from 0 and π and scaled
+/// around interior vertices so that they sum to 2π.
+fn target_angles(mesh: &TriMesh, interior: &[u32]) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    let corner_angle = |tri: [u32; 3], k: usize| -> f64 {
+        let p = tri.map(|v| mesh.positions[v as usize]);
+        let (a, b): (DVec3, DVec3) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+        a.angle_between(b)
+    };
+    let surface: Vec<[f64; 3]> = mesh
+        .triangles
+        .iter()
+        .map(|&tri| [0, 1, 2].map(|k| corner_angle(tri, k)))
+        .collect();
+    let mut targets: Vec<[f64; 3]> = surface
+        .iter()
+        .map(|a| {
+            a.map(|x| {
+                if x.is_finite() {
+                    x.clamp(MIN_ANGLE, std::f64::consts::PI - MIN_ANGLE)
+                } else {
+                    1.0
+                }
+            })
+        })
+        .collect();
+    let mut sums = vec![0.0; mesh.vertex_count()];
+    for (tri, angles) in mesh.triangles.iter().zip(&targets) {
+        for k in 0..3 {
+            sums[tri[k] as usize] += angles[k];
+        }
+    }
+    for (tri, angles) in mesh.triangles.iter().zip(&mut targets) {
+        for k in 0..3 {
+            let v = tri[k] as usize;
+            if interior[v] != u32::MAX && sums[v] > 0.0 {
+                angles[k] *= std::f64::consts::TAU / sums[v];
+            }
+        }
+    }
+    (surface, targets)
+}
+
+/// One column of the constraint Jacobian `J₂` (an angle): up to three rows (the planar row of
+/// its vertex, the sine-law rows of the other two), `u32::MAX` when the vertex is not interior.
+type Column = [(u32, f64); 3];
+
+/// ABF++'s angles for a disk chart.
+pub fn abf_angles(
+    mesh: &TriMesh,
+    topology: &Topology,
+    options: AbfOptions,
+) -> Result<AbfAngles, ParamError> {
+    disk_boundary(mesh, topology)?;
+    let n = mesh.vertex_count();
+    let mut on_boundary = vec![false; n];
+    for &v in topology.boundary_loops.iter().flatten() {
+        on_boundary[v as usize] = true;
+    }
+    let mut interior = vec![u32::MAX; n];
+    let mut count = 0u32;
+    for v in 0..n {
+        if !on_boundary[v] && !topology.vertex_faces(v as u32).is_empty() {
+            interior[v] = count;
+            count += 1;
+        }
+    }
+    let m = count as usize;
+    let (_, beta) = target_angles(mesh, &interior);
+    let weight: Vec<[f64; 3]> = beta.iter().map(|b| b.map(|x| 1.0 / (x * x))).collect();
+    let mut alpha = beta.clone();
+    let faces = mesh.face_count();
+    let mut lambda_triangle = vec![0.0; faces];
+    let mut lambda_interior = vec![0.0; 2 * m];
+    let mut solver: Option<SparseCholesky> = None;
+    let mut residuals = Vec::new();
+    let mut converged = false;
+    for _ in 0..=options.iterations {
+        // Sine products around each interior vertex, and each corner's Jacobian column.
+        let sine: Vec<[f64; 3]> = alpha.iter().map(|a| a.map(f64::sin)).collect();
+        let (mut next_product, mut prev_product) = (vec![1.0; m], vec![1.0; m]);
+        for (f, tri) in mesh.triangles.iter().enumerate() {
+            for k in 0..3 {
+                let i = interior[tri[k] as usize];
+                if i != u32::MAX {
+                    next_product[i as usize] *= sine[f][(k + 1) % 3];
+                    prev_product[i as usize] *= sine[f][(k + 2) % 3];
+                }
+            }
+        }
+        let columns = jacobian_columns(mesh, &interior, &alpha, &sine, m);
+        // The constraints: triangle sums, vertex sums, sine laws.
+        let mut constraint_interior = vec![0.0; 2 * m];
+        for i in 0..m {
+            constraint_interior[i] = -std::f64::consts::TAU;
+            constraint_interior[m + i] = next_product[i] - prev_product[i];
+        }
+        let mut constraint_triangle = vec![0.0; faces];
+        for (f, tri) in mesh.triangles.iter().enumerate() {
+            constraint_triangle[f] = alpha[f].iter().sum::<f64>() - std::f64::consts::PI;
+            for k in 0..3 {
+                let i = interior[tri[k] as usize];
+                if i != u32::MAX {
+                    constraint_interior[i as usize] += alpha[f][k];
+                }
+            }
+        }
+        let residual = constraint_triangle
+            .iter()
+            .chain(&constraint_interior)
+            .fold(0.0f64, |worst, c| worst.max(c.abs()));
+        if !residual.is_finite() {
+            break;
+        }
+        residuals.push(residual);
+        if residual < CONVERGED {
+            converged = true;
+            break;
+        }
+        if residuals.len() > options.iterations {
+            break;
+        }
+        // The Lagrangian's gradient in the angles.
+        let gradient: Vec<[f64; 3]> = (0..faces)
+            .map(|f| {
+                [0, 1, 2].map(|k| {
+                    let mut g = weight[f][k] * (alpha[f][k] - beta[f][k]) + lambda_triangle[f];
+                    for &(row, value) in &columns[f][k] {
+                        if row != u32::MAX {
+                            g += lambda_interior[row as usize] * value;
+                        }
+                    }
+                    g
+                })
+            })
+            .collect();
+        // r = C − J Λ⁻¹ g, then the reduced system in the interior multipliers.
+        let mut r1 = constraint_triangle;
+        let mut rhs = constraint_interior;
+        let mut triplets = Vec::with_capacity(faces * 36);
+        let mut inverse_sums = vec![0.0; faces];
+        for f in 0..faces {
+            let inverse = weight[f].map(|w| 1.0 / w);
+            let sum: f64 = inverse.iter().sum();
+            inverse_sums[f] = sum;
+            for k in 0..3 {
+                r1[f] -= gradient[f][k] * inverse[k];
+                for &(row, value) in &columns[f][k] {
+                    if row != u32::MAX {
+                        rhs[row as usize] -= value * inverse[k] * gradient[f][k];
+                    }
+                }
+            }
+            // rhs −= J₂ₜ Λₜ⁻¹ 1 · r1ₜ / Σ; matrix += J₂ₜ Mₜ J₂ₜᵀ.
+            for k in 0..3 {
+                for &(row, value) in &columns[f][k] {
+                    if row != u32::MAX {
+                        rhs[row as usize] -= value * inverse[k] * r1[f] / sum;
+                    }
+                }
+            }
+            for a in 0..3 {
+                for b in 0..3 {
+                    let diagonal = if a == b { inverse[a] } else { 0.0 };
+                    let reduced = diagonal - inverse[a] * inverse[b] / sum;
+                    for &(row, va) in &columns[f][a] {
+                        for &(col, vb) in &columns[f][b] {
+                            if row != u32::MAX && col != u32::MAX && row >= col {
+                                triplets.push((row, col, va * reduced * vb));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if m > 0 {
+            let matrix = matrix_from_triplets(2 * m, &triplets);
+            match solver.as_mut() {
+                Some(solver) => solver.refactor(&matrix)?,
+                None => solver = Some(SparseCholesky::new(&matrix, CholeskyOrdering::Amd)?),
+            }
+            solver
+                .as_ref()
+                .expect("factorized")
+                .solve_in_place(&mut rhs);
+        }
+        let step_interior = rhs;
+        for f in 0..faces {
+            let inverse = weight[f].map(|w| 1.0 / w);
+            let applied = |k: usize| -> f64 {
+                columns[f][k]
+                    .iter()
+                    .filter(|(row, _)| *row != u32::MAX)
+                    .map(|&(row, value)| value * step_interior[row as usize])
+                    .sum()
+            };
+            let coupled: f64 = (0..3).map(|k| inverse[k] * applied(k)).sum();
+            let step_triangle = (r1[f] - coupled) / inverse_sums[f];
+            lambda_triangle[f] += step_triangle;
+            for k in 0..3 {
+                let step = -(gradient[f][k] + step_triangle + applied(k)) * inverse[k];
+                alpha[f][k] = (alpha[f][k] + step).clamp(0.0, std::f64::consts::PI);
+            }
+        }
+        for (lambda, step) in lambda_interior.iter_mut().zip(&step_interior) {
+            *lambda += step;
+        }
+    }
+    Ok(AbfAngles {
+        angles: alpha,
+        residuals,
+        converged,
+    })
+}
+
+/// Each corner's column of `J₂`: the planar constraint of its own vertex (1), and the
+/// sine-law constraints of the vertex before it (where it is the "next" angle) and after it
+/// (the "prev" angle), with their derivatives.
+fn jacobian_columns(
+    mesh: &TriMesh,
+    interior: &[u32],
+    alpha: &[[f64; 3]],
+    sine: &[[f64; 3]],
+    m: usize,
+) -> Vec<[Column; 3]> {
+    // Products of the sines around each vertex without one factor, from the factor's
+    // neighbours in a per-vertex list (no division by a sine that may be zero).
+    let mut fans: Vec<Vec<(usize, usize)>> = vec![Vec::new(); m];
+    for (f, tri) in mesh.triangles.iter().enumerate() {
+        for k in 0..3 {
+            let i = interior[tri[k] as usize];
+            if i != u32::MAX {
+                fans[i as usize].push((f, k));
+            }
+        }
+    }
+    let none = (u32::MAX, 0.0);
+    let mut columns = vec![[[none; 3]; 3]; mesh.face_count()];
+    for (f, tri) in mesh.triangles.iter().enumerate() {
+        for k in 0..3 {
+            let own = interior[tri[k] as usize];
+            if own != u32::MAX {
+                columns[f][k][0] = (own, 1.0);
+            }
+        }
+    }
+    for (i, fan) in fans.iter().enumerate() {
+        for side in [1usize, 2] {
+            let factors: Vec<f64> = fan.iter().map(|&(f, k)| sine[f][(k + side) % 3]).collect();
+            let mut prefix = vec![1.0; factors.len() + 1];
+            for j in 0..factors.len() {
+                prefix[j + 1] = prefix[j] * factors[j];
+            }
+            let mut suffix = 1.0;
+            for j in (0..factors.len()).rev() {
+                let others = prefix[j] * suffix;
+                suffix *= factors[j];
+                let (f, k) = fan[j];
+                let c = (k + side) % 3;
+                let sign = if side == 1 { 1.0 } else { -1.0 };
+                columns[f][c][side] = (m as u32 + i as u32, sign * alpha[f][c].cos() * others);
+            }
+        }
+    }
+    columns
+}
+
+/// ABF++, then the angle-based LSCM with `pins` (or two chosen automatically). Falls back to
+/// LSCM on the surface's angles, with a note, when ABF++ does not converge.
+pub fn abf(
+    mesh: &TriMesh,
+    topology: &Topology,
+    pins: &[Pin],
+    options: AbfOptions,
+) -> Result<ParamResult, ParamError> {
+    let start = Instant::now();
+    let angles = abf_angles(mesh, topology, options)?;
+    let abf_ms = elapsed_ms(start);
+    let residual = angles.residuals.last().copied().unwrap_or(f64::NAN);
+    let steps = angles.residuals.len().saturating_sub(1);
+    if !angles.converged {
+        let mut result = super::lscm(mesh, topology, pins)?;
+        result.diagnostics.notes.push(format!(
+            "ABF++ did not converge in {steps} Newton steps (constraint residual {residual:.1e}); \
+             fell back to LSCM"
+        ));
+        result.diagnostics.energies = angles.residuals;
+        return Ok(result);
+    }
+    let mut weights = vec![0.0; topology.edges.len()];
+    for (f, a) in angles.angles.iter().enumerate() {
+        for side in 0..3 {
+            let edge = topology.face_edges[f][side];
+            if edge != NO_EDGE {
+                let opposite = a[(side + 2) % 3];
+                weights[edge as usize] += 0.5 * (opposite.cos() / opposite.sin().max(1e-12));
+            }
+        }
+    }
+    let mut result = super::lscm::lscm_with_edge_weights(mesh, topology, pins, Some(&weights))?;
+    let d: &mut Diagnostics = &mut result.diagnostics;
+    d.assembly_ms += abf_ms;
+    d.iterations = steps;
+    d.energies = angles.residuals;
+    d.notes.push(format!(
+        "ABF++: {steps} Newton steps, constraint residual {residual:.1e}"
+    ));
+    Ok(result)
+}
