@@ -1,5 +1,5 @@
 //! The non-linear methods' benches, for the aims of the non-linear methods issue: SLIM (20
-//! iterations, symmetric Dirichlet, from Tutte) and ARAP (100 iterations, from LSCM) on
+//! iterations, symmetric Dirichlet, from Tutte), ARAP (100 iterations, from LSCM) and ABF++ on
 //! camelhead and the cut armadillo, beside libigl's bare calls measured in the same run by
 //! tests/reference/make_libigl_slim_reference.py. The start map is computed once, outside the
 //! timed loop, as libigl's is.
@@ -8,6 +8,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec2;
 use uvlab::fixtures;
 use uvlab::mesh::{Topology, TriMesh};
+use uvlab::param::abf::{AbfOptions, abf};
 use uvlab::param::arap::{ArapOptions, arap};
 use uvlab::param::slim::{SlimOptions, slim};
 use uvlab::param::{self, BoundaryShape, BoundarySpacing};
@@ -45,6 +46,9 @@ fn slim_runs(c: &mut Criterion, group: &str, mesh: &TriMesh, topology: &Topology
     };
     group.bench_function("arap 100 iterations", |b| {
         b.iter(|| arap(mesh, topology, &lscm, options, &mut |_| true).unwrap())
+    });
+    group.bench_function("abf++ with the angle-based lscm", |b| {
+        b.iter(|| abf(mesh, topology, &[], AbfOptions::default()).unwrap())
     });
     group.finish();
 }

@@ -32,7 +32,8 @@ use std::time::Instant;
 use glam::DVec3;
 
 use super::{Diagnostics, ParamError, ParamResult, Pin, disk_boundary, elapsed_ms};
-use crate::linalg::{CholeskyOrdering, SparseCholesky, matrix_from_triplets};
+use crate::linalg::ordering::vertex_graph_amd;
+use crate::linalg::{CholeskyOrdering, SparseCholesky, SparseMatrix, matrix_from_triplets};
 use crate::mesh::{NO_EDGE, Topology, TriMesh};
 
 /// The constraints are met once no triangle's or vertex's angle sum, nor any sine-law
@@ -137,6 +138,7 @@ pub fn abf_angles(
     let mut lambda_triangle = vec![0.0; faces];
     let mut lambda_interior = vec![0.0; 2 * m];
     let mut solver: Option<SparseCholesky> = None;
+    let mut pattern: Option<(SparseMatrix, Vec<u32>)> = None;
     let mut residuals = Vec::new();
     let mut converged = false;
     for _ in 0..=options.iterations {
@@ -201,7 +203,8 @@ pub fn abf_angles(
         // r = C − J Λ⁻¹ g, then the reduced system in the interior multipliers.
         let mut r1 = constraint_triangle;
         let mut rhs = constraint_interior;
-        let mut triplets = Vec::with_capacity(faces * 36);
+        let mut triplets = Vec::with_capacity(if pattern.is_none() { faces * 40 } else { 0 });
+        let mut entries = Vec::with_capacity(faces * 40);
         let mut inverse_sums = vec![0.0; faces];
         for f in 0..faces {
             let inverse = weight[f].map(|w| 1.0 / w);
@@ -230,7 +233,10 @@ pub fn abf_angles(
                     for &(row, va) in &columns[f][a] {
                         for &(col, vb) in &columns[f][b] {
                             if row != u32::MAX && col != u32::MAX && row >= col {
-                                triplets.push((row, col, va * reduced * vb));
+                                entries.push(va * reduced * vb);
+                                if pattern.is_none() {
+                                    triplets.push((row, col, 0.0));
+                                }
                             }
                         }
                     }
@@ -238,10 +244,37 @@ pub fn abf_angles(
             }
         }
         if m > 0 {
-            let matrix = matrix_from_triplets(2 * m, &triplets);
+            // The entries come in the same order every step: the first step finds where each
+            // goes in the pattern, the others only add them there.
+            let (matrix, slots) = pattern.get_or_insert_with(|| {
+                let matrix = matrix_from_triplets(2 * m, &triplets);
+                let slots = triplets
+                    .iter()
+                    .map(|&(r, c, _)| {
+                        let range = matrix.symbolic().col_range(c as usize);
+                        let rows = &matrix.symbolic().row_idx()[range.clone()];
+                        (range.start + rows.binary_search(&r).expect("in the pattern")) as u32
+                    })
+                    .collect::<Vec<u32>>();
+                (matrix, slots)
+            });
+            let values = matrix.val_mut();
+            values.fill(0.0);
+            for (&slot, value) in slots.iter().zip(&entries) {
+                values[slot as usize] += value;
+            }
             match solver.as_mut() {
-                Some(solver) => solver.refactor(&matrix)?,
-                None => solver = Some(SparseCholesky::new(&matrix, CholeskyOrdering::Amd)?),
+                Some(solver) => solver.refactor(matrix)?,
+                None => {
+                    let order = vertex_graph_amd(&mesh.triangles, &interior, m)?
+                        .into_iter()
+                        .flat_map(|v| [v, m as u32 + v])
+                        .collect();
+                    solver = Some(SparseCholesky::new(
+                        matrix,
+                        CholeskyOrdering::Custom(order),
+                    )?)
+                }
             }
             solver
                 .as_ref()

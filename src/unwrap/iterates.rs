@@ -44,7 +44,11 @@ impl IterateHistory {
     fn push_within(&mut self, iterate: KeptIterate, budget: usize) {
         let stride = self.stride.max(1);
         // The newest entry is kept even off the stride, until a newer one comes.
-        if self.positions.last().is_some_and(|&p| !p.is_multiple_of(stride)) {
+        if self
+            .positions
+            .last()
+            .is_some_and(|&p| !p.is_multiple_of(stride))
+        {
             self.positions.pop();
             if let Some(dropped) = self.entries.pop() {
                 self.bytes -= size_of_entry(&dropped);
