@@ -277,7 +277,7 @@ fn slim_and_arap_unwrap_with_their_options_and_report_every_iteration() {
     let folded = stats["flipped_triangles"].as_u64().unwrap();
     let notes = report["charts"][0]["diagnostics"]["notes"].to_string();
     assert!(
-        folded == 0 || notes.contains(&format!("folded {folded}")),
+        folded == 0 || notes.contains(&format!("collapsed {folded}")),
         "{notes}"
     );
     // Out-of-range options are refused by name.

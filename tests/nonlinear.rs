@@ -544,3 +544,33 @@ fn abf_recovers_a_developable_patch_and_falls_back_when_it_cannot_converge() {
         result.diagnostics.notes
     );
 }
+
+/// Blender 5.0's "angle based" unwrap (its ABF++) on camelhead has a mean angle distortion of
+/// 1.6149° (tests/reference/camelhead-blender.json, from benches/peers/blender_unwrap.py);
+/// ours must be no higher, with no flip.
+#[test]
+fn abf_on_camelhead_distorts_angles_no_more_than_blender() {
+    use uvlab::param::abf::{AbfOptions, abf};
+    let reference: serde_json::Value =
+        serde_json::from_str(include_str!("reference/camelhead-blender.json")).unwrap();
+    let blender = reference["angle_based"]["angle_distortion_mean_degrees"]
+        .as_f64()
+        .unwrap();
+    let mesh = shared_mesh("camelhead.obj");
+    let topology = Topology::build(&mesh);
+    let result = abf(&mesh, &topology, &[], AbfOptions::default()).unwrap();
+    assert_eq!(folded_triangles(&mesh, &result.uvs), 0);
+    let maps = triangle_maps(&mesh, &UvLayout::single_chart(&mesh, &result.uvs));
+    let (sum, area) = maps.iter().fold((0.0, 0.0), |(s, a), t| {
+        (s + t.angle_distortion_degrees * t.area, a + t.area)
+    });
+    let ours = sum / area;
+    assert!(ours <= blender, "ours {ours}°, Blender's {blender}°");
+    // And lower than LSCM's on the surface's own angles, which ABF++ starts from.
+    let lscm = param::lscm(&mesh, &topology, &[]).unwrap();
+    let maps = triangle_maps(&mesh, &UvLayout::single_chart(&mesh, &lscm.uvs));
+    let (sum, area) = maps.iter().fold((0.0, 0.0), |(s, a), t| {
+        (s + t.angle_distortion_degrees * t.area, a + t.area)
+    });
+    assert!(ours < sum / area, "ours {ours}°, LSCM's {}°", sum / area);
+}

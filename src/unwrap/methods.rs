@@ -92,7 +92,7 @@ pub fn solve_chart(
             let folded = folded_triangles(mesh, &result.uvs);
             if folded > 0 {
                 result.diagnostics.notes.push(format!(
-                    "ARAP folded {folded} triangles (its energy does not forbid it; SLIM does)"
+                    "ARAP folded or collapsed {folded} triangles (its energy does not forbid it; SLIM does)"
                 ));
             }
             result
