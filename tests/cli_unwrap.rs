@@ -47,11 +47,16 @@ fn every_method_unwraps_camelhead_and_fixed_boundary_ones_never_flip() {
             );
         }
         assert_eq!(report["charts"].as_array().unwrap().len(), 1);
+        // The report and `stats` on the written file measure the same layout alike.
+        let reported = report["distortion"]["measures"]["symmetric-dirichlet"]["mean"]
+            .as_f64()
+            .unwrap();
+        let measured = stats["measures"]["symmetric-dirichlet"]["mean"]
+            .as_f64()
+            .unwrap();
         assert!(
-            report["distortion"]["measures"]["symmetric-dirichlet"]["mean"]
-                .as_f64()
-                .unwrap()
-                >= 1.0
+            (reported - measured).abs() <= 1e-6 * measured,
+            "{method}: report {reported}, stats {measured}"
         );
         // v lines match the input one to one.
         let written = std::fs::read_to_string(&out).unwrap();
