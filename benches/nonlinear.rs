@@ -5,27 +5,15 @@
 //! timed loop, as libigl's is.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use glam::DVec2;
 use uvlab::fixtures;
 use uvlab::mesh::{Topology, TriMesh};
+use uvlab::param;
 use uvlab::param::abf::{AbfOptions, abf};
 use uvlab::param::arap::{ArapOptions, arap};
 use uvlab::param::slim::{SlimOptions, slim};
-use uvlab::param::{self, BoundaryShape, BoundarySpacing};
-
-fn tutte(mesh: &TriMesh, topology: &Topology) -> Vec<DVec2> {
-    param::tutte(
-        mesh,
-        topology,
-        BoundaryShape::Circle,
-        BoundarySpacing::ArcLength,
-    )
-    .unwrap()
-    .uvs
-}
 
 fn slim_runs(c: &mut Criterion, group: &str, mesh: &TriMesh, topology: &Topology) {
-    let start = tutte(mesh, topology);
+    let start = fixtures::tutte_circle(mesh, topology);
     let mut group = c.benchmark_group(group);
     group.sample_size(10);
     for iterations in [1, 20] {

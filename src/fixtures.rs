@@ -222,6 +222,20 @@ pub fn shared_mesh_path(name: &str) -> PathBuf {
 }
 
 /// A public mesh, loaded.
+/// Tutte's embedding on the circle with arc-length spacing: the injective start the
+/// non-linear methods' tests and benches begin from.
+pub fn tutte_circle(mesh: &TriMesh, topology: &Topology) -> Vec<glam::DVec2> {
+    use crate::param::{BoundaryShape, BoundarySpacing, tutte};
+    tutte(
+        mesh,
+        topology,
+        BoundaryShape::Circle,
+        BoundarySpacing::ArcLength,
+    )
+    .expect("the fixture is a disk")
+    .uvs
+}
+
 pub fn shared_mesh(name: &str) -> TriMesh {
     crate::io::load(&shared_mesh_path(name))
         .expect("the shared meshes load")

@@ -11,17 +11,10 @@ use uvlab::fixtures::{cone_patch, cylinder_patch, shared_mesh};
 use uvlab::mesh::{Topology, TriMesh, UvLayout};
 use uvlab::param::arap::{ArapOptions, arap};
 use uvlab::param::slim::{SlimEnergy, SlimOptions, slim};
-use uvlab::param::{self, BoundaryShape, BoundarySpacing, Pin, folded_triangles};
+use uvlab::param::{self, Pin, folded_triangles};
 
 fn tutte_start(mesh: &TriMesh, topology: &Topology) -> Vec<DVec2> {
-    param::tutte(
-        mesh,
-        topology,
-        BoundaryShape::Circle,
-        BoundarySpacing::ArcLength,
-    )
-    .unwrap()
-    .uvs
+    uvlab::fixtures::tutte_circle(mesh, topology)
 }
 
 /// The area-weighted mean of `measure`, with the UVs scaled to the surface's area first (as

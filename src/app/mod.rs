@@ -128,7 +128,7 @@ pub struct UvlabApp {
     pub outcome: Option<Outcome>,
     pub solve_error: Option<String>,
     /// Where the running iterative method is, while it runs.
-    pub iterating: Option<solving::IterationProgress>,
+    pub iterating: Option<worker::IterationProgress>,
     /// The iterates of the last finished run of an iterative method.
     pub history: std::sync::Arc<crate::unwrap::iterates::IterateHistory>,
     /// The layout as it was before the first preview of the running request, put back if

@@ -10,32 +10,6 @@ use super::worker;
 use crate::mesh::FaceId;
 use crate::render::scene::{self, FaceMarks, HeatRange};
 
-/// Where a running iterative method is, for the progress line.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct IterationProgress {
-    pub chart: usize,
-    pub charts: usize,
-    pub iteration: usize,
-    pub iterations: usize,
-    pub energy: f64,
-    pub elapsed_ms: f64,
-}
-
-impl IterationProgress {
-    /// "iteration 7 of 20, energy 1.9312" (with the chart when there are several).
-    pub fn describe(&self) -> String {
-        let chart = if self.charts > 1 {
-            format!("chart {} of {}, ", self.chart + 1, self.charts)
-        } else {
-            String::new()
-        };
-        format!(
-            "{chart}iteration {} of {}, energy {:.4}",
-            self.iteration, self.iterations, self.energy
-        )
-    }
-}
-
 impl UvlabApp {
     pub(super) fn request_solve_if_changed(&mut self) {
         if self.requested.as_ref() == Some(&self.settings) {
@@ -88,14 +62,7 @@ impl UvlabApp {
     /// box those faces had in the layout on screen (so the chart stays where it was while it
     /// relaxes), and the 3D checkerboard and the UV panel follow.
     pub(super) fn show_preview(&mut self, preview: worker::Preview) {
-        self.iterating = Some(IterationProgress {
-            chart: preview.chart,
-            charts: preview.charts,
-            iteration: preview.iteration,
-            iterations: preview.iterations,
-            energy: preview.energy,
-            elapsed_ms: preview.elapsed_ms,
-        });
+        self.iterating = Some(preview.progress);
         let Some(outcome) = &mut self.outcome else {
             return;
         };

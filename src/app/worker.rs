@@ -44,15 +44,36 @@ pub struct Reply {
     pub cached: bool,
 }
 
-/// One iterate while a run goes on: the chart's faces and their corners' UVs.
-pub struct Preview {
-    pub generation: u64,
+/// Where a running iterative method is, for the progress line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IterationProgress {
     pub chart: usize,
     pub charts: usize,
     pub iteration: usize,
     pub iterations: usize,
     pub energy: f64,
     pub elapsed_ms: f64,
+}
+
+impl IterationProgress {
+    /// "iteration 7 of 20, energy 1.9312" (with the chart when there are several).
+    pub fn describe(&self) -> String {
+        let chart = if self.charts > 1 {
+            format!("chart {} of {}, ", self.chart + 1, self.charts)
+        } else {
+            String::new()
+        };
+        format!(
+            "{chart}iteration {} of {}, energy {:.4}",
+            self.iteration, self.iterations, self.energy
+        )
+    }
+}
+
+/// One iterate while a run goes on: the chart's faces and their corners' UVs.
+pub struct Preview {
+    pub generation: u64,
+    pub progress: IterationProgress,
     pub faces: Vec<u32>,
     pub corner_uvs: Vec<[DVec2; 3]>,
 }
@@ -256,12 +277,14 @@ fn run(
             .collect();
         let preview = Preview {
             generation: request.generation,
-            chart: it.chart,
-            charts: it.charts,
-            iteration: it.iterate.iteration,
-            iterations: it.iterations,
-            energy: it.iterate.energy,
-            elapsed_ms: it.iterate.elapsed_ms,
+            progress: IterationProgress {
+                chart: it.chart,
+                charts: it.charts,
+                iteration: it.iterate.iteration,
+                iterations: it.iterations,
+                energy: it.iterate.energy,
+                elapsed_ms: it.iterate.elapsed_ms,
+            },
             faces: it.faces.to_vec(),
             corner_uvs,
         };

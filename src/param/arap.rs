@@ -30,7 +30,7 @@ use std::time::Instant;
 use glam::DVec2;
 
 use super::flat_triangles::{FlatTriangle, flatten_all, is_mirrored};
-use super::{Diagnostics, Iterate, ParamError, ParamResult, disk_boundary, elapsed_ms};
+use super::{Diagnostics, Iterate, ParamError, ParamResult, check_start, elapsed_ms};
 use crate::linalg::{CholeskyOrdering, SparseCholesky, matrix_from_triplets};
 use crate::mesh::{Topology, TriMesh};
 
@@ -63,14 +63,9 @@ pub fn arap(
     options: ArapOptions,
     on_iterate: &mut dyn FnMut(&Iterate) -> bool,
 ) -> Result<ParamResult, ParamError> {
-    disk_boundary(mesh, topology)?;
+    check_start(mesh, topology, start)?;
     let begin = Instant::now();
     let n = mesh.vertex_count();
-    if start.len() != n || start.iter().any(|uv| !uv.is_finite()) {
-        return Err(ParamError::BadStart(
-            "the start map must give every vertex a finite UV".into(),
-        ));
-    }
     // The local frames follow the start's orientation, or every rotation would fight it.
     let triangles = flatten_all(mesh, is_mirrored(mesh, start));
     let cotangents: Vec<[f64; 3]> = triangles.iter().map(FlatTriangle::cotangents).collect();

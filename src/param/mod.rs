@@ -124,6 +124,36 @@ pub(crate) fn disk_boundary<'a>(
     }
 }
 
+/// Checks the chart and the start map of an iterative method: a disk, and a finite UV for
+/// every vertex.
+pub(crate) fn check_start(
+    mesh: &TriMesh,
+    topology: &Topology,
+    start: &[DVec2],
+) -> Result<(), ParamError> {
+    disk_boundary(mesh, topology)?;
+    if start.len() != mesh.vertex_count() || start.iter().any(|uv| !uv.is_finite()) {
+        return Err(ParamError::BadStart(
+            "the start map must give every vertex a finite UV".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// The factor that scales `uvs` to the surface's area (their unsigned UV area times its
+/// square is the 3D area); not finite when the UVs have no area.
+pub fn surface_area_scale(mesh: &TriMesh, uvs: &[DVec2]) -> f64 {
+    let uv_area: f64 = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| uvs[v as usize]);
+            0.5 * (b - a).perp_dot(c - a).abs()
+        })
+        .sum();
+    (mesh.total_area() / uv_area).sqrt()
+}
+
 /// Boundary half-edges `(i, j)` in face orientation, from the boundary loops.
 pub(crate) fn boundary_half_edges(topology: &Topology) -> Vec<(u32, u32)> {
     topology

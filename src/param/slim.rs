@@ -36,7 +36,7 @@ use std::time::Instant;
 use glam::DVec2;
 
 use super::flat_triangles::{flatten_all, is_mirrored};
-use super::{Diagnostics, Iterate, ParamError, ParamResult, Pin, disk_boundary, elapsed_ms};
+use super::{Diagnostics, Iterate, ParamError, ParamResult, Pin, check_start, elapsed_ms};
 use crate::choice::Choice;
 use crate::linalg::ordering::vertex_graph_amd;
 use crate::linalg::{CholeskyOrdering, SparseCholesky, SparseMatrix, matrix_from_triplets};
@@ -515,14 +515,9 @@ pub fn slim(
     options: SlimOptions,
     on_iterate: &mut dyn FnMut(&Iterate) -> bool,
 ) -> Result<ParamResult, ParamError> {
-    disk_boundary(mesh, topology)?;
+    check_start(mesh, topology, start)?;
     let begin = Instant::now();
     let n = mesh.vertex_count();
-    if start.len() != n || start.iter().any(|uv| !uv.is_finite()) {
-        return Err(ParamError::BadStart(
-            "the start map must give every vertex a finite UV".into(),
-        ));
-    }
     check_pins(pins, n)?;
     let size = start
         .iter()

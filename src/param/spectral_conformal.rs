@@ -152,15 +152,10 @@ pub fn spectral_conformal(mesh: &TriMesh, topology: &Topology) -> Result<ParamRe
 /// Scales UVs so their total (unsigned) area equals the 3D area and moves the bounding box's
 /// lower corner to the origin.
 fn normalise_to_surface_area(mesh: &TriMesh, uvs: &mut [DVec2]) {
-    let uv_area: f64 = mesh
-        .triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| uvs[v as usize]);
-            0.5 * (b - a).perp_dot(c - a).abs()
-        })
-        .sum();
-    let scale = (mesh.total_area() / uv_area.max(1e-300)).sqrt();
+    // UVs without area (a degenerate chart) keep their scale: never a NaN written.
+    let scale = Some(super::surface_area_scale(mesh, uvs))
+        .filter(|s| s.is_finite())
+        .unwrap_or(1.0);
     let lowest = uvs
         .iter()
         .fold(DVec2::splat(f64::INFINITY), |m, uv| m.min(*uv));

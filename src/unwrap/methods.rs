@@ -110,15 +110,7 @@ pub fn solve_chart(
 /// `uvs` scaled about their centroid so that their area is the surface's: the start SLIM
 /// converges fastest from, since its energy is at its lowest near that scale.
 fn at_surface_scale(mesh: &crate::mesh::TriMesh, mut uvs: Vec<DVec2>) -> Vec<DVec2> {
-    let uv_area: f64 = mesh
-        .triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| uvs[v as usize]);
-            0.5 * (b - a).perp_dot(c - a).abs()
-        })
-        .sum();
-    let scale = (mesh.total_area() / uv_area).sqrt();
+    let scale = param::surface_area_scale(mesh, &uvs);
     if scale.is_finite() && scale > 0.0 {
         let centroid = uvs.iter().sum::<DVec2>() / uvs.len() as f64;
         uvs.iter_mut()
