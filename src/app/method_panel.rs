@@ -170,9 +170,11 @@ fn iterative_options(ui: &mut egui::Ui, app: &mut UvlabApp) {
                 });
         }
         Method::Arap => {
-            let slider = egui::Slider::new(&mut options.rigidity, 0.0..=1.0)
-                .text("Rigidity (0 ASAP, 1 ARAP)");
-            changed |= ui.add(slider).changed();
+            let slider = egui::Slider::new(&mut options.rigidity, 0.0..=1.0).text("Rigidity");
+            changed |= ui
+                .add(slider)
+                .on_hover_text("0: as similar as possible (conformal); 1: as rigid as possible")
+                .changed();
         }
         _ => {}
     }
@@ -186,10 +188,14 @@ fn iterative_options(ui: &mut egui::Ui, app: &mut UvlabApp) {
         });
     } else if let Some(last) = app.history.entries.last() {
         ui.weak(format!(
-            "Last run: {} iterates kept of {}, energy {:.4}",
+            "{} iterates kept, energy {:.4}",
             app.history.entries.len(),
-            app.history.seen,
             last.energy
+        ))
+        .on_hover_text(format!(
+            "The last run's iterates: {} kept of {} (within 256 MiB)",
+            app.history.entries.len(),
+            app.history.seen
         ));
     }
 }

@@ -63,8 +63,8 @@ pub struct SettingsArgs {
     /// Dihedral angle in degrees above which an edge counts as sharp (--seams sharp).
     #[arg(long, default_value_t = 60.0, value_parser = finite_in(0.0, 180.0))]
     pub angle: f64,
-    /// Iterations of slim (default 20) and arap (default 100), 1 to 10000; each also stops
-    /// once its energy stops falling.
+    /// Iterations of slim (default 20) and arap (default 100), Newton steps of abf (default
+    /// 20), 1 to 10000; each also stops once it has converged.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub iterations: Option<u32>,
     /// The energy slim minimizes.

@@ -365,6 +365,36 @@ mod tests {
     }
 
     #[test]
+    fn iterative_options_round_trip_and_old_files_get_the_defaults() {
+        let settings = Settings {
+            method: Method::Slim,
+            iterative: Iterative {
+                iterations: Some(7),
+                energy: SlimEnergy::Conformal,
+                rigidity: 0.25,
+            },
+            ..Default::default()
+        };
+        let text = serde_json::to_string(&settings).unwrap();
+        assert!(text.contains(r#""energy":"conformal""#), "{text}");
+        let back: Settings = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, settings);
+        // A session written before the iterative methods has no such field.
+        let old: Settings = serde_json::from_str(r#"{"method": "lscm"}"#).unwrap();
+        assert_eq!(old.iterative, Iterative::default());
+        assert_eq!(old.iterative.iterations_for(Method::Arap), 100);
+        assert_eq!(old.iterative.iterations_for(Method::Slim), 20);
+        let bad = Settings {
+            iterative: Iterative {
+                rigidity: 1.5,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        assert!(bad.validate().unwrap_err().to_string().contains("rigidity"));
+    }
+
+    #[test]
     fn charts_carry_their_segmentation() {
         let text = r#"{"seams": {"mode": "charts", "max_angle_degrees": 30}}"#;
         let settings: Settings = serde_json::from_str(text).unwrap();
