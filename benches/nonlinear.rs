@@ -36,7 +36,17 @@ fn slim_runs(c: &mut Criterion, group: &str, mesh: &TriMesh, topology: &Topology
         b.iter(|| arap(mesh, topology, &lscm, options, &mut |_| true).unwrap())
     });
     group.bench_function("abf++ with the angle-based lscm", |b| {
-        b.iter(|| abf(mesh, topology, &[], AbfOptions::default()).unwrap())
+        b.iter(|| {
+            abf(
+                mesh,
+                topology,
+                &[],
+                AbfOptions::default(),
+                false,
+                &mut |_| true,
+            )
+            .unwrap()
+        })
     });
     group.finish();
 }

@@ -486,7 +486,8 @@ fn abf_angles_close_up_around_every_triangle_and_interior_vertex() {
         (shared_mesh("camelhead.obj"), "camelhead"),
     ] {
         let topology = Topology::build(&mesh);
-        let angles = abf_angles(&mesh, &topology, AbfOptions::default()).unwrap();
+        let angles =
+            abf_angles(&mesh, &topology, AbfOptions::default(), &mut |_, _, _| true).unwrap();
         assert!(angles.converged, "{what}: {:?}", angles.residuals);
         let (triangle, vertex) = angle_sum_errors(&mesh, &topology, &angles.angles);
         assert!(
@@ -494,7 +495,15 @@ fn abf_angles_close_up_around_every_triangle_and_interior_vertex() {
             "{what}: {triangle:e} {vertex:e}"
         );
         // The sphere is curved: the angles had to move, so the constraints did something.
-        let result = abf(&mesh, &topology, &[], AbfOptions::default()).unwrap();
+        let result = abf(
+            &mesh,
+            &topology,
+            &[],
+            AbfOptions::default(),
+            false,
+            &mut |_| true,
+        )
+        .unwrap();
         assert_eq!(folded_triangles(&mesh, &result.uvs), 0, "{what}");
         assert!(result.uvs.iter().all(|uv| uv.is_finite()));
     }
@@ -505,7 +514,7 @@ fn abf_recovers_a_developable_patch_and_falls_back_when_it_cannot_converge() {
     use uvlab::param::abf::{AbfOptions, abf, abf_angles};
     let mesh = cone_patch(10);
     let topology = Topology::build(&mesh);
-    let angles = abf_angles(&mesh, &topology, AbfOptions::default()).unwrap();
+    let angles = abf_angles(&mesh, &topology, AbfOptions::default(), &mut |_, _, _| true).unwrap();
     for (tri, a) in mesh.triangles.iter().zip(&angles.angles) {
         for k in 0..3 {
             let p = tri.map(|v| mesh.positions[v as usize]);
@@ -513,7 +522,15 @@ fn abf_recovers_a_developable_patch_and_falls_back_when_it_cannot_converge() {
             assert!((a[k] - own).abs() < 1e-9, "{} vs {own}", a[k]);
         }
     }
-    let result = abf(&mesh, &topology, &[], AbfOptions::default()).unwrap();
+    let result = abf(
+        &mesh,
+        &topology,
+        &[],
+        AbfOptions::default(),
+        false,
+        &mut |_| true,
+    )
+    .unwrap();
     let ratio = mean(&mesh, &result.uvs, Measure::ConformalRatio);
     let symmetric = mean(&mesh, &result.uvs, Measure::SymmetricDirichlet);
     assert!(
@@ -524,7 +541,15 @@ fn abf_recovers_a_developable_patch_and_falls_back_when_it_cannot_converge() {
     // No Newton step allowed on a curved patch: not converged, LSCM instead, and said.
     let cap = uvlab::fixtures::sphere_cap(8, 24, 60.0);
     let topology = Topology::build(&cap);
-    let result = abf(&cap, &topology, &[], AbfOptions { iterations: 0 }).unwrap();
+    let result = abf(
+        &cap,
+        &topology,
+        &[],
+        AbfOptions { iterations: 0 },
+        false,
+        &mut |_| true,
+    )
+    .unwrap();
     let lscm = param::lscm(&cap, &topology, &[]).unwrap();
     assert_eq!(result.uvs, lscm.uvs);
     assert!(
@@ -551,7 +576,15 @@ fn abf_on_camelhead_distorts_angles_no_more_than_blender() {
         .unwrap();
     let mesh = shared_mesh("camelhead.obj");
     let topology = Topology::build(&mesh);
-    let result = abf(&mesh, &topology, &[], AbfOptions::default()).unwrap();
+    let result = abf(
+        &mesh,
+        &topology,
+        &[],
+        AbfOptions::default(),
+        false,
+        &mut |_| true,
+    )
+    .unwrap();
     assert_eq!(folded_triangles(&mesh, &result.uvs), 0);
     let maps = triangle_maps(&mesh, &UvLayout::single_chart(&mesh, &result.uvs));
     let (sum, area) = maps.iter().fold((0.0, 0.0), |(s, a), t| {
@@ -566,4 +599,36 @@ fn abf_on_camelhead_distorts_angles_no_more_than_blender() {
         (s + t.angle_distortion_degrees * t.area, a + t.area)
     });
     assert!(ours < sum / area, "ours {ours}°, LSCM's {}°", sum / area);
+}
+
+#[test]
+fn abf_streams_each_newton_step_and_a_stop_keeps_the_angles_reached() {
+    use uvlab::param::abf::{AbfOptions, abf};
+    // Camelhead takes six steps (a sphere cap only one).
+    let mesh = shared_mesh("camelhead.obj");
+    let topology = Topology::build(&mesh);
+    let mut seen = Vec::new();
+    let result = abf(
+        &mesh,
+        &topology,
+        &[],
+        AbfOptions::default(),
+        true,
+        &mut |it| {
+            assert_eq!(it.uvs.len(), mesh.vertex_count());
+            assert_eq!(folded_triangles(&mesh, it.uvs), 0);
+            seen.push((it.energy, it.uvs.to_vec()));
+            it.iteration < 2
+        },
+    )
+    .unwrap();
+    assert_eq!(seen.len(), 2, "stopped within one step");
+    assert_eq!(result.diagnostics.iterations, 2);
+    assert_eq!(result.uvs, seen[1].1, "the result is the last step's map");
+    assert!(
+        seen[1].0 < seen[0].0,
+        "the residual falls: {} then {}",
+        seen[0].0,
+        seen[1].0
+    );
 }

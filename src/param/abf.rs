@@ -31,7 +31,7 @@ use std::time::Instant;
 
 use glam::DVec3;
 
-use super::{Diagnostics, ParamError, ParamResult, Pin, disk_boundary, elapsed_ms};
+use super::{Diagnostics, Iterate, ParamError, ParamResult, Pin, disk_boundary, elapsed_ms};
 use crate::linalg::ordering::vertex_graph_amd;
 use crate::linalg::{CholeskyOrdering, SparseCholesky, SparseMatrix, matrix_from_triplets};
 use crate::mesh::{NO_EDGE, Topology, TriMesh};
@@ -62,6 +62,8 @@ pub struct AbfAngles {
     pub residuals: Vec<f64>,
     /// Whether the constraints were met within [`CONVERGED`].
     pub converged: bool,
+    /// Whether the caller stopped the steps before they converged.
+    pub stopped: bool,
 }
 
 /// The surface's angles per corner, and the targets: clamped away from 0 and π and scaled
@@ -110,71 +112,256 @@ fn target_angles(mesh: &TriMesh, interior: &[u32]) -> (Vec<[f64; 3]>, Vec<[f64; 
 /// its vertex, the sine-law rows of the other two), `u32::MAX` when the vertex is not interior.
 type Column = [(u32, f64); 3];
 
-/// ABF++'s angles for a disk chart.
-pub fn abf_angles(
-    mesh: &TriMesh,
-    topology: &Topology,
-    options: AbfOptions,
-) -> Result<AbfAngles, ParamError> {
-    disk_boundary(mesh, topology)?;
-    let n = mesh.vertex_count();
-    let mut on_boundary = vec![false; n];
-    for &v in topology.boundary_loops.iter().flatten() {
-        on_boundary[v as usize] = true;
-    }
-    let mut interior = vec![u32::MAX; n];
-    let mut count = 0u32;
-    for v in 0..n {
-        if !on_boundary[v] && !topology.vertex_faces(v as u32).is_empty() {
-            interior[v] = count;
-            count += 1;
+/// The unknowns of the Newton iteration and what stays fixed between its steps.
+struct Newton<'a> {
+    mesh: &'a TriMesh,
+    /// Per vertex: its index among the interior vertices, or `u32::MAX` on the boundary.
+    interior: Vec<u32>,
+    m: usize,
+    beta: Vec<[f64; 3]>,
+    weight: Vec<[f64; 3]>,
+    alpha: Vec<[f64; 3]>,
+    lambda_triangle: Vec<f64>,
+    lambda_interior: Vec<f64>,
+    solver: Option<SparseCholesky>,
+    /// The reduced system's pattern and where each step's entries go in it.
+    pattern: Option<(SparseMatrix, Vec<u32>)>,
+}
+
+/// The constraints at the current angles, and the Jacobian columns they were found with.
+struct Constraints {
+    columns: Vec<[Column; 3]>,
+    triangle: Vec<f64>,
+    interior: Vec<f64>,
+    /// The largest of them in magnitude.
+    worst: f64,
+}
+
+impl<'a> Newton<'a> {
+    fn new(mesh: &'a TriMesh, topology: &Topology) -> Self {
+        let n = mesh.vertex_count();
+        let mut on_boundary = vec![false; n];
+        for &v in topology.boundary_loops.iter().flatten() {
+            on_boundary[v as usize] = true;
         }
-    }
-    let m = count as usize;
-    let (_, beta) = target_angles(mesh, &interior);
-    let weight: Vec<[f64; 3]> = beta.iter().map(|b| b.map(|x| 1.0 / (x * x))).collect();
-    let mut alpha = beta.clone();
-    let faces = mesh.face_count();
-    let mut lambda_triangle = vec![0.0; faces];
-    let mut lambda_interior = vec![0.0; 2 * m];
-    let mut solver: Option<SparseCholesky> = None;
-    let mut pattern: Option<(SparseMatrix, Vec<u32>)> = None;
-    let mut residuals = Vec::new();
-    let mut converged = false;
-    for _ in 0..=options.iterations {
-        // Sine products around each interior vertex, and each corner's Jacobian column.
-        let sine: Vec<[f64; 3]> = alpha.iter().map(|a| a.map(f64::sin)).collect();
-        let (mut next_product, mut prev_product) = (vec![1.0; m], vec![1.0; m]);
-        for (f, tri) in mesh.triangles.iter().enumerate() {
-            for k in 0..3 {
-                let i = interior[tri[k] as usize];
-                if i != u32::MAX {
-                    next_product[i as usize] *= sine[f][(k + 1) % 3];
-                    prev_product[i as usize] *= sine[f][(k + 2) % 3];
-                }
+        let mut interior = vec![u32::MAX; n];
+        let mut count = 0u32;
+        for v in 0..n {
+            if !on_boundary[v] && !topology.vertex_faces(v as u32).is_empty() {
+                interior[v] = count;
+                count += 1;
             }
         }
-        let columns = jacobian_columns(mesh, &interior, &alpha, &sine, m);
-        // The constraints: triangle sums, vertex sums, sine laws.
+        let m = count as usize;
+        let (_, beta) = target_angles(mesh, &interior);
+        let weight = beta.iter().map(|b| b.map(|x| 1.0 / (x * x))).collect();
+        Self {
+            mesh,
+            m,
+            alpha: beta.clone(),
+            beta,
+            weight,
+            lambda_triangle: vec![0.0; mesh.face_count()],
+            lambda_interior: vec![0.0; 2 * m],
+            interior,
+            solver: None,
+            pattern: None,
+        }
+    }
+
+    /// Triangle sums, vertex sums and sine laws at the current angles.
+    fn constraints(&self) -> Constraints {
+        let (mesh, interior, m, alpha) = (self.mesh, &self.interior, self.m, &self.alpha);
+        let sine: Vec<[f64; 3]> = alpha.iter().map(|a| a.map(f64::sin)).collect();
         let mut constraint_interior = vec![0.0; 2 * m];
         for i in 0..m {
             constraint_interior[i] = -std::f64::consts::TAU;
-            constraint_interior[m + i] = next_product[i] - prev_product[i];
+            constraint_interior[m + i] = 1.0;
         }
-        let mut constraint_triangle = vec![0.0; faces];
+        let mut prev_product = vec![1.0; m];
+        let mut triangle = vec![0.0; mesh.face_count()];
         for (f, tri) in mesh.triangles.iter().enumerate() {
-            constraint_triangle[f] = alpha[f].iter().sum::<f64>() - std::f64::consts::PI;
+            triangle[f] = alpha[f].iter().sum::<f64>() - std::f64::consts::PI;
             for k in 0..3 {
                 let i = interior[tri[k] as usize];
                 if i != u32::MAX {
                     constraint_interior[i as usize] += alpha[f][k];
+                    constraint_interior[m + i as usize] *= sine[f][(k + 1) % 3];
+                    prev_product[i as usize] *= sine[f][(k + 2) % 3];
                 }
             }
         }
-        let residual = constraint_triangle
+        for i in 0..m {
+            constraint_interior[m + i] -= prev_product[i];
+        }
+        let worst = triangle
             .iter()
             .chain(&constraint_interior)
             .fold(0.0f64, |worst, c| worst.max(c.abs()));
+        Constraints {
+            columns: jacobian_columns(mesh, interior, alpha, &sine, m),
+            triangle,
+            interior: constraint_interior,
+            worst,
+        }
+    }
+
+    /// One Newton step on the angles and multipliers, from the constraints at the current
+    /// angles.
+    fn step(&mut self, c: Constraints) -> Result<(), ParamError> {
+        let faces = self.mesh.face_count();
+        let (m, columns) = (self.m, &c.columns);
+        let rows = |column: &Column| {
+            column
+                .iter()
+                .filter(|(row, _)| *row != u32::MAX)
+                .copied()
+                .collect::<Vec<_>>()
+        };
+        // The Lagrangian's gradient in the angles.
+        let gradient: Vec<[f64; 3]> = (0..faces)
+            .map(|f| {
+                [0, 1, 2].map(|k| {
+                    let own = self.weight[f][k] * (self.alpha[f][k] - self.beta[f][k]);
+                    rows(&columns[f][k])
+                        .iter()
+                        .fold(own + self.lambda_triangle[f], |g, &(row, value)| {
+                            g + self.lambda_interior[row as usize] * value
+                        })
+                })
+            })
+            .collect();
+        // r = C − J Λ⁻¹ g, then the reduced system in the interior multipliers.
+        let mut r1 = c.triangle;
+        let mut rhs = c.interior;
+        let first = self.pattern.is_none();
+        let mut triplets = Vec::with_capacity(if first { faces * 40 } else { 0 });
+        let mut entries = Vec::with_capacity(faces * 40);
+        for f in 0..faces {
+            let inverse = self.weight[f].map(|w| 1.0 / w);
+            let sum: f64 = inverse.iter().sum();
+            for k in 0..3 {
+                r1[f] -= gradient[f][k] * inverse[k];
+                for (row, value) in rows(&columns[f][k]) {
+                    rhs[row as usize] -= value * inverse[k] * gradient[f][k];
+                }
+            }
+            // rhs −= J₂ₜ Λₜ⁻¹ 1 · r1ₜ / Σ; matrix += J₂ₜ Mₜ J₂ₜᵀ.
+            for k in 0..3 {
+                for (row, value) in rows(&columns[f][k]) {
+                    rhs[row as usize] -= value * inverse[k] * r1[f] / sum;
+                }
+            }
+            for a in 0..3 {
+                for b in 0..3 {
+                    let diagonal = if a == b { inverse[a] } else { 0.0 };
+                    let reduced = diagonal - inverse[a] * inverse[b] / sum;
+                    for (row, va) in rows(&columns[f][a]) {
+                        for (col, vb) in rows(&columns[f][b]) {
+                            if row >= col {
+                                entries.push(va * reduced * vb);
+                                if first {
+                                    triplets.push((row, col, 0.0));
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if m > 0 {
+            self.solve_reduced(&triplets, &entries, &mut rhs)?;
+        }
+        let step_interior = rhs;
+        for f in 0..faces {
+            let inverse = self.weight[f].map(|w| 1.0 / w);
+            let applied = |k: usize| -> f64 {
+                rows(&columns[f][k])
+                    .iter()
+                    .map(|&(row, value)| value * step_interior[row as usize])
+                    .sum()
+            };
+            let coupled: f64 = (0..3).map(|k| inverse[k] * applied(k)).sum();
+            let step_triangle = (r1[f] - coupled) / inverse.iter().sum::<f64>();
+            self.lambda_triangle[f] += step_triangle;
+            for k in 0..3 {
+                let step = -(gradient[f][k] + step_triangle + applied(k)) * inverse[k];
+                self.alpha[f][k] = (self.alpha[f][k] + step).clamp(0.0, std::f64::consts::PI);
+            }
+        }
+        for (lambda, step) in self.lambda_interior.iter_mut().zip(&step_interior) {
+            *lambda += step;
+        }
+        Ok(())
+    }
+
+    /// Solves the reduced system in place. The entries come in the same order every step: the
+    /// first step finds where each goes in the pattern (`triplets`), the others only add them.
+    fn solve_reduced(
+        &mut self,
+        triplets: &[(u32, u32, f64)],
+        entries: &[f64],
+        rhs: &mut [f64],
+    ) -> Result<(), ParamError> {
+        let m = self.m;
+        let (matrix, slots) = self.pattern.get_or_insert_with(|| {
+            let matrix = matrix_from_triplets(2 * m, triplets);
+            let slots = triplets
+                .iter()
+                .map(|&(r, c, _)| {
+                    let range = matrix.symbolic().col_range(c as usize);
+                    let rows = &matrix.symbolic().row_idx()[range.clone()];
+                    (range.start + rows.binary_search(&r).expect("in the pattern")) as u32
+                })
+                .collect::<Vec<u32>>();
+            (matrix, slots)
+        });
+        let values = matrix.val_mut();
+        values.fill(0.0);
+        for (&slot, value) in slots.iter().zip(entries) {
+            values[slot as usize] += value;
+        }
+        match self.solver.as_mut() {
+            Some(solver) => solver.refactor(matrix)?,
+            None => {
+                let order = vertex_graph_amd(&self.mesh.triangles, &self.interior, m)?
+                    .into_iter()
+                    .flat_map(|v| [v, m as u32 + v])
+                    .collect();
+                self.solver = Some(SparseCholesky::new(
+                    matrix,
+                    CholeskyOrdering::Custom(order),
+                )?)
+            }
+        }
+        self.solver
+            .as_ref()
+            .expect("factorized")
+            .solve_in_place(rhs);
+        Ok(())
+    }
+}
+
+/// Hears the angles after a Newton step, the step's number (1 for the first) and the
+/// residual it started from; returns `false` to stop.
+pub type StepListener<'a> = dyn FnMut(&[[f64; 3]], usize, f64) -> bool + 'a;
+
+/// ABF++'s angles for a disk chart. `on_step` hears the angles after each Newton step, with
+/// the step's number and the constraints' residual before it; it returns `false` to stop
+/// there (the angles reached are returned, `stopped` set).
+pub fn abf_angles(
+    mesh: &TriMesh,
+    topology: &Topology,
+    options: AbfOptions,
+    on_step: &mut StepListener,
+) -> Result<AbfAngles, ParamError> {
+    disk_boundary(mesh, topology)?;
+    let mut newton = Newton::new(mesh, topology);
+    let mut residuals = Vec::new();
+    let (mut converged, mut stopped) = (false, false);
+    loop {
+        let constraints = newton.constraints();
+        let residual = constraints.worst;
         if !residual.is_finite() {
             break;
         }
@@ -186,127 +373,17 @@ pub fn abf_angles(
         if residuals.len() > options.iterations {
             break;
         }
-        // The Lagrangian's gradient in the angles.
-        let gradient: Vec<[f64; 3]> = (0..faces)
-            .map(|f| {
-                [0, 1, 2].map(|k| {
-                    let mut g = weight[f][k] * (alpha[f][k] - beta[f][k]) + lambda_triangle[f];
-                    for &(row, value) in &columns[f][k] {
-                        if row != u32::MAX {
-                            g += lambda_interior[row as usize] * value;
-                        }
-                    }
-                    g
-                })
-            })
-            .collect();
-        // r = C − J Λ⁻¹ g, then the reduced system in the interior multipliers.
-        let mut r1 = constraint_triangle;
-        let mut rhs = constraint_interior;
-        let mut triplets = Vec::with_capacity(if pattern.is_none() { faces * 40 } else { 0 });
-        let mut entries = Vec::with_capacity(faces * 40);
-        let mut inverse_sums = vec![0.0; faces];
-        for f in 0..faces {
-            let inverse = weight[f].map(|w| 1.0 / w);
-            let sum: f64 = inverse.iter().sum();
-            inverse_sums[f] = sum;
-            for k in 0..3 {
-                r1[f] -= gradient[f][k] * inverse[k];
-                for &(row, value) in &columns[f][k] {
-                    if row != u32::MAX {
-                        rhs[row as usize] -= value * inverse[k] * gradient[f][k];
-                    }
-                }
-            }
-            // rhs −= J₂ₜ Λₜ⁻¹ 1 · r1ₜ / Σ; matrix += J₂ₜ Mₜ J₂ₜᵀ.
-            for k in 0..3 {
-                for &(row, value) in &columns[f][k] {
-                    if row != u32::MAX {
-                        rhs[row as usize] -= value * inverse[k] * r1[f] / sum;
-                    }
-                }
-            }
-            for a in 0..3 {
-                for b in 0..3 {
-                    let diagonal = if a == b { inverse[a] } else { 0.0 };
-                    let reduced = diagonal - inverse[a] * inverse[b] / sum;
-                    for &(row, va) in &columns[f][a] {
-                        for &(col, vb) in &columns[f][b] {
-                            if row != u32::MAX && col != u32::MAX && row >= col {
-                                entries.push(va * reduced * vb);
-                                if pattern.is_none() {
-                                    triplets.push((row, col, 0.0));
-                                }
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        if m > 0 {
-            // The entries come in the same order every step: the first step finds where each
-            // goes in the pattern, the others only add them there.
-            let (matrix, slots) = pattern.get_or_insert_with(|| {
-                let matrix = matrix_from_triplets(2 * m, &triplets);
-                let slots = triplets
-                    .iter()
-                    .map(|&(r, c, _)| {
-                        let range = matrix.symbolic().col_range(c as usize);
-                        let rows = &matrix.symbolic().row_idx()[range.clone()];
-                        (range.start + rows.binary_search(&r).expect("in the pattern")) as u32
-                    })
-                    .collect::<Vec<u32>>();
-                (matrix, slots)
-            });
-            let values = matrix.val_mut();
-            values.fill(0.0);
-            for (&slot, value) in slots.iter().zip(&entries) {
-                values[slot as usize] += value;
-            }
-            match solver.as_mut() {
-                Some(solver) => solver.refactor(matrix)?,
-                None => {
-                    let order = vertex_graph_amd(&mesh.triangles, &interior, m)?
-                        .into_iter()
-                        .flat_map(|v| [v, m as u32 + v])
-                        .collect();
-                    solver = Some(SparseCholesky::new(
-                        matrix,
-                        CholeskyOrdering::Custom(order),
-                    )?)
-                }
-            }
-            solver
-                .as_ref()
-                .expect("factorized")
-                .solve_in_place(&mut rhs);
-        }
-        let step_interior = rhs;
-        for f in 0..faces {
-            let inverse = weight[f].map(|w| 1.0 / w);
-            let applied = |k: usize| -> f64 {
-                columns[f][k]
-                    .iter()
-                    .filter(|(row, _)| *row != u32::MAX)
-                    .map(|&(row, value)| value * step_interior[row as usize])
-                    .sum()
-            };
-            let coupled: f64 = (0..3).map(|k| inverse[k] * applied(k)).sum();
-            let step_triangle = (r1[f] - coupled) / inverse_sums[f];
-            lambda_triangle[f] += step_triangle;
-            for k in 0..3 {
-                let step = -(gradient[f][k] + step_triangle + applied(k)) * inverse[k];
-                alpha[f][k] = (alpha[f][k] + step).clamp(0.0, std::f64::consts::PI);
-            }
-        }
-        for (lambda, step) in lambda_interior.iter_mut().zip(&step_interior) {
-            *lambda += step;
+        newton.step(constraints)?;
+        if !on_step(&newton.alpha, residuals.len(), residual) {
+            stopped = true;
+            break;
         }
     }
     Ok(AbfAngles {
-        angles: alpha,
+        angles: newton.alpha,
         residuals,
         converged,
+        stopped,
     })
 }
 
@@ -362,30 +439,15 @@ fn jacobian_columns(
     columns
 }
 
-/// ABF++, then the angle-based LSCM with `pins` (or two chosen automatically). Falls back to
-/// LSCM on the surface's angles, with a note, when ABF++ does not converge.
-pub fn abf(
+/// The angle-based LSCM: LSCM whose cotan weights come from `angles` (per corner).
+fn angle_based_lscm(
     mesh: &TriMesh,
     topology: &Topology,
     pins: &[Pin],
-    options: AbfOptions,
+    angles: &[[f64; 3]],
 ) -> Result<ParamResult, ParamError> {
-    let start = Instant::now();
-    let angles = abf_angles(mesh, topology, options)?;
-    let abf_ms = elapsed_ms(start);
-    let residual = angles.residuals.last().copied().unwrap_or(f64::NAN);
-    let steps = angles.residuals.len().saturating_sub(1);
-    if !angles.converged {
-        let mut result = super::lscm(mesh, topology, pins)?;
-        result.diagnostics.notes.push(format!(
-            "ABF++ did not converge in {steps} Newton steps (constraint residual {residual:.1e}); \
-             fell back to LSCM"
-        ));
-        result.diagnostics.energies = angles.residuals;
-        return Ok(result);
-    }
     let mut weights = vec![0.0; topology.edges.len()];
-    for (f, a) in angles.angles.iter().enumerate() {
+    for (f, a) in angles.iter().enumerate() {
         for side in 0..3 {
             let edge = topology.face_edges[f][side];
             if edge != NO_EDGE {
@@ -394,13 +456,64 @@ pub fn abf(
             }
         }
     }
-    let mut result = super::lscm::lscm_with_edge_weights(mesh, topology, pins, Some(&weights))?;
+    super::lscm::lscm_with_edge_weights(mesh, topology, pins, Some(&weights))
+}
+
+/// ABF++, then the angle-based LSCM with `pins` (or two chosen automatically). Falls back to
+/// LSCM on the surface's angles, with a note, when ABF++ does not converge.
+///
+/// `on_iterate` hears every Newton step (its `energy` is the constraints' residual the step
+/// started from) and returns `false` to stop there; the UVs are those of the angles reached.
+/// With `stream_uvs` each step's UVs are reconstructed for it (an LSCM solve a step);
+/// without, its `uvs` are empty, for callers that only use it to stop.
+pub fn abf(
+    mesh: &TriMesh,
+    topology: &Topology,
+    pins: &[Pin],
+    options: AbfOptions,
+    stream_uvs: bool,
+    on_iterate: &mut dyn FnMut(&Iterate) -> bool,
+) -> Result<ParamResult, ParamError> {
+    let start = Instant::now();
+    let mut on_step = |angles: &[[f64; 3]], step: usize, residual: f64| {
+        let uvs = if stream_uvs {
+            match angle_based_lscm(mesh, topology, pins, angles) {
+                Ok(result) => result.uvs,
+                // A step whose angles LSCM cannot use is not shown; the run goes on.
+                Err(_) => return true,
+            }
+        } else {
+            Vec::new()
+        };
+        on_iterate(&Iterate {
+            iteration: step,
+            uvs: &uvs,
+            energy: residual,
+            step: 1.0,
+            elapsed_ms: elapsed_ms(start),
+        })
+    };
+    let angles = abf_angles(mesh, topology, options, &mut on_step)?;
+    let abf_ms = elapsed_ms(start);
+    let residual = angles.residuals.last().copied().unwrap_or(f64::NAN);
+    let steps = angles.residuals.len().saturating_sub(1);
+    if !angles.converged && !angles.stopped {
+        let mut result = super::lscm(mesh, topology, pins)?;
+        result.diagnostics.notes.push(format!(
+            "ABF++ did not converge in {steps} Newton steps (constraint residual {residual:.1e}); \
+             fell back to LSCM"
+        ));
+        result.diagnostics.energies = angles.residuals;
+        return Ok(result);
+    }
+    let mut result = angle_based_lscm(mesh, topology, pins, &angles.angles)?;
     let d: &mut Diagnostics = &mut result.diagnostics;
     d.assembly_ms += abf_ms;
-    d.iterations = steps;
+    d.iterations = if angles.stopped { steps + 1 } else { steps };
     d.energies = angles.residuals;
     d.notes.push(format!(
-        "ABF++: {steps} Newton steps, constraint residual {residual:.1e}"
+        "ABF++: {} Newton steps, constraint residual {residual:.1e}",
+        d.iterations
     ));
     Ok(result)
 }

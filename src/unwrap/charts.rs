@@ -321,13 +321,12 @@ pub fn solve_charts(
                 stopped = progress.iterations_stopped();
                 !stopped
             };
-            let mut result =
-                solve_chart(chart, settings, &local_pins, &mut on_iterate).map_err(|cause| {
-                    UnwrapError::Chart {
-                        chart: index,
-                        faces: chart.faces.len(),
-                        cause,
-                    }
+            let listening = progress.on_iterate.is_some();
+            let mut result = solve_chart(chart, settings, &local_pins, listening, &mut on_iterate)
+                .map_err(|cause| UnwrapError::Chart {
+                    chart: index,
+                    faces: chart.faces.len(),
+                    cause,
                 })?;
             // A cancelled chart's partial result must not be kept as its solution.
             if progress.cancelled() {

@@ -23,11 +23,13 @@ use crate::unwrap::Chart;
 const SOFT_PIN_WEIGHT: f64 = 1e5;
 
 /// Parametrizes one chart with `settings.method`, reporting each iterate of an iterative
-/// method to `on_iterate` (which returns `false` to stop the iterations there).
+/// method to `on_iterate` (which returns `false` to stop the iterations there). `listening`:
+/// whether the iterates' UVs are used (ABF++ computes them for it only then).
 pub fn solve_chart(
     chart: &Chart,
     settings: &Settings,
     pins: &[Pin],
+    listening: bool,
     on_iterate: &mut dyn FnMut(&Iterate) -> bool,
 ) -> Result<ParamResult, ParamError> {
     let (mesh, topology) = (&chart.mesh, &chart.topology);
@@ -76,10 +78,8 @@ pub fn solve_chart(
             result
         }
         Method::Abf => {
-            let options = AbfOptions {
-                iterations: settings.iterative.iterations.unwrap_or(20),
-            };
-            abf(mesh, topology, pins, options)?
+            let options = AbfOptions { iterations };
+            abf(mesh, topology, pins, options, listening, on_iterate)?
         }
         Method::Arap => {
             let start = param::lscm(mesh, topology, &[])?.uvs;

@@ -97,9 +97,10 @@ impl Method {
         matches!(self, Method::Lscm | Method::Slim | Method::Abf)
     }
 
-    /// Whether the method iterates (and [`Iterative`] options apply).
+    /// Whether the method iterates (and [`Iterative`] options apply; for ABF++ its
+    /// iterations are Newton steps).
     pub fn is_iterative(self) -> bool {
-        matches!(self, Method::Slim | Method::Arap)
+        matches!(self, Method::Slim | Method::Arap | Method::Abf)
     }
 }
 
