@@ -202,6 +202,24 @@ fn raw_symmetric_dirichlet(mesh: &TriMesh, uvs: &[DVec2]) -> f64 {
     sum / area
 }
 
+/// The area-weighted mean angle distortion of a single-chart map, in degrees.
+fn mean_angle_distortion(mesh: &TriMesh, uvs: &[DVec2]) -> f64 {
+    let maps = triangle_maps(mesh, &UvLayout::single_chart(mesh, uvs));
+    let (sum, area) = maps.iter().fold((0.0, 0.0), |(s, a), t| {
+        (s + t.angle_distortion_degrees * t.area, a + t.area)
+    });
+    sum / area
+}
+
+/// Asserts that one of a method's notes contains `needle`.
+fn assert_note(diagnostics: &param::Diagnostics, needle: &str) {
+    assert!(
+        diagnostics.notes.iter().any(|n| n.contains(needle)),
+        "no note with {needle:?}: {:?}",
+        diagnostics.notes
+    );
+}
+
 /// SLIM from Tutte with every iterate's energy, checking on the way that no iterate folds a
 /// triangle and the energy never rises.
 fn slim_checked(mesh: &TriMesh, options: SlimOptions, what: &str) -> Vec<DVec2> {
@@ -400,15 +418,7 @@ fn slim_refuses_a_folded_start_and_survives_degenerate_triangles() {
     )
     .unwrap();
     assert!(result.uvs.iter().all(|uv| uv.is_finite()));
-    assert!(
-        result
-            .diagnostics
-            .notes
-            .iter()
-            .any(|n| n.contains("without area")),
-        "{:?}",
-        result.diagnostics.notes
-    );
+    assert_note(&result.diagnostics, "without area");
 }
 
 /// libigl's SLIM (symmetric Dirichlet, 20 iterations, the same Tutte start) on camelhead, from
@@ -552,15 +562,7 @@ fn abf_recovers_a_developable_patch_and_falls_back_when_it_cannot_converge() {
     .unwrap();
     let lscm = param::lscm(&cap, &topology, &[]).unwrap();
     assert_eq!(result.uvs, lscm.uvs);
-    assert!(
-        result
-            .diagnostics
-            .notes
-            .iter()
-            .any(|n| n.contains("fell back to LSCM")),
-        "{:?}",
-        result.diagnostics.notes
-    );
+    assert_note(&result.diagnostics, "fell back to LSCM");
 }
 
 /// Blender 5.0's "angle based" unwrap (its ABF++) on camelhead has a mean angle distortion of
@@ -586,19 +588,12 @@ fn abf_on_camelhead_distorts_angles_no_more_than_blender() {
     )
     .unwrap();
     assert_eq!(folded_triangles(&mesh, &result.uvs), 0);
-    let maps = triangle_maps(&mesh, &UvLayout::single_chart(&mesh, &result.uvs));
-    let (sum, area) = maps.iter().fold((0.0, 0.0), |(s, a), t| {
-        (s + t.angle_distortion_degrees * t.area, a + t.area)
-    });
-    let ours = sum / area;
+    let ours = mean_angle_distortion(&mesh, &result.uvs);
     assert!(ours <= blender, "ours {ours}°, Blender's {blender}°");
     // And lower than LSCM's on the surface's own angles, which ABF++ starts from.
     let lscm = param::lscm(&mesh, &topology, &[]).unwrap();
-    let maps = triangle_maps(&mesh, &UvLayout::single_chart(&mesh, &lscm.uvs));
-    let (sum, area) = maps.iter().fold((0.0, 0.0), |(s, a), t| {
-        (s + t.angle_distortion_degrees * t.area, a + t.area)
-    });
-    assert!(ours < sum / area, "ours {ours}°, LSCM's {}°", sum / area);
+    let theirs = mean_angle_distortion(&mesh, &lscm.uvs);
+    assert!(ours < theirs, "ours {ours}°, LSCM's {theirs}°");
 }
 
 #[test]

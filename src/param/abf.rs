@@ -66,9 +66,9 @@ pub struct AbfAngles {
     pub stopped: bool,
 }
 
-/// The surface's angles per corner, and the targets: clamped away from 0 and π and scaled
-/// around interior vertices so that they sum to 2π.
-fn target_angles(mesh: &TriMesh, interior: &[u32]) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+/// The target angles per corner: the surface's, clamped away from 0 and π and scaled around
+/// interior vertices so that they sum to 2π.
+fn target_angles(mesh: &TriMesh, interior: &[u32]) -> Vec<[f64; 3]> {
     let corner_angle = |tri: [u32; 3], k: usize| -> f64 {
         let p = tri.map(|v| mesh.positions[v as usize]);
         let (a, b): (DVec3, DVec3) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
@@ -80,7 +80,7 @@ fn target_angles(mesh: &TriMesh, interior: &[u32]) -> (Vec<[f64; 3]>, Vec<[f64; 
         .map(|&tri| [0, 1, 2].map(|k| corner_angle(tri, k)))
         .collect();
     let mut targets: Vec<[f64; 3]> = surface
-        .iter()
+        .into_iter()
         .map(|a| {
             a.map(|x| {
                 if x.is_finite() {
@@ -105,7 +105,7 @@ fn target_angles(mesh: &TriMesh, interior: &[u32]) -> (Vec<[f64; 3]>, Vec<[f64; 
             }
         }
     }
-    (surface, targets)
+    targets
 }
 
 /// One column of the constraint Jacobian `J₂` (an angle): up to three rows (the planar row of
@@ -153,7 +153,7 @@ impl<'a> Newton<'a> {
             }
         }
         let m = count as usize;
-        let (_, beta) = target_angles(mesh, &interior);
+        let beta = target_angles(mesh, &interior);
         let weight = beta.iter().map(|b| b.map(|x| 1.0 / (x * x))).collect();
         Self {
             mesh,
