@@ -13,7 +13,7 @@ use uvlab::param::arap::{ArapOptions, arap};
 use uvlab::param::slim::{SlimOptions, slim};
 
 fn slim_runs(c: &mut Criterion, group: &str, mesh: &TriMesh, topology: &Topology) {
-    let start = fixtures::tutte_circle(mesh, topology);
+    let start = fixtures::tutte_unit_circle(mesh, topology);
     let mut group = c.benchmark_group(group);
     group.sample_size(10);
     for iterations in [1, 20] {

@@ -221,7 +221,6 @@ pub fn shared_mesh_path(name: &str) -> PathBuf {
     path
 }
 
-/// A public mesh, loaded.
 /// Tutte's embedding on the circle with arc-length spacing: the injective start the
 /// non-linear methods' tests and benches begin from.
 pub fn tutte_circle(mesh: &TriMesh, topology: &Topology) -> Vec<glam::DVec2> {
@@ -236,6 +235,16 @@ pub fn tutte_circle(mesh: &TriMesh, topology: &Topology) -> Vec<glam::DVec2> {
     .uvs
 }
 
+/// [`tutte_circle`] moved to libigl's circle, radius 1 about the origin, so that a run compared
+/// with libigl's starts where libigl's does (symmetric Dirichlet depends on the scale).
+pub fn tutte_unit_circle(mesh: &TriMesh, topology: &Topology) -> Vec<glam::DVec2> {
+    tutte_circle(mesh, topology)
+        .iter()
+        .map(|uv| 2.0 * (*uv - glam::DVec2::splat(0.5)))
+        .collect()
+}
+
+/// A public mesh, loaded.
 pub fn shared_mesh(name: &str) -> TriMesh {
     crate::io::load(&shared_mesh_path(name))
         .expect("the shared meshes load")

@@ -436,11 +436,7 @@ fn slim_agrees_with_libigl_on_camelhead() {
         .collect();
     let mesh = shared_mesh("camelhead.obj");
     let topology = Topology::build(&mesh);
-    // libigl's circle has radius 1 about the origin; ours radius ½ about (½, ½).
-    let start: Vec<DVec2> = tutte_start(&mesh, &topology)
-        .iter()
-        .map(|uv| 2.0 * (*uv - DVec2::splat(0.5)))
-        .collect();
+    let start = uvlab::fixtures::tutte_unit_circle(&mesh, &topology);
     let start_energy = raw_symmetric_dirichlet(&mesh, &start);
     assert!(
         (start_energy - theirs[0]).abs() < 1e-6 * theirs[0],

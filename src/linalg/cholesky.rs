@@ -11,6 +11,7 @@
 //! machines this targets have two cores.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::SymbolicSparseColMat;
 use faer::sparse::linalg::cholesky::{
     self, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
 };
@@ -34,43 +35,128 @@ pub struct SparseCholesky {
     factor: Vec<f64>,
     /// Pattern of the matrix the analysis was made for, to check refactorizations.
     pattern: (Vec<u32>, Vec<u32>),
+    /// With a caller's ordering, the matrix is permuted here once per pattern (its lower
+    /// triangle, `P A Pᵀ`) and faer sees the identity ordering, so that a refactorization only
+    /// gathers values instead of permuting the whole matrix again.
+    permuted: Option<Permuted>,
+    /// The numeric factorization's workspace, kept between refactorizations.
+    scratch: MemBuffer,
+}
+
+struct Permuted {
+    /// `forward[new] = old`.
+    forward: Vec<u32>,
+    matrix: SparseMatrix,
+    /// `matrix`'s value `k` is the caller's matrix value `gather[k]`.
+    gather: Vec<u32>,
+}
+
+impl Permuted {
+    /// The lower triangle of `P A Pᵀ` (read from `A`'s lower triangle), columns sorted.
+    fn new(matrix: &SparseMatrix, forward: Vec<u32>) -> Self {
+        let n = forward.len();
+        let mut inverse = vec![0u32; n];
+        for (new, &old) in forward.iter().enumerate() {
+            inverse[old as usize] = new as u32;
+        }
+        let symbolic = matrix.symbolic();
+        let mut entries: Vec<(u32, u32, u32)> = Vec::with_capacity(symbolic.row_idx().len());
+        for col in 0..n {
+            for k in symbolic.col_range(col) {
+                let row = symbolic.row_idx()[k] as usize;
+                if row >= col {
+                    let (a, b) = (inverse[row], inverse[col]);
+                    entries.push((a.min(b), a.max(b), k as u32));
+                }
+            }
+        }
+        // (column, row) order; a lower-triangle entry has row ≥ column.
+        entries.sort_unstable_by_key(|&(c, r, _)| (c, r));
+        let mut col_ptr = vec![0u32; n + 1];
+        for &(c, _, _) in &entries {
+            col_ptr[c as usize + 1] += 1;
+        }
+        for i in 0..n {
+            col_ptr[i + 1] += col_ptr[i];
+        }
+        let row_idx = entries.iter().map(|&(_, r, _)| r).collect();
+        let gather: Vec<u32> = entries.iter().map(|&(_, _, k)| k).collect();
+        let pattern = SymbolicSparseColMat::<u32>::new_checked(n, n, col_ptr, None, row_idx);
+        let mut this = Self {
+            forward,
+            matrix: SparseMatrix::new(pattern, vec![0.0; gather.len()]),
+            gather,
+        };
+        this.gather_values(matrix);
+        this
+    }
+
+    /// The pattern of `matrix`'s upper triangle (its transpose).
+    fn upper_pattern(&self) -> SymbolicSparseColMat<u32> {
+        let lower = self.matrix.symbolic();
+        let n = lower.nrows();
+        let mut col_ptr = vec![0u32; n + 1];
+        for &row in lower.row_idx() {
+            col_ptr[row as usize + 1] += 1;
+        }
+        for i in 0..n {
+            col_ptr[i + 1] += col_ptr[i];
+        }
+        let mut next = col_ptr.clone();
+        let mut row_idx = vec![0u32; lower.row_idx().len()];
+        // Columns in increasing order, so each transposed column's rows come out sorted.
+        for col in 0..n {
+            for &row in &lower.row_idx()[lower.col_range(col)] {
+                row_idx[next[row as usize] as usize] = col as u32;
+                next[row as usize] += 1;
+            }
+        }
+        SymbolicSparseColMat::<u32>::new_checked(n, n, col_ptr, None, row_idx)
+    }
+
+    fn gather_values(&mut self, matrix: &SparseMatrix) {
+        let source = matrix.val();
+        for (value, &k) in self.matrix.val_mut().iter_mut().zip(&self.gather) {
+            *value = source[k as usize];
+        }
+    }
 }
 
 impl SparseCholesky {
     /// Symbolic analysis of `matrix`'s pattern, then numeric factorization. Only the lower
     /// triangle of `matrix` is read; it must be symmetric positive definite.
     pub fn new(matrix: &SparseMatrix, ordering: CholeskyOrdering) -> Result<Self, SolveError> {
-        let inverse: Vec<u32>;
-        let forward: Vec<u32>;
-        let ordering = match &ordering {
-            CholeskyOrdering::Amd => SymmetricOrdering::Amd,
-            CholeskyOrdering::Custom(perm) => {
-                forward = perm.clone();
-                let mut inv = vec![0u32; perm.len()];
-                for (new, &old) in perm.iter().enumerate() {
-                    inv[old as usize] = new as u32;
-                }
-                inverse = inv;
-                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(
-                    &forward,
-                    &inverse,
-                    perm.len(),
-                ))
-            }
+        let permuted = match ordering {
+            CholeskyOrdering::Amd => None,
+            CholeskyOrdering::Custom(forward) => Some(Permuted::new(matrix, forward)),
         };
-        let symbolic = cholesky::factorize_symbolic_cholesky(
-            matrix.symbolic(),
-            Side::Lower,
-            ordering,
-            CholeskySymbolicParams::default(),
-        )
+        let symbolic = match &permuted {
+            None => cholesky::factorize_symbolic_cholesky(
+                matrix.symbolic(),
+                Side::Lower,
+                SymmetricOrdering::Amd,
+                CholeskySymbolicParams::default(),
+            ),
+            // faer reads an unpermuted pattern as the upper triangle.
+            Some(permuted) => cholesky::factorize_symbolic_cholesky(
+                permuted.upper_pattern().as_ref(),
+                Side::Upper,
+                SymmetricOrdering::Identity,
+                CholeskySymbolicParams::default(),
+            ),
+        }
         .map_err(|e| SolveError::Internal(format!("{e:?}")))?;
+        let scratch = MemBuffer::new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+        );
         let mut this = Self {
             factor: vec![0.0; symbolic.len_val()],
             symbolic,
             pattern: pattern_of(matrix),
+            permuted,
+            scratch,
         };
-        this.refactor(matrix)?;
+        this.factorize(matrix)?;
         Ok(this)
     }
 
@@ -83,10 +169,15 @@ impl SparseCholesky {
                 "refactor was given a matrix with another sparsity pattern".to_string(),
             ));
         }
-        let scratch = self
-            .symbolic
-            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
-        let mut buffer = MemBuffer::new(scratch);
+        if let Some(permuted) = self.permuted.as_mut() {
+            permuted.gather_values(matrix);
+        }
+        self.factorize(matrix)
+    }
+
+    /// Numeric factorization of `matrix`, or of its permuted copy when there is one.
+    fn factorize(&mut self, matrix: &SparseMatrix) -> Result<(), SolveError> {
+        let matrix = self.permuted.as_ref().map_or(matrix, |p| &p.matrix);
         self.symbolic
             .factorize_numeric_llt::<f64>(
                 &mut self.factor,
@@ -94,7 +185,7 @@ impl SparseCholesky {
                 Side::Lower,
                 Default::default(),
                 Par::Seq,
-                MemStack::new(&mut buffer),
+                MemStack::new(&mut self.scratch),
                 Default::default(),
             )
             .map_err(|_| SolveError::NotPositiveDefinite)?;
@@ -121,13 +212,35 @@ impl SparseCholesky {
             .symbolic
             .solve_in_place_scratch::<f64>(columns, Par::Seq);
         let mut buffer = MemBuffer::new(scratch);
-        let rhs = MatMut::from_column_major_slice_mut(rhs, n, columns);
-        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
-            Conj::No,
-            rhs,
-            Par::Seq,
-            MemStack::new(&mut buffer),
-        );
+        let mut solve = |rhs: &mut [f64]| {
+            let rhs = MatMut::from_column_major_slice_mut(rhs, n, columns);
+            LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+                Conj::No,
+                rhs,
+                Par::Seq,
+                MemStack::new(&mut buffer),
+            );
+        };
+        match &self.permuted {
+            None => solve(rhs),
+            Some(permuted) => {
+                // P A Pᵀ (P x) = P b.
+                let mut local = vec![0.0; rhs.len()];
+                for column in 0..columns {
+                    let (from, to) = (&rhs[column * n..], &mut local[column * n..]);
+                    for (new, &old) in permuted.forward.iter().enumerate() {
+                        to[new] = from[old as usize];
+                    }
+                }
+                solve(&mut local);
+                for column in 0..columns {
+                    let (from, to) = (&local[column * n..], &mut rhs[column * n..]);
+                    for (new, &old) in permuted.forward.iter().enumerate() {
+                        to[old as usize] = from[new];
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -179,6 +292,52 @@ mod tests {
         custom.solve_in_place(&mut z);
         for i in 0..50 {
             assert!((z[i] - x[i]).abs() < 1e-9);
+        }
+    }
+
+    /// A grid Laplacian large enough for the supernodal factorization, with a shuffled custom
+    /// ordering: the permuted copy, its refactorization and the permuted solve agree with AMD.
+    #[test]
+    fn custom_ordering_agrees_with_amd_on_a_grid() {
+        let side = 60u32;
+        let n = (side * side) as usize;
+        let grid = |scale: f64| {
+            let mut t = Vec::new();
+            for y in 0..side {
+                for x in 0..side {
+                    let i = y * side + x;
+                    t.push((i, i, scale * (4.0 + 0.01 * (i % 7) as f64)));
+                    if x > 0 {
+                        t.push((i, i - 1, -scale));
+                    }
+                    if y > 0 {
+                        t.push((i, i - side, -scale));
+                    }
+                }
+            }
+            matrix_from_triplets(n, &t)
+        };
+        let mut state = 3u64;
+        let mut shuffled: Vec<u32> = (0..n as u32).collect();
+        for i in (1..n).rev() {
+            let j = ((crate::fixtures::noise(&mut state) + 0.5) * (i + 1) as f64) as usize;
+            shuffled.swap(i, j.min(i));
+        }
+        let amd = SparseCholesky::new(&grid(1.0), CholeskyOrdering::Amd).unwrap();
+        let mut custom =
+            SparseCholesky::new(&grid(1.0), CholeskyOrdering::Custom(shuffled)).unwrap();
+        let rhs: Vec<f64> = (0..2 * n).map(|i| (i % 13) as f64 - 6.0).collect();
+        let (mut x, mut y) = (rhs.clone(), rhs.clone());
+        amd.solve_in_place(&mut x);
+        custom.solve_in_place(&mut y);
+        for (a, b) in x.iter().zip(&y) {
+            assert!((a - b).abs() < 1e-9, "{a} against {b}");
+        }
+        custom.refactor(&grid(4.0)).unwrap();
+        let mut z = rhs.clone();
+        custom.solve_in_place(&mut z);
+        for (a, b) in x.iter().zip(&z) {
+            assert!((a / 4.0 - b).abs() < 1e-9, "{a} / 4 against {b}");
         }
     }
 

@@ -116,28 +116,59 @@ impl Default for SlimOptions {
     }
 }
 
-/// The SVD `J = U diag(σ) Vᵀ` of a 2 × 2 matrix with `U`, `V` rotations (angles `u`, `v`),
-/// `σ₁ ≥ |σ₂|`, and `σ₂ < 0` when `det J < 0`.
+/// The SVD `J = U diag(σ) Vᵀ` of a 2 × 2 matrix with `U`, `V` rotations (each stored as its
+/// cosine and sine), `σ₁ ≥ |σ₂|`, and `σ₂ < 0` when `det J < 0`.
 #[derive(Clone, Copy, Debug)]
 struct Svd2 {
-    u: f64,
+    u: Rotation,
     sigma: [f64; 2],
-    v: f64,
+    v: Rotation,
 }
+
+/// `(cos α, sin α)` of a rotation by α.
+type Rotation = [f64; 2];
 
 /// `[[a, b], [c, d]]`: rows are u and v, columns the flat frame's x and y.
 type Mat2 = [[f64; 2]; 2];
 
+/// Closed form: `J = Rot(φ) diag(q + r, q − r) Rot(θ)` with `e + ih = q e^{iα₂}`,
+/// `f + ig = r e^{iα₁}`, `φ = (α₂ + α₁)/2` and `θ = (α₂ − α₁)/2`, so `U = Rot(φ)` and
+/// `V = Rot(−θ) = Rot(α₁ − φ)`. The angles are never formed: rotations are unit complex
+/// numbers, and only one half angle is taken (either of its two branches gives a valid SVD,
+/// since `V` is derived from `U`). No trigonometric call: this runs for every triangle at every
+/// iteration.
 fn svd2(j: Mat2) -> Svd2 {
     let [[a, b], [c, d]] = j;
     let (e, f, g, h) = ((a + d) / 2.0, (a - d) / 2.0, (c + b) / 2.0, (c - b) / 2.0);
     let (q, r) = ((e * e + h * h).sqrt(), (f * f + g * g).sqrt());
-    let (a1, a2) = (g.atan2(f), h.atan2(e));
-    // J = Rot(φ) diag(q + r, q − r) Rot(θ), θ = (a2 − a1)/2, φ = (a2 + a1)/2, so V = Rot(−θ).
+    let unit = |x: f64, y: f64, length: f64| {
+        if length > 0.0 {
+            [x / length, y / length]
+        } else {
+            [1.0, 0.0]
+        }
+    };
+    let (w2, w1) = (unit(e, h, q), unit(f, g, r));
+    let u = half_angle(multiply(w2, w1));
     Svd2 {
-        u: (a2 + a1) / 2.0,
+        u,
         sigma: [q + r, q - r],
-        v: -(a2 - a1) / 2.0,
+        v: multiply(w1, [u[0], -u[1]]),
+    }
+}
+
+fn multiply(a: Rotation, b: Rotation) -> Rotation {
+    [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
+}
+
+/// A rotation by half of `w`'s angle (one of the two), accurate on both sides of ±π.
+fn half_angle([c, s]: Rotation) -> Rotation {
+    if c >= 0.0 {
+        let ch = ((1.0 + c) / 2.0).sqrt();
+        [ch, s / (2.0 * ch)]
+    } else {
+        let sh = ((1.0 - c) / 2.0).sqrt();
+        [s / (2.0 * sh), sh]
     }
 }
 
@@ -150,9 +181,9 @@ fn singular_values(j: Mat2) -> [f64; 2] {
 }
 
 /// `Rot(u) diag(d) Rot(v)ᵀ`.
-fn compose(u: f64, d: [f64; 2], v: f64) -> Mat2 {
-    let (su, cu) = u.sin_cos();
-    let (sv, cv) = v.sin_cos();
+fn compose(u: Rotation, d: [f64; 2], v: Rotation) -> Mat2 {
+    let [cu, su] = u;
+    let [cv, sv] = v;
     // Rot(u) diag(d) = [[cu d0, −su d1], [su d0, cu d1]]; times Rot(v)ᵀ = [[cv, sv], [−sv, cv]].
     [
         [
@@ -709,14 +740,29 @@ mod tests {
 
     #[test]
     fn svd_reconstructs_the_matrix() {
-        for j in [
+        let mut state = 7u64;
+        let mut random = || 4.0 * crate::fixtures::noise(&mut state);
+        let sweep: Vec<Mat2> = (0..2000)
+            .map(|_| [[random(), random()], [random(), random()]])
+            .collect();
+        let special = [
             [[1.0, 0.0], [0.0, 1.0]],
             [[2.0, 0.3], [-0.7, 0.5]],
             [[0.0, -1.0], [1.0, 0.0]],
             [[1.0, 2.0], [3.0, 4.0]],
             [[0.2, 0.0], [0.0, -3.0]],
-        ] {
+            // Rotations by about ±π, where the half angle changes branch.
+            [[-1.0, 1e-9], [-1e-9, -1.0]],
+            [[-1.0, -1e-9], [1e-9, -1.0]],
+            [[-1.0, 0.0], [0.0, 1.0]],
+            [[0.0, 0.0], [0.0, 0.0]],
+            [[1.0, 1.0], [1.0, 1.0]],
+        ];
+        for j in special.into_iter().chain(sweep) {
             let svd = svd2(j);
+            for rotation in [svd.u, svd.v] {
+                assert!((rotation[0].hypot(rotation[1]) - 1.0).abs() < 1e-12);
+            }
             let back = compose(svd.u, svd.sigma, svd.v);
             for r in 0..2 {
                 for c in 0..2 {
