@@ -623,3 +623,22 @@ fn abf_streams_each_newton_step_and_a_stop_keeps_the_angles_reached() {
         seen[1].0
     );
 }
+
+/// Writes the cut armadillo the benches use to `target/armadillo-cut.obj`, for
+/// `tests/reference/make_libigl_slim_reference.py target/armadillo-cut.obj` to time libigl on
+/// the same disk: `cargo test --release --test nonlinear -- --ignored write_the_cut_armadillo`.
+#[test]
+#[ignore = "a tool for the peer comparison, not a check"]
+fn write_the_cut_armadillo() {
+    use std::fmt::Write;
+    let (mesh, _) = uvlab::fixtures::armadillo_cut();
+    let mut text = String::new();
+    for p in &mesh.positions {
+        writeln!(text, "v {} {} {}", p.x, p.y, p.z).unwrap();
+    }
+    for t in &mesh.triangles {
+        writeln!(text, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1).unwrap();
+    }
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/armadillo-cut.obj");
+    std::fs::write(&path, text).unwrap();
+}

@@ -17,6 +17,7 @@ use faer::sparse::linalg::cholesky::{
 };
 use faer::{Conj, MatMut, Par, Side};
 
+use super::column_factor::ColumnFactor;
 use super::{SolveError, SparseMatrix};
 
 /// Which fill-reducing ordering the symbolic analysis uses.
@@ -196,6 +197,16 @@ impl SparseCholesky {
         self.symbolic.nrows()
     }
 
+    /// The factor copied to compressed columns, for many back-substitutions of it.
+    pub fn column_factor(&self) -> ColumnFactor {
+        let forward = match (&self.permuted, self.symbolic.perm()) {
+            (Some(permuted), _) => Some(permuted.forward.as_slice()),
+            (None, Some(perm)) => Some(perm.arrays().0),
+            (None, None) => None,
+        };
+        ColumnFactor::new(&self.symbolic, &self.factor, forward)
+    }
+
     /// Number of non-zeros stored in the factor (a measure of fill-in).
     pub fn factor_len(&self) -> usize {
         self.factor.len()
@@ -295,11 +306,13 @@ mod tests {
         }
     }
 
-    /// A grid Laplacian large enough for the supernodal factorization, with a shuffled custom
-    /// ordering: the permuted copy, its refactorization and the permuted solve agree with AMD.
+    /// A grid Laplacian large enough for the supernodal factorization, with a custom ordering
+    /// (AMD's with neighbours swapped at random, so it is another permutation with little more
+    /// fill): the permuted copy, its refactorization and the permuted solve agree with AMD, and
+    /// so do both copied factors.
     #[test]
     fn custom_ordering_agrees_with_amd_on_a_grid() {
-        let side = 60u32;
+        let side = 150u32;
         let n = (side * side) as usize;
         let grid = |scale: f64| {
             let mut t = Vec::new();
@@ -317,13 +330,14 @@ mod tests {
             }
             matrix_from_triplets(n, &t)
         };
-        let mut state = 3u64;
-        let mut shuffled: Vec<u32> = (0..n as u32).collect();
-        for i in (1..n).rev() {
-            let j = ((crate::fixtures::noise(&mut state) + 0.5) * (i + 1) as f64) as usize;
-            shuffled.swap(i, j.min(i));
-        }
         let amd = SparseCholesky::new(&grid(1.0), CholeskyOrdering::Amd).unwrap();
+        let mut shuffled = amd.symbolic.perm().unwrap().arrays().0.to_vec();
+        let mut state = 3u64;
+        for i in (0..n - 1).step_by(2) {
+            if crate::fixtures::noise(&mut state) > 0.0 {
+                shuffled.swap(i, i + 1);
+            }
+        }
         let mut custom =
             SparseCholesky::new(&grid(1.0), CholeskyOrdering::Custom(shuffled)).unwrap();
         let rhs: Vec<f64> = (0..2 * n).map(|i| (i % 13) as f64 - 6.0).collect();
@@ -338,6 +352,39 @@ mod tests {
         custom.solve_in_place(&mut z);
         for (a, b) in x.iter().zip(&z) {
             assert!((a / 4.0 - b).abs() < 1e-9, "{a} / 4 against {b}");
+        }
+        // The copied factor, with AMD's and with the custom ordering, the two columns
+        // interleaved row by row; this grid is large enough to be factorized by supernodes.
+        use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw;
+        for solver in [&amd, &custom] {
+            assert!(matches!(
+                solver.symbolic.raw(),
+                SymbolicCholeskyRaw::Supernodal(_)
+            ));
+        }
+        for (factor, scale) in [(amd.column_factor(), 1.0), (custom.column_factor(), 4.0)] {
+            let mut rows: Vec<[f64; 2]> = (0..n).map(|i| [rhs[i], rhs[n + i]]).collect();
+            factor.solve_rows_in_place(&mut rows);
+            for i in 0..n {
+                for k in 0..2 {
+                    let expected = x[k * n + i] / scale;
+                    assert!((rows[i][k] - expected).abs() < 1e-9, "{i}, {k}");
+                }
+            }
+        }
+        // A small matrix, factorized simplicially.
+        let small = path_laplacian(50, 1.0);
+        let direct = SparseCholesky::new(&small, CholeskyOrdering::Amd).unwrap();
+        assert!(matches!(
+            direct.symbolic.raw(),
+            SymbolicCholeskyRaw::Simplicial(_)
+        ));
+        let mut expected = vec![1.0; 50];
+        direct.solve_in_place(&mut expected);
+        let mut rows = vec![[1.0]; 50];
+        direct.column_factor().solve_rows_in_place(&mut rows);
+        for (row, e) in rows.iter().zip(&expected) {
+            assert!((row[0] - e).abs() < 1e-9);
         }
     }
 

@@ -6,11 +6,13 @@
 //! mesh Laplacians, so it is not used for solving.
 
 pub mod cholesky;
+pub mod column_factor;
 pub mod lu;
 pub mod operators;
 pub mod ordering;
 
 pub use cholesky::{CholeskyOrdering, SparseCholesky};
+pub use column_factor::ColumnFactor;
 pub use lu::SparseLu;
 
 /// A sparse matrix in compressed-column form, as faer stores it.

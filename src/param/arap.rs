@@ -31,7 +31,7 @@ use glam::DVec2;
 
 use super::flat_triangles::{FlatTriangle, flatten_all, is_mirrored};
 use super::{Diagnostics, Iterate, ParamError, ParamResult, check_start, elapsed_ms};
-use crate::linalg::{CholeskyOrdering, SparseCholesky, matrix_from_triplets};
+use crate::linalg::{CholeskyOrdering, ColumnFactor, SparseCholesky, matrix_from_triplets};
 use crate::mesh::{Topology, TriMesh};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,7 +90,7 @@ pub fn arap(
     let assembly_ms = elapsed_ms(begin);
     let factor_start = Instant::now();
     let laplacian = matrix_from_triplets(n - 1, &triplets);
-    let solver = SparseCholesky::new(&laplacian, CholeskyOrdering::Amd)?;
+    let solver = SparseCholesky::new(&laplacian, CholeskyOrdering::Amd)?.column_factor();
     let factorization_ms = elapsed_ms(factor_start);
 
     let mut uvs = start.to_vec();
@@ -202,7 +202,7 @@ fn global_step(
     triangles: &[FlatTriangle],
     cotangents: &[[f64; 3]],
     maps: &[[[f64; 2]; 2]],
-    solver: &SparseCholesky,
+    solver: &ColumnFactor,
     uvs: &mut [DVec2],
 ) {
     let n = mesh.vertex_count();
@@ -235,12 +235,10 @@ fn global_step(
         }
     }
     // Both axes in one back-substitution (two columns, column-major).
-    let m = n - 1;
-    let mut b: Vec<f64> = rhs[1..].iter().map(|v| v.x).collect();
-    b.extend(rhs[1..].iter().map(|v| v.y));
-    solver.solve_in_place(&mut b);
-    for v in 0..m {
-        uvs[v + 1] = DVec2::new(b[v], b[m + v]);
+    let mut b: Vec<[f64; 2]> = rhs[1..].iter().map(|v| v.to_array()).collect();
+    solver.solve_rows_in_place(&mut b);
+    for (uv, x) in uvs[1..].iter_mut().zip(b) {
+        *uv = DVec2::from_array(x);
     }
 }
 
