@@ -194,6 +194,90 @@ fn dragging_a_pin_moves_its_chart_live() {
     );
 }
 
+/// Triangles of `chart` whose orientation in `layout` is against the chart's majority.
+fn folded_in_chart(layout: &uvlab::mesh::UvLayout, chart: u32) -> usize {
+    let signs: Vec<bool> = (0..layout.face_chart.len())
+        .filter(|&f| layout.face_chart[f] == chart)
+        .map(|f| {
+            let [a, b, c] = [0, 1, 2].map(|k| layout.corner_uvs[3 * f + k]);
+            (b - a).perp_dot(c - a) > 0.0
+        })
+        .collect();
+    let positive = signs.iter().filter(|&&s| s).count();
+    positive.min(signs.len() - positive)
+}
+
+/// Under SLIM a pin drag is live too, and keeps the chart injective at every frame: a long
+/// drag across the panel folds no triangle of the body's chart, then the pin ends where it was
+/// let go.
+#[test]
+fn dragging_a_pin_under_slim_keeps_its_chart_injective() {
+    let mut harness = harness();
+    harness
+        .state_mut()
+        .send(Command::SetMethod(uvlab::unwrap::Method::Slim));
+    settle(&mut harness);
+    harness.state_mut().send(Command::SetTool(Tool::Pins));
+    harness.run_steps(1);
+    let (_, uv_rect, _) = harness.state().view_rects.unwrap();
+    let spot = uv_rect.lerp_inside(egui::vec2(0.55, 0.55));
+    harness.hover_at(spot);
+    harness.run_steps(1);
+    let vertex = harness.state().hovered().vertex.unwrap();
+    harness.drag_at(spot);
+    harness.run_steps(1);
+    harness.drop_at(spot);
+    harness.run_steps(1);
+    settle(&mut harness);
+    let app = harness.state();
+    assert!(app.settings.pins.len() >= 2, "{:?}", app.settings.pins);
+    let pinned_uv = app.current_uv(vertex).unwrap();
+    let layout = &app.outcome.as_ref().unwrap().layout;
+    let chart = layout.face_chart[app.document.topology.vertex_faces(vertex.0)[0] as usize];
+    assert_eq!(
+        folded_in_chart(layout, chart),
+        0,
+        "SLIM's chart before the drag"
+    );
+
+    let start = app.uv_to_screen(pinned_uv).unwrap();
+    let end = start + egui::vec2(150.0, 90.0);
+    harness.hover_at(start);
+    harness.run_steps(1);
+    harness.drag_at(start);
+    harness.run_steps(1);
+    let before = harness.state().outcome.as_ref().unwrap().layout.clone();
+    for k in 1..=10 {
+        harness.hover_at(start + (end - start) * (k as f32 / 10.0));
+        harness.run_steps(1);
+        let app = harness.state();
+        assert!(app.is_dragging_pin(), "the pin follows the pointer");
+        let layout = &app.outcome.as_ref().unwrap().layout;
+        assert_eq!(folded_in_chart(layout, chart), 0, "frame {k} folds");
+    }
+    let during = harness.state().outcome.as_ref().unwrap().layout.clone();
+    let moved = (0..during.face_chart.len())
+        .filter(|&f| during.face_chart[f] == chart)
+        .any(|f| (before.corner_uvs[3 * f] - during.corner_uvs[3 * f]).length() > 1e-6);
+    assert!(moved, "the chart moved during the drag");
+    let expected = harness.state().screen_to_uv(end).unwrap();
+    harness.drop_at(end);
+    harness.run_steps(1);
+    settle(&mut harness);
+    let app = harness.state();
+    let pin = app
+        .settings
+        .pins
+        .iter()
+        .find(|p| p.vertex == vertex)
+        .unwrap();
+    assert!(
+        (pin.uv - expected).length() < 1e-6,
+        "{} vs {expected}",
+        pin.uv
+    );
+}
+
 #[test]
 fn a_session_round_trips_and_the_cli_reproduces_it() {
     let dir = tempfile::tempdir().unwrap();

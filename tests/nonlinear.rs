@@ -10,7 +10,7 @@ use uvlab::distortion::{Measure, MeasureOptions, triangle_maps};
 use uvlab::fixtures::{cone_patch, cylinder_patch, shared_mesh};
 use uvlab::mesh::{Topology, TriMesh, UvLayout};
 use uvlab::param::arap::{ArapOptions, arap};
-use uvlab::param::slim::{SlimEnergy, SlimOptions, slim};
+use uvlab::param::slim::{SlimEnergy, SlimOptions, SoftPinDrag, slim};
 use uvlab::param::{self, Pin, folded_triangles};
 
 fn tutte_start(mesh: &TriMesh, topology: &Topology) -> Vec<DVec2> {
@@ -622,6 +622,58 @@ fn abf_streams_each_newton_step_and_a_stop_keeps_the_angles_reached() {
         seen[0].0,
         seen[1].0
     );
+}
+
+/// A pin dragged under SLIM: from a SLIM map, one pin is pulled three chart-widths away over
+/// 40 frames of two iterations each while another holds. No frame folds a triangle, the
+/// dragged vertex follows the pointer, and the held one stays put.
+#[test]
+fn a_soft_pin_drag_under_slim_never_folds_and_follows_the_pointer() {
+    let mesh = uvlab::fixtures::perturbed_planar(16, 11, 0.3);
+    let topology = Topology::build(&mesh);
+    let start = slim(
+        &mesh,
+        &topology,
+        &tutte_start(&mesh, &topology),
+        &[],
+        SlimOptions::default(),
+        &mut |_| true,
+    )
+    .unwrap()
+    .uvs;
+    let boundary = &topology.boundary_loops[0];
+    let (held, dragged) = (boundary[0] as usize, boundary[boundary.len() / 2] as usize);
+    let pin = |v: usize| Pin {
+        vertex: uvlab::mesh::ChartVertexId::from_index(v),
+        uv: start[v],
+    };
+    let mut drag = SoftPinDrag::new(
+        mesh.clone(),
+        &start,
+        &[pin(held), pin(dragged)],
+        SlimEnergy::SymmetricDirichlet,
+    )
+    .unwrap();
+    let width = start
+        .iter()
+        .map(|uv| uv.x)
+        .fold(f64::NEG_INFINITY, f64::max)
+        - start.iter().map(|uv| uv.x).fold(f64::INFINITY, f64::min);
+    let away = (start[dragged] - start[held]).normalize() * 3.0 * width;
+    let mut target = start[dragged];
+    for frame in 1..=40 {
+        target = start[dragged] + away * (frame as f64 / 40.0);
+        let uvs = drag.step(&[start[held], target], 2).unwrap().to_vec();
+        assert_eq!(folded_triangles(&mesh, &uvs), 0, "frame {frame} folds");
+    }
+    let uvs = drag.step(&[start[held], target], 20).unwrap().to_vec();
+    assert_eq!(folded_triangles(&mesh, &uvs), 0);
+    assert!(
+        uvs[dragged].distance(target) < 0.01 * width,
+        "dragged pin at {:?}, pointer at {target:?}",
+        uvs[dragged]
+    );
+    assert!(uvs[held].distance(start[held]) < 0.01 * width);
 }
 
 /// Writes the cut armadillo the benches use to `target/armadillo-cut.obj`, for

@@ -39,8 +39,10 @@ use super::flat_triangles::{flatten_all, is_mirrored};
 use super::{Diagnostics, Iterate, ParamError, ParamResult, Pin, check_start, elapsed_ms};
 use crate::choice::Choice;
 use crate::linalg::ordering::vertex_graph_amd;
-use crate::linalg::{CholeskyOrdering, SparseCholesky, SparseMatrix, matrix_from_triplets};
+use crate::linalg::{CholeskyOrdering, SparseCholesky, SparseMatrix};
 use crate::mesh::{Topology, TriMesh};
+use faer::sparse::SymbolicSparseColMat;
+use std::borrow::Cow;
 
 /// The distortion energy SLIM minimizes.
 #[derive(
@@ -258,7 +260,8 @@ impl SlimEnergy {
 /// The chart, its frames and the system's pattern: everything that stays the same from one
 /// iteration to the next.
 struct Problem<'a> {
-    mesh: &'a TriMesh,
+    /// Borrowed for one run, owned by a [`SoftPinDrag`] that outlives its caller's borrow.
+    mesh: Cow<'a, TriMesh>,
     /// Per face: its area (0 for a degenerate face, which carries no energy).
     areas: Vec<f64>,
     /// Per face: the gradient of each corner's hat function in the flat frame.
@@ -278,19 +281,100 @@ struct Problem<'a> {
     ordering: Vec<u32>,
 }
 
+/// The lower triangle of the system's pattern, built from the vertex graph rather than from
+/// triplets (several times faster on large charts): unknowns `2v` (u) and `2v + 1` (v) of free
+/// vertex `v`, and each free vertex's column holds its own two rows, then rows `2r` and
+/// `2r + 1` of each neighbour `r > v`, in increasing order.
+struct InterleavedPattern {
+    col_ptr: Vec<u32>,
+    row_idx: Vec<u32>,
+    /// Per free vertex, its neighbours with a higher number (CSR over `later_start`).
+    later_start: Vec<u32>,
+    later: Vec<u32>,
+}
+
+impl InterleavedPattern {
+    fn new(triangles: &[[u32; 3]], free_vertex: &[u32], free: usize) -> Self {
+        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(3 * triangles.len());
+        for tri in triangles {
+            for k in 0..3 {
+                let (a, b) = (
+                    free_vertex[tri[k] as usize],
+                    free_vertex[tri[(k + 1) % 3] as usize],
+                );
+                if a != u32::MAX && b != u32::MAX && a != b {
+                    pairs.push((a.min(b), a.max(b)));
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        let mut later_start = vec![0u32; free + 1];
+        for &(a, _) in &pairs {
+            later_start[a as usize + 1] += 1;
+        }
+        for v in 0..free {
+            later_start[v + 1] += later_start[v];
+        }
+        let later: Vec<u32> = pairs.into_iter().map(|(_, b)| b).collect();
+        let mut col_ptr = Vec::with_capacity(2 * free + 1);
+        let mut row_idx = Vec::with_capacity(4 * later.len() + 3 * free);
+        col_ptr.push(0);
+        for v in 0..free as u32 {
+            let neighbours =
+                &later[later_start[v as usize] as usize..later_start[v as usize + 1] as usize];
+            for own in [2 * v, 2 * v + 1] {
+                row_idx.extend(own..2 * v + 2);
+                row_idx.extend(neighbours.iter().flat_map(|&r| [2 * r, 2 * r + 1]));
+                col_ptr.push(row_idx.len() as u32);
+            }
+        }
+        Self {
+            col_ptr,
+            row_idx,
+            later_start,
+            later,
+        }
+    }
+
+    /// Where entry (`2 row + α`, `2 column + β`) is in the values, for `row ≥ column`; `None`
+    /// for the one entry of a diagonal block above the diagonal.
+    fn slot(&self, row: u32, column: u32, alpha: u32, beta: u32) -> Option<u32> {
+        let start = self.col_ptr[(2 * column + beta) as usize];
+        if row == column {
+            return (alpha >= beta).then_some(start + alpha - beta);
+        }
+        let range = self.later_start[column as usize] as usize
+            ..self.later_start[column as usize + 1] as usize;
+        let t = self.later[range]
+            .binary_search(&row)
+            .expect("a neighbour in the pattern") as u32;
+        // The column's own rows come first: two in u's column, one in v's.
+        Some(start + (2 - beta) + 2 * t + alpha)
+    }
+
+    fn into_matrix(self) -> SparseMatrix {
+        let size = self.col_ptr.len() - 1;
+        let nnz = self.row_idx.len();
+        let symbolic =
+            SymbolicSparseColMat::<u32>::new_checked(size, size, self.col_ptr, None, self.row_idx);
+        SparseMatrix::new(symbolic, vec![0.0; nnz])
+    }
+}
+
 fn slot_index(k: usize, l: usize, alpha: usize, beta: usize) -> usize {
     ((k * 3 + l) * 2 + alpha) * 2 + beta
 }
 
 impl<'a> Problem<'a> {
     fn new(
-        mesh: &'a TriMesh,
+        mesh: Cow<'a, TriMesh>,
         start: &[DVec2],
         hard_pins: &[Pin],
         soft_pins: Vec<Pin>,
         soft_weight: f64,
     ) -> Result<Self, ParamError> {
-        let flats = flatten_all(mesh, is_mirrored(mesh, start));
+        let flats = flatten_all(&mesh, is_mirrored(&mesh, start));
         let mean_area = flats.iter().map(|t| t.area).sum::<f64>() / flats.len() as f64;
         let areas: Vec<f64> = flats
             .iter()
@@ -316,25 +400,34 @@ impl<'a> Problem<'a> {
                 free += 1;
             }
         }
-        let size = 2 * free as usize;
-        let mut triplets: Vec<(u32, u32, f64)> = (0..size as u32).map(|i| (i, i, 0.0)).collect();
-        for_each_entry(mesh, &unknown, |_, _, r, c| triplets.push((r, c, 0.0)));
-        let matrix = matrix_from_triplets(size, &triplets);
-        let find = |r: u32, c: u32| -> u32 {
-            let range = matrix.symbolic().col_range(c as usize);
-            let rows = &matrix.symbolic().row_idx()[range.clone()];
-            let offset = rows.binary_search(&r).expect("entry in the pattern");
-            (range.start + offset) as u32
-        };
-        let mut slots = vec![[u32::MAX; 36]; mesh.face_count()];
-        for_each_entry(mesh, &unknown, |face, slot, r, c| {
-            slots[face][slot] = find(r, c)
-        });
-        let diagonal = (0..size as u32).map(|i| find(i, i)).collect();
         let free_vertex: Vec<u32> = unknown
             .iter()
             .map(|&u| if u == u32::MAX { u } else { u / 2 })
             .collect();
+        let pattern = InterleavedPattern::new(&mesh.triangles, &free_vertex, free as usize);
+        let mut slots = vec![[u32::MAX; 36]; mesh.face_count()];
+        for (face, tri) in mesh.triangles.iter().enumerate() {
+            for (k, l) in (0..3).flat_map(|k| (0..3).map(move |l| (k, l))) {
+                let (row, column) = (free_vertex[tri[k] as usize], free_vertex[tri[l] as usize]);
+                if row == u32::MAX || column == u32::MAX || row < column {
+                    continue;
+                }
+                for (alpha, beta) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                    if let Some(slot) = pattern.slot(row, column, alpha, beta) {
+                        slots[face][slot_index(k, l, alpha as usize, beta as usize)] = slot;
+                    }
+                }
+            }
+        }
+        let diagonal = (0..free)
+            .flat_map(|v| {
+                [
+                    pattern.col_ptr[2 * v as usize],
+                    pattern.col_ptr[2 * v as usize + 1],
+                ]
+            })
+            .collect();
+        let matrix = pattern.into_matrix();
         let ordering = vertex_graph_amd(&mesh.triangles, &free_vertex, free as usize)?
             .into_iter()
             .flat_map(|v| [2 * v, 2 * v + 1])
@@ -487,28 +580,6 @@ fn jacobian(tri: [u32; 3], gradients: &[DVec2; 3], uvs: &[DVec2]) -> Mat2 {
 
 /// Calls `f(face, slot, row, column)` for every entry of the lower triangle a face adds
 /// between unknowns.
-fn for_each_entry(mesh: &TriMesh, unknown: &[u32], mut f: impl FnMut(usize, usize, u32, u32)) {
-    for (face, tri) in mesh.triangles.iter().enumerate() {
-        for k in 0..3 {
-            let row = unknown[tri[k] as usize];
-            for l in 0..3 {
-                let column = unknown[tri[l] as usize];
-                if row == u32::MAX || column == u32::MAX {
-                    continue;
-                }
-                for alpha in 0..2 {
-                    for beta in 0..2 {
-                        let (r, c) = (row + alpha as u32, column + beta as u32);
-                        if r >= c {
-                            f(face, slot_index(k, l, alpha, beta), r, c);
-                        }
-                    }
-                }
-            }
-        }
-    }
-}
-
 /// The smallest `t > 0` with `q t² + l t + c = 0`, or infinity.
 fn smallest_positive_root(q: f64, l: f64, c: f64) -> f64 {
     let scale = q.abs().max(l.abs()).max(c.abs());
@@ -574,7 +645,7 @@ pub fn slim(
         }
         Some(weight) => (Vec::new(), pins.to_vec(), weight),
     };
-    let mut problem = Problem::new(mesh, start, &hard, soft, soft_weight)?;
+    let mut problem = Problem::new(Cow::Borrowed(mesh), start, &hard, soft, soft_weight)?;
     let total_area: f64 = problem.areas.iter().sum();
     if total_area.is_nan() || total_area <= 0.0 {
         return Err(ParamError::BadStart("the chart has no area".into()));
@@ -618,27 +689,14 @@ pub fn slim(
         if energy != options.energy {
             warm_up += 1;
         }
-        let mut rhs = problem.assemble(energy, &uvs);
-        let factor_start = Instant::now();
-        match solver.as_mut() {
-            Some(solver) => solver.refactor(&problem.matrix)?,
-            None => {
-                let ordering = CholeskyOrdering::Custom(problem.ordering.clone());
-                solver = Some(SparseCholesky::new(&problem.matrix, ordering)?);
-            }
-        }
-        factorization_ms += elapsed_ms(factor_start);
-        solver
-            .as_ref()
-            .expect("factorized")
-            .solve_in_place(&mut rhs);
-        let direction: Vec<DVec2> = (0..n)
-            .map(|v| match problem.unknown[v] {
-                u32::MAX => DVec2::ZERO,
-                u => DVec2::new(rhs[u as usize], rhs[u as usize + 1]) - uvs[v],
-            })
-            .collect();
-        let Some((step, next, value)) = line_search(&problem, energy, &uvs, &direction, current)
+        let Some((step, next, value)) = iterate(
+            &mut problem,
+            &mut solver,
+            energy,
+            &uvs,
+            current,
+            &mut factorization_ms,
+        )?
         else {
             notes.push(format!(
                 "iteration {iteration}: no step lowers the energy; stopped"
@@ -710,6 +768,126 @@ fn check_pins(pins: &[Pin], n: usize) -> Result<(), ParamError> {
     Ok(())
 }
 
+/// A drag has settled once an iteration lowers the energy by less than this fraction.
+const SETTLED: f64 = 1e-7;
+
+/// Weight of a soft pin (libigl's default): the pin is met to about 1e-5 of the chart's size.
+pub const SOFT_PIN_WEIGHT: f64 = 1e5;
+
+/// SLIM under soft pins that move, for a pin drag in the editor: each [`SoftPinDrag::step`]
+/// moves the pins' targets and runs iterations from the map the last one left. The line search
+/// keeps every triangle's orientation, so the chart stays injective however far the pins go;
+/// between steps it only relaxes towards what a full solve with the pins there would give.
+/// The pattern is analysed once per drag, each iteration refactorizes.
+pub struct SoftPinDrag {
+    problem: Problem<'static>,
+    solver: Option<SparseCholesky>,
+    energy: SlimEnergy,
+    uvs: Vec<DVec2>,
+    /// Whether the last step's iterations stopped lowering the energy.
+    settled: bool,
+}
+
+impl SoftPinDrag {
+    /// Starts from `start`, which must be injective (the layout on screen, when SLIM made it);
+    /// `pins` are the soft pins (their vertices, and their first targets).
+    pub fn new(
+        mesh: TriMesh,
+        start: &[DVec2],
+        pins: &[Pin],
+        energy: SlimEnergy,
+    ) -> Result<Self, ParamError> {
+        let problem = Problem::new(Cow::Owned(mesh), start, &[], pins.to_vec(), SOFT_PIN_WEIGHT)?;
+        let folded = problem.folded_faces(start);
+        if folded > 0 {
+            return Err(ParamError::BadStart(format!(
+                "it folds or collapses {folded} triangles; a SLIM drag needs an injective start"
+            )));
+        }
+        Ok(Self {
+            problem,
+            solver: None,
+            energy,
+            uvs: start.to_vec(),
+            settled: false,
+        })
+    }
+
+    /// Whether the map stopped changing with the pins where they are: more steps with the
+    /// same targets would not move it.
+    pub fn settled(&self) -> bool {
+        self.settled
+    }
+
+    /// Moves pin `k` to `targets[k]` and runs up to `iterations` iterations; the map.
+    pub fn step(&mut self, targets: &[DVec2], iterations: usize) -> Result<&[DVec2], ParamError> {
+        for (pin, &target) in self.problem.soft_pins.iter_mut().zip(targets) {
+            pin.uv = target;
+        }
+        let mut unused_ms = 0.0;
+        self.settled = false;
+        for _ in 0..iterations {
+            let current = self.problem.objective(self.energy, &self.uvs);
+            if !current.is_finite() {
+                self.settled = true;
+                break;
+            }
+            match iterate(
+                &mut self.problem,
+                &mut self.solver,
+                self.energy,
+                &self.uvs,
+                current,
+                &mut unused_ms,
+            )? {
+                Some((_, next, value)) => {
+                    self.uvs = next;
+                    self.settled = current - value <= SETTLED * current.abs();
+                }
+                None => self.settled = true,
+            }
+            if self.settled {
+                break;
+            }
+        }
+        Ok(&self.uvs)
+    }
+}
+
+/// One SLIM iteration from `uvs`, whose energy is `current`: reweight and assemble the proxy,
+/// factorize it (the symbolic analysis on the first call only), solve, and search along the
+/// direction. The step taken, the new UVs and their energy; `None` when no step lowers it.
+fn iterate(
+    problem: &mut Problem,
+    solver: &mut Option<SparseCholesky>,
+    energy: SlimEnergy,
+    uvs: &[DVec2],
+    current: f64,
+    factorization_ms: &mut f64,
+) -> Result<Option<(f64, Vec<DVec2>, f64)>, ParamError> {
+    let mut rhs = problem.assemble(energy, uvs);
+    let factor_start = Instant::now();
+    match solver.as_mut() {
+        Some(solver) => solver.refactor(&problem.matrix)?,
+        None => {
+            let ordering = CholeskyOrdering::Custom(problem.ordering.clone());
+            *solver = Some(SparseCholesky::new(&problem.matrix, ordering)?);
+        }
+    }
+    *factorization_ms += elapsed_ms(factor_start);
+    solver
+        .as_ref()
+        .expect("factorized")
+        .solve_in_place(&mut rhs);
+    let direction: Vec<DVec2> = (0..uvs.len())
+        .map(|v| match problem.unknown[v] {
+            u32::MAX => DVec2::ZERO,
+            u => DVec2::new(rhs[u as usize], rhs[u as usize + 1]) - uvs[v],
+        })
+        .collect();
+    Ok(line_search(problem, energy, uvs, &direction, current))
+}
+
 /// The flip-avoiding line search: from 0.8 of the step to the first degeneracy (at most the
 /// full step), halved until the energy decreases. The step taken, the UVs and their energy.
 fn line_search(
@@ -737,6 +915,66 @@ fn line_search(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::linalg::matrix_from_triplets;
+
+    /// The pattern and slots built from the vertex graph are those of the triplets of every
+    /// face's entries (`(face, slot, row, column)` for each stored entry).
+    fn for_each_entry_reference(
+        mesh: &TriMesh,
+        unknown: &[u32],
+        mut f: impl FnMut(usize, usize, u32, u32),
+    ) {
+        for (face, tri) in mesh.triangles.iter().enumerate() {
+            for k in 0..3 {
+                let row = unknown[tri[k] as usize];
+                for l in 0..3 {
+                    let column = unknown[tri[l] as usize];
+                    if row == u32::MAX || column == u32::MAX {
+                        continue;
+                    }
+                    for alpha in 0..2 {
+                        for beta in 0..2 {
+                            let (r, c) = (row + alpha as u32, column + beta as u32);
+                            if r >= c {
+                                f(face, slot_index(k, l, alpha, beta), r, c);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn pattern_and_slots_match_the_triplets() {
+        let mesh = crate::fixtures::perturbed_planar(7, 5, 0.3);
+        let topology = crate::mesh::Topology::build(&mesh);
+        let start = crate::fixtures::tutte_circle(&mesh, &topology);
+        let pins = [Pin {
+            vertex: crate::mesh::ids::ChartVertexId::from_index(3),
+            uv: start[3],
+        }];
+        let problem = Problem::new(Cow::Borrowed(&mesh), &start, &pins, Vec::new(), 0.0).unwrap();
+        let size = problem.diagonal.len();
+        let mut triplets: Vec<(u32, u32, f64)> = (0..size as u32).map(|i| (i, i, 0.0)).collect();
+        for_each_entry_reference(&mesh, &problem.unknown, |_, _, r, c| {
+            triplets.push((r, c, 0.0))
+        });
+        let reference = matrix_from_triplets(size, &triplets);
+        let ours = problem.matrix.symbolic();
+        assert_eq!(ours.col_ptr(), reference.symbolic().col_ptr());
+        assert_eq!(ours.row_idx(), reference.symbolic().row_idx());
+        let mut expected = vec![[u32::MAX; 36]; mesh.face_count()];
+        for_each_entry_reference(&mesh, &problem.unknown, |face, slot, r, c| {
+            let range = ours.col_range(c as usize);
+            let offset = ours.row_idx()[range.clone()].binary_search(&r).unwrap();
+            expected[face][slot] = (range.start + offset) as u32;
+        });
+        assert_eq!(problem.slots, expected);
+        for (i, &d) in problem.diagonal.iter().enumerate() {
+            assert_eq!(ours.row_idx()[d as usize] as usize, i);
+        }
+    }
 
     #[test]
     fn svd_reconstructs_the_matrix() {

@@ -12,15 +12,11 @@ use glam::DVec2;
 use super::{Method, Settings};
 use crate::param::abf::{AbfOptions, abf};
 use crate::param::arap::{ArapOptions, arap};
-use crate::param::slim::{SlimOptions, slim};
+use crate::param::slim::{SOFT_PIN_WEIGHT, SlimOptions, slim};
 use crate::param::{
     self, BoundaryShape, BoundarySpacing, Iterate, ParamError, ParamResult, Pin, folded_triangles,
 };
 use crate::unwrap::Chart;
-
-/// Weight of a soft pin under SLIM (libigl's default): the pin is met to about 1e-5 of the
-/// chart's size.
-const SOFT_PIN_WEIGHT: f64 = 1e5;
 
 /// Parametrizes one chart with `settings.method`, reporting each iterate of an iterative
 /// method to `on_iterate` (which returns `false` to stop the iterations there). `listening`:

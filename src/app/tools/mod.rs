@@ -10,6 +10,7 @@ use glam::DVec2;
 use crate::mesh::bvh::{Hit, TriangleBvh};
 use crate::mesh::{Topology, TriMesh, VertexId};
 use crate::param::lscm::LscmSolver;
+use crate::param::slim::SoftPinDrag;
 use crate::seams::paths::EdgeGraph;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -98,16 +99,24 @@ impl Hover {
     }
 }
 
+/// How a dragged pin's chart follows it.
+pub enum DragSolver {
+    /// LSCM: factorized once, a back-substitution per frame.
+    Lscm(LscmSolver),
+    /// SLIM with soft pins: iterations per frame from the last frame's map, never folding.
+    Slim(SoftPinDrag),
+}
+
 /// A brush stroke in progress.
 pub struct Stroke {
     pub last_vertex: Option<VertexId>,
     pub erase: bool,
 }
 
-/// A pin being dragged: the chart's factorized system and the pins' positions.
+/// A pin being dragged: the chart's solver and the pins' positions.
 pub struct PinDrag {
     chart: usize,
-    solver: LscmSolver,
+    solver: DragSolver,
     /// Pinned vertices of the whole mesh, in the solver's order, and their UVs.
     vertices: Vec<VertexId>,
     uvs: Vec<DVec2>,

@@ -1,15 +1,21 @@
 //! The pin tool: a click pins or unpins a vertex (the chart's first user pin brings an
 //! automatic partner, so nothing moves), and a drag in the UV panel moves a pin with its chart
-//! following live: one LSCM factorization per drag, a back-substitution per frame.
+//! following live: under LSCM one factorization per drag and a back-substitution per frame;
+//! under SLIM a soft-pin iteration per frame from the last frame's map, which never folds.
 
 use glam::DVec2;
 
 use super::super::{Command, UvlabApp};
-use super::{Hover, PinDrag};
-use crate::mesh::{CutVertexId, FaceId, VertexId};
+use super::{DragSolver, Hover, PinDrag};
+use crate::mesh::{ChartVertexId, CutVertexId, FaceId, VertexId};
 use crate::param::Pin;
 use crate::param::lscm::{LscmOrdering, LscmSolver};
+use crate::param::slim::SoftPinDrag;
 use crate::unwrap::Method;
+
+/// SLIM iterations per pointer move of a pin drag: one keeps a 20k-face chart near 30 frames a
+/// second on two cores, and the chart catches up with the pointer once it rests.
+const SLIM_ITERATIONS_PER_FRAME: usize = 1;
 
 impl UvlabApp {
     /// The pin tool on one view's pointer: in the UV panel a drag moves the pin pressed (live),
@@ -33,6 +39,15 @@ impl UvlabApp {
             && let Some(uv) = pointer_uv
         {
             self.drag_pin_to(uv);
+            // SLIM keeps iterating towards the pointer while it rests, until the map settles.
+            if let Some(PinDrag {
+                solver: DragSolver::Slim(slim),
+                ..
+            }) = &self.pin_drag
+                && !slim.settled()
+            {
+                response.ctx.request_repaint();
+            }
         }
         if in_uv && response.drag_stopped() {
             self.end_pin_drag();
@@ -198,6 +213,20 @@ impl UvlabApp {
         markers
     }
 
+    /// The UVs on screen of `chart`'s vertices (numbered as in the chart's mesh).
+    fn chart_uvs(&self, chart: usize) -> Option<Vec<DVec2>> {
+        let outcome = self.outcome.as_ref()?;
+        let chart = outcome.chart_set.as_ref()?.charts.get(chart)?;
+        let mut uvs = vec![DVec2::ZERO; chart.mesh.vertex_count()];
+        for (k, &f) in chart.faces.iter().enumerate() {
+            let corners = outcome.layout.face_uvs(FaceId(f));
+            for (&v, uv) in chart.mesh.triangles[k].iter().zip(corners) {
+                uvs[v as usize] = uv;
+            }
+        }
+        Some(uvs)
+    }
+
     /// The UV of vertex `copy` of the cut mesh, which belongs to `chart`.
     fn uv_of_copy(&self, chart: usize, copy: CutVertexId) -> Option<DVec2> {
         let outcome = self.outcome.as_ref()?;
@@ -209,9 +238,11 @@ impl UvlabApp {
         })
     }
 
-    /// Starts dragging the user pin on `vertex`: factorizes its chart's LSCM system once.
+    /// Starts dragging the user pin on `vertex`: under LSCM factorizes its chart's system
+    /// once; under SLIM sets up soft-pin iterations from the chart's map on screen.
     pub fn start_pin_drag(&mut self, vertex: VertexId) -> bool {
-        if self.settings.method != Method::Lscm
+        let method = self.settings.method;
+        if !matches!(method, Method::Lscm | Method::Slim)
             || !self.settings.pins.iter().any(|p| p.vertex == vertex)
         {
             return false;
@@ -245,13 +276,39 @@ impl UvlabApp {
         let Some(local) = local.filter(|l| l.len() >= 2) else {
             return false;
         };
-        let Ok(solver) = LscmSolver::new(
-            &chart.mesh,
-            &chart.topology,
-            &local,
-            LscmOrdering::default(),
-        ) else {
-            return false;
+        let solver = if method == Method::Slim {
+            let Some(start) = self.chart_uvs(chart_index) else {
+                return false;
+            };
+            let soft: Vec<Pin> = local
+                .iter()
+                .zip(&pins)
+                .map(|(&v, p)| Pin {
+                    vertex: ChartVertexId(v),
+                    uv: p.uv,
+                })
+                .collect();
+            // A chart on screen that folds (another method made it) cannot start a drag that
+            // must stay injective: the pin then moves on release, as under the other methods.
+            let Ok(drag) = SoftPinDrag::new(
+                chart.mesh.clone(),
+                &start,
+                &soft,
+                self.settings.iterative.energy,
+            ) else {
+                return false;
+            };
+            DragSolver::Slim(drag)
+        } else {
+            let Ok(solver) = LscmSolver::new(
+                &chart.mesh,
+                &chart.topology,
+                &local,
+                LscmOrdering::default(),
+            ) else {
+                return false;
+            };
+            DragSolver::Lscm(solver)
         };
         let dragged = pins.iter().position(|p| p.vertex == vertex).unwrap();
         self.pin_drag = Some(PinDrag {
@@ -269,8 +326,21 @@ impl UvlabApp {
         let Some(drag) = &mut self.pin_drag else {
             return;
         };
+        let moved = drag.uvs[drag.dragged] != uv;
         drag.uvs[drag.dragged] = uv;
-        let local_uvs = drag.solver.solve(&drag.uvs);
+        if let DragSolver::Slim(slim) = &drag.solver
+            && slim.settled()
+            && !moved
+        {
+            return;
+        }
+        let local_uvs = match &mut drag.solver {
+            DragSolver::Lscm(solver) => solver.solve(&drag.uvs),
+            DragSolver::Slim(slim) => match slim.step(&drag.uvs, SLIM_ITERATIONS_PER_FRAME) {
+                Ok(uvs) => uvs.to_vec(),
+                Err(_) => return,
+            },
+        };
         let Some(outcome) = &mut self.outcome else {
             return;
         };
