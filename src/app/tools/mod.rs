@@ -44,7 +44,7 @@ impl Tool {
                 "Click an edge to toggle a seam; drag to paint seams along the surface; Ctrl-drag erases. Right-drag orbits."
             }
             Tool::Pins => {
-                "Click a vertex to pin or unpin it; drag a pin in the UV panel to move it (LSCM). Right-drag orbits."
+                "Click a vertex to pin or unpin it; drag a pin in the UV panel to move it (LSCM, SLIM). Right-drag orbits."
             }
         }
     }
