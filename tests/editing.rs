@@ -81,14 +81,14 @@ fn a_seam_stroke_follows_the_surface_and_undoes() {
     assert_eq!(harness.state().settings.seams, SeamChoice::Edges { edges });
 }
 
-#[test]
-fn dragging_a_pin_moves_its_chart_live() {
-    let mut harness = harness();
+/// With the pin tool, a click on the vertex in the middle of the mug body's chart in the UV
+/// panel; that vertex.
+fn pin_the_body(
+    harness: &mut egui_kittest::Harness<'static, uvlab::app::UvlabApp>,
+) -> uvlab::mesh::VertexId {
     harness.state_mut().send(Command::SetTool(Tool::Pins));
     harness.run_steps(1);
     let (_, uv_rect, _) = harness.state().view_rects.unwrap();
-    // Pin a vertex in the middle of the body's chart: the chart's two automatic pins are pinned
-    // with it, where they are.
     let spot = uv_rect.lerp_inside(egui::vec2(0.55, 0.55));
     harness.hover_at(spot);
     harness.run_steps(1);
@@ -100,7 +100,16 @@ fn dragging_a_pin_moves_its_chart_live() {
     harness.run_steps(1);
     harness.drop_at(spot);
     harness.run_steps(1);
-    settle(&mut harness);
+    settle(harness);
+    vertex
+}
+
+#[test]
+fn dragging_a_pin_moves_its_chart_live() {
+    let mut harness = harness();
+    // Pin a vertex in the middle of the body's chart: the chart's two automatic pins are pinned
+    // with it, where they are.
+    let vertex = pin_the_body(&mut harness);
     let pins = harness.state().settings.pins.clone();
     assert_eq!(pins.len(), 3, "the pin and its two partners: {pins:?}");
     let partners: Vec<_> = pins
@@ -217,18 +226,7 @@ fn dragging_a_pin_under_slim_keeps_its_chart_injective() {
         .state_mut()
         .send(Command::SetMethod(uvlab::unwrap::Method::Slim));
     settle(&mut harness);
-    harness.state_mut().send(Command::SetTool(Tool::Pins));
-    harness.run_steps(1);
-    let (_, uv_rect, _) = harness.state().view_rects.unwrap();
-    let spot = uv_rect.lerp_inside(egui::vec2(0.55, 0.55));
-    harness.hover_at(spot);
-    harness.run_steps(1);
-    let vertex = harness.state().hovered().vertex.unwrap();
-    harness.drag_at(spot);
-    harness.run_steps(1);
-    harness.drop_at(spot);
-    harness.run_steps(1);
-    settle(&mut harness);
+    let vertex = pin_the_body(&mut harness);
     let app = harness.state();
     assert!(app.settings.pins.len() >= 2, "{:?}", app.settings.pins);
     let pinned_uv = app.current_uv(vertex).unwrap();
