@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{stderr, stdout, uvlab};
+use common::{shared_mesh, stderr, stdout, uvlab, uvlab_within};
 
 fn write(dir: &Path, name: &str, bytes: &[u8]) -> String {
     let path = dir.join(name);
@@ -222,4 +222,100 @@ fn degenerate_mesh_loads_and_is_reported() {
     let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
     assert_eq!(json["degenerate_faces"], 1);
     assert_eq!(json["faces_repeating_a_vertex"], 1);
+}
+
+/// Faces wound against their neighbours are flipped on load (and said so), so that cutting to
+/// a disk sees the surface it is: before, `--seams auto` looped forever on these.
+#[test]
+fn faces_wound_the_other_way_are_flipped_and_said_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let two = write(
+        dir.path(),
+        "two.obj",
+        b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 2 0 0\nf 1 2 3\nf 2 3 4\n",
+    );
+    // halftunnel with five faces reversed.
+    let text = std::fs::read_to_string(shared_mesh("halftunnel.obj")).unwrap();
+    let mut faces_seen = 0;
+    let reversed: String = text
+        .lines()
+        .map(|line| {
+            if let Some(rest) = line.strip_prefix("f ") {
+                faces_seen += 1;
+                if faces_seen % 97 == 0 && faces_seen <= 5 * 97 {
+                    let mut corners: Vec<&str> = rest.split_whitespace().collect();
+                    corners.reverse();
+                    return format!("f {}\n", corners.join(" "));
+                }
+            }
+            format!("{line}\n")
+        })
+        .collect();
+    let tunnel = write(dir.path(), "tunnel.obj", reversed.as_bytes());
+    for (file, count) in [(&two, "1 face"), (&tunnel, "5 faces")] {
+        for command in ["unwrap", "render"] {
+            let out = dir.path().join(format!(
+                "out-{command}.{}",
+                if command == "render" { "png" } else { "obj" }
+            ));
+            let output = uvlab_within(
+                60,
+                &[
+                    command,
+                    file,
+                    "-o",
+                    out.to_str().unwrap(),
+                    "--seams",
+                    "auto",
+                ],
+            );
+            let err = stderr(&output);
+            assert!(output.status.success(), "{file} {command}: {err}");
+            assert!(
+                err.contains(&format!("flipped {count} wound against")),
+                "{err}"
+            );
+            assert!(out.exists());
+        }
+    }
+    // The same surface as the unflipped file: the same charts and no folds.
+    let output = uvlab_within(
+        60,
+        &[
+            "unwrap",
+            &tunnel,
+            "-o",
+            dir.path().join("t.obj").to_str().unwrap(),
+        ],
+    );
+    let report = stdout(&output);
+    assert!(
+        report.contains(" 0 flipped, 0 overlapping pairs"),
+        "{report}"
+    );
+}
+
+/// A normal that is not a number is not copied to the output: the normals are dropped, with a
+/// warning naming the corner.
+#[test]
+fn non_finite_normals_are_dropped_not_copied() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(
+        dir.path(),
+        "vn.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn nan 0 1\nvn 0 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n",
+    );
+    let out = dir.path().join("out.obj");
+    let output = uvlab_within(30, &["unwrap", &file, "-o", out.to_str().unwrap()]);
+    let err = stderr(&output);
+    assert!(output.status.success(), "{err}");
+    assert!(
+        err.contains(
+            "normals dropped: corner 0 of face 0 has a normal that is not a finite number"
+        ),
+        "{err}"
+    );
+    let written = std::fs::read_to_string(&out).unwrap();
+    assert!(!written.to_lowercase().contains("nan"), "{written}");
+    assert!(!written.contains("\nvn "), "{written}");
 }

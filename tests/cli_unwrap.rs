@@ -203,6 +203,16 @@ fn bad_pins_and_files_without_uvs_are_clear_errors() {
         ("short.txt", "5 0\n", "expected `VERTEX U V`"),
         ("twice.txt", "5 0 0\n5 1 1\n", "pinned twice"),
         ("same.txt", "5 0.5 0.5\n6 0.5 0.5\n", "same UV position"),
+        (
+            "three.txt",
+            "5 0.5 0.5\n6 0.5 0.5\n7 0.5 0.5\n",
+            "all 3 pins of the chart lie at the same UV position",
+        ),
+        (
+            "huge.txt",
+            "5 1e308 0\n6 0.5 0.5\n",
+            "has UV (1e308, 0); pins need finite UVs within ±1e6",
+        ),
     ];
     for (name, text, expected) in cases {
         let pins = dir.path().join(name);

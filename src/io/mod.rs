@@ -117,7 +117,9 @@ pub fn load(path: &Path) -> Result<SurfaceWithAttributes, LoadError> {
         Format::Obj => obj_from_bytes(&bytes),
         Format::Gltf | Format::Glb => gltf::load(path),
     };
-    result.map_err(with_path)
+    result
+        .map(SurfaceWithAttributes::without_non_finite_attributes)
+        .map_err(with_path)
 }
 
 /// Loads OBJ from memory (the embedded default mesh, tests).

@@ -7,6 +7,7 @@
 
 pub mod bvh;
 pub mod ids;
+pub mod orientation;
 mod topology;
 mod uv_layout;
 mod validation;
@@ -109,6 +110,88 @@ pub struct SurfaceWithAttributes {
 }
 
 impl SurfaceWithAttributes {
+    /// Drops the corner UVs or normals when any of them is not a finite number (NaN or
+    /// infinite in the file), with a warning naming the first: they would otherwise be copied
+    /// to the output, or measured as NaN.
+    pub fn without_non_finite_attributes(mut self) -> Self {
+        if let Some(corner) = self
+            .corner_uvs
+            .as_ref()
+            .and_then(|uvs| uvs.iter().position(|uv| !uv.is_finite()))
+        {
+            self.corner_uvs = None;
+            self.warnings.push(format!(
+                "UVs dropped: corner {} of face {} has a UV that is not a finite number",
+                corner % 3,
+                corner / 3
+            ));
+        }
+        if let Some(corner) = self
+            .corner_normals
+            .as_ref()
+            .and_then(|normals| normals.iter().position(|n| !n.is_finite()))
+        {
+            self.corner_normals = None;
+            self.warnings.push(format!(
+                "normals dropped: corner {} of face {} has a normal that is not a finite number",
+                corner % 3,
+                corner / 3
+            ));
+        }
+        self
+    }
+
+    /// Flips the faces wound against their neighbours (see [`orientation`]), with their corner
+    /// attributes. Returns the surface and, when something was flipped or a piece cannot be
+    /// oriented, a warning that says so.
+    pub fn consistently_oriented(mut self) -> (Self, Option<String>) {
+        let found = orientation::orient_consistently(&self.mesh);
+        let mut notes = Vec::new();
+        if !found.flip.is_empty() {
+            let shown: Vec<String> = found.flip.iter().take(8).map(|f| f.to_string()).collect();
+            let count = found.flip.len();
+            let (faces, their) = if count == 1 {
+                ("face", "its")
+            } else {
+                ("faces", "their")
+            };
+            let more = if count > 8 { ", …" } else { "" };
+            notes.push(format!(
+                "flipped {count} {faces} wound against {their} neighbours ({faces} {}{more}) so \
+                 that the surface is consistently oriented",
+                shown.join(", "),
+            ));
+            for &f in &found.flip {
+                let f = f as usize;
+                self.mesh.triangles[f].swap(1, 2);
+                if let Some(uvs) = self.corner_uvs.as_mut() {
+                    uvs.swap(3 * f + 1, 3 * f + 2);
+                }
+                if let Some(normals) = self.corner_normals.as_mut() {
+                    normals.swap(3 * f + 1, 3 * f + 2);
+                }
+            }
+        }
+        if !found.non_orientable_at.is_empty() {
+            let shown: Vec<String> = found
+                .non_orientable_at
+                .iter()
+                .map(|f| f.to_string())
+                .collect();
+            notes.push(format!(
+                "{} not orientable (a Möbius-like band through face {}): the winding is left \
+                 as it is there, and flip counts there mean little",
+                match found.non_orientable_at.len() {
+                    1 => "a piece is".to_string(),
+                    n => format!("{n} pieces are"),
+                },
+                shown.join(", face "),
+            ));
+        }
+        let warning = (!notes.is_empty()).then(|| notes.join("; "));
+        (self, warning)
+    }
+
     /// Drops faces that repeat an earlier face's vertices: they would otherwise make every edge
     /// they touch non-manifold. Returns the surface and, when faces were dropped, a warning
     /// naming them.

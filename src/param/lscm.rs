@@ -302,8 +302,9 @@ pub(crate) fn lscm_with_edge_weights(
     let boundary = disk_boundary(mesh, topology)?;
     let automatic = pins.len() < 2;
     let pins = automatic_pins(mesh, boundary, pins);
-    if pins.len() == 2 && pins[0].uv == pins[1].uv {
-        return Err(ParamError::CoincidentPins);
+    // All pins at one point pin the chart's scale to zero: LSCM would collapse it there.
+    if pins.len() >= 2 && pins.iter().all(|p| p.uv == pins[0].uv) {
+        return Err(ParamError::CoincidentPins(pins.len()));
     }
     let vertices: Vec<u32> = pins.iter().map(|p| p.vertex.0).collect();
     let solver = LscmSolver::with_edge_weights(

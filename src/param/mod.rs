@@ -96,8 +96,11 @@ pub enum ParamError {
     PinOutOfRange { vertex: u32, count: usize },
     #[error("pin on vertex {0} is given twice")]
     DuplicatePin(u32),
-    #[error("the two pins lie at the same UV position; LSCM needs two distinct pins")]
-    CoincidentPins,
+    #[error(
+        "all {0} pins of the chart lie at the same UV position, which would collapse it to a \
+         point; move at least one pin elsewhere"
+    )]
+    CoincidentPins(usize),
     #[error("the start map cannot be used: {0}")]
     BadStart(String),
     #[error(transparent)]

@@ -85,12 +85,6 @@ pub fn cut_to_disk(
             .unwrap();
         let mut joined: Vec<u32> = loops[outer].clone();
         let mut pending: Vec<usize> = (0..loops.len()).filter(|&l| l != outer).collect();
-        let mut loop_of = vec![u32::MAX; mesh.vertex_count()];
-        for (i, l) in loops.iter().enumerate() {
-            for &v in l.iter() {
-                loop_of[v as usize] = i as u32;
-            }
-        }
         while !pending.is_empty() {
             // Walking along boundary edges is not allowed: a path must cross the surface.
             let (distance, via) = graph.dijkstra(&joined, |e| {
@@ -116,7 +110,13 @@ pub fn cut_to_disk(
                 is_cut[e as usize] = true;
                 joined.extend(topology.edges[e as usize]);
             }
-            let reached = loop_of[target as usize] as usize;
+            // The pending loop through the target (a vertex can lie on several loops, where a
+            // surface pinches): each round joins one, so the loop ends.
+            let reached = pending
+                .iter()
+                .copied()
+                .find(|&l| loops[l].contains(&target))
+                .expect("the target lies on a pending loop");
             joined.extend(loops[reached].iter().copied());
             joined.sort_unstable();
             joined.dedup();

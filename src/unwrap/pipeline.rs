@@ -148,12 +148,14 @@ impl From<UnwrapError> for PipelineError {
     }
 }
 
-/// A loaded surface made ready for [`compute`]: duplicate faces dropped (with a warning, added
-/// to the surface's warnings) and the topology built. Every caller loads through this, so they
-/// all unwrap the same faces.
+/// A loaded surface made ready for [`compute`]: duplicate faces dropped and faces wound
+/// against their neighbours flipped (each with a warning, added to the surface's warnings), and
+/// the topology built. Every caller loads through this, so they all unwrap the same faces.
 pub fn prepare(surface: SurfaceWithAttributes) -> (SurfaceWithAttributes, Topology) {
-    let (mut surface, dropped) = surface.without_duplicate_faces();
+    let (surface, dropped) = surface.without_duplicate_faces();
+    let (mut surface, flipped) = surface.consistently_oriented();
     surface.warnings.extend(dropped);
+    surface.warnings.extend(flipped);
     let topology = Topology::build(&surface.mesh);
     (surface, topology)
 }

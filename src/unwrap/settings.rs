@@ -253,7 +253,11 @@ pub enum SettingsError {
         low: String,
         high: String,
     },
-    #[error("pin {index} (vertex {vertex}) has UV ({u}, {v}); pins need finite UVs within ±1e6")]
+    #[error(
+        "pin {index} (vertex {vertex}) has UV ({}, {}); pins need finite UVs within ±1e6",
+        short_number(*u),
+        short_number(*v)
+    )]
     PinNotFinite {
         index: usize,
         vertex: VertexId,
@@ -433,5 +437,14 @@ mod tests {
             uv: glam::DVec2::new(1e308, 0.0),
         });
         assert!(settings.validate().is_err());
+    }
+}
+
+/// A number as a message shows it: huge or tiny ones in scientific notation, not 300 digits.
+fn short_number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }

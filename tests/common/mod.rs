@@ -17,6 +17,26 @@ pub fn uvlab(args: &[&str]) -> Output {
         .expect("the uvlab binary runs")
 }
 
+/// Runs the uvlab binary with `args`, killing it and failing the test if it runs longer than
+/// `seconds`: a hang is a failure, not a CI timeout.
+pub fn uvlab_within(seconds: u64, args: &[&str]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_uvlab"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the uvlab binary runs");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(seconds);
+    while child.try_wait().expect("waits").is_none() {
+        if std::time::Instant::now() > deadline {
+            child.kill().ok();
+            panic!("uvlab {args:?} ran for more than {seconds} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().expect("output")
+}
+
 pub fn stdout(output: &Output) -> String {
     String::from_utf8_lossy(&output.stdout).into_owned()
 }
