@@ -347,6 +347,15 @@ impl Settings {
     }
 }
 
+/// A number as a message shows it: huge or tiny ones in scientific notation, not 300 digits.
+fn short_number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -437,14 +446,5 @@ mod tests {
             uv: glam::DVec2::new(1e308, 0.0),
         });
         assert!(settings.validate().is_err());
-    }
-}
-
-/// A number as a message shows it: huge or tiny ones in scientific notation, not 300 digits.
-fn short_number(x: f64) -> String {
-    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
     }
 }
