@@ -319,3 +319,152 @@ fn non_finite_normals_are_dropped_not_copied() {
     assert!(!written.to_lowercase().contains("nan"), "{written}");
     assert!(!written.contains("\nvn "), "{written}");
 }
+
+/// A change made to a glTF's JSON.
+type Mutation = dyn Fn(&mut serde_json::Value);
+
+/// A one-triangle glTF with an embedded buffer, changed by `mutate`.
+fn gltf_triangle(dir: &Path, name: &str, mutate: impl Fn(&mut serde_json::Value)) -> String {
+    use base64::Engine as _;
+    let mut buffer: Vec<u8> = [0f32, 0., 0., 1., 0., 0., 0., 1., 0.]
+        .iter()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    buffer.extend([0u16, 1, 2, 0].iter().flat_map(|x| x.to_le_bytes()));
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(&buffer)
+    );
+    let mut gltf = serde_json::json!({
+        "asset": {"version": "2.0"},
+        "buffers": [{"byteLength": buffer.len(), "uri": uri}],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": 36},
+            {"buffer": 0, "byteOffset": 36, "byteLength": 6}
+        ],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+             "min": [0, 0, 0], "max": [1, 1, 0]},
+            {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}
+        ],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+        "nodes": [{"mesh": 0}],
+        "scenes": [{"nodes": [0]}],
+        "scene": 0
+    });
+    mutate(&mut gltf);
+    write(dir, name, gltf.to_string().as_bytes())
+}
+
+/// Damaged or hostile glTF: one clear error each, never a panic, an abort, a hang or a read
+/// outside the file's folder; a missing texture image does not stop the geometry loading.
+#[test]
+fn damaged_gltf_files_are_refused_with_what_is_wrong() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let cases: Vec<(&str, Box<Mutation>, &str)> = vec![
+        (
+            "own_child.gltf",
+            Box::new(|g| g["nodes"][0]["children"] = serde_json::json!([0])),
+            "node 0 is its own ancestor",
+        ),
+        (
+            "cycle.gltf",
+            Box::new(|g| {
+                g["nodes"] =
+                    serde_json::json!([{"mesh": 0, "children": [1]}, {"mesh": 0, "children": [0]}])
+            }),
+            "its own ancestor",
+        ),
+        (
+            "float_indices.gltf",
+            Box::new(|g| g["accessors"][1]["componentType"] = 5126.into()),
+            "indices must be Scalar of U8 or U16 or U32",
+        ),
+        (
+            "past_end.gltf",
+            Box::new(|g| g["accessors"][1]["count"] = 300.into()),
+            "run past the end of buffer view 1",
+        ),
+        (
+            "u16_positions.gltf",
+            Box::new(|g| g["accessors"][0]["componentType"] = 5123.into()),
+            "POSITION must be Vec3 of F32",
+        ),
+        (
+            "two_corners.gltf",
+            Box::new(|g| g["accessors"][1]["count"] = 2.into()),
+            "2 corners in a triangle primitive, not a multiple of 3",
+        ),
+        (
+            "sparse.gltf",
+            Box::new(|g| {
+                g["accessors"][0]["sparse"] = serde_json::json!({"count": 3_000_000_000u64,
+                    "indices": {"bufferView": 1, "componentType": 5123}, "values": {"bufferView": 0}})
+            }),
+            "sparse part (3000000000 entries) does not fit",
+        ),
+        (
+            "bad_data_uri.gltf",
+            Box::new(|g| {
+                g["buffers"][0]["uri"] = "data:application/octet-stream;base64,!!!!".into()
+            }),
+            "buffer 0: its data URI is not valid base64",
+        ),
+        (
+            "escape.gltf",
+            Box::new(|g| g["buffers"][0]["uri"] = "../../../../dev/zero".into()),
+            "outside the glTF's folder",
+        ),
+        (
+            "absolute.gltf",
+            Box::new(|g| g["buffers"][0]["uri"] = "/dev/zero".into()),
+            "outside the glTF's folder",
+        ),
+        (
+            "short.gltf",
+            Box::new(|g| g["buffers"][0]["byteLength"] = 4000.into()),
+            "buffer 0 is 44 bytes long, but the file says 4000",
+        ),
+    ];
+    for (name, mutate, expected) in cases {
+        let file = gltf_triangle(d, name, mutate);
+        let output = uvlab_within(30, &["info", &file]);
+        let err = stderr(&output);
+        assert_eq!(output.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.starts_with("error: ") && err.contains(name),
+            "{name}: {err}"
+        );
+        assert!(err.contains(expected), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+    }
+    // Geometry does not need the texture image, so a missing one is no reason to refuse.
+    let textured = gltf_triangle(d, "textured.gltf", |g| {
+        g["images"] = serde_json::json!([{"uri": "missing.png"}]);
+        g["textures"] = serde_json::json!([{"source": 0}]);
+    });
+    let output = uvlab_within(30, &["info", &textured]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    // An external buffer beside the file is read (and only its byteLength of it).
+    let external = gltf_triangle(d, "external.gltf", |g| {
+        g["buffers"][0]["uri"] = "tri%20angle.bin".into()
+    });
+    let embedded: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(gltf_triangle(d, "plain.gltf", |_| {})).unwrap(),
+    )
+    .unwrap();
+    use base64::Engine as _;
+    let uri = embedded["buffers"][0]["uri"].as_str().unwrap();
+    let bytes = base64::engine::general_purpose::STANDARD
+        .decode(uri.split_once(";base64,").unwrap().1)
+        .unwrap();
+    std::fs::write(d.join("tri angle.bin"), [bytes, vec![0; 100]].concat()).unwrap();
+    let output = uvlab_within(30, &["info", &external]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(
+        stdout(&output).contains("3 vertices, 1 faces"),
+        "{}",
+        stdout(&output)
+    );
+}

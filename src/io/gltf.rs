@@ -25,11 +25,16 @@ struct Primitive {
     triangles: Vec<[u32; 3]>,
 }
 
-/// Loads a glTF or GLB file (external buffers are looked up next to it).
-pub fn load(path: &Path) -> Result<SurfaceWithAttributes, LoadErrorKind> {
-    let (document, buffers, _images) = gltf::import(path).map_err(describe_gltf_error)?;
-    // The accessor readers index into buffers; a malformed file must give an error, not a
-    // panic, so reading is guarded as a last resort.
+/// Loads a glTF or GLB file from its `bytes` (external buffers are looked up next to `path`,
+/// never outside its folder). Images are not read: the geometry does not need them.
+pub fn load(path: &Path, bytes: &[u8]) -> Result<SurfaceWithAttributes, LoadErrorKind> {
+    let gltf::Gltf { document, blob } =
+        gltf::Gltf::from_slice(bytes).map_err(describe_gltf_error)?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let buffers = read_buffers(&document, blob, folder)?;
+    check_scene_graph(&document)?;
+    // The accessor readers index into buffers; every accessor used is checked against its
+    // buffer first, and reading is still guarded as a last resort.
     let primitives = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         collect_primitives(&document, &buffers)
     }))
@@ -41,9 +46,230 @@ pub fn load(path: &Path) -> Result<SurfaceWithAttributes, LoadErrorKind> {
     weld(primitives)
 }
 
+/// Each buffer's bytes: the GLB blob, a data URI, or a file beside the glTF, each at least as
+/// long as the buffer says (and no more than that is read).
+fn read_buffers(
+    document: &gltf::Document,
+    mut blob: Option<Vec<u8>>,
+    folder: &Path,
+) -> Result<Vec<Vec<u8>>, LoadErrorKind> {
+    let invalid = |text: String| LoadErrorKind::Invalid(text);
+    let mut buffers = Vec::new();
+    for buffer in document.buffers() {
+        let i = buffer.index();
+        let length = buffer.length();
+        if length as u64 > super::MAX_MESH_BYTES {
+            return Err(invalid(format!(
+                "buffer {i} claims {length} bytes, more than uvlab reads ({} MiB)",
+                super::MAX_MESH_BYTES >> 20
+            )));
+        }
+        let mut data = match buffer.source() {
+            gltf::buffer::Source::Bin => blob.take().ok_or_else(|| {
+                invalid(format!(
+                    "buffer {i} is the binary chunk, but the file has none (is it a .gltf that \
+                     lost its .bin?)"
+                ))
+            })?,
+            gltf::buffer::Source::Uri(uri) if uri.starts_with("data:") => {
+                let (_, payload) = uri.split_once(";base64,").ok_or_else(|| {
+                    invalid(format!(
+                        "buffer {i}: its data URI is not base64 (only `data:…;base64,` is read)"
+                    ))
+                })?;
+                base64::engine::general_purpose::STANDARD
+                    .decode(payload)
+                    .map_err(|e| {
+                        invalid(format!(
+                            "buffer {i}: its data URI is not valid base64 ({e})"
+                        ))
+                    })?
+            }
+            gltf::buffer::Source::Uri(uri) => {
+                let relative = percent_decoded(uri);
+                let relative = Path::new(&relative);
+                let escapes = relative.is_absolute()
+                    || relative.components().any(|c| {
+                        !matches!(
+                            c,
+                            std::path::Component::Normal(_) | std::path::Component::CurDir
+                        )
+                    });
+                if escapes {
+                    return Err(invalid(format!(
+                        "buffer {i} names '{uri}', outside the glTF's folder; uvlab reads buffers \
+                         only from the glTF's folder or below"
+                    )));
+                }
+                let file = folder.join(relative);
+                super::read_prefix(&file, length as u64).map_err(|e| {
+                    invalid(format!("buffer {i}: cannot read '{}': {e}", file.display()))
+                })?
+            }
+        };
+        if data.len() < length {
+            return Err(invalid(format!(
+                "buffer {i} is {} bytes long, but the file says {length}; the file is truncated",
+                data.len()
+            )));
+        }
+        data.truncate(length);
+        buffers.push(data);
+    }
+    Ok(buffers)
+}
+
+/// `%20` and friends in a relative URI, decoded.
+fn percent_decoded(uri: &str) -> String {
+    let bytes = uri.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut k = 0;
+    while k < bytes.len() {
+        let hex = |b: u8| (b as char).to_digit(16);
+        if bytes[k] == b'%'
+            && k + 2 < bytes.len()
+            && let (Some(h), Some(l)) = (hex(bytes[k + 1]), hex(bytes[k + 2]))
+        {
+            out.push((h * 16 + l) as u8);
+            k += 3;
+        } else {
+            out.push(bytes[k]);
+            k += 1;
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// The nodes must form trees (the specification's rule): a node reached twice, for instance
+/// one that is its own child, would otherwise be instanced without end.
+fn check_scene_graph(document: &gltf::Document) -> Result<(), LoadErrorKind> {
+    let mut parent = vec![None; document.nodes().len()];
+    for node in document.nodes() {
+        for child in node.children() {
+            if let Some(other) = parent[child.index()].replace(node.index()) {
+                return Err(LoadErrorKind::Invalid(format!(
+                    "node {} is a child of both node {other} and node {}; glTF nodes must form \
+                     trees",
+                    child.index(),
+                    node.index()
+                )));
+            }
+        }
+    }
+    // With at most one parent each, a cycle is a chain of parents that comes back.
+    for start in 0..parent.len() {
+        let mut steps = 0;
+        let mut at = start;
+        while let Some(up) = parent[at] {
+            steps += 1;
+            if up == start || steps > parent.len() {
+                return Err(LoadErrorKind::Invalid(format!(
+                    "node {start} is its own ancestor; glTF nodes must form trees"
+                )));
+            }
+            at = up;
+        }
+    }
+    Ok(())
+}
+
+/// Checks an accessor before the crate reads it: the component type and shape `wanted` by its
+/// use, and every element inside its buffer view and buffer (sparse ones too).
+fn check_accessor(
+    accessor: &gltf::Accessor<'_>,
+    what: &str,
+    allowed: &[gltf::accessor::DataType],
+    dimensions: gltf::accessor::Dimensions,
+    buffers: &[Vec<u8>],
+) -> Result<(), LoadErrorKind> {
+    let invalid = |text: String| Err(LoadErrorKind::Invalid(text));
+    let i = accessor.index();
+    if !allowed.contains(&accessor.data_type()) || accessor.dimensions() != dimensions {
+        return invalid(format!(
+            "accessor {i} ({what}) is {:?} {:?}; {what} must be {:?} of {}",
+            accessor.dimensions(),
+            accessor.data_type(),
+            dimensions,
+            allowed
+                .iter()
+                .map(|t| format!("{t:?}"))
+                .collect::<Vec<_>>()
+                .join(" or ")
+        ));
+    }
+    let element = accessor.size();
+    let fits = |view: &gltf::buffer::View<'_>, offset: usize, count: usize, size: usize| {
+        let stride = view.stride().unwrap_or(size).max(size);
+        let end = match count {
+            0 => Some(0),
+            n => (n - 1)
+                .checked_mul(stride)
+                .and_then(|x| x.checked_add(offset))
+                .and_then(|x| x.checked_add(size)),
+        };
+        let view_end = view.offset().checked_add(view.length());
+        let buffer_len = buffers.get(view.buffer().index()).map_or(0, Vec::len);
+        matches!((end, view_end), (Some(end), Some(view_end)) if end <= view.length() && view_end <= buffer_len)
+    };
+    if let Some(view) = accessor.view()
+        && !fits(&view, accessor.offset(), accessor.count(), element)
+    {
+        return invalid(format!(
+            "accessor {i} ({what}): its {} elements run past the end of buffer view {} or its \
+             buffer; the file is damaged",
+            accessor.count(),
+            view.index()
+        ));
+    }
+    if accessor.view().is_none() {
+        // All zeros but for a sparse part: its size is only the count's word, so it may be no
+        // larger than all the file's buffers together.
+        let total: usize = buffers.iter().map(Vec::len).sum();
+        if accessor
+            .count()
+            .checked_mul(element)
+            .is_none_or(|bytes| bytes > total)
+        {
+            return invalid(format!(
+                "accessor {i} ({what}) claims {} elements without a buffer view, more than the \
+                 file's buffers hold; the file is damaged",
+                accessor.count()
+            ));
+        }
+    }
+    if let Some(sparse) = accessor.sparse() {
+        let count = sparse.count();
+        let index_size = match sparse.indices().index_type() {
+            gltf::accessor::sparse::IndexType::U8 => 1,
+            gltf::accessor::sparse::IndexType::U16 => 2,
+            gltf::accessor::sparse::IndexType::U32 => 4,
+        };
+        if count > accessor.count()
+            || !fits(
+                &sparse.indices().view(),
+                sparse.indices().offset(),
+                count,
+                index_size,
+            )
+            || !fits(
+                &sparse.values().view(),
+                sparse.values().offset(),
+                count,
+                element,
+            )
+        {
+            return invalid(format!(
+                "accessor {i} ({what}): its sparse part ({count} entries) does not fit its \
+                 buffers; the file is damaged"
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn describe_gltf_error(error: gltf::Error) -> LoadErrorKind {
     let text = match &error {
-        gltf::Error::Io(e) => format!("cannot read a buffer or the file: {e}"),
+        gltf::Error::Io(e) => format!("cannot read the file: {e}"),
         gltf::Error::Deserialize(e) => format!("this is not valid glTF JSON: {e}"),
         gltf::Error::Validation(list) => {
             let shown: Vec<String> = list
@@ -53,7 +279,7 @@ fn describe_gltf_error(error: gltf::Error) -> LoadErrorKind {
                 .collect();
             format!("the glTF is invalid: {}", shown.join("; "))
         }
-        gltf::Error::Binary(e) => format!("this is not a valid GLB file: {e:?}"),
+        gltf::Error::Binary(e) => format!("this is not a valid GLB file: {e}"),
         other => other.to_string(),
     };
     LoadErrorKind::Invalid(text)
@@ -61,7 +287,7 @@ fn describe_gltf_error(error: gltf::Error) -> LoadErrorKind {
 
 fn collect_primitives(
     document: &gltf::Document,
-    buffers: &[gltf::buffer::Data],
+    buffers: &[Vec<u8>],
 ) -> Result<Vec<Primitive>, LoadErrorKind> {
     let mut instances: Vec<(gltf::Mesh<'_>, DMat4)> = Vec::new();
     let scenes: Vec<gltf::Scene<'_>> = match document.default_scene() {
@@ -96,7 +322,48 @@ fn collect_primitives(
                 skipped_modes += 1;
                 continue;
             }
-            let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| d.0.as_slice()));
+            use gltf::accessor::{DataType, Dimensions};
+            let Some(position_accessor) = primitive.get(&gltf::Semantic::Positions) else {
+                continue;
+            };
+            check_accessor(
+                &position_accessor,
+                "POSITION",
+                &[DataType::F32],
+                Dimensions::Vec3,
+                buffers,
+            )?;
+            let index_accessor = primitive.indices();
+            if let Some(accessor) = &index_accessor {
+                check_accessor(
+                    accessor,
+                    "indices",
+                    &[DataType::U8, DataType::U16, DataType::U32],
+                    Dimensions::Scalar,
+                    buffers,
+                )?;
+            }
+            let uv_accessor = primitive.get(&gltf::Semantic::TexCoords(0));
+            if let Some(accessor) = &uv_accessor {
+                check_accessor(
+                    accessor,
+                    "TEXCOORD_0",
+                    &[DataType::F32, DataType::U8, DataType::U16],
+                    Dimensions::Vec2,
+                    buffers,
+                )?;
+            }
+            let corners = index_accessor
+                .as_ref()
+                .map_or(position_accessor.count(), |a| a.count());
+            if corners % 3 != 0 {
+                return Err(LoadErrorKind::Invalid(format!(
+                    "mesh '{}' has {corners} corners in a triangle primitive, not a multiple of \
+                     3; the file is damaged",
+                    mesh.name().unwrap_or("unnamed")
+                )));
+            }
+            let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
             let Some(read_positions) = reader.read_positions() else {
                 continue;
             };

@@ -115,7 +115,7 @@ pub fn load(path: &Path) -> Result<SurfaceWithAttributes, LoadError> {
     }
     let result = match format {
         Format::Obj => obj_from_bytes(&bytes),
-        Format::Gltf | Format::Glb => gltf::load(path),
+        Format::Gltf | Format::Glb => gltf::load(path, &bytes),
     };
     result
         .map(SurfaceWithAttributes::without_non_finite_attributes)
@@ -216,6 +216,23 @@ pub fn read_capped(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
     if bytes.len() as u64 > max_bytes {
         return Err(too_large());
     }
+    Ok(bytes)
+}
+
+/// The first `length` bytes of a regular file (fewer if it is shorter): a glTF buffer, which
+/// may sit in a longer file. Devices, FIFOs and folders are refused as by [`read_capped`].
+pub fn read_prefix(path: &Path, length: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read as _;
+    if !std::fs::metadata(path)?.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file (a folder, device or pipe); give a file",
+        ));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(length)
+        .read_to_end(&mut bytes)?;
     Ok(bytes)
 }
 
