@@ -468,3 +468,55 @@ fn damaged_gltf_files_are_refused_with_what_is_wrong() {
         stdout(&output)
     );
 }
+
+/// A surface without area (a collinear strip) is refused by every method in words, not
+/// written as every UV on one point nor failed as "not positive definite".
+#[test]
+fn a_surface_without_area_is_refused_by_every_method() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::new();
+    for i in 0..9 {
+        text += &format!("v {} 0 0\n", i % 3 + 3 * (i / 3));
+    }
+    for (a, b, c) in [
+        (1, 2, 5),
+        (1, 5, 4),
+        (2, 3, 6),
+        (2, 6, 5),
+        (4, 5, 8),
+        (4, 8, 7),
+    ] {
+        text += &format!("f {a} {b} {c}\n");
+    }
+    let file = write(dir.path(), "collinear.obj", text.as_bytes());
+    let out = dir.path().join("out.obj");
+    for method in [
+        "tutte",
+        "mean-value",
+        "harmonic",
+        "lscm",
+        "scp",
+        "slim",
+        "arap",
+        "abf",
+    ] {
+        let output = uvlab_within(
+            30,
+            &[
+                "unwrap",
+                &file,
+                "-o",
+                out.to_str().unwrap(),
+                "--method",
+                method,
+            ],
+        );
+        let err = stderr(&output);
+        assert_eq!(output.status.code(), Some(2), "{method}: {err}");
+        assert!(
+            err.contains("chart 0 (6 faces): it has no area: all its triangles are degenerate"),
+            "{method}: {err}"
+        );
+        assert!(!out.exists(), "{method} wrote an output");
+    }
+}

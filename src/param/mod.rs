@@ -103,6 +103,11 @@ pub enum ParamError {
     CoincidentPins(usize),
     #[error("the start map cannot be used: {0}")]
     BadStart(String),
+    #[error(
+        "it has no area: all its triangles are degenerate (collinear or collapsed vertices), so \
+         there is nothing to flatten; remove them or fix the geometry"
+    )]
+    NoArea,
     #[error(transparent)]
     Solve(#[from] SolveError),
 }

@@ -10,6 +10,7 @@
 use glam::DVec2;
 
 use super::{Method, Settings};
+use crate::mesh::TriMesh;
 use crate::param::abf::{AbfOptions, abf};
 use crate::param::arap::{ArapOptions, arap};
 use crate::param::slim::{SOFT_PIN_WEIGHT, SlimOptions, slim};
@@ -29,6 +30,9 @@ pub fn solve_chart(
     on_iterate: &mut dyn FnMut(&Iterate) -> bool,
 ) -> Result<ParamResult, ParamError> {
     let (mesh, topology) = (&chart.mesh, &chart.topology);
+    if has_no_area(mesh) {
+        return Err(ParamError::NoArea);
+    }
     let (shape, spacing) = (settings.boundary, settings.spacing);
     let iterations = settings.iterative.iterations_for(settings.method);
     let mut result = match settings.method {
@@ -113,4 +117,15 @@ fn at_surface_scale(mesh: &crate::mesh::TriMesh, mut uvs: Vec<DVec2>) -> Vec<DVe
             .for_each(|uv| *uv = centroid + (*uv - centroid) * scale);
     }
     uvs
+}
+
+/// Whether a chart's triangles have no area to speak of: below 1e-12 of its bounding box's
+/// squared diagonal (a collinear strip, or every triangle collapsed). Every method would put
+/// all its vertices on one point or fail to factorize.
+fn has_no_area(mesh: &TriMesh) -> bool {
+    let Some((low, high)) = mesh.bounding_box() else {
+        return false;
+    };
+    let area = mesh.total_area();
+    area.is_nan() || area <= 1e-12 * (high - low).length_squared()
 }
