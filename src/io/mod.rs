@@ -275,7 +275,43 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     }
     std::fs::rename(&temporary, path).inspect_err(|_| {
         let _ = std::fs::remove_file(&temporary);
-    })
+    })?;
+    if let Some(folder) = path.parent() {
+        remove_stale_temporaries(folder);
+    }
+    Ok(())
+}
+
+/// A temporary file this old is left from a write that was killed: no write takes this long.
+const STALE_TEMPORARY: std::time::Duration = std::time::Duration::from_secs(600);
+
+/// Removes the `.NAME.uvlab-tmp` files that killed writes left in `folder` (only ours, by name,
+/// and only stale ones, so a write running in another process keeps its file).
+fn remove_stale_temporaries(folder: &Path) {
+    let folder = if folder.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        folder
+    };
+    let Ok(entries) = std::fs::read_dir(folder) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        if !(name.starts_with('.') && name.ends_with(".uvlab-tmp")) {
+            continue;
+        }
+        let stale = entry
+            .metadata()
+            .and_then(|m| m.modified())
+            .ok()
+            .and_then(|modified| modified.elapsed().ok())
+            .is_some_and(|age| age > STALE_TEMPORARY);
+        if stale {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }
 
 #[cfg(test)]
@@ -290,6 +326,34 @@ mod tests {
         assert_eq!(n("/x/../y/m.obj"), "/y/m.obj");
         assert_eq!(n("/../m.obj"), "/m.obj");
         assert_eq!(n("."), ".");
+    }
+
+    #[test]
+    fn a_write_removes_what_killed_writes_left_behind() {
+        let dir = tempfile::tempdir().unwrap();
+        let stale = dir.path().join(".old.obj.uvlab-tmp");
+        let fresh = dir.path().join(".running.obj.uvlab-tmp");
+        let other = dir.path().join("notes.txt");
+        for path in [&stale, &fresh, &other] {
+            std::fs::write(path, b"x").unwrap();
+        }
+        let an_hour_ago = std::time::SystemTime::now() - std::time::Duration::from_secs(3600);
+        for path in [&stale, &other] {
+            std::fs::File::options()
+                .write(true)
+                .open(path)
+                .unwrap()
+                .set_modified(an_hour_ago)
+                .unwrap();
+        }
+        write_atomically(&dir.path().join("out.obj"), b"new").unwrap();
+        assert!(!stale.exists(), "a stale temporary file is removed");
+        assert!(
+            fresh.exists(),
+            "a recent one may be another write's, and stays"
+        );
+        assert!(other.exists(), "files that are not ours stay");
+        assert_eq!(std::fs::read(dir.path().join("out.obj")).unwrap(), b"new");
     }
 
     #[test]
