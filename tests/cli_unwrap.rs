@@ -34,18 +34,32 @@ fn every_method_unwraps_camelhead_and_fixed_boundary_ones_never_flip() {
         if ["tutte", "mean-value", "harmonic"].contains(&method) {
             assert_eq!(stats["flipped_triangles"], 0, "{method}");
         }
+        // Each method's own conformality on camelhead (measured: Tutte 2.38, mean value 1.52,
+        // harmonic 1.084, LSCM, SCP and ABF++ 1.074, as libigl's LSCM), with a little room:
+        // a regression in any one of them moves it out.
         let ratio = stats["measures"]["conformal-ratio"]["mean"]
             .as_f64()
             .unwrap();
-        assert!((1.0..3.0).contains(&ratio), "{method}: {ratio}");
+        let highest = match method {
+            "tutte" => 2.45,
+            "mean-value" => 1.56,
+            "harmonic" => 1.10,
+            _ => 1.08,
+        };
+        assert!(ratio < highest, "{method}: conformal ratio {ratio}");
         let report: serde_json::Value =
             serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
-        for key in ["load", "solve", "total"] {
-            assert!(
-                report["timings_ms"][key].as_f64().unwrap() >= 0.0,
-                "{method} timing {key}"
-            );
-        }
+        // The stages run one after the other inside the total, and solving takes time.
+        let timing = |key: &str| report["timings_ms"][key].as_f64().unwrap();
+        let stages: f64 = ["seams", "solve", "pack", "distortion"]
+            .iter()
+            .map(|k| timing(k))
+            .sum();
+        assert!(
+            stages <= timing("total") + 1.0 && timing("solve") > 0.0,
+            "{method}: stages {stages} ms in a total of {} ms",
+            timing("total")
+        );
         assert_eq!(report["charts"].as_array().unwrap().len(), 1);
         // The report and `stats` on the written file measure the same layout alike.
         let reported = report["distortion"]["measures"]["symmetric-dirichlet"]["mean"]
@@ -118,6 +132,36 @@ fn unwrap_is_deterministic_and_gltf_output_works() {
     assert_eq!(read("a.obj"), read("b.obj"));
     assert_eq!(read("c.glb"), read("d.glb"));
     assert_eq!(stats_json(&dir.path().join("c.glb"))["charts"], 1);
+    // The GLB holds the OBJ's layout: the same faces, corner by corner at the same positions
+    // with the same UVs (to f32; the two number their vertices differently).
+    let obj = uvlab::io::load(&dir.path().join("a.obj")).unwrap();
+    let glb = uvlab::io::load(&dir.path().join("c.glb")).unwrap();
+    assert_eq!(obj.mesh.face_count(), glb.mesh.face_count());
+    let corner_positions = |s: &uvlab::mesh::SurfaceWithAttributes| -> Vec<glam::DVec3> {
+        s.mesh
+            .triangles
+            .iter()
+            .flatten()
+            .map(|&v| s.mesh.positions[v as usize])
+            .collect()
+    };
+    let worst_position = corner_positions(&obj)
+        .iter()
+        .zip(corner_positions(&glb))
+        .map(|(p, q)| (*p - q).abs().max_element())
+        .fold(0.0, f64::max);
+    assert!(
+        worst_position < 1e-5,
+        "corners moved by up to {worst_position}"
+    );
+    let (a, b) = (obj.corner_uvs.unwrap(), glb.corner_uvs.unwrap());
+    assert_eq!(a.len(), b.len());
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(p, q)| (*p - *q).abs().max_element())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "corner UVs differ by up to {worst}");
 }
 
 #[test]
