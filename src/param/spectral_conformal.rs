@@ -53,7 +53,9 @@ pub fn spectral_conformal(mesh: &TriMesh, topology: &Topology) -> Result<ParamRe
     let matrix = matrix_from_triplets(2 * n, &lower);
     let assembly_ms = elapsed_ms(start);
     let factor_start = Instant::now();
-    let solver = SparseCholesky::new(&matrix, CholeskyOrdering::Amd)?;
+    // Inverse iteration back-substitutes the same factor tens of times: the plain-column copy
+    // solves faster than faer's supernodal solve on a mesh's small supernodes.
+    let solver = SparseCholesky::new(&matrix, CholeskyOrdering::Amd)?.column_factor();
     let factorization_ms = elapsed_ms(factor_start);
 
     let solve_start = Instant::now();
@@ -103,8 +105,9 @@ pub fn spectral_conformal(mesh: &TriMesh, topology: &Topology) -> Result<ParamRe
     let mut converged = false;
     while iterations < MAX_ITERATIONS {
         iterations += 1;
-        let mut y = b_mass(&x);
-        solver.solve_in_place(&mut y);
+        let mut y: Vec<[f64; 1]> = b_mass(&x).into_iter().map(|v| [v]).collect();
+        solver.solve_rows_in_place(&mut y);
+        let mut y: Vec<f64> = y.into_iter().map(|[v]| v).collect();
         project_and_normalise(&mut y);
         x = y;
         let next = energy(&x);
