@@ -123,7 +123,42 @@ fn file_uvs_are_used_without_a_method() {
         out.to_str().unwrap(),
     ]);
     assert!(result.status.success(), "{}", stderr(&result));
-    assert!(common::stdout(&result).contains("1 charts"));
+    // The same file with its UVs mirrored (u → 1 − u) renders another picture: the render
+    // shows the file's UVs. Re-unwrapping would draw the same geometry the same way, byte for
+    // byte, whatever the file's UVs.
+    let text = std::fs::read_to_string(&unwrapped).unwrap();
+    let mirrored: String = text
+        .lines()
+        .map(|line| match line.strip_prefix("vt ") {
+            Some(rest) => {
+                let uv: Vec<f64> = rest
+                    .split_whitespace()
+                    .map(|x| x.parse().unwrap())
+                    .collect();
+                format!("vt {} {}\n", 1.0 - uv[0], uv[1])
+            }
+            None => format!("{line}\n"),
+        })
+        .collect();
+    let mirrored_obj = dir.path().join("mirrored.obj");
+    std::fs::write(&mirrored_obj, mirrored).unwrap();
+    let mirrored_png = dir.path().join("mirrored.png");
+    let result = uvlab(&[
+        "render",
+        mirrored_obj.to_str().unwrap(),
+        "--view",
+        "uv",
+        "--size",
+        "128x128",
+        "-o",
+        mirrored_png.to_str().unwrap(),
+    ]);
+    assert!(result.status.success(), "{}", stderr(&result));
+    assert_ne!(
+        std::fs::read(&out).unwrap(),
+        std::fs::read(&mirrored_png).unwrap(),
+        "the render ignores the file's UVs"
+    );
 }
 
 #[test]

@@ -331,6 +331,7 @@ fn seams_files_are_applied_and_bad_ones_are_clear_errors() {
             "{text}: {err}"
         );
     }
+    let before = std::fs::read(&out).ok();
     let run = uvlab(&[
         "unwrap",
         mesh.to_str().unwrap(),
@@ -340,6 +341,12 @@ fn seams_files_are_applied_and_bad_ones_are_clear_errors() {
         "keep",
     ]);
     assert!(stderr(&run).contains("needs UVs"), "{}", stderr(&run));
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert_eq!(
+        std::fs::read(&out).ok(),
+        before,
+        "a refused run leaves the output as it was"
+    );
 }
 
 #[test]

@@ -73,7 +73,7 @@ pub struct SettingsArgs {
     /// ARAP's rigidity, 0 (as similar as possible: conformal) to 1 (as rigid as possible).
     #[arg(long, default_value_t = 1.0, value_parser = finite_in(0.0, 1.0))]
     pub rigidity: f64,
-    /// Pins for lscm and slim: one `VERTEX U V` a line, vertices 0-based in the input's order.
+    /// Pins for lscm, slim and abf: one `VERTEX U V` a line, vertices 0-based in the input's order.
     #[arg(long)]
     pub pins: Option<PathBuf>,
     /// Pack the charts into the unit square, scaled to a uniform texel density (the default).
