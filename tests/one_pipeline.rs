@@ -218,3 +218,58 @@ fn the_editor_streams_slim_keeps_its_iterates_and_recalls_a_method_instantly() {
     assert!(app.status.contains("recalled"), "{}", app.status);
     assert_eq!(app.outcome.as_ref().unwrap().layout.corner_uvs, slim_uvs);
 }
+
+/// The overlap check splits its work by core count and the packer tries two scales at once:
+/// neither may change a byte. The same unwrap on one core (`taskset -c 0`, which
+/// `available_parallelism` follows) and on all of them writes the same file and report.
+#[test]
+fn one_core_and_all_cores_write_the_same_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = common::shared_mesh("fertility.obj");
+    let run = |name: &str, one_core: bool| {
+        let out = dir.path().join(format!("{name}.obj"));
+        let report = dir.path().join(format!("{name}.json"));
+        let args = [
+            "unwrap",
+            mesh.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--seams",
+            "charts",
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        let mut command = if one_core {
+            let mut c = std::process::Command::new("taskset");
+            c.args(["-c", "0", env!("CARGO_BIN_EXE_uvlab")]);
+            c
+        } else {
+            std::process::Command::new(env!("CARGO_BIN_EXE_uvlab"))
+        };
+        let output = command
+            .args(args)
+            .output()
+            .expect("taskset (util-linux) runs");
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let mut report: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
+        // Timings differ from run to run; everything else must not.
+        report["timings_ms"] = serde_json::Value::Null;
+        report["output"] = serde_json::Value::Null;
+        for chart in report["charts"].as_array_mut().unwrap() {
+            chart["diagnostics"] = serde_json::Value::Null;
+        }
+        (std::fs::read(&out).unwrap(), report)
+    };
+    let (one_file, one_report) = run("one", true);
+    let (all_file, all_report) = run("all", false);
+    assert!(
+        one_file == all_file,
+        "the OBJ differs between one core and all"
+    );
+    assert_eq!(one_report, all_report);
+}
