@@ -578,8 +578,6 @@ fn jacobian(tri: [u32; 3], gradients: &[DVec2; 3], uvs: &[DVec2]) -> Mat2 {
     j
 }
 
-/// Calls `f(face, slot, row, column)` for every entry of the lower triangle a face adds
-/// between unknowns.
 /// The smallest `t > 0` with `q t² + l t + c = 0`, or infinity.
 fn smallest_positive_root(q: f64, l: f64, c: f64) -> f64 {
     let scale = q.abs().max(l.abs()).max(c.abs());
