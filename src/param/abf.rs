@@ -112,6 +112,11 @@ fn target_angles(mesh: &TriMesh, interior: &[u32]) -> Vec<[f64; 3]> {
 /// its vertex, the sine-law rows of the other two), `u32::MAX` when the vertex is not interior.
 type Column = [(u32, f64); 3];
 
+/// A column's non-zero entries (row, value); unused places hold row `u32::MAX`.
+fn rows(column: &Column) -> impl Iterator<Item = (u32, f64)> + '_ {
+    column.iter().copied().filter(|(row, _)| *row != u32::MAX)
+}
+
 /// The unknowns of the Newton iteration and what stays fixed between its steps.
 struct Newton<'a> {
     mesh: &'a TriMesh,
@@ -211,23 +216,14 @@ impl<'a> Newton<'a> {
     fn step(&mut self, c: Constraints) -> Result<(), ParamError> {
         let faces = self.mesh.face_count();
         let (m, columns) = (self.m, &c.columns);
-        let rows = |column: &Column| {
-            column
-                .iter()
-                .filter(|(row, _)| *row != u32::MAX)
-                .copied()
-                .collect::<Vec<_>>()
-        };
         // The Lagrangian's gradient in the angles.
         let gradient: Vec<[f64; 3]> = (0..faces)
             .map(|f| {
                 [0, 1, 2].map(|k| {
                     let own = self.weight[f][k] * (self.alpha[f][k] - self.beta[f][k]);
-                    rows(&columns[f][k])
-                        .iter()
-                        .fold(own + self.lambda_triangle[f], |g, &(row, value)| {
-                            g + self.lambda_interior[row as usize] * value
-                        })
+                    rows(&columns[f][k]).fold(own + self.lambda_triangle[f], |g, (row, value)| {
+                        g + self.lambda_interior[row as usize] * value
+                    })
                 })
             })
             .collect();
@@ -277,8 +273,7 @@ impl<'a> Newton<'a> {
             let inverse = self.weight[f].map(|w| 1.0 / w);
             let applied = |k: usize| -> f64 {
                 rows(&columns[f][k])
-                    .iter()
-                    .map(|&(row, value)| value * step_interior[row as usize])
+                    .map(|(row, value)| value * step_interior[row as usize])
                     .sum()
             };
             let coupled: f64 = (0..3).map(|k| inverse[k] * applied(k)).sum();
