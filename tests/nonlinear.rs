@@ -463,6 +463,20 @@ fn slim_agrees_with_libigl_on_camelhead() {
     );
 }
 
+/// ABF++ with its default options, no pins and no listener.
+fn abf_unpinned(mesh: &TriMesh, topology: &Topology) -> param::ParamResult {
+    use uvlab::param::abf::{AbfOptions, abf};
+    abf(
+        mesh,
+        topology,
+        &[],
+        AbfOptions::default(),
+        false,
+        &mut |_| true,
+    )
+    .unwrap()
+}
+
 /// Per-triangle and per-interior-vertex angle sums of ABF++'s angles, worst error of each.
 fn angle_sum_errors(mesh: &TriMesh, topology: &Topology, angles: &[[f64; 3]]) -> (f64, f64) {
     let mut boundary = vec![false; mesh.vertex_count()];
@@ -486,7 +500,7 @@ fn angle_sum_errors(mesh: &TriMesh, topology: &Topology, angles: &[[f64; 3]]) ->
 
 #[test]
 fn abf_angles_close_up_around_every_triangle_and_interior_vertex() {
-    use uvlab::param::abf::{AbfOptions, abf, abf_angles};
+    use uvlab::param::abf::{AbfOptions, abf_angles};
     for (mesh, what) in [
         (uvlab::fixtures::sphere_cap(12, 36, 70.0), "sphere cap"),
         (shared_mesh("camelhead.obj"), "camelhead"),
@@ -501,15 +515,7 @@ fn abf_angles_close_up_around_every_triangle_and_interior_vertex() {
             "{what}: {triangle:e} {vertex:e}"
         );
         // The sphere is curved: the angles had to move, so the constraints did something.
-        let result = abf(
-            &mesh,
-            &topology,
-            &[],
-            AbfOptions::default(),
-            false,
-            &mut |_| true,
-        )
-        .unwrap();
+        let result = abf_unpinned(&mesh, &topology);
         assert_eq!(folded_triangles(&mesh, &result.uvs), 0, "{what}");
         assert!(result.uvs.iter().all(|uv| uv.is_finite()));
     }
@@ -528,15 +534,7 @@ fn abf_recovers_a_developable_patch_and_falls_back_when_it_cannot_converge() {
             assert!((a[k] - own).abs() < 1e-9, "{} vs {own}", a[k]);
         }
     }
-    let result = abf(
-        &mesh,
-        &topology,
-        &[],
-        AbfOptions::default(),
-        false,
-        &mut |_| true,
-    )
-    .unwrap();
+    let result = abf_unpinned(&mesh, &topology);
     let ratio = mean(&mesh, &result.uvs, Measure::ConformalRatio);
     let symmetric = mean(&mesh, &result.uvs, Measure::SymmetricDirichlet);
     assert!(
@@ -566,7 +564,6 @@ fn abf_recovers_a_developable_patch_and_falls_back_when_it_cannot_converge() {
 /// ours must be no higher, with no flip.
 #[test]
 fn abf_on_camelhead_distorts_angles_no_more_than_blender() {
-    use uvlab::param::abf::{AbfOptions, abf};
     let reference: serde_json::Value =
         serde_json::from_str(include_str!("reference/camelhead-blender.json")).unwrap();
     let blender = reference["angle_based"]["angle_distortion_mean_degrees"]
@@ -574,15 +571,7 @@ fn abf_on_camelhead_distorts_angles_no_more_than_blender() {
         .unwrap();
     let mesh = shared_mesh("camelhead.obj");
     let topology = Topology::build(&mesh);
-    let result = abf(
-        &mesh,
-        &topology,
-        &[],
-        AbfOptions::default(),
-        false,
-        &mut |_| true,
-    )
-    .unwrap();
+    let result = abf_unpinned(&mesh, &topology);
     assert_eq!(folded_triangles(&mesh, &result.uvs), 0);
     let ours = mean_angle_distortion(&mesh, &result.uvs);
     assert!(ours <= blender, "ours {ours}°, Blender's {blender}°");

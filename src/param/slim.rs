@@ -824,8 +824,9 @@ impl SoftPinDrag {
         }
         let mut unused_ms = 0.0;
         self.settled = false;
+        // The energy with the pins where they now are; each iteration returns the next one.
+        let mut current = self.problem.objective(self.energy, &self.uvs);
         for _ in 0..iterations {
-            let current = self.problem.objective(self.energy, &self.uvs);
             if !current.is_finite() {
                 self.settled = true;
                 break;
@@ -841,6 +842,7 @@ impl SoftPinDrag {
                 Some((_, next, value)) => {
                     self.uvs = next;
                     self.settled = current - value <= SETTLED * current.abs();
+                    current = value;
                 }
                 None => self.settled = true,
             }
