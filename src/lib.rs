@@ -19,6 +19,7 @@ pub mod io;
 pub mod linalg;
 pub mod mesh;
 pub mod pack;
+pub mod parallel;
 pub mod param;
 pub mod render;
 pub mod seams;

@@ -365,3 +365,164 @@ fn a_recovery_file_left_behind_is_offered() {
     );
     assert!(harness.state().recovery_offered().is_none());
 }
+
+/// Lets the undoer take the current state as a step of its own (it keeps a state once it has
+/// been stable for a second; a harness step is a quarter of one), with the solve finished.
+fn let_undo_keep(harness: &mut egui_kittest::Harness<'static, uvlab::app::UvlabApp>) {
+    harness.run_steps(6);
+    settle(harness);
+}
+
+#[test]
+fn every_kind_of_edit_undoes_and_redoes_in_order() {
+    let mut harness = harness();
+    let layout = |harness: &egui_kittest::Harness<'static, uvlab::app::UvlabApp>| {
+        harness
+            .state()
+            .outcome
+            .as_ref()
+            .unwrap()
+            .layout
+            .corner_uvs
+            .clone()
+    };
+    // Each edit's name, the edit state after it and the layout solved from that state.
+    let mut states = vec![("start", harness.state().settings.clone(), layout(&harness))];
+    let mut record = |harness: &mut egui_kittest::Harness<'static, uvlab::app::UvlabApp>,
+                      name: &'static str| {
+        let_undo_keep(harness);
+        let now = harness.state().settings.clone();
+        assert_ne!(
+            now,
+            states.last().unwrap().1,
+            "{name} changed the edit state"
+        );
+        states.push((name, now, layout(harness)));
+    };
+
+    // Seams: paint a path, erase part of it, toggle one edge, clear them all.
+    let topology = harness.state().document.topology.clone();
+    let (from, to) = (
+        0u32,
+        (harness.state().document.mesh.vertex_count() / 2) as u32,
+    );
+    harness.state_mut().send(Command::PaintSeams {
+        from,
+        to,
+        erase: false,
+    });
+    record(&mut harness, "paint seams");
+    let SeamChoice::Edges { edges: painted } = harness.state().settings.seams.clone() else {
+        panic!("painting makes the seams editable");
+    };
+    let middle = topology.edges[painted[painted.len() / 2] as usize];
+    harness.state_mut().send(Command::PaintSeams {
+        from: middle[0],
+        to: middle[1],
+        erase: true,
+    });
+    record(&mut harness, "erase seams");
+    harness.state_mut().send(Command::ToggleSeam(painted[0]));
+    record(&mut harness, "toggle a seam edge");
+    harness.state_mut().send(Command::ClearSeams);
+    record(&mut harness, "clear seams");
+    harness.state_mut().send(Command::CutToDisk);
+    record(&mut harness, "cut to disk");
+
+    // Pins: add one (with its chart's partners), drag it, remove it, add again, clear all.
+    let vertex = pin_the_body(&mut harness);
+    record(&mut harness, "add a pin");
+    let pinned = harness.state().settings.pins.clone();
+    let uv = pinned.iter().find(|p| p.vertex == vertex).unwrap().uv;
+    let start = harness.state().uv_to_screen(uv).unwrap();
+    let points: Vec<egui::Pos2> = (0..=6)
+        .map(|k| start + egui::vec2(8.0, 5.0) * k as f32)
+        .collect();
+    drag(&mut harness, &points);
+    record(&mut harness, "drag a pin");
+    let dragged = harness.state().settings.pins.clone();
+    assert_ne!(
+        dragged.iter().find(|p| p.vertex == vertex).unwrap().uv,
+        uv,
+        "the drag moved the pin"
+    );
+    harness.state_mut().send(Command::TogglePin(vertex));
+    record(&mut harness, "remove a pin");
+    assert!(
+        !harness
+            .state()
+            .settings
+            .pins
+            .iter()
+            .any(|p| p.vertex == vertex)
+    );
+    harness.state_mut().send(Command::TogglePin(vertex));
+    record(&mut harness, "pin again");
+    harness.state_mut().send(Command::ClearPins);
+    record(&mut harness, "clear pins");
+
+    // Options: packing off, a method, a boundary.
+    harness.state_mut().send(Command::SetPacking(false));
+    record(&mut harness, "packing off");
+    harness
+        .state_mut()
+        .send(Command::SetMethod(uvlab::unwrap::Method::Harmonic));
+    record(&mut harness, "method");
+
+    // Back to the start one step at a time, each step the state before that edit, and the
+    // layout solved from it; then forward again to the end.
+    for k in (0..states.len() - 1).rev() {
+        harness.state_mut().send(Command::Undo);
+        harness.run_steps(1);
+        assert_eq!(
+            harness.state().settings,
+            states[k].1,
+            "undo of '{}' restores the state before it",
+            states[k + 1].0
+        );
+        let_undo_keep(&mut harness);
+        assert!(
+            layout(&harness) == states[k].2,
+            "after undoing '{}', the layout is the one solved before it",
+            states[k + 1].0
+        );
+    }
+    harness.state_mut().send(Command::Undo);
+    harness.run_steps(1);
+    assert_eq!(
+        harness.state().settings,
+        states[0].1,
+        "nothing before the start"
+    );
+    for (name, state, uvs) in &states[1..] {
+        harness.state_mut().send(Command::Redo);
+        harness.run_steps(1);
+        assert_eq!(
+            &harness.state().settings,
+            state,
+            "redo of '{name}' brings it back"
+        );
+        let_undo_keep(&mut harness);
+        assert!(&layout(&harness) == uvs, "and its layout, after '{name}'");
+    }
+
+    // Opening a mesh starts a new history: undo has nothing to go back to.
+    let dir = tempfile::tempdir().unwrap();
+    let quad = dir.path().join("quad.obj");
+    std::fs::write(
+        &quad,
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nf 1 2 3\nf 1 3 4\nf 2 5 6\nf 2 6 3\n",
+    )
+    .unwrap();
+    harness.state_mut().open(&quad);
+    let_undo_keep(&mut harness);
+    assert!(harness.state().document.name.contains("quad"));
+    let opened = harness.state().settings.clone();
+    harness.state_mut().send(Command::Undo);
+    harness.run_steps(1);
+    assert_eq!(
+        harness.state().settings,
+        opened,
+        "the mug's edits are not undone onto the quad"
+    );
+}

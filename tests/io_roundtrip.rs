@@ -276,3 +276,102 @@ fn embedded_default_mesh_is_two_closed_clean_pieces() {
         assert_eq!(component.genus, Some(0));
     }
 }
+
+#[test]
+fn a_packed_multi_chart_layout_round_trips_through_gltf_and_glb() {
+    use uvlab::mesh::UvLayout;
+    use uvlab::unwrap::{SeamChoice, Settings, pipeline};
+    let document = uvlab::app::Document::default_mesh();
+    let (mesh, topology) = (&*document.mesh, &*document.topology);
+    let settings = Settings {
+        seams: SeamChoice::Charts(Default::default()),
+        ..Settings::default()
+    };
+    let outcome =
+        pipeline::compute(mesh, topology, &settings, &pipeline::Progress::default()).unwrap();
+    let layout = &outcome.layout;
+    assert!(layout.chart_count > 3, "{} charts", layout.chart_count);
+    // Seam edges by their end positions, which do not depend on vertex numbering.
+    let seam_positions = |mesh: &TriMesh, topology: &Topology, edges: &[u32]| {
+        let mut ends: Vec<[[u32; 3]; 2]> = edges
+            .iter()
+            .map(|&e| {
+                let mut ends = topology.edges[e as usize]
+                    // (+ 0.0 makes −0 and 0 one key: the file may write either.)
+                    .map(|v| {
+                        mesh.positions[v as usize]
+                            .to_array()
+                            .map(|c| (c as f32 + 0.0).to_bits())
+                    });
+                ends.sort();
+                ends
+            })
+            .collect();
+        ends.sort();
+        ends
+    };
+    let seams = seam_positions(mesh, topology, &layout.seam_edges(mesh, topology));
+    assert!(!seams.is_empty());
+
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["charts.gltf", "charts.glb"] {
+        let path = dir.path().join(name);
+        let data = ExportData {
+            mesh,
+            corner_uvs: Some(&layout.corner_uvs),
+            face_charts: Some(&layout.face_chart),
+            corner_normals: None,
+        };
+        io::save(&path, &data).unwrap();
+        let again = io::load(&path).unwrap();
+        // Split vertices are welded back: the same vertices, the same faces in order.
+        assert_eq!(again.mesh.vertex_count(), mesh.vertex_count(), "{name}");
+        assert_eq!(again.mesh.face_count(), mesh.face_count(), "{name}");
+        for f in 0..mesh.face_count() {
+            let as_f32 = |p: [DVec3; 3]| p.map(|p| p.as_vec3());
+            assert_eq!(
+                as_f32(again.mesh.triangle_positions(f)),
+                as_f32(mesh.triangle_positions(f)),
+                "{name}: face {f}"
+            );
+        }
+        // The same UVs (through f32), so the same charts and the same seams.
+        let uvs = again.corner_uvs.clone().expect("the UVs are read back");
+        for (k, (read, written)) in uvs.iter().zip(&layout.corner_uvs).enumerate() {
+            assert!(
+                (*read - *written).abs().max_element() < 1e-6,
+                "{name}: corner {k}: {read} vs {written}"
+            );
+        }
+        let again_topology = Topology::build(&again.mesh);
+        let read_layout = UvLayout::from_corner_uvs(&again.mesh, &again_topology, uvs);
+        assert_eq!(read_layout.chart_count, layout.chart_count, "{name}");
+        // Charts may be numbered otherwise: the same faces are together.
+        let mut pairs: Vec<(u32, u32)> = read_layout
+            .face_chart
+            .iter()
+            .copied()
+            .zip(layout.face_chart.iter().copied())
+            .collect();
+        pairs.sort();
+        pairs.dedup();
+        assert_eq!(
+            pairs.len(),
+            layout.chart_count,
+            "{name}: one chart for one chart"
+        );
+        let read_seams = seam_positions(
+            &again.mesh,
+            &again_topology,
+            &read_layout.seam_edges(&again.mesh, &again_topology),
+        );
+        let missing = seams.iter().filter(|s| !read_seams.contains(s)).count();
+        let extra = read_seams.iter().filter(|s| !seams.contains(s)).count();
+        assert!(
+            missing == 0 && extra == 0,
+            "{name}: the same seams: {} written, {} read, {missing} missing, {extra} extra",
+            seams.len(),
+            read_seams.len()
+        );
+    }
+}

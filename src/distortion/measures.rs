@@ -139,7 +139,16 @@ impl Measure {
             Measure::Conformal => 0.5 * (s1 - s2).powi(2),
             Measure::ConformalRatio => s1 / s2,
             Measure::Mips => s1 / s2 + s2 / s1,
-            Measure::AreaMips => (s1 / s2 + s2 / s1) * (s1 * s2 + 1.0 / (s1 * s2)).powf(theta),
+            Measure::AreaMips => {
+                let area_term = s1 * s2 + 1.0 / (s1 * s2);
+                // θ = 1 is the default: no powf for it, the same value.
+                let area_factor = if theta == 1.0 {
+                    area_term
+                } else {
+                    area_term.powf(theta)
+                };
+                (s1 / s2 + s2 / s1) * area_factor
+            }
             Measure::GreenLagrange => (s1 * s1 - 1.0).powi(2) + (s2 * s2 - 1.0).powi(2),
             Measure::StretchL2 => (0.5 * (s1 * s1 + s2 * s2)).sqrt(),
             Measure::StretchLinf => s1,

@@ -63,8 +63,17 @@ pub fn singular_values_2x2(m: [[f64; 2]; 2]) -> (f64, f64) {
     let f = 0.5 * (a - d);
     let g = 0.5 * (c + b);
     let h = 0.5 * (c - b);
-    let q = e.hypot(h);
-    let r = f.hypot(g);
+    // √(x² + y²) is several times faster than hypot; hypot only where the squares overflow.
+    let norm = |x: f64, y: f64| {
+        let squared = x * x + y * y;
+        if squared.is_finite() {
+            squared.sqrt()
+        } else {
+            x.hypot(y)
+        }
+    };
+    let q = norm(e, h);
+    let r = norm(f, g);
     (q + r, q - r)
 }
 
@@ -90,68 +99,78 @@ pub fn triangle_maps(mesh: &TriMesh, layout: &UvLayout) -> Vec<TriangleMap> {
         .map(|c| (area_3d[c] / unsigned_uv[c].max(1e-300)).sqrt())
         .collect();
 
-    (0..face_count)
-        .map(|f| {
-            let chart = layout.face_chart[f] as usize;
-            let [p0, p1, p2] = mesh.triangle_positions(f);
-            let [w0, w1, w2] = uv_triangle(f).map(|w| w * scale[chart]);
-            let area = face_area[f];
-            let e1 = (p1 - p0).normalize_or_zero();
-            let e2 = (p1 - p0).cross(p2 - p0).normalize_or_zero().cross(e1);
-            let (q1, q2) = (
-                DVec2::new((p1 - p0).length(), 0.0),
-                DVec2::new((p2 - p0).dot(e1), (p2 - p0).dot(e2)),
-            );
-            let det_q = q1.x * q2.y - q2.x * q1.y;
-            let (d1, d2) = (w1 - w0, w2 - w0);
-            // J = [d1 d2] · [q1 q2]⁻¹
-            let inv = [[q2.y / det_q, -q2.x / det_q], [-q1.y / det_q, q1.x / det_q]];
-            let jacobian = [
-                [
-                    d1.x * inv[0][0] + d2.x * inv[1][0],
-                    d1.x * inv[0][1] + d2.x * inv[1][1],
-                ],
-                [
-                    d1.y * inv[0][0] + d2.y * inv[1][0],
-                    d1.y * inv[0][1] + d2.y * inv[1][1],
-                ],
-            ];
-            let (s1, signed_s2) = singular_values_2x2(jacobian);
-            let determinant = jacobian[0][0] * jacobian[1][1] - jacobian[0][1] * jacobian[1][0];
-            let orientation = if signed_uv[chart] >= 0.0 { 1.0 } else { -1.0 };
-            let degenerate = determinant.abs().partial_cmp(&DEGENERATE_AREA_RATIO)
-                != Some(std::cmp::Ordering::Greater)
-                || !det_q.is_finite()
-                || det_q == 0.0;
-            TriangleMap {
-                jacobian,
-                s1,
-                s2: signed_s2.abs(),
-                flipped: !degenerate && determinant * orientation < 0.0,
-                degenerate,
-                angle_distortion_degrees: angle_distortion([p0, p1, p2], [w0, w1, w2]),
-                area,
-            }
-        })
-        .collect()
+    crate::parallel::map_ranges(face_count, |faces| {
+        faces
+            .map(|f| {
+                let chart = layout.face_chart[f] as usize;
+                let orientation = if signed_uv[chart] >= 0.0 { 1.0 } else { -1.0 };
+                let uv = uv_triangle(f).map(|w| w * scale[chart]);
+                triangle_map(mesh.triangle_positions(f), uv, face_area[f], orientation)
+            })
+            .collect()
+    })
+}
+
+/// The map of one triangle from its surface corners to its (normalized) UV corners;
+/// `orientation` is its chart's (±1).
+fn triangle_map(surface: [DVec3; 3], uv: [DVec2; 3], area: f64, orientation: f64) -> TriangleMap {
+    let [p0, p1, p2] = surface;
+    let [w0, w1, w2] = uv;
+    let e1 = (p1 - p0).normalize_or_zero();
+    let e2 = (p1 - p0).cross(p2 - p0).normalize_or_zero().cross(e1);
+    let (q1, q2) = (
+        DVec2::new((p1 - p0).length(), 0.0),
+        DVec2::new((p2 - p0).dot(e1), (p2 - p0).dot(e2)),
+    );
+    let det_q = q1.x * q2.y - q2.x * q1.y;
+    let (d1, d2) = (w1 - w0, w2 - w0);
+    // J = [d1 d2] · [q1 q2]⁻¹
+    let inv = [[q2.y / det_q, -q2.x / det_q], [-q1.y / det_q, q1.x / det_q]];
+    let jacobian = [
+        [
+            d1.x * inv[0][0] + d2.x * inv[1][0],
+            d1.x * inv[0][1] + d2.x * inv[1][1],
+        ],
+        [
+            d1.y * inv[0][0] + d2.y * inv[1][0],
+            d1.y * inv[0][1] + d2.y * inv[1][1],
+        ],
+    ];
+    let (s1, signed_s2) = singular_values_2x2(jacobian);
+    let determinant = jacobian[0][0] * jacobian[1][1] - jacobian[0][1] * jacobian[1][0];
+    let degenerate = determinant.abs().partial_cmp(&DEGENERATE_AREA_RATIO)
+        != Some(std::cmp::Ordering::Greater)
+        || !det_q.is_finite()
+        || det_q == 0.0;
+    TriangleMap {
+        jacobian,
+        s1,
+        s2: signed_s2.abs(),
+        flipped: !degenerate && determinant * orientation < 0.0,
+        degenerate,
+        angle_distortion_degrees: angle_distortion(surface, uv),
+        area,
+    }
 }
 
 /// Mean |UV angle − 3D angle| over the corners, in degrees. The third corner's difference
 /// follows from the first two, since both triangles' angles sum to π (for a flipped triangle
 /// the UV angles are measured unsigned and still sum to π).
 fn angle_distortion(surface: [DVec3; 3], uv: [DVec2; 3]) -> f64 {
-    let angle3 = |k: usize| {
+    // The difference of two angles from one atan2: arg(z_uv · conj(z_3d)), where each z is
+    // (dot, |cross|) of the corner's edges. Both angles lie in [0, π], so the difference lies
+    // in [−π, π] and atan2 returns it; two calls per triangle instead of four.
+    let difference = |k: usize| {
         let (a, b) = (
             surface[(k + 1) % 3] - surface[k],
             surface[(k + 2) % 3] - surface[k],
         );
-        a.cross(b).length().atan2(a.dot(b))
-    };
-    let angle2 = |k: usize| {
+        let (c3, s3) = (a.dot(b), a.cross(b).length());
         let (a, b) = (uv[(k + 1) % 3] - uv[k], uv[(k + 2) % 3] - uv[k]);
-        a.perp_dot(b).abs().atan2(a.dot(b))
+        let (c2, s2) = (a.dot(b), a.perp_dot(b).abs());
+        (s2 * c3 - c2 * s3).atan2(c2 * c3 + s2 * s3)
     };
-    let (d0, d1) = (angle2(0) - angle3(0), angle2(1) - angle3(1));
+    let (d0, d1) = (difference(0), difference(1));
     (d0.abs() + d1.abs() + (d0 + d1).abs()).to_degrees() / 3.0
 }
 
@@ -165,25 +184,24 @@ pub struct Summary {
 }
 
 /// Area-weighted mean, max, median and 95th percentile of `(value, weight)` pairs; NaN and
-/// infinite values are left out. The quantiles are found by weighted selection, in linear
-/// time: a full sort of every measure was most of the report's cost.
+/// infinite values are left out.
 pub fn summarize(mut samples: Vec<(f64, f64)>) -> Summary {
-    samples.retain(|(v, w)| v.is_finite() && w.is_finite());
+    if !samples.iter().all(|(v, w)| v.is_finite() && w.is_finite()) {
+        samples.retain(|(v, w)| v.is_finite() && w.is_finite());
+    }
     if samples.is_empty() {
         return Summary::default();
     }
-    let total: f64 = samples.iter().map(|s| s.1).sum();
+    let (total, weighted, sum, max) = samples.iter().fold(
+        (0.0, 0.0, 0.0, f64::NEG_INFINITY),
+        |(total, weighted, sum, max), &(v, w)| (total + w, weighted + v * w, sum + v, max.max(v)),
+    );
     let mean = if total > 0.0 {
-        samples.iter().map(|(v, w)| v * w).sum::<f64>() / total
+        weighted / total
     } else {
-        samples.iter().map(|s| s.0).sum::<f64>() / samples.len() as f64
+        sum / samples.len() as f64
     };
-    let max = samples
-        .iter()
-        .map(|s| s.0)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let median = weighted_quantile(&mut samples, 0.5 * total);
-    let p95 = weighted_quantile(&mut samples, 0.95 * total);
+    let [median, p95] = weighted_quantiles(&samples, [0.5 * total, 0.95 * total]);
     Summary {
         mean,
         max,
@@ -192,28 +210,120 @@ pub fn summarize(mut samples: Vec<(f64, f64)>) -> Summary {
     }
 }
 
-/// The smallest value whose cumulative weight (values in increasing order) reaches `target`.
-fn weighted_quantile(samples: &mut [(f64, f64)], mut target: f64) -> f64 {
-    let mut slice = &mut samples[..];
-    loop {
-        if slice.len() == 1 {
-            return slice[0].0;
+/// Bits of the order key read by one narrowing pass of [`weighted_quantiles`].
+const QUANTILE_DIGIT_BITS: u32 = 11;
+
+/// A key whose unsigned order is the values' total order (`f64::total_cmp`).
+fn order_key(value: f64) -> u64 {
+    let bits = value.to_bits();
+    if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | 1 << 63
+    }
+}
+
+/// One pass of the radix selection: the weight and count of the values per digit, where the
+/// digit is the 11 bits of the order key below the bits all the values share.
+struct DigitPass {
+    shift: u32,
+    mask: u64,
+    weights: Vec<f64>,
+    counts: Vec<u32>,
+}
+
+impl DigitPass {
+    /// `None` when there are too few values, or all are equal, for a pass to pay.
+    fn new(samples: &[(f64, f64)]) -> Option<Self> {
+        let (low, high) = samples.iter().fold((u64::MAX, 0), |(lo, hi), s| {
+            let key = order_key(s.0);
+            (lo.min(key), hi.max(key))
+        });
+        if samples.len() <= 32 || low == high {
+            return None;
         }
-        let mid = slice.len() / 2;
-        slice.select_nth_unstable_by(mid, |a, b| a.0.total_cmp(&b.0));
-        let below: f64 = slice[..mid].iter().map(|s| s.1).sum();
-        if below >= target && mid > 0 {
-            slice = &mut slice[..mid];
-        } else if below + slice[mid].1 >= target {
-            return slice[mid].0;
-        } else if mid + 1 == slice.len() {
-            // Rounding left the target just above the total: the largest value.
-            return slice[mid].0;
-        } else {
-            target -= below + slice[mid].1;
-            slice = &mut slice[mid + 1..];
+        let differing = 64 - (low ^ high).leading_zeros();
+        let shift = differing.saturating_sub(QUANTILE_DIGIT_BITS);
+        let mut pass = Self {
+            shift,
+            mask: (1u64 << (differing - shift)) - 1,
+            weights: vec![0.0; 1 << QUANTILE_DIGIT_BITS],
+            counts: vec![0; 1 << QUANTILE_DIGIT_BITS],
+        };
+        for &(v, w) in samples {
+            let d = pass.digit(v);
+            pass.weights[d] += w;
+            pass.counts[d] += 1;
+        }
+        Some(pass)
+    }
+
+    fn digit(&self, value: f64) -> usize {
+        ((order_key(value) >> self.shift) & self.mask) as usize
+    }
+
+    /// The first digit with values where the cumulative weight reaches `target`, and the
+    /// weight below it; rounding that leaves the target just above the total means the last.
+    fn choose(&self, target: f64) -> (usize, f64) {
+        let mut below = 0.0;
+        let mut last = 0;
+        for d in 0..self.weights.len() {
+            if self.counts[d] > 0 {
+                last = d;
+                if below + self.weights[d] >= target {
+                    return (d, below);
+                }
+            }
+            below += self.weights[d];
+        }
+        (last, below - self.weights[last])
+    }
+
+    /// The values in `digit`: a strict subset, since the lowest and highest keys differ in
+    /// the digit's top bit.
+    fn values_in(&self, samples: &[(f64, f64)], digit: usize) -> Vec<(f64, f64)> {
+        let mut kept = Vec::with_capacity(self.counts[digit] as usize);
+        kept.extend(samples.iter().filter(|s| self.digit(s.0) == digit));
+        kept
+    }
+}
+
+/// For each target, the smallest value whose cumulative weight (values in increasing order)
+/// reaches it. A radix selection on the values' order keys: each pass takes the next 11 bits
+/// below the bits all remaining values share (the first pass reads sign and exponent, a log
+/// scale), sums the weights per digit, and keeps only the digit where the cumulative weight
+/// reaches the target. A pass reads the data twice and moves nothing, where a selection
+/// moves elements at every step; there are at most six, whatever the values, and the first
+/// is shared by all targets. The answer is exact.
+fn weighted_quantiles<const K: usize>(samples: &[(f64, f64)], targets: [f64; K]) -> [f64; K] {
+    let Some(first) = DigitPass::new(samples) else {
+        return targets.map(|t| quantile_by_sorting(samples, t));
+    };
+    targets.map(|target| {
+        let (digit, below) = first.choose(target);
+        let mut kept = first.values_in(samples, digit);
+        let mut target = target - below;
+        while let Some(pass) = DigitPass::new(&kept) {
+            let (digit, below) = pass.choose(target);
+            kept = pass.values_in(&kept, digit);
+            target -= below;
+        }
+        quantile_by_sorting(&kept, target)
+    })
+}
+
+/// [`weighted_quantiles`] on a few values (or values the bins cannot split): sort and walk.
+fn quantile_by_sorting(samples: &[(f64, f64)], target: f64) -> f64 {
+    let mut sorted = samples.to_vec();
+    sorted.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    let mut cumulative = 0.0;
+    for &(v, w) in &sorted {
+        cumulative += w;
+        if cumulative >= target {
+            return v;
         }
     }
+    sorted.last().map_or(f64::NAN, |s| s.0)
 }
 
 /// Everything `uvlab stats` reports about a layout.
@@ -261,17 +371,17 @@ pub fn report_from_maps(
     maps: &[TriangleMap],
     options: MeasureOptions,
 ) -> DistortionReport {
-    let measures = Measure::ALL
-        .iter()
-        .map(|&m| {
-            let samples = maps
+    // Each measure's samples and summary on a thread of its own: they share nothing.
+    let measured: Vec<&TriangleMap> = maps.iter().filter(|t| !t.degenerate).collect();
+    let summaries = crate::parallel::map_items(&Measure::ALL, |&m| {
+        summarize(
+            measured
                 .iter()
-                .filter(|t| !t.degenerate)
                 .map(|t| (m.evaluate(t, options), t.area))
-                .collect();
-            (m, summarize(samples))
-        })
-        .collect();
+                .collect(),
+        )
+    });
+    let measures = Measure::ALL.into_iter().zip(summaries).collect();
     let uv_area = (0..mesh.face_count())
         .map(|f| {
             let [a, b, c] = layout.face_uvs(crate::mesh::FaceId::from_index(f));
@@ -346,6 +456,44 @@ mod tests {
         assert!((s.mean - 23.0 / 4.0).abs() < 1e-12);
         assert_eq!(s.median, 2.0);
         assert_eq!(s.p95, 10.0);
+    }
+
+    #[test]
+    fn binned_quantiles_equal_sorted_ones() {
+        // Pseudo-random values with ties, negatives, a wide range and zero weights, against a
+        // full sort.
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..40 {
+            let n = 1 + case * 997 % 20_000;
+            let samples: Vec<(f64, f64)> = (0..n)
+                .map(|i| {
+                    let v = match i % 5 {
+                        0 => 1.0,
+                        1 => next().powi(8) * 1e6,
+                        2 => (0.3 - next()).powi(3) * 1e3,
+                        _ => (next() * 50.0).round() / 7.0,
+                    };
+                    let w = if i % 9 == 0 { 0.0 } else { next() };
+                    (v, w)
+                })
+                .collect();
+            let total: f64 = samples.iter().map(|s| s.1).sum();
+            // (Not 1: there, which of the largest values is reached depends on rounding.)
+            for fraction in [0.0, 0.01, 0.5, 0.95, 0.999] {
+                let target = fraction * total;
+                assert_eq!(
+                    weighted_quantiles(&samples, [target])[0],
+                    quantile_by_sorting(&samples, target),
+                    "case {case}, n {n}, fraction {fraction}"
+                );
+            }
+        }
     }
 
     fn single_triangle_layout(uv: [DVec2; 3]) -> (TriMesh, UvLayout) {

@@ -2,8 +2,9 @@
 //!
 //! Broad phase: a bounding-volume hierarchy over the triangles' UV boxes, built by median
 //! splits along the longest axis. Unlike a uniform grid it stays fast when triangle sizes span
-//! orders of magnitude, as they do in a free-boundary map of a cut closed surface. Each
-//! triangle queries the tree for boxes of higher-numbered triangles, so a pair is tested once.
+//! orders of magnitude, as they do in a free-boundary map of a cut closed surface. The tree
+//! is descended against itself, node pair by node pair, so each pair of triangles whose boxes
+//! meet is tested once, without a walk from the root per triangle.
 //! Narrow phase: the separating axis test on the six edge normals, with a tolerance, so that
 //! triangles that only touch along an edge or at a vertex do not count. Neighbours that share
 //! an edge and have the same orientation lie on opposite sides of it and are skipped.
@@ -34,6 +35,8 @@ struct Hierarchy {
 
 impl Hierarchy {
     fn build(boxes: &[(DVec2, DVec2)], items: Vec<u32>) -> Self {
+        // Twice each box's centre, read by every comparison of the median splits.
+        let centres: Vec<DVec2> = boxes.iter().map(|(lo, hi)| *lo + *hi).collect();
         let mut this = Self {
             nodes: Vec::with_capacity(2 * items.len() / LEAF_SIZE + 1),
             items,
@@ -45,11 +48,18 @@ impl Hierarchy {
             count: 0,
         });
         let len = this.items.len();
-        this.split(boxes, 0, 0, len);
+        this.split(boxes, &centres, 0, 0, len);
         this
     }
 
-    fn split(&mut self, boxes: &[(DVec2, DVec2)], node: usize, start: usize, end: usize) {
+    fn split(
+        &mut self,
+        boxes: &[(DVec2, DVec2)],
+        centres: &[DVec2],
+        node: usize,
+        start: usize,
+        end: usize,
+    ) {
         let (lo, hi) = self.items[start..end]
             .iter()
             .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &f| {
@@ -65,10 +75,7 @@ impl Hierarchy {
             return;
         }
         let axis = if hi.x - lo.x >= hi.y - lo.y { 0 } else { 1 };
-        let centre = |f: &u32| {
-            let (a, b) = boxes[*f as usize];
-            a[axis] + b[axis]
-        };
+        let centre = |f: &u32| centres[*f as usize][axis];
         let mid = (start + end) / 2;
         // Ties broken by index: the tree, and so the test order, is the same every run.
         self.items[start..end].select_nth_unstable_by(mid - start, |a, b| {
@@ -93,8 +100,117 @@ impl Hierarchy {
             start: first_child as u32,
             count: 0,
         };
-        self.split(boxes, first_child, start, mid);
-        self.split(boxes, first_child + 1, mid, end);
+        self.split(boxes, centres, first_child, start, mid);
+        self.split(boxes, centres, first_child + 1, mid, end);
+    }
+}
+
+/// A unit of the tree's descent against itself: the pairs within one node's subtree, or the
+/// pairs between two nodes' subtrees.
+#[derive(Clone, Copy, Debug)]
+enum NodePair {
+    Within(u32),
+    Between(u32, u32),
+}
+
+impl Hierarchy {
+    fn node(&self, n: u32) -> Node {
+        self.nodes[n as usize]
+    }
+
+    fn leaf_items(&self, node: Node) -> &[u32] {
+        &self.items[node.start as usize..(node.start + node.count) as usize]
+    }
+
+    fn boxes_meet(&self, a: u32, b: u32) -> bool {
+        let (a, b) = (self.node(a), self.node(b));
+        !(a.lo.x > b.hi.x || b.lo.x > a.hi.x || a.lo.y > b.hi.y || b.lo.y > a.hi.y)
+    }
+
+    /// The pairs `task` splits into, or `None` when it is made of leaves only.
+    fn split_pair(&self, task: NodePair, mut push: impl FnMut(NodePair)) -> bool {
+        match task {
+            NodePair::Within(n) => {
+                let node = self.node(n);
+                if node.count > 0 {
+                    return false;
+                }
+                let (left, right) = (node.start, node.start + 1);
+                push(NodePair::Within(left));
+                push(NodePair::Within(right));
+                if self.boxes_meet(left, right) {
+                    push(NodePair::Between(left, right));
+                }
+                true
+            }
+            NodePair::Between(a, b) => {
+                let (node_a, node_b) = (self.node(a), self.node(b));
+                if node_a.count > 0 && node_b.count > 0 {
+                    return false;
+                }
+                // Split the inner node with the larger box (or the only inner one).
+                let extent = |n: Node| (n.hi - n.lo).max_element();
+                let split_a =
+                    node_b.count > 0 || (node_a.count == 0 && extent(node_a) >= extent(node_b));
+                let (inner, other) = if split_a { (node_a, b) } else { (node_b, a) };
+                for child in [inner.start, inner.start + 1] {
+                    if self.boxes_meet(child, other) {
+                        push(NodePair::Between(child, other));
+                    }
+                }
+                true
+            }
+        }
+    }
+
+    /// Splits `root` breadth first until there are at least `count` tasks (or only leaves).
+    fn frontier(&self, root: NodePair, count: usize) -> Vec<NodePair> {
+        let mut tasks = vec![root];
+        loop {
+            let mut next = Vec::with_capacity(3 * tasks.len());
+            let mut split_any = false;
+            for &task in &tasks {
+                if self.split_pair(task, |t| next.push(t)) {
+                    split_any = true;
+                } else {
+                    next.push(task);
+                }
+            }
+            tasks = next;
+            if !split_any || tasks.len() >= count {
+                return tasks;
+            }
+        }
+    }
+
+    /// Calls `visit(a, b)` for every pair of distinct items in leaves whose boxes meet, below
+    /// `task`, each pair once.
+    fn descend(&self, task: NodePair, stack: &mut Vec<NodePair>, visit: &mut impl FnMut(u32, u32)) {
+        stack.clear();
+        stack.push(task);
+        while let Some(task) = stack.pop() {
+            if self.split_pair(task, |t| stack.push(t)) {
+                continue;
+            }
+            match task {
+                NodePair::Within(n) => {
+                    let items = self.leaf_items(self.node(n));
+                    for (i, &a) in items.iter().enumerate() {
+                        for &b in &items[i + 1..] {
+                            visit(a, b);
+                        }
+                    }
+                }
+                NodePair::Between(a, b) => {
+                    let items_b = self.leaf_items(self.node(b));
+                    for &a in self.leaf_items(self.node(a)) {
+                        for &b in items_b {
+                            visit(a, b);
+                        }
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -151,57 +267,40 @@ pub fn overlapping_pairs_among(
         shared >= 2
     };
 
-    let query = |queries: &mut dyn Iterator<Item = u32>| -> Vec<(u32, u32)> {
-        let mut pairs = Vec::new();
-        let mut stack = Vec::with_capacity(64);
-        for a in queries {
-            let (a_lo, a_hi) = boxes[a as usize];
-            let ta = triangle(a as usize);
-            stack.clear();
-            stack.push(0u32);
-            while let Some(n) = stack.pop() {
-                let node = tree.nodes[n as usize];
-                if node.lo.x > a_hi.x
-                    || a_lo.x > node.hi.x
-                    || node.lo.y > a_hi.y
-                    || a_lo.y > node.hi.y
-                {
-                    continue;
-                }
-                if node.count == 0 {
-                    stack.push(node.start);
-                    stack.push(node.start + 1);
-                    continue;
-                }
-                for &b in &tree.items[node.start as usize..(node.start + node.count) as usize] {
-                    if b <= a {
-                        continue;
-                    }
-                    let (b_lo, b_hi) = boxes[b as usize];
-                    if b_lo.x > a_hi.x || a_lo.x > b_hi.x || b_lo.y > a_hi.y || a_lo.y > b_hi.y {
-                        continue;
-                    }
-                    if shares_edge_same_side(a as usize, b as usize) {
-                        continue;
-                    }
-                    if interiors_overlap(ta, triangle(b as usize)) {
-                        pairs.push((a, b));
-                    }
-                }
-            }
+    let candidate = |a: u32, b: u32, pairs: &mut Vec<(u32, u32)>| {
+        let (a_lo, a_hi) = boxes[a as usize];
+        let (b_lo, b_hi) = boxes[b as usize];
+        if b_lo.x > a_hi.x || a_lo.x > b_hi.x || b_lo.y > a_hi.y || a_lo.y > b_hi.y {
+            return;
         }
-        pairs
+        if shares_edge_same_side(a as usize, b as usize) {
+            return;
+        }
+        if interiors_overlap(triangle(a as usize), triangle(b as usize)) {
+            pairs.push((a.min(b), a.max(b)));
+        }
     };
-    // Queries are independent; the result is sorted, so it is the same however they are split.
+    // The tree is descended against itself (pairs of nodes whose boxes meet), which visits
+    // each such pair once instead of walking down from the root for every triangle. The top
+    // of the descent is spread over the threads; the result is sorted, so it is the same
+    // however the work is split.
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .clamp(1, 8);
-    // Interleaved, because low-numbered triangles have more partners above them.
+    let tasks = tree.frontier(NodePair::Within(0), 32 * threads);
     let mut pairs: Vec<(u32, u32)> = std::thread::scope(|scope| {
-        let (active, query) = (&active, &query);
+        let (tasks, tree, candidate) = (&tasks, &tree, &candidate);
         let handles: Vec<_> = (0..threads)
             .map(|t| {
-                scope.spawn(move || query(&mut active.iter().copied().skip(t).step_by(threads)))
+                scope.spawn(move || {
+                    let mut pairs = Vec::new();
+                    let mut stack = Vec::with_capacity(128);
+                    // Interleaved: neighbouring tasks of the frontier tend to cost alike.
+                    for &task in tasks.iter().skip(t).step_by(threads) {
+                        tree.descend(task, &mut stack, &mut |a, b| candidate(a, b, &mut pairs));
+                    }
+                    pairs
+                })
             })
             .collect();
         handles
@@ -224,11 +323,13 @@ pub fn interiors_overlap(a: [DVec2; 3], b: [DVec2; 3]) -> bool {
     for triangle in [&a, &b] {
         for k in 0..3 {
             let edge = triangle[(k + 1) % 3] - triangle[k];
-            let length = edge.length();
-            if length == 0.0 {
+            let length_squared = edge.length_squared();
+            if length_squared == 0.0 {
                 continue;
             }
-            let axis = edge.perp() / length;
+            // Projections on the edge's normal, not normalized (no square root): the gap
+            // and the tolerance are both compared at the scale of the edge's length.
+            let axis = edge.perp();
             let project = |t: &[DVec2; 3]| {
                 t.iter()
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
@@ -238,7 +339,9 @@ pub fn interiors_overlap(a: [DVec2; 3], b: [DVec2; 3]) -> bool {
             };
             let (a_lo, a_hi) = project(&a);
             let (b_lo, b_hi) = project(&b);
-            if a_hi <= b_lo + tolerance || b_hi <= a_lo + tolerance {
+            // Separated (or touching) when the gap is at least −tolerance · length.
+            let gap = (b_lo - a_hi).max(a_lo - b_hi);
+            if gap >= 0.0 || gap * gap <= tolerance * tolerance * length_squared {
                 return false;
             }
         }

@@ -1,0 +1,88 @@
+//! Deterministic data parallelism over index ranges, on scoped threads.
+//!
+//! Each item's result depends on that item only, and the results are joined in the items'
+//! order, so the output is the same bytes on one core or many, however the work was split.
+//! (No thread pool: a spawn costs microseconds, and these calls run for milliseconds.)
+
+use std::ops::Range;
+
+/// Below this many items a call runs on the caller's thread.
+const MIN_ITEMS_PER_CHUNK: usize = 4096;
+
+/// Threads used: the cores available, at most 8.
+pub fn thread_count() -> usize {
+    std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, 8)
+}
+
+/// `map` over `0..count` split into chunks, the chunks' outputs concatenated in order.
+pub fn map_ranges<T: Send>(count: usize, map: impl Fn(Range<usize>) -> Vec<T> + Sync) -> Vec<T> {
+    let threads = thread_count();
+    if threads == 1 || count < 2 * MIN_ITEMS_PER_CHUNK {
+        return map(0..count);
+    }
+    let chunk = count.div_ceil(threads).max(MIN_ITEMS_PER_CHUNK);
+    let ranges: Vec<Range<usize>> = (0..count)
+        .step_by(chunk)
+        .map(|start| start..(start + chunk).min(count))
+        .collect();
+    let map = &map;
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = ranges[1..]
+            .iter()
+            .map(|range| scope.spawn(move || map(range.clone())))
+            .collect();
+        let mut out = map(ranges[0].clone());
+        for handle in handles {
+            out.extend(handle.join().expect("a worker thread panicked"));
+        }
+        out
+    })
+}
+
+/// `map` on each of `items`, spread over the threads (item `i` on thread `i mod threads`),
+/// the results in the items' order.
+pub fn map_items<I: Sync, T: Send>(items: &[I], map: impl Fn(&I) -> T + Sync) -> Vec<T> {
+    let threads = thread_count().min(items.len().max(1));
+    if threads == 1 {
+        return items.iter().map(map).collect();
+    }
+    let map = &map;
+    let mut results: Vec<(usize, T)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (1..threads)
+            .map(|t| {
+                scope.spawn(move || {
+                    (t..items.len())
+                        .step_by(threads)
+                        .map(|i| (i, map(&items[i])))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        let mut results: Vec<(usize, T)> = (0..items.len())
+            .step_by(threads)
+            .map(|i| (i, map(&items[i])))
+            .collect();
+        for handle in handles {
+            results.extend(handle.join().expect("a worker thread panicked"));
+        }
+        results
+    });
+    results.sort_unstable_by_key(|(i, _)| *i);
+    results.into_iter().map(|(_, t)| t).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chunks_join_in_order() {
+        let out = map_ranges(100_003, |range| range.map(|i| i * 2).collect());
+        assert_eq!(out, (0..100_003).map(|i| i * 2).collect::<Vec<_>>());
+        assert!(map_ranges(0, |range| range.collect::<Vec<usize>>()).is_empty());
+        let squares = map_items(&[3, 1, 4, 1, 5, 9, 2, 6, 5], |x| x * x);
+        assert_eq!(squares, vec![9, 1, 16, 1, 25, 81, 4, 36, 25]);
+    }
+}
