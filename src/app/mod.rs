@@ -21,6 +21,8 @@ pub mod tools;
 mod viewport;
 mod views;
 mod worker;
+#[cfg(test)]
+mod worker_tests;
 
 use std::path::PathBuf;
 use std::time::Instant;
