@@ -27,9 +27,9 @@ fn camelhead(c: &mut Criterion) {
     group.bench_function("lscm", |b| {
         b.iter(|| param::lscm(&mesh, &topology, &pins).unwrap())
     });
-    group.bench_function("lscm full-matrix ordering", |b| {
+    group.bench_function("lscm vertex-graph ordering", |b| {
         b.iter(|| {
-            LscmSolver::new(&mesh, &topology, &[3261, 4359], LscmOrdering::FullMatrix)
+            LscmSolver::new(&mesh, &topology, &[3261, 4359], LscmOrdering::VertexGraph)
                 .unwrap()
                 .solve(&[DVec2::ZERO, DVec2::X])
         })

@@ -141,14 +141,14 @@ fn dragging_a_pin_only_back_substitutes_and_matches_a_fresh_solve() {
         }
     }
     // The orderings give the same solution.
-    let full = param::LscmSolver::new(
+    let vertex_graph = param::LscmSolver::new(
         &mesh,
         &topology,
         &[0, 168],
-        param::lscm::LscmOrdering::FullMatrix,
+        param::lscm::LscmOrdering::VertexGraph,
     )
     .unwrap();
-    for (a, b) in full
+    for (a, b) in vertex_graph
         .solve(&[DVec2::ZERO, DVec2::X])
         .iter()
         .zip(&solver.solve(&[DVec2::ZERO, DVec2::X]))

@@ -30,13 +30,15 @@ use crate::mesh::{ChartVertexId, Topology, TriMesh};
 /// How the free unknowns are ordered for the factorization.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum LscmOrdering {
-    /// AMD on the vertex graph, expanded blockwise: interior u's, interior v's, then the
-    /// boundary's unknowns. Interior u and v are not coupled, so the factorization is two
-    /// Laplacian factorizations plus a small boundary block.
+    /// AMD on the full 2n × 2n matrix. It finds for itself that interior u and v are not
+    /// coupled, and orders the boundary's unknowns where they fill least.
     #[default]
-    VertexGraph,
-    /// AMD on the full 2n × 2n matrix.
     FullMatrix,
+    /// AMD on the vertex graph, expanded blockwise: interior u's, interior v's, then the
+    /// boundary's unknowns. The boundary block ends up dense: fine for a short boundary, but
+    /// a chart of 5,000 faces with a long one factored in 78 ms instead of a few (and the
+    /// solve stage of a 345k-face armadillo in charts took 24 s instead of 3.5 s).
+    VertexGraph,
 }
 
 /// A factorized LSCM system for a fixed chart and a fixed set of pinned vertices.
