@@ -68,6 +68,7 @@ fn undo_restores_the_method() {
 #[test]
 fn each_shading_mode() {
     let mut harness = harness();
+    let mut previous: Option<Vec<[u8; 4]>> = None;
     for shading in [
         Shading::Grid,
         Shading::Circles,
@@ -77,11 +78,41 @@ fn each_shading_mode() {
         harness.get_by_label(shading.label()).click();
         harness.run_steps(3);
         assert_eq!(harness.state().look.shading, shading);
+        // The 3D view's pixels change with the mode (not only the button's highlight): the
+        // mug covers a small part of the view, and from grid to circles 15k pixels change.
+        let (view, _, _) = harness.state().view_rects.unwrap();
+        let pixels = view_pixels(&mut harness, view);
+        if let Some(before) = &previous {
+            let changed = pixels.iter().zip(before).filter(|(a, b)| a != b).count();
+            assert!(
+                changed > 5000,
+                "{shading:?} redraws the mesh: {changed} of {} pixels changed",
+                pixels.len()
+            );
+        }
+        previous = Some(pixels);
         snapshot(
             &mut harness,
             &format!("shading_{}", shading.label().to_lowercase()),
         );
     }
+}
+
+/// The rendered pixels inside `rect` (in points; the harness draws one pixel per point).
+fn view_pixels(
+    harness: &mut egui_kittest::Harness<'static, uvlab::app::UvlabApp>,
+    rect: egui::Rect,
+) -> Vec<[u8; 4]> {
+    let image = harness.render().expect("the window renders");
+    let (x0, y0) = (rect.min.x.max(0.0) as u32, rect.min.y.max(0.0) as u32);
+    let (x1, y1) = (
+        (rect.max.x as u32).min(image.width()),
+        (rect.max.y as u32).min(image.height()),
+    );
+    (y0..y1)
+        .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+        .map(|(x, y)| image.get_pixel(x, y).0)
+        .collect()
 }
 
 #[test]

@@ -5,9 +5,10 @@
 use egui_kittest::{Harness, SnapshotOptions};
 use uvlab::app::{Document, UvlabApp};
 
-/// A few pixels may differ between CPUs (the software rasterizer's vector width), far fewer
-/// than any real change moves.
-pub const MAX_FAILED_PIXELS: usize = 400;
+/// A few pixels may differ between CPUs (the software rasterizer's vector width), but fewer
+/// than the smallest change that matters: one digit of the statistics panel changed from 0 to
+/// 1 moves 15 pixels (measured). On the machine the snapshots were made on, 0 differ.
+pub const MAX_FAILED_PIXELS: usize = 8;
 
 pub const WINDOW: [f32; 2] = [1280.0, 760.0];
 
