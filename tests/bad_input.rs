@@ -178,6 +178,17 @@ fn gltf_without_triangles() {
         &write(dir.path(), "nothing.gltf", no_meshes),
         &["no triangle primitive"],
     );
+    // Found by fuzzing: the glTF crate's validation indexed a missing accessor and panicked.
+    let missing_position = br#"{"asset":{"version":"2.0"},"accessors":[],
+        "meshes":[{"primitives":[{"attributes":{"POSITION":5}}]}]}"#;
+    expect_error(
+        &write(dir.path(), "missing.gltf", missing_position),
+        &[
+            "mesh 0, primitive 0",
+            "POSITION is accessor 5",
+            "0 accessors",
+        ],
+    );
     let broken = br#"{"asset":{"version":"2.0"}, "meshes": [ "#;
     expect_error(
         &write(dir.path(), "broken.gltf", broken),

@@ -193,14 +193,21 @@ fn dragging_a_pin_moves_its_chart_live() {
     harness.drop_at(marker);
     harness.run_steps(1);
     assert!(
-        !harness
-            .state()
-            .settings
-            .pins
-            .iter()
-            .any(|p| p.vertex == vertex),
+        !is_pinned(&harness, vertex),
         "clicking the marker unpins its vertex"
     );
+}
+
+fn is_pinned(
+    harness: &egui_kittest::Harness<'static, uvlab::app::UvlabApp>,
+    vertex: uvlab::mesh::VertexId,
+) -> bool {
+    harness
+        .state()
+        .settings
+        .pins
+        .iter()
+        .any(|p| p.vertex == vertex)
 }
 
 /// Triangles of `chart` whose orientation in `layout` is against the chart's majority.
@@ -448,14 +455,7 @@ fn every_kind_of_edit_undoes_and_redoes_in_order() {
     );
     harness.state_mut().send(Command::TogglePin(vertex));
     record(&mut harness, "remove a pin");
-    assert!(
-        !harness
-            .state()
-            .settings
-            .pins
-            .iter()
-            .any(|p| p.vertex == vertex)
-    );
+    assert!(!is_pinned(&harness, vertex));
     harness.state_mut().send(Command::TogglePin(vertex));
     record(&mut harness, "pin again");
     harness.state_mut().send(Command::ClearPins);

@@ -290,11 +290,11 @@ impl DigitPass {
 
 /// For each target, the smallest value whose cumulative weight (values in increasing order)
 /// reaches it. A radix selection on the values' order keys: each pass takes the next 11 bits
-/// below the bits all remaining values share (the first pass reads sign and exponent, a log
-/// scale), sums the weights per digit, and keeps only the digit where the cumulative weight
-/// reaches the target. A pass reads the data twice and moves nothing, where a selection
-/// moves elements at every step; there are at most six, whatever the values, and the first
-/// is shared by all targets. The answer is exact.
+/// below the bits all remaining values share (for values that span decades, the first pass
+/// reads their exponents: a log scale), sums the weights per digit, and keeps only the digit
+/// where the cumulative weight reaches the target. A pass reads the data twice and moves
+/// nothing, where a selection moves elements at every step; there are at most six, whatever
+/// the values, and the first is shared by all targets. The answer is exact.
 fn weighted_quantiles<const K: usize>(samples: &[(f64, f64)], targets: [f64; K]) -> [f64; K] {
     let Some(first) = DigitPass::new(samples) else {
         return targets.map(|t| quantile_by_sorting(samples, t));

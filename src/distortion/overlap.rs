@@ -127,7 +127,8 @@ impl Hierarchy {
         !(a.lo.x > b.hi.x || b.lo.x > a.hi.x || a.lo.y > b.hi.y || b.lo.y > a.hi.y)
     }
 
-    /// The pairs `task` splits into, or `None` when it is made of leaves only.
+    /// Pushes the pairs `task` splits into and returns true, or returns false when `task` is
+    /// made of leaves only.
     fn split_pair(&self, task: NodePair, mut push: impl FnMut(NodePair)) -> bool {
         match task {
             NodePair::Within(n) => {

@@ -28,6 +28,7 @@ struct Primitive {
 /// Loads a glTF or GLB file from its `bytes` (external buffers are looked up next to `path`,
 /// never outside its folder). Images are not read: the geometry does not need them.
 pub fn load(path: &Path, bytes: &[u8]) -> Result<SurfaceWithAttributes, LoadErrorKind> {
+    check_position_accessors(bytes)?;
     let gltf::Gltf { document, blob } =
         gltf::Gltf::from_slice(bytes).map_err(describe_gltf_error)?;
     let folder = path.parent().unwrap_or(Path::new("."));
@@ -44,6 +45,41 @@ pub fn load(path: &Path, bytes: &[u8]) -> Result<SurfaceWithAttributes, LoadErro
         )
     })??;
     weld(primitives)
+}
+
+/// Every primitive's POSITION accessor exists. The crate's own validation indexes it without
+/// looking (gltf-json 1.4.1, `mesh.rs`: a panic on a file that names accessor 5 of 3, found by
+/// fuzzing), so this is checked first, on the JSON read without validation. Anything that
+/// does not parse here is left for the crate to report.
+fn check_position_accessors(bytes: &[u8]) -> Result<(), LoadErrorKind> {
+    use gltf::json::validation::Checked;
+    let json = if bytes.starts_with(b"glTF") {
+        match gltf::binary::Glb::from_slice(bytes) {
+            Ok(glb) => glb.json,
+            Err(_) => return Ok(()),
+        }
+    } else {
+        std::borrow::Cow::Borrowed(bytes)
+    };
+    let Ok(root) = gltf::json::Root::from_slice(&json) else {
+        return Ok(());
+    };
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position = primitive
+                .attributes
+                .get(&Checked::Valid(gltf::json::mesh::Semantic::Positions));
+            if let Some(index) = position.filter(|i| i.value() >= root.accessors.len()) {
+                return Err(LoadErrorKind::Invalid(format!(
+                    "mesh {m}, primitive {p}: POSITION is accessor {}, but the file has {} \
+                     accessors; the file is damaged (re-export it)",
+                    index.value(),
+                    root.accessors.len()
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Each buffer's bytes: the GLB blob, a data URI, or a file beside the glTF, each at least as
