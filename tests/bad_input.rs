@@ -531,3 +531,52 @@ fn a_surface_without_area_is_refused_by_every_method() {
         assert!(!out.exists(), "{method} wrote an output");
     }
 }
+
+/// A glTF whose TEXCOORD_0 holds a NaN: the UVs are dropped with a warning naming the corner,
+/// and `stats` shows that warning before saying the file has no UVs (found by fuzzing the
+/// reader: the warning was kept but `stats` never printed it).
+#[test]
+fn stats_names_the_non_finite_uv_it_dropped() {
+    use base64::Engine as _;
+    let dir = tempfile::tempdir().unwrap();
+    let mut buffer: Vec<u8> = [0f32, 0., 0., 1., 0., 0., 0., 1., 0.]
+        .iter()
+        .chain(&[0f32, 0., f32::NAN, 0., 0., 1.])
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    buffer.extend([0u16, 1, 2, 0].iter().flat_map(|x| x.to_le_bytes()));
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(&buffer)
+    );
+    let gltf = serde_json::json!({
+        "asset": {"version": "2.0"},
+        "buffers": [{"byteLength": buffer.len(), "uri": uri}],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": 36},
+            {"buffer": 0, "byteOffset": 36, "byteLength": 24},
+            {"buffer": 0, "byteOffset": 60, "byteLength": 6}
+        ],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+             "min": [0, 0, 0], "max": [1, 1, 0]},
+            {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"},
+            {"bufferView": 2, "componentType": 5123, "count": 3, "type": "SCALAR"}
+        ],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1},
+                                    "indices": 2}]}],
+        "nodes": [{"mesh": 0}],
+        "scenes": [{"nodes": [0]}],
+        "scene": 0
+    });
+    let file = write(dir.path(), "nan-uv.gltf", gltf.to_string().as_bytes());
+    let output = uvlab_within(30, &["stats", &file]);
+    let err = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("UVs dropped: corner 1 of face 0 has a UV that is not a finite number"),
+        "{err}"
+    );
+    assert!(err.contains("the file has no UVs"), "{err}");
+    assert!(!stdout(&output).to_lowercase().contains("nan"));
+}

@@ -1,11 +1,13 @@
-//! Any bytes as an OBJ file: an error or a surface, never a panic; a surface loaded has only
-//! finite numbers and indices in range, and its topology builds.
+//! Any bytes as an OBJ file, read as `uvlab` reads a file: an error or a surface, never a
+//! panic; a surface has only finite numbers and indices in range, and its topology builds.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
+use uvlab::io::{Format, from_bytes};
 
 fuzz_target!(|bytes: &[u8]| {
-    if let Ok(surface) = uvlab::io::obj_from_bytes(bytes) {
+    let path = std::path::Path::new("/nonexistent-uvlab-fuzz/in.obj");
+    if let Ok(surface) = from_bytes(Format::Obj, path, bytes) {
         uvlab_fuzz_checks::check_surface(&surface);
     }
 });

@@ -24,6 +24,10 @@ pub struct StatsArgs {
 
 pub fn run(args: &StatsArgs) -> anyhow::Result<()> {
     let surface = crate::io::load(&args.file)?;
+    // Before anything else: a warning may say why there are no UVs (they were not finite).
+    for warning in &surface.warnings {
+        eprintln!("warning: {}: {warning}", args.file.display());
+    }
     let Some(corner_uvs) = surface.corner_uvs.clone() else {
         anyhow::bail!(
             "{}: the file has no UVs (no `vt` in OBJ, no TEXCOORD_0 in glTF); unwrap it first with `uvlab unwrap`",

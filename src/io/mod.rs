@@ -110,16 +110,24 @@ pub fn load(path: &Path) -> Result<SurfaceWithAttributes, LoadError> {
         ))
     })?;
     let bytes = read_capped(path, MAX_MESH_BYTES).map_err(|e| with_path(LoadErrorKind::Read(e)))?;
+    from_bytes(format, path, &bytes).map_err(with_path)
+}
+
+/// Reads a mesh file's `bytes` in `format` (a glTF's external buffers are looked up beside
+/// `path`), with non-finite normals and UVs dropped: what [`load`] does once it has the bytes.
+pub fn from_bytes(
+    format: Format,
+    path: &Path,
+    bytes: &[u8],
+) -> Result<SurfaceWithAttributes, LoadErrorKind> {
     if bytes.is_empty() {
-        return Err(with_path(LoadErrorKind::Empty));
+        return Err(LoadErrorKind::Empty);
     }
     let result = match format {
-        Format::Obj => obj_from_bytes(&bytes),
-        Format::Gltf | Format::Glb => gltf::load(path, &bytes),
+        Format::Obj => obj_from_bytes(bytes),
+        Format::Gltf | Format::Glb => gltf::load(path, bytes),
     };
-    result
-        .map(SurfaceWithAttributes::without_non_finite_attributes)
-        .map_err(with_path)
+    result.map(SurfaceWithAttributes::without_non_finite_attributes)
 }
 
 /// Loads OBJ from memory (the embedded default mesh, tests).
