@@ -36,8 +36,8 @@ pub enum LscmOrdering {
     FullMatrix,
     /// AMD on the vertex graph, expanded blockwise: interior u's, interior v's, then the
     /// boundary's unknowns. The boundary block ends up dense: fine for a short boundary, but
-    /// a chart of 5,000 faces with a long one factored in 78 ms instead of a few (and the
-    /// solve stage of a 345k-face armadillo in charts took 24 s instead of 3.5 s).
+    /// segmentation charts have long ones (one of 5,368 faces factored in 78 ms), and the
+    /// solve stage of a 345k-face armadillo in charts took 24 s with it instead of 3.5 s.
     VertexGraph,
 }
 
