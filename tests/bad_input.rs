@@ -580,3 +580,60 @@ fn stats_names_the_non_finite_uv_it_dropped() {
     assert!(err.contains("the file has no UVs"), "{err}");
     assert!(!stdout(&output).to_lowercase().contains("nan"));
 }
+
+/// A zero-area face under `--seams charts` (found by fuzzing): the chart growing left it
+/// without a label, and the merge step then sized a table by that label (u32::MAX) and
+/// aborted. Now it joins a neighbour's chart; every method ends with exit 0 or a named error.
+#[test]
+fn a_zero_area_face_under_charts_does_not_abort() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(
+        dir.path(),
+        "degenerate.obj",
+        b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 3 4\nf 1 5 2\n",
+    );
+    let out = dir.path().join("out.obj");
+    let slim = uvlab_within(
+        30,
+        &[
+            "unwrap",
+            &file,
+            "-o",
+            out.to_str().unwrap(),
+            "--seams",
+            "charts",
+            "--method",
+            "slim",
+        ],
+    );
+    assert!(slim.status.success(), "{}", stderr(&slim));
+    assert!(stdout(&slim).contains("1 charts"), "{}", stdout(&slim));
+    for method in ["lscm", "harmonic", "tutte", "abf", "arap"] {
+        let output = uvlab_within(
+            30,
+            &[
+                "unwrap",
+                &file,
+                "-o",
+                out.to_str().unwrap(),
+                "--seams",
+                "charts",
+                "--method",
+                method,
+            ],
+        );
+        let code = output.status.code();
+        assert!(code == Some(0) || code == Some(2), "{method}: {code:?}");
+        if code == Some(2) {
+            let err = stderr(&output);
+            assert!(
+                err.contains("degenerate.obj") && err.contains("chart"),
+                "{method}: {err}"
+            );
+            assert!(
+                !err.contains("panicked") && !err.contains("memory"),
+                "{method}: {err}"
+            );
+        }
+    }
+}

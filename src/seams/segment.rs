@@ -87,7 +87,9 @@ pub fn grow_charts(
             } else {
                 normal_sum.normalize()
             };
-            if normals[f as usize].dot(chart_normal) < limit {
+            // The seed always starts its chart: a zero-area face has no normal and would
+            // otherwise pass no test and keep no label (found by fuzzing; an abort followed).
+            if f != seed && normals[f as usize].dot(chart_normal) < limit {
                 continue; // left for a later chart
             }
             label[f as usize] = chart;
@@ -188,12 +190,11 @@ pub fn merge_small_charts(
         for &(other, _) in &borders {
             let o = other as usize;
             let merged_normal = (normal_sum[c] + normal_sum[o]).normalize_or_zero();
+            // A zero-area face has no normal: it fits anywhere (alone it cannot be unwrapped).
             let fits = |fs: &[u32]| {
                 fs.iter().all(|&f| {
-                    mesh.triangle_area_vector(f as usize)
-                        .normalize_or_zero()
-                        .dot(merged_normal)
-                        >= limit
+                    let normal = mesh.triangle_area_vector(f as usize).normalize_or_zero();
+                    normal == DVec3::ZERO || normal.dot(merged_normal) >= limit
                 })
             };
             if fits(&faces_of[c]) && fits(&faces_of[o]) {

@@ -64,7 +64,9 @@ pub fn segment_and_solve(
         let mut energy = vec![(0.0, 0.0); layout.chart_count];
         for (f, map) in triangle_maps(mesh, layout).iter().enumerate() {
             let c = layout.face_chart[f] as usize;
-            bad[c] |= map.flipped || map.degenerate;
+            // A face with no area on the surface has none in UV either: that is no failure
+            // of the chart, and splitting it off would leave a chart that cannot be unwrapped.
+            bad[c] |= map.flipped || (map.degenerate && map.area > 0.0);
             let value = Measure::SymmetricDirichlet.evaluate(map, MeasureOptions::default());
             if value.is_finite() {
                 energy[c].0 += value * map.area;
