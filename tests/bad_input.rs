@@ -593,35 +593,22 @@ fn a_zero_area_face_under_charts_does_not_abort() {
         b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 3 4\nf 1 5 2\n",
     );
     let out = dir.path().join("out.obj");
-    let slim = uvlab_within(
-        30,
-        &[
+    let unwrap_charts = |method: &str| {
+        let args = [
             "unwrap",
             &file,
             "-o",
             out.to_str().unwrap(),
             "--seams",
             "charts",
-            "--method",
-            "slim",
-        ],
-    );
+        ];
+        uvlab_within(30, &[&args[..], &["--method", method]].concat())
+    };
+    let slim = unwrap_charts("slim");
     assert!(slim.status.success(), "{}", stderr(&slim));
     assert!(stdout(&slim).contains("1 charts"), "{}", stdout(&slim));
     for method in ["lscm", "harmonic", "tutte", "abf", "arap"] {
-        let output = uvlab_within(
-            30,
-            &[
-                "unwrap",
-                &file,
-                "-o",
-                out.to_str().unwrap(),
-                "--seams",
-                "charts",
-                "--method",
-                method,
-            ],
-        );
+        let output = unwrap_charts(method);
         let code = output.status.code();
         assert!(code == Some(0) || code == Some(2), "{method}: {code:?}");
         if code == Some(2) {

@@ -285,9 +285,7 @@ pub fn overlapping_pairs_among(
     // each such pair once instead of walking down from the root for every triangle. The top
     // of the descent is spread over the threads; the result is sorted, so it is the same
     // however the work is split.
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .clamp(1, 8);
+    let threads = crate::parallel::thread_count();
     let tasks = tree.frontier(NodePair::Within(0), 32 * threads);
     let mut pairs: Vec<(u32, u32)> = std::thread::scope(|scope| {
         let (tasks, tree, candidate) = (&tasks, &tree, &candidate);
