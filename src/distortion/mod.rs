@@ -79,19 +79,35 @@ pub fn singular_values_2x2(m: [[f64; 2]; 2]) -> (f64, f64) {
 
 /// Per-triangle maps of `layout`, with each chart scaled to its 3D area first.
 pub fn triangle_maps(mesh: &TriMesh, layout: &UvLayout) -> Vec<TriangleMap> {
-    let face_count = mesh.face_count();
+    maps_of_faces(mesh, layout, mesh.face_count(), |k| k)
+}
+
+/// [`triangle_maps`] of the faces `faces` only, in their order. They must hold every face of
+/// each chart they touch, since a chart is scaled by its whole area.
+pub fn triangle_maps_among(mesh: &TriMesh, layout: &UvLayout, faces: &[u32]) -> Vec<TriangleMap> {
+    maps_of_faces(mesh, layout, faces.len(), |k| faces[k] as usize)
+}
+
+/// The maps of the faces `face(0..count)`.
+fn maps_of_faces(
+    mesh: &TriMesh,
+    layout: &UvLayout,
+    count: usize,
+    face: impl Fn(usize) -> usize + Sync,
+) -> Vec<TriangleMap> {
     // Per chart: 3D area, signed UV area (for its orientation) and unsigned UV area.
     let mut area_3d = vec![0.0; layout.chart_count];
     let mut signed_uv = vec![0.0; layout.chart_count];
     let mut unsigned_uv = vec![0.0; layout.chart_count];
     let uv_triangle =
         |f: usize| -> [DVec2; 3] { layout.face_uvs(crate::mesh::FaceId::from_index(f)) };
-    let face_area: Vec<f64> = (0..face_count).map(|f| mesh.triangle_area(f)).collect();
-    for f in 0..face_count {
+    let face_area: Vec<f64> = (0..count).map(|k| mesh.triangle_area(face(k))).collect();
+    for (k, &area) in face_area.iter().enumerate() {
+        let f = face(k);
         let chart = layout.face_chart[f] as usize;
         let [a, b, c] = uv_triangle(f);
         let uv_area = 0.5 * (b - a).perp_dot(c - a);
-        area_3d[chart] += face_area[f];
+        area_3d[chart] += area;
         signed_uv[chart] += uv_area;
         unsigned_uv[chart] += uv_area.abs();
     }
@@ -99,13 +115,14 @@ pub fn triangle_maps(mesh: &TriMesh, layout: &UvLayout) -> Vec<TriangleMap> {
         .map(|c| (area_3d[c] / unsigned_uv[c].max(1e-300)).sqrt())
         .collect();
 
-    crate::parallel::map_ranges(face_count, |faces| {
-        faces
-            .map(|f| {
+    crate::parallel::map_ranges(count, |range| {
+        range
+            .map(|k| {
+                let f = face(k);
                 let chart = layout.face_chart[f] as usize;
                 let orientation = if signed_uv[chart] >= 0.0 { 1.0 } else { -1.0 };
                 let uv = uv_triangle(f).map(|w| w * scale[chart]);
-                triangle_map(mesh.triangle_positions(f), uv, face_area[f], orientation)
+                triangle_map(mesh.triangle_positions(f), uv, face_area[k], orientation)
             })
             .collect()
     })

@@ -76,17 +76,7 @@ impl Topology {
         let vertex_count = mesh.vertex_count();
         let face_count = mesh.face_count();
 
-        // Half-edges keyed by their undirected vertex pair; sorting groups the sides of an edge.
-        let mut sides: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(3 * face_count);
-        for (face, tri) in mesh.triangles.iter().enumerate() {
-            for corner in 0..3 {
-                let (a, b) = (tri[corner], tri[(corner + 1) % 3]);
-                if a != b {
-                    sides.push((a.min(b), a.max(b), face as u32, corner as u8));
-                }
-            }
-        }
-        sides.sort_unstable();
+        let sides = sorted_sides(mesh, vertex_count);
 
         let mut edges = Vec::new();
         let mut face_edges = vec![[NO_EDGE; 3]; face_count];
@@ -333,6 +323,43 @@ impl Topology {
             })
             .collect()
     }
+}
+
+/// Every side of every face as (smaller vertex, larger vertex, face, corner), in the order of
+/// that tuple, so that the sides of one edge are adjacent. A counting sort by the smaller
+/// vertex, then a stable sort of each (short) bucket by the larger one: several times faster
+/// than sorting all 3F tuples, and every chart of a segmentation round builds a topology.
+fn sorted_sides(mesh: &TriMesh, vertex_count: usize) -> Vec<(u32, u32, u32, u8)> {
+    let side = |tri: [u32; 3], corner: usize| (tri[corner], tri[(corner + 1) % 3]);
+    let mut start = vec![0u32; vertex_count + 1];
+    for tri in &mesh.triangles {
+        for corner in 0..3 {
+            let (a, b) = side(*tri, corner);
+            if a != b {
+                start[a.min(b) as usize + 1] += 1;
+            }
+        }
+    }
+    for v in 0..vertex_count {
+        start[v + 1] += start[v];
+    }
+    let mut next = start.clone();
+    let mut sides = vec![(0u32, 0u32, 0u32, 0u8); start[vertex_count] as usize];
+    // Faces and corners in increasing order: each bucket comes out sorted by (face, corner).
+    for (face, tri) in mesh.triangles.iter().enumerate() {
+        for corner in 0..3 {
+            let (a, b) = side(*tri, corner);
+            if a != b {
+                let low = a.min(b) as usize;
+                sides[next[low] as usize] = (a.min(b), a.max(b), face as u32, corner as u8);
+                next[low] += 1;
+            }
+        }
+    }
+    for v in 0..vertex_count {
+        sides[start[v] as usize..start[v + 1] as usize].sort_by_key(|side| side.1);
+    }
+    sides
 }
 
 fn vertex_faces(mesh: &TriMesh, vertex_count: usize) -> (Vec<u32>, Vec<u32>) {

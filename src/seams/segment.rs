@@ -225,7 +225,7 @@ pub fn merge_small_charts(
 
 /// Splits `faces` into two charts around two seed faces: each face goes to the seed nearest
 /// along the face graph. Without seeds, two far-apart faces (two farthest-point sweeps over
-/// centroids). Labels `first_label` and `first_label + 1`, in the order of `faces`.
+/// centroids). Labels `first_label` and `first_label + 1`, in the order of `faces` (sorted).
 pub fn split_in_two(
     mesh: &TriMesh,
     topology: &Topology,
@@ -252,21 +252,20 @@ pub fn split_in_two(
         let a = farthest_from(centroid(faces[0]));
         (a, farthest_from(centroid(a)))
     });
-    let mut member = vec![u32::MAX; mesh.face_count()];
-    for (i, &f) in faces.iter().enumerate() {
-        member[f as usize] = i as u32;
-    }
+    // `faces` is sorted: a face's place in it is a binary search, not a table the size of the
+    // whole mesh (rounds split hundreds of charts of a large mesh).
+    let member = |f: u32| faces.binary_search(&f).map_or(u32::MAX, |i| i as u32);
     let mut distance = vec![f64::INFINITY; faces.len()];
     let mut label = vec![first_label; faces.len()];
     let mut heap = BinaryHeap::new();
     for (seed, l) in [(a, first_label), (b, first_label + 1)] {
-        let i = member[seed as usize] as usize;
+        let i = member(seed) as usize;
         distance[i] = 0.0;
         label[i] = l;
         heap.push(Reverse(Candidate(0.0, seed)));
     }
     while let Some(Reverse(Candidate(d, f))) = heap.pop() {
-        let i = member[f as usize] as usize;
+        let i = member(f) as usize;
         if d > distance[i] {
             continue;
         }
@@ -276,7 +275,7 @@ pub fn split_in_two(
             }
             let pair = topology.edge_faces(e);
             let g = if pair[0] == f { pair[1] } else { pair[0] };
-            let j = member[g as usize];
+            let j = member(g);
             if j == u32::MAX {
                 continue;
             }

@@ -34,8 +34,12 @@ pub struct ChartReport {
 pub struct Chart {
     /// The chart's faces in the whole mesh, in increasing order.
     pub faces: Vec<u32>,
-    /// The chart's vertices in the cut mesh, sorted (chart vertex `i` is `vertices[i]`).
+    /// The chart's vertices in the cut mesh (chart vertex `i` is `vertices[i]`): sorted when
+    /// the chart was extracted from a cut mesh, in the chart's own order when it was cut on
+    /// its own (`super::chart_pieces`).
     pub vertices: Vec<CutVertexId>,
+    /// `vertices` sorted, each with its chart vertex, for [`Self::local_vertex`].
+    by_cut_vertex: Vec<(CutVertexId, ChartVertexId)>,
     pub mesh: TriMesh,
     pub topology: Topology,
 }
@@ -62,20 +66,37 @@ impl Chart {
             .collect();
         let chart_mesh = TriMesh::new(positions, triangles);
         let topology = Topology::build(&chart_mesh);
+        Self::new(faces, vertices, chart_mesh, topology)
+    }
+
+    /// A chart from its parts: `vertices[i]` is the cut-mesh vertex of `mesh`'s vertex `i`.
+    pub fn new(
+        faces: Vec<u32>,
+        vertices: Vec<CutVertexId>,
+        mesh: TriMesh,
+        topology: Topology,
+    ) -> Self {
+        let mut by_cut_vertex: Vec<(CutVertexId, ChartVertexId)> = vertices
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| (v, ChartVertexId::from_index(i)))
+            .collect();
+        by_cut_vertex.sort_unstable();
         Self {
             faces,
             vertices,
-            mesh: chart_mesh,
+            by_cut_vertex,
+            mesh,
             topology,
         }
     }
 
     /// The chart's own number for a vertex of the cut mesh, if the chart has it.
     pub fn local_vertex(&self, vertex: CutVertexId) -> Option<ChartVertexId> {
-        self.vertices
-            .binary_search(&vertex)
+        self.by_cut_vertex
+            .binary_search_by_key(&vertex, |&(v, _)| v)
             .ok()
-            .map(ChartVertexId::from_index)
+            .map(|k| self.by_cut_vertex[k].1)
     }
 
     /// The cut-mesh vertex of chart vertex `vertex`.
@@ -146,7 +167,7 @@ pub fn cut_into_charts(
     topology: &Topology,
     seams: &SeamChoice,
 ) -> Result<ChartSet, UnwrapError> {
-    use crate::seams::{cut::cut_along_seams, cut_to_disk, paths::EdgeGraph, sharp::sharp_edges};
+    use crate::seams::{cut::cut_along_seams, sharp::sharp_edges};
     let mut notes = Vec::new();
     let mut is_seam = vec![false; topology.edges.len()];
     let given: Vec<u32> = match seams {
@@ -157,6 +178,33 @@ pub fn cut_into_charts(
     for &e in &given {
         is_seam[e as usize] = true;
     }
+    for e in non_manifold_edges(topology, &mut notes) {
+        is_seam[e as usize] = true;
+    }
+    let first = cut_along_seams(mesh, topology, &is_seam);
+    let mut cut = CutPieces {
+        topology: Topology::build(&first.mesh),
+        mesh: first.mesh,
+        original_vertex: first.original_vertex,
+    };
+    if *seams != SeamChoice::None {
+        cut = cut.cut_to_disks();
+    }
+    let charts = components_as_charts(&cut.mesh, &cut.topology)?;
+    let (cut_mesh, original_vertex) = (cut.mesh, cut.original_vertex);
+    let (seam_edges, seam_length) = seams_of_cut(mesh, topology, &cut_mesh, &charts);
+    Ok(ChartSet {
+        cut_mesh,
+        original_vertex: original_vertex.into_iter().map(VertexId).collect(),
+        charts,
+        seam_edges,
+        seam_length,
+        notes,
+    })
+}
+
+/// The edges with more than two faces, which every cut splits; a note names the first ones.
+pub(super) fn non_manifold_edges(topology: &Topology, notes: &mut Vec<String>) -> Vec<u32> {
     let non_manifold: Vec<u32> = (0..topology.edges.len() as u32)
         .filter(|&e| topology.edge_faces(e).len() > 2)
         .collect();
@@ -171,41 +219,57 @@ pub fn cut_into_charts(
             non_manifold.len(),
             shown.join(", ")
         ));
-        for &e in &non_manifold {
-            is_seam[e as usize] = true;
-        }
     }
-    let first = cut_along_seams(mesh, topology, &is_seam);
-    let mut cut_mesh = first.mesh;
-    let mut original_vertex = first.original_vertex;
-    let mut cut_topology = Topology::build(&cut_mesh);
+    non_manifold
+}
 
-    if *seams != SeamChoice::None {
-        let graph = EdgeGraph::new(&cut_mesh, &cut_topology);
-        let costs = cut_to_disk::crease_costs(&cut_mesh, &cut_topology, &graph);
-        let mut extra = vec![false; cut_topology.edges.len()];
-        let mut added = 0;
-        for c in 0..cut_topology.components.len() as u32 {
-            for e in cut_to_disk::cut_to_disk(&cut_mesh, &cut_topology, &graph, &costs, c) {
+/// A mesh cut into pieces, with the vertex each of its vertices copies.
+pub(super) struct CutPieces {
+    pub mesh: TriMesh,
+    pub topology: Topology,
+    pub original_vertex: Vec<u32>,
+}
+
+impl CutPieces {
+    /// Cuts every piece that is not a disk open into one (`seams::cut_to_disk`).
+    pub fn cut_to_disks(self) -> Self {
+        use crate::seams::{cut::cut_along_seams, cut_to_disk, paths::EdgeGraph};
+        if self.topology.components.iter().all(|c| c.is_disk()) {
+            return self;
+        }
+        let graph = EdgeGraph::new(&self.mesh, &self.topology);
+        let costs = cut_to_disk::crease_costs(&self.mesh, &self.topology, &graph);
+        let mut extra = vec![false; self.topology.edges.len()];
+        for c in 0..self.topology.components.len() as u32 {
+            for e in cut_to_disk::cut_to_disk(&self.mesh, &self.topology, &graph, &costs, c) {
                 extra[e as usize] = true;
-                added += 1;
             }
         }
-        if added > 0 {
-            let second = cut_along_seams(&cut_mesh, &cut_topology, &extra);
-            original_vertex = second
+        if !extra.contains(&true) {
+            return self;
+        }
+        let second = cut_along_seams(&self.mesh, &self.topology, &extra);
+        Self {
+            topology: Topology::build(&second.mesh),
+            mesh: second.mesh,
+            original_vertex: second
                 .original_vertex
                 .iter()
-                .map(|&v| original_vertex[v as usize])
-                .collect();
-            cut_mesh = second.mesh;
-            cut_topology = Topology::build(&cut_mesh);
+                .map(|&v| self.original_vertex[v as usize])
+                .collect(),
         }
     }
-    let charts = components_as_charts(&cut_mesh, &cut_topology)?;
+}
 
-    // Seams in the original mesh: interior edges whose two faces ended up in different charts,
-    // or that were cut inside one chart (their endpoints were split).
+/// The seams of a cut, as sorted edge ids of the original mesh, and their total 3D length:
+/// interior edges whose two faces ended up in different charts, or that were cut inside one
+/// chart (their endpoints were split).
+pub(super) fn seams_of_cut(
+    mesh: &TriMesh,
+    topology: &Topology,
+    cut_mesh: &TriMesh,
+    charts: &[Chart],
+) -> (Vec<u32>, f64) {
     let mut face_chart = vec![0u32; mesh.face_count()];
     for (c, chart) in charts.iter().enumerate() {
         for &f in &chart.faces {
@@ -240,14 +304,7 @@ pub fn cut_into_charts(
             mesh.positions[a as usize].distance(mesh.positions[b as usize])
         })
         .fold(0.0, |total, length| total + length);
-    Ok(ChartSet {
-        cut_mesh,
-        original_vertex: original_vertex.into_iter().map(VertexId).collect(),
-        charts,
-        seam_edges,
-        seam_length,
-        notes,
-    })
+    (seam_edges, seam_length)
 }
 
 /// Charts solved and laid side by side (before packing).
@@ -259,9 +316,77 @@ pub struct SolvedCharts {
     pub solve_ms: f64,
 }
 
-/// Solved charts by their face list: per-corner UVs (before charts are laid side by side) and
-/// diagnostics. Charts whose faces did not change are not solved again.
-pub type ChartCache = std::collections::BTreeMap<Vec<u32>, (Vec<DVec2>, Diagnostics)>;
+/// A solved chart: its per-corner UVs (before charts are laid side by side) and diagnostics.
+pub type CachedChart = (Vec<DVec2>, Diagnostics);
+
+/// Solved charts by their face list. Charts whose faces did not change are not solved again.
+pub type ChartCache = std::collections::BTreeMap<Vec<u32>, CachedChart>;
+
+/// The user's pins that fall on `chart`, in its own numbering.
+fn pins_in_chart(settings: &Settings, chart: &Chart) -> Vec<Pin> {
+    let copy_in_chart = |p: &Pin<VertexId>| {
+        let copy = CutVertexId::kept_copy_of(p.vertex);
+        chart
+            .local_vertex(copy)
+            .map(|vertex| Pin { vertex, uv: p.uv })
+    };
+    settings.pins.iter().filter_map(copy_in_chart).collect()
+}
+
+/// Solves chart `index` of `charts` with `settings.method`, reporting its iterates to
+/// `progress`.
+fn solve_fresh_chart(
+    charts: &[Chart],
+    index: usize,
+    settings: &Settings,
+    local_pins: &[Pin],
+    progress: &Progress,
+) -> Result<CachedChart, UnwrapError> {
+    let chart = &charts[index];
+    let iterations = settings.iterative.iterations_for(settings.method);
+    let mut stopped = false;
+    let mut on_iterate = |iterate: &Iterate| {
+        if let Some(report) = progress.on_iterate {
+            report(&ChartIterate {
+                chart: index,
+                charts: charts.len(),
+                faces: &chart.faces,
+                chart_mesh: &chart.mesh,
+                iterations,
+                iterate,
+            });
+        }
+        stopped = progress.iterations_stopped();
+        !stopped
+    };
+    let listening = progress.on_iterate.is_some();
+    let mut result =
+        solve_chart(chart, settings, local_pins, listening, &mut on_iterate).map_err(|cause| {
+            UnwrapError::Chart {
+                chart: index,
+                faces: chart.faces.len(),
+                cause,
+            }
+        })?;
+    // A cancelled chart's partial result must not be kept as its solution.
+    if progress.cancelled() {
+        return Err(UnwrapError::Cancelled);
+    }
+    if stopped {
+        result.diagnostics.notes.push(format!(
+            "stopped after {} of {iterations} iterations",
+            result.diagnostics.iterations
+        ));
+    }
+    let corners: Vec<DVec2> = chart
+        .mesh
+        .triangles
+        .iter()
+        .flatten()
+        .map(|&v| result.uvs[v as usize])
+        .collect();
+    Ok((corners, result.diagnostics))
+}
 
 /// Parametrizes every chart with `settings.method` and assembles the per-corner layout,
 /// taking charts already solved from `cache` and adding the new ones; also returns which
@@ -287,67 +412,50 @@ pub fn solve_charts(
         }
     }
     let start = Instant::now();
+    let local_pins: Vec<Vec<Pin>> = charts.iter().map(|c| pins_in_chart(settings, c)).collect();
+    let fresh: Vec<bool> = charts
+        .iter()
+        .map(|c| !cache.contains_key(&c.faces))
+        .collect();
+    let to_solve: Vec<usize> = (0..charts.len()).filter(|&c| fresh[c]).collect();
+    let solve = |index: usize, progress: &Progress| {
+        solve_fresh_chart(charts, index, settings, &local_pins[index], progress)
+    };
+    let solved: Vec<Result<CachedChart, UnwrapError>> = if progress.on_iterate.is_some() {
+        // Iterates are reported chart by chart, in order, so these charts are solved in turn.
+        let mut solved = Vec::with_capacity(to_solve.len());
+        for &index in &to_solve {
+            let result = solve(index, progress);
+            let failed = result.is_err();
+            solved.push(result);
+            if failed {
+                break;
+            }
+        }
+        solved
+    } else {
+        // Each chart's solve is sequential and depends on that chart only, so solving them
+        // on all cores gives the same bytes; the first error in chart order is the one reported.
+        let (cancel, stop_iterating) = (progress.cancel, progress.stop_iterating);
+        crate::parallel::map_items(&to_solve, |&index| {
+            let quiet = Progress {
+                cancel,
+                stop_iterating,
+                on_iterate: None,
+            };
+            solve(index, &quiet)
+        })
+    };
+    for (&index, result) in to_solve.iter().zip(solved) {
+        cache.insert(charts[index].faces.clone(), result?);
+    }
+
     let mut corner_uvs = vec![DVec2::ZERO; 3 * mesh.face_count()];
     let mut face_chart = vec![0u32; mesh.face_count()];
     let mut reports = Vec::with_capacity(charts.len());
-    let mut fresh = Vec::with_capacity(charts.len());
     let mut offset_x = 0.0;
     for (index, chart) in charts.iter().enumerate() {
-        let local_pins: Vec<Pin> = settings
-            .pins
-            .iter()
-            .filter_map(|p| {
-                let copy = CutVertexId::kept_copy_of(p.vertex);
-                chart
-                    .local_vertex(copy)
-                    .map(|vertex| Pin { vertex, uv: p.uv })
-            })
-            .collect();
-        let fresh_now = !cache.contains_key(&chart.faces);
-        if fresh_now {
-            let iterations = settings.iterative.iterations_for(settings.method);
-            let mut stopped = false;
-            let mut on_iterate = |iterate: &Iterate| {
-                if let Some(report) = progress.on_iterate {
-                    report(&ChartIterate {
-                        chart: index,
-                        charts: charts.len(),
-                        faces: &chart.faces,
-                        chart_mesh: &chart.mesh,
-                        iterations,
-                        iterate,
-                    });
-                }
-                stopped = progress.iterations_stopped();
-                !stopped
-            };
-            let listening = progress.on_iterate.is_some();
-            let mut result = solve_chart(chart, settings, &local_pins, listening, &mut on_iterate)
-                .map_err(|cause| UnwrapError::Chart {
-                    chart: index,
-                    faces: chart.faces.len(),
-                    cause,
-                })?;
-            // A cancelled chart's partial result must not be kept as its solution.
-            if progress.cancelled() {
-                return Err(UnwrapError::Cancelled);
-            }
-            if stopped {
-                result.diagnostics.notes.push(format!(
-                    "stopped after {} of {iterations} iterations",
-                    result.diagnostics.iterations
-                ));
-            }
-            let corners: Vec<DVec2> = chart
-                .mesh
-                .triangles
-                .iter()
-                .flatten()
-                .map(|&v| result.uvs[v as usize])
-                .collect();
-            cache.insert(chart.faces.clone(), (corners, result.diagnostics));
-        }
-        fresh.push(fresh_now);
+        let local_pins = &local_pins[index];
         let (corners, diagnostics) = &cache[&chart.faces];
         let mut uvs = corners.clone();
         // Until packing places charts, lay charts that carry no user pin side by side so they

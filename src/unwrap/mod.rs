@@ -7,6 +7,7 @@
 //! - [`report`]: the one JSON report schema, built from an outcome;
 //! - [`session`]: session files (`.uvlab`).
 
+mod chart_pieces;
 pub mod charts;
 pub mod iterates;
 mod methods;

@@ -4,10 +4,13 @@
 //! Charts are grown by normal cone (`seams::segment`), small ones merged; each round solves
 //! only the charts that changed (the [`ChartCache`]), and the solve time reported is the sum.
 
-use super::charts::{ChartCache, ChartSet, SolvedCharts, cut_into_charts, solve_charts};
+use std::collections::BTreeSet;
+
+use super::chart_pieces::{PieceChart, assemble, cut_piece};
+use super::charts::{Chart, ChartCache, ChartSet, SolvedCharts, non_manifold_edges, solve_charts};
 use super::pipeline::Progress;
-use super::{SeamChoice, Segmentation, Settings, UnwrapError};
-use crate::distortion::{Measure, MeasureOptions, overlapping_pairs_among, triangle_maps};
+use super::{Segmentation, Settings, UnwrapError};
+use crate::distortion::{Measure, MeasureOptions, overlapping_pairs_among, triangle_maps_among};
 use crate::mesh::{Topology, TriMesh};
 use crate::seams::segment::{grow_charts, merge_small_charts, split_in_two};
 
@@ -29,17 +32,39 @@ pub fn segment_and_solve(
         min_area,
         segmentation.max_angle_degrees,
     );
+    let mut notes = Vec::new();
+    non_manifold_edges(topology, &mut notes);
     let mut round = 0;
     let mut cache = ChartCache::new();
     let mut solve_ms = 0.0;
+    // The charts of each label, cut on their own; a label whose faces changed is cut again.
+    // Indexed by label (labels stay few: two more per split).
+    let mut pieces: Vec<Option<Vec<PieceChart>>> = Vec::new();
     loop {
-        let seams: Vec<u32> = (0..topology.edges.len() as u32)
-            .filter(|&e| {
-                let faces = topology.edge_faces(e);
-                faces.len() == 2 && labels[faces[0] as usize] != labels[faces[1] as usize]
-            })
+        let label_count = labels.iter().max().map_or(0, |&m| m as usize + 1);
+        pieces.resize_with(label_count, || None);
+        let mut faces_of: Vec<Vec<u32>> = vec![Vec::new(); label_count];
+        for (f, &label) in labels.iter().enumerate() {
+            if pieces[label as usize].is_none() {
+                faces_of[label as usize].push(f as u32);
+            }
+        }
+        let to_cut: Vec<(usize, Vec<u32>)> = faces_of
+            .into_iter()
+            .enumerate()
+            .filter(|(_, faces)| !faces.is_empty())
             .collect();
-        let chart_set = cut_into_charts(mesh, topology, &SeamChoice::Edges { edges: seams })?;
+        let cut =
+            crate::parallel::map_items(&to_cut, |(_, faces)| cut_piece(mesh, topology, faces));
+        for ((label, _), charts) in to_cut.iter().zip(cut) {
+            pieces[*label] = Some(charts?);
+        }
+        let all: Vec<PieceChart> = pieces
+            .iter_mut()
+            .filter_map(Option::take)
+            .flatten()
+            .collect();
+        let (chart_set, input_vertices) = assemble(mesh, topology, all, notes.clone());
         let (mut result, fresh) = solve_charts(
             &chart_set.cut_mesh,
             &chart_set.charts,
@@ -62,12 +87,15 @@ pub fn segment_and_solve(
         // For a chart that overlaps itself, the split goes between an overlapping pair.
         let mut split_seeds: Vec<Option<(u32, u32)>> = vec![None; layout.chart_count];
         let mut energy = vec![(0.0, 0.0); layout.chart_count];
-        for (f, map) in triangle_maps(mesh, layout).iter().enumerate() {
-            let c = layout.face_chart[f] as usize;
+        for (&f, map) in checked
+            .iter()
+            .zip(triangle_maps_among(mesh, layout, &checked))
+        {
+            let c = layout.face_chart[f as usize] as usize;
             // A face with no area on the surface has none in UV either: that is no failure
             // of the chart, and splitting it off would leave a chart that cannot be unwrapped.
             bad[c] |= map.flipped || (map.degenerate && map.area > 0.0);
-            let value = Measure::SymmetricDirichlet.evaluate(map, MeasureOptions::default());
+            let value = Measure::SymmetricDirichlet.evaluate(&map, MeasureOptions::default());
             if value.is_finite() {
                 energy[c].0 += value * map.area;
                 energy[c].1 += map.area;
@@ -96,13 +124,37 @@ pub fn segment_and_solve(
             return Ok((chart_set, result));
         }
         round += 1;
-        let mut next_label = labels.iter().max().map_or(0, |m| m + 1);
-        for c in splittable {
-            let faces = &chart_set.charts[c].faces;
-            let new = split_in_two(mesh, topology, faces, split_seeds[c], next_label);
-            next_label += 2;
-            for (&f, &l) in faces.iter().zip(&new) {
-                labels[f as usize] = l;
+        // Keep the pieces of the labels that do not change, for the next round; a label with
+        // a chart to split is cut again (with any other chart it has).
+        let label_of = |chart: &Chart| labels[chart.faces[0] as usize];
+        let changed: BTreeSet<u32> = splittable
+            .iter()
+            .map(|&c| label_of(&chart_set.charts[c]))
+            .collect();
+        let mut to_split = Vec::with_capacity(splittable.len());
+        let kept = chart_set.charts.into_iter().zip(input_vertices).enumerate();
+        for (c, (chart, input_vertex)) in kept {
+            let label = label_of(&chart);
+            if !changed.contains(&label) {
+                let piece = PieceChart {
+                    chart,
+                    input_vertex,
+                };
+                pieces[label as usize]
+                    .get_or_insert_with(Vec::new)
+                    .push(piece);
+            } else if splittable.binary_search(&c).is_ok() {
+                to_split.push((chart.faces, split_seeds[c]));
+            }
+        }
+        // Split on all cores; the labels of split `k` are `first + 2k` and `first + 2k + 1`.
+        let first_label = label_count as u32;
+        let halves = crate::parallel::map_items(&to_split, |(faces, seeds)| {
+            split_in_two(mesh, topology, faces, *seeds, 0)
+        });
+        for (k, ((faces, _), half)) in to_split.iter().zip(halves).enumerate() {
+            for (&f, &h) in faces.iter().zip(&half) {
+                labels[f as usize] = first_label + 2 * k as u32 + h;
             }
         }
     }
