@@ -145,7 +145,19 @@ pub fn cut_to_disk(
             roots = vec![far];
             if genus == 0 {
                 let (distance, via) = graph.dijkstra(&[far], |e| costs[e as usize]);
-                for e in graph.path_edges(topology, &via, farthest(&distance)) {
+                let end = farthest(&distance);
+                let mut path = graph.path_edges(topology, &via, end);
+                // A cut along one edge splits no vertex, so it opens nothing (a tetrahedron's
+                // extremities are one edge apart): go on to the cheapest other neighbour.
+                if path.len() == 1 {
+                    let next = graph
+                        .neighbours(end)
+                        .iter()
+                        .filter(|&&(_, e)| e != path[0])
+                        .min_by(|a, b| costs[a.1 as usize].total_cmp(&costs[b.1 as usize]));
+                    path.extend(next.map(|&(_, e)| e));
+                }
+                for e in path {
                     is_cut[e as usize] = true;
                 }
             }
@@ -278,4 +290,28 @@ pub fn extremity_path(topology: &Topology, graph: &EdgeGraph, start: u32) -> Vec
     let (a, _) = super::paths::farthest_vertex(graph, start);
     let (b, _) = super::paths::farthest_vertex(graph, a);
     super::paths::shortest_path(graph, topology, a, b).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::seams::cut::cut_along_seams;
+
+    /// The extremities of a tetrahedron are one edge apart; a cut along one edge opens
+    /// nothing, so the cut goes on along a second edge.
+    #[test]
+    fn a_tetrahedron_is_cut_into_a_disk() {
+        let mesh = crate::fixtures::tetrahedron();
+        let topology = Topology::build(&mesh);
+        let graph = EdgeGraph::new(&mesh, &topology);
+        let costs = crease_costs(&mesh, &topology, &graph);
+        let cut = cut_to_disk(&mesh, &topology, &graph, &costs, 0);
+        assert_eq!(cut.len(), 2);
+        let mut is_cut = vec![false; topology.edges.len()];
+        cut.iter().for_each(|&e| is_cut[e as usize] = true);
+        let opened = cut_along_seams(&mesh, &topology, &is_cut);
+        let opened_topology = Topology::build(&opened.mesh);
+        assert_eq!(opened_topology.components.len(), 1);
+        assert!(opened_topology.components[0].is_disk());
+    }
 }

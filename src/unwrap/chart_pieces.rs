@@ -166,3 +166,134 @@ pub fn assemble(
     };
     (chart_set, inputs)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures;
+    use crate::unwrap::SeamChoice;
+    use crate::unwrap::charts::cut_into_charts;
+
+    /// `mesh` with every vertex moved a little at random, so that no two paths tie.
+    fn jiggled(mut mesh: TriMesh, amount: f64) -> TriMesh {
+        let mut state = 7;
+        for p in &mut mesh.positions {
+            p.x += amount * fixtures::noise(&mut state);
+            p.y += amount * fixtures::noise(&mut state);
+            p.z += amount * fixtures::noise(&mut state);
+        }
+        mesh
+    }
+
+    /// Cutting label by label gives what one cut of the whole mesh along the labels' borders
+    /// gives: the same charts, seams and copies of each vertex, and the same copy keeps the
+    /// vertex's number.
+    fn assert_same_as_one_cut(mesh: &TriMesh, labels: &[u32]) {
+        let topology = Topology::build(mesh);
+        let borders: Vec<u32> = (0..topology.edges.len() as u32)
+            .filter(|&e| {
+                let faces = topology.edge_faces(e);
+                faces.len() == 2 && labels[faces[0] as usize] != labels[faces[1] as usize]
+            })
+            .collect();
+        let whole =
+            cut_into_charts(mesh, &topology, &SeamChoice::Edges { edges: borders }).unwrap();
+        let mut faces_of = std::collections::BTreeMap::<u32, Vec<u32>>::new();
+        for (f, &l) in labels.iter().enumerate() {
+            faces_of.entry(l).or_default().push(f as u32);
+        }
+        let pieces: Vec<PieceChart> = faces_of
+            .values()
+            .flat_map(|faces| cut_piece(mesh, &topology, faces).unwrap())
+            .collect();
+        let (assembled, _) = assemble(mesh, &topology, pieces, Vec::new());
+
+        let chart_faces = |set: &ChartSet| {
+            let mut faces: Vec<Vec<u32>> = set.charts.iter().map(|c| c.faces.clone()).collect();
+            faces.sort();
+            faces
+        };
+        assert_eq!(chart_faces(&assembled), chart_faces(&whole));
+        assert_eq!(assembled.seam_edges, whole.seam_edges);
+        assert_eq!(assembled.seam_length, whole.seam_length);
+        assert_eq!(
+            assembled.cut_mesh.vertex_count(),
+            whole.cut_mesh.vertex_count()
+        );
+        // Corner by corner: the copies correspond one to one, and the kept copies match.
+        let mut to_whole = vec![u32::MAX; assembled.cut_mesh.vertex_count()];
+        for f in 0..mesh.face_count() {
+            for k in 0..3 {
+                let (a, w) = (
+                    assembled.cut_mesh.triangles[f][k],
+                    whole.cut_mesh.triangles[f][k],
+                );
+                let v = mesh.triangles[f][k];
+                assert_eq!(assembled.original_vertex[a as usize].0, v);
+                assert_eq!(a == v, w == v, "face {f} corner {k}: kept copies differ");
+                assert!(to_whole[a as usize] == u32::MAX || to_whole[a as usize] == w);
+                to_whole[a as usize] = w;
+            }
+        }
+        let mut images = to_whole.clone();
+        images.sort_unstable();
+        images.dedup();
+        assert_eq!(images.len(), to_whole.len(), "two copies became one");
+        for chart in &assembled.charts {
+            for (i, &v) in chart.vertices.iter().enumerate() {
+                assert_eq!(chart.local_vertex(v).map(|c| c.index()), Some(i));
+            }
+        }
+    }
+
+    #[test]
+    fn a_ring_of_faces_is_cut_open_as_a_whole_cut_would() {
+        let n = 10;
+        let mesh = fixtures::perturbed_planar(n, 3, 0.3);
+        // Cells by their distance from the centre: a disk, a ring (an annulus) and the rest.
+        let labels: Vec<u32> = (0..mesh.face_count())
+            .map(|f| {
+                let cell = f / 2;
+                let (i, j) = ((cell % n) as i32 - 5, (cell / n) as i32 - 5);
+                match i.abs().max(j.abs()) {
+                    0..2 => 0,
+                    2..4 => 1,
+                    _ => 2,
+                }
+            })
+            .collect();
+        assert_same_as_one_cut(&mesh, &labels);
+    }
+
+    #[test]
+    fn closed_and_higher_genus_labels_are_cut_as_a_whole_cut_would() {
+        let mesh = jiggled(fixtures::genus(2, 7), 0.01);
+        assert_same_as_one_cut(&mesh, &vec![0; mesh.face_count()]);
+        // Top sheet, bottom sheet and walls: two disks with holes and the walls' rings.
+        let third = mesh.face_count() / 3;
+        let labels: Vec<u32> = (0..mesh.face_count()).map(|f| (f / third) as u32).collect();
+        assert_same_as_one_cut(&mesh, &labels);
+        let tetrahedron = fixtures::tetrahedron();
+        assert_same_as_one_cut(&tetrahedron, &[0, 0, 0, 0]);
+        assert_same_as_one_cut(&tetrahedron, &[0, 1, 0, 1]);
+    }
+
+    #[test]
+    fn non_manifold_edges_and_bow_ties_split_as_a_whole_cut_would() {
+        let fin = fixtures::non_manifold_fin();
+        assert_same_as_one_cut(&fin, &[0, 0, 0]);
+        assert_same_as_one_cut(&fin, &[0, 1, 0]);
+        // Two triangles that share only vertex 0, in one label.
+        let bow_tie = TriMesh::new(
+            vec![
+                glam::DVec3::ZERO,
+                glam::DVec3::X,
+                glam::DVec3::new(1.0, 1.0, 0.0),
+                glam::DVec3::new(-1.0, 0.0, 0.0),
+                glam::DVec3::new(-1.0, -1.0, 0.0),
+            ],
+            vec![[0, 1, 2], [0, 3, 4]],
+        );
+        assert_same_as_one_cut(&bow_tie, &[0, 0]);
+    }
+}
