@@ -283,6 +283,69 @@ fn parse_corner(
 }
 
 /// Writes OBJ text: `v` in the mesh's order, then `vt` (one per vertex per chart), `vn`, `f`.
+/// One `vt` per group of corners with the same vertex, chart and UV bits (without charts,
+/// corners of a vertex with bit-equal UVs share one), numbered in order of each group's first
+/// corner, so the file is the same on every run. Returns each corner's `vt` index and the
+/// first corner of each `vt`.
+///
+/// Corners are grouped vertex by vertex (a counting sort), so that the cost stays linear in
+/// the corners: a map keyed by all corners took a second on a 1.4M-face mesh.
+fn shared_uv_indices(
+    mesh: &TriMesh,
+    uvs: &[glam::DVec2],
+    face_charts: Option<&[u32]>,
+) -> (Vec<u32>, Vec<u32>) {
+    let vertex_of = |corner: usize| mesh.triangles[corner / 3][corner % 3] as usize;
+    let key = |corner: u32| {
+        let c = corner as usize;
+        let chart = face_charts.map_or(0, |charts| charts[c / 3]);
+        (chart, uvs[c].x.to_bits(), uvs[c].y.to_bits(), corner)
+    };
+    let same_group = |a: u32, b: u32| {
+        let (ka, kb) = (key(a), key(b));
+        (ka.0, ka.1, ka.2) == (kb.0, kb.1, kb.2)
+    };
+    let n = mesh.vertex_count();
+    let mut start = vec![0u32; n + 1];
+    for corner in 0..uvs.len() {
+        start[vertex_of(corner) + 1] += 1;
+    }
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    let mut next = start.clone();
+    let mut by_vertex = vec![0u32; uvs.len()];
+    for corner in 0..uvs.len() {
+        let v = vertex_of(corner);
+        by_vertex[next[v] as usize] = corner as u32;
+        next[v] += 1;
+    }
+    // The first corner of each corner's group: sorted by key, a group is a run, and its
+    // first entry has the smallest corner.
+    let mut first = vec![0u32; uvs.len()];
+    for v in 0..n {
+        let corners = &mut by_vertex[start[v] as usize..start[v + 1] as usize];
+        corners.sort_unstable_by_key(|&c| key(c));
+        for run in corners.chunk_by(|&a, &b| same_group(a, b)) {
+            for &c in run {
+                first[c as usize] = run[0];
+            }
+        }
+    }
+    let mut corner_index = vec![0u32; uvs.len()];
+    let mut order = Vec::new();
+    for corner in 0..uvs.len() {
+        let leader = first[corner] as usize;
+        corner_index[corner] = if leader == corner {
+            order.push(corner as u32);
+            order.len() as u32 - 1
+        } else {
+            corner_index[leader]
+        };
+    }
+    (corner_index, order)
+}
+
 pub fn write(data: &ExportData<'_>) -> String {
     let mesh = data.mesh;
     let mut out = String::with_capacity(64 * (mesh.vertex_count() + 2 * mesh.face_count()));
@@ -292,24 +355,9 @@ pub fn write(data: &ExportData<'_>) -> String {
     }
 
     let uv_index = data.corner_uvs.map(|uvs| {
-        // Key: (vertex, chart, uv bits); without charts, corners of a vertex with bit-equal UVs
-        // share one `vt`. BTreeMap gives the same numbering on every run.
-        let mut index: BTreeMap<(u32, u32, u64, u64), u32> = BTreeMap::new();
-        let mut order = Vec::new();
-        let mut corner_index = Vec::with_capacity(uvs.len());
-        for (corner, uv) in uvs.iter().enumerate() {
-            let face = corner / 3;
-            let vertex = mesh.triangles[face][corner % 3];
-            let chart = data.face_charts.map_or(0, |c| c[face]);
-            let key = (vertex, chart, uv.x.to_bits(), uv.y.to_bits());
-            let next = order.len() as u32;
-            let id = *index.entry(key).or_insert_with(|| {
-                order.push(*uv);
-                next
-            });
-            corner_index.push(id);
-        }
-        for uv in &order {
+        let (corner_index, order) = shared_uv_indices(mesh, uvs, data.face_charts);
+        for &corner in &order {
+            let uv = uvs[corner as usize];
             let _ = writeln!(out, "vt {} {}", uv.x, uv.y);
         }
         corner_index

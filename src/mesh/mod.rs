@@ -196,8 +196,8 @@ impl SurfaceWithAttributes {
     /// they touch non-manifold. Returns the surface and, when faces were dropped, a warning
     /// naming them.
     pub fn without_duplicate_faces(self) -> (Self, Option<String>) {
-        let topology = Topology::build(&self.mesh);
-        let duplicates = ValidationReport::check(&self.mesh, &topology).duplicate_faces;
+        // Only the duplicates: the rest of a validation costs a topology and a pass per vertex.
+        let duplicates = validation::duplicate_faces(&self.mesh);
         if duplicates.is_empty() {
             return (self, None);
         }

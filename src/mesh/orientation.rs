@@ -25,33 +25,26 @@ pub struct Orientation {
 
 pub fn orient_consistently(mesh: &TriMesh) -> Orientation {
     let faces = mesh.face_count();
-    // (smaller vertex, larger vertex, face, whether the face walks it from smaller to larger).
-    let mut sides: Vec<(u32, u32, u32, bool)> = Vec::with_capacity(3 * faces);
-    for (f, tri) in mesh.triangles.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (tri[k], tri[(k + 1) % 3]);
-            if a != b {
-                sides.push((a.min(b), a.max(b), f as u32, a < b));
-            }
-        }
-    }
-    sides.sort_unstable();
+    // Sides grouped by edge (a counting sort); a face has at most one neighbour per side.
+    let sides = super::topology::sorted_sides(mesh, mesh.vertex_count());
+    let walks_up = |&(_, _, f, corner): &(u32, u32, u32, u8)| {
+        let tri = mesh.triangles[f as usize];
+        tri[corner as usize] < tri[(corner as usize + 1) % 3]
+    };
     // Per face, its neighbours across two-face edges: (neighbour, whether both faces walk the
     // edge the same way, i.e. disagree as they stand).
-    let mut neighbours: Vec<Vec<(u32, bool)>> = vec![Vec::new(); faces];
-    let mut i = 0;
-    while i < sides.len() {
-        let mut j = i + 1;
-        while j < sides.len() && (sides[j].0, sides[j].1) == (sides[i].0, sides[i].1) {
-            j += 1;
+    let mut neighbours = vec![[(0u32, false); 3]; faces];
+    let mut neighbour_count = vec![0u8; faces];
+    for group in sides.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        if let [first, second] = group {
+            let (f, g) = (first.2, second.2);
+            let same_way = walks_up(first) == walks_up(second);
+            for (from, to) in [(f, g), (g, f)] {
+                let count = &mut neighbour_count[from as usize];
+                neighbours[from as usize][*count as usize] = (to, same_way);
+                *count += 1;
+            }
         }
-        if j - i == 2 {
-            let (f, g) = (sides[i].2, sides[i + 1].2);
-            let same_way = sides[i].3 == sides[i + 1].3;
-            neighbours[f as usize].push((g, same_way));
-            neighbours[g as usize].push((f, same_way));
-        }
-        i = j;
     }
     let mut flipped: Vec<Option<bool>> = vec![None; faces];
     let mut result = Orientation::default();
@@ -68,7 +61,8 @@ pub fn orient_consistently(mesh: &TriMesh) -> Orientation {
         while let Some(f) = queue.pop_front() {
             piece_faces.push(f);
             let f_flipped = flipped[f as usize].expect("visited");
-            for &(g, same_way) in &neighbours[f as usize] {
+            let count = neighbour_count[f as usize] as usize;
+            for &(g, same_way) in &neighbours[f as usize][..count] {
                 // Walking the edge the same way, one of the two must flip.
                 let wanted = f_flipped ^ same_way;
                 match flipped[g as usize] {

@@ -329,7 +329,7 @@ impl Topology {
 /// that tuple, so that the sides of one edge are adjacent. A counting sort by the smaller
 /// vertex, then a stable sort of each (short) bucket by the larger one: several times faster
 /// than sorting all 3F tuples, and every chart of a segmentation round builds a topology.
-fn sorted_sides(mesh: &TriMesh, vertex_count: usize) -> Vec<(u32, u32, u32, u8)> {
+pub(crate) fn sorted_sides(mesh: &TriMesh, vertex_count: usize) -> Vec<(u32, u32, u32, u8)> {
     let side = |tri: [u32; 3], corner: usize| (tri[corner], tri[(corner + 1) % 3]);
     let mut start = vec![0u32; vertex_count + 1];
     for tri in &mesh.triangles {

@@ -187,7 +187,8 @@ fn inconsistently_oriented_edges(mesh: &TriMesh, topology: &Topology) -> Vec<u32
         .collect()
 }
 
-fn duplicate_faces(mesh: &TriMesh) -> Vec<u32> {
+/// Faces with the same three vertices as an earlier face (in any order), sorted.
+pub(crate) fn duplicate_faces(mesh: &TriMesh) -> Vec<u32> {
     let mut keyed: Vec<([u32; 3], u32)> = mesh
         .triangles
         .iter()

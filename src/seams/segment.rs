@@ -252,23 +252,25 @@ pub fn split_in_two(
         let a = farthest_from(centroid(faces[0]));
         (a, farthest_from(centroid(a)))
     });
-    // `faces` is sorted: a face's place in it is a binary search, not a table the size of the
-    // whole mesh (rounds split hundreds of charts of a large mesh).
+    // Local numbering (`faces` is sorted, so it keeps the order of face ids and the heap's
+    // ties): a face's place is a binary search, not a table the size of the whole mesh, since
+    // rounds split hundreds of charts of a large mesh.
     let member = |f: u32| faces.binary_search(&f).map_or(u32::MAX, |i| i as u32);
+    let centroids: Vec<DVec3> = faces.iter().map(|&f| centroid(f)).collect();
     let mut distance = vec![f64::INFINITY; faces.len()];
     let mut label = vec![first_label; faces.len()];
     let mut heap = BinaryHeap::new();
     for (seed, l) in [(a, first_label), (b, first_label + 1)] {
-        let i = member(seed) as usize;
-        distance[i] = 0.0;
-        label[i] = l;
-        heap.push(Reverse(Candidate(0.0, seed)));
+        let i = member(seed);
+        distance[i as usize] = 0.0;
+        label[i as usize] = l;
+        heap.push(Reverse(Candidate(0.0, i)));
     }
-    while let Some(Reverse(Candidate(d, f))) = heap.pop() {
-        let i = member(f) as usize;
-        if d > distance[i] {
+    while let Some(Reverse(Candidate(d, i))) = heap.pop() {
+        if d > distance[i as usize] {
             continue;
         }
+        let f = faces[i as usize];
         for &e in &topology.face_edges[f as usize] {
             if e == crate::mesh::NO_EDGE || topology.edge_faces(e).len() != 2 {
                 continue;
@@ -279,11 +281,11 @@ pub fn split_in_two(
             if j == u32::MAX {
                 continue;
             }
-            let next = d + centroid(f).distance(centroid(g));
+            let next = d + centroids[i as usize].distance(centroids[j as usize]);
             if next < distance[j as usize] {
                 distance[j as usize] = next;
-                label[j as usize] = label[i];
-                heap.push(Reverse(Candidate(next, g)));
+                label[j as usize] = label[i as usize];
+                heap.push(Reverse(Candidate(next, j)));
             }
         }
     }

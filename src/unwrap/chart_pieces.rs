@@ -106,7 +106,8 @@ pub fn cut_piece(
 }
 
 /// The chart set of `charts` (every face of `mesh` in exactly one), in order of their first
-/// face; also returns each chart's input vertices, to keep the pieces for the next round.
+/// face, without its seams (see [`with_seams`]); also returns each chart's input vertices, to
+/// keep the pieces for the next round.
 pub fn assemble(
     mesh: &TriMesh,
     topology: &Topology,
@@ -154,17 +155,24 @@ pub fn assemble(
         .iter()
         .map(|&v| mesh.positions[v as usize])
         .collect();
-    let cut_mesh = TriMesh::new(positions, triangles);
-    let (seam_edges, seam_length) = seams_of_cut(mesh, topology, &cut_mesh, &assembled);
     let chart_set = ChartSet {
-        cut_mesh,
+        cut_mesh: TriMesh::new(positions, triangles),
         original_vertex: original_vertex.into_iter().map(VertexId).collect(),
         charts: assembled,
-        seam_edges,
-        seam_length,
+        // A pass over every edge: only the last round's are wanted, see `with_seams`.
+        seam_edges: Vec::new(),
+        seam_length: 0.0,
         notes,
     };
     (chart_set, inputs)
+}
+
+/// `chart_set` (from [`assemble`]) with its seams found.
+pub fn with_seams(mesh: &TriMesh, topology: &Topology, mut chart_set: ChartSet) -> ChartSet {
+    let (edges, length) = seams_of_cut(mesh, topology, &chart_set.cut_mesh, &chart_set.charts);
+    chart_set.seam_edges = edges;
+    chart_set.seam_length = length;
+    chart_set
 }
 
 #[cfg(test)]
@@ -207,6 +215,7 @@ mod tests {
             .flat_map(|faces| cut_piece(mesh, &topology, faces).unwrap())
             .collect();
         let (assembled, _) = assemble(mesh, &topology, pieces, Vec::new());
+        let assembled = with_seams(mesh, &topology, assembled);
 
         let chart_faces = |set: &ChartSet| {
             let mut faces: Vec<Vec<u32>> = set.charts.iter().map(|c| c.faces.clone()).collect();

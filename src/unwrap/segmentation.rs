@@ -6,7 +6,7 @@
 
 use std::collections::BTreeSet;
 
-use super::chart_pieces::{PieceChart, assemble, cut_piece};
+use super::chart_pieces::{PieceChart, assemble, cut_piece, with_seams};
 use super::charts::{Chart, ChartCache, ChartSet, SolvedCharts, non_manifold_edges, solve_charts};
 use super::pipeline::Progress;
 use super::{Segmentation, Settings, UnwrapError};
@@ -76,7 +76,7 @@ pub fn segment_and_solve(
         solve_ms += result.solve_ms;
         result.solve_ms = solve_ms;
         if round >= segmentation.max_rounds {
-            return Ok((chart_set, result));
+            return Ok((with_seams(mesh, topology, chart_set), result));
         }
         let checked: Vec<u32> = (0..mesh.face_count() as u32)
             .filter(|&f| fresh[result.layout.face_chart[f as usize] as usize])
@@ -104,7 +104,13 @@ pub fn segment_and_solve(
         for (c, &(weighted, area)) in energy.iter().enumerate() {
             bad[c] |= area > 0.0 && weighted / area > segmentation.max_symmetric_dirichlet;
         }
-        for (a, b) in overlapping_pairs_among(mesh, layout, &checked) {
+        // A chart already failing is split anyway: looking for its overlaps would only cost.
+        let still_good: Vec<u32> = checked
+            .iter()
+            .copied()
+            .filter(|&f| !bad[layout.face_chart[f as usize] as usize])
+            .collect();
+        for (a, b) in overlapping_pairs_among(mesh, layout, &still_good) {
             let (ca, cb) = (layout.face_chart[a as usize], layout.face_chart[b as usize]);
             if ca == cb {
                 bad[ca as usize] = true;
@@ -115,7 +121,7 @@ pub fn segment_and_solve(
             .filter(|&c| fresh[c] && bad[c] && chart_set.charts[c].faces.len() > 1)
             .collect();
         if splittable.is_empty() {
-            let mut chart_set = chart_set;
+            let mut chart_set = with_seams(mesh, topology, chart_set);
             chart_set.notes.push(format!(
                 "segmentation: {} charts after {round} rounds of splitting charts that flipped, \
                  overlapped themselves or exceeded symmetric Dirichlet {}",
