@@ -583,7 +583,9 @@ fn stats_names_the_non_finite_uv_it_dropped() {
 
 /// A zero-area face under `--seams charts` (found by fuzzing): the chart growing left it
 /// without a label, and the merge step then sized a table by that label (u32::MAX) and
-/// aborted. Now it joins a neighbour's chart; every method ends with exit 0 or a named error.
+/// aborted. Now it joins a neighbour's chart, is never split off on its own (it has nothing
+/// to flatten), and its vertex that lies on no face with area is placed along it
+/// (`unwrap::flaps`), so every method unwraps the file.
 #[test]
 fn a_zero_area_face_under_charts_does_not_abort() {
     let dir = tempfile::tempdir().unwrap();
@@ -604,23 +606,32 @@ fn a_zero_area_face_under_charts_does_not_abort() {
         ];
         uvlab_within(30, &[&args[..], &["--method", method]].concat())
     };
-    let slim = unwrap_charts("slim");
-    assert!(slim.status.success(), "{}", stderr(&slim));
-    assert!(stdout(&slim).contains("1 charts"), "{}", stdout(&slim));
-    for method in ["lscm", "harmonic", "tutte", "abf", "arap"] {
+    // Vertex 5 lies on the zero-area face only: every method solves the square without that
+    // face and puts vertex 5 on the line through vertices 1 and 2, twice as far from 1.
+    for method in [
+        "lscm",
+        "harmonic",
+        "tutte",
+        "mean-value",
+        "scp",
+        "abf",
+        "arap",
+        "slim",
+    ] {
         let output = unwrap_charts(method);
-        let code = output.status.code();
-        assert!(code == Some(0) || code == Some(2), "{method}: {code:?}");
-        if code == Some(2) {
-            let err = stderr(&output);
-            assert!(
-                err.contains("degenerate.obj") && err.contains("chart"),
-                "{method}: {err}"
-            );
-            assert!(
-                !err.contains("panicked") && !err.contains("memory"),
-                "{method}: {err}"
-            );
-        }
+        assert!(output.status.success(), "{method}: {}", stderr(&output));
+        assert!(
+            stdout(&output).contains(" 1 charts"),
+            "{method}: {}",
+            stdout(&output)
+        );
+        let written = uvlab::io::load(&out).unwrap();
+        let uvs = written.corner_uvs.unwrap();
+        let (uv1, uv5, uv2) = (uvs[6], uvs[7], uvs[8]);
+        let expected = uv1 + (uv2 - uv1) * 2.0;
+        assert!(
+            uv5.distance(expected) < 1e-9,
+            "{method}: {uv5} vs {expected}"
+        );
     }
 }

@@ -9,8 +9,9 @@
 
 use glam::DVec2;
 
+use super::flaps::without_flaps;
 use super::{Method, Settings};
-use crate::mesh::TriMesh;
+use crate::mesh::{ChartVertexId, Topology, TriMesh};
 use crate::param::abf::{AbfOptions, abf};
 use crate::param::arap::{ArapOptions, arap};
 use crate::param::slim::{SOFT_PIN_WEIGHT, SlimOptions, slim};
@@ -29,10 +30,69 @@ pub fn solve_chart(
     listening: bool,
     on_iterate: &mut dyn FnMut(&Iterate) -> bool,
 ) -> Result<ParamResult, ParamError> {
-    let (mesh, topology) = (&chart.mesh, &chart.topology);
+    let mesh = &chart.mesh;
     if has_no_area(mesh) {
         return Err(ParamError::NoArea);
     }
+    let Some(reduced) = without_flaps(mesh) else {
+        return solve_mesh(mesh, &chart.topology, settings, pins, listening, on_iterate);
+    };
+    let mut chart_vertex = vec![0u32; reduced.mesh.vertex_count()];
+    for (v, &k) in reduced.kept.iter().enumerate() {
+        if k != u32::MAX {
+            chart_vertex[k as usize] = v as u32;
+        }
+    }
+    let kept_pins: Option<Vec<Pin>> = pins
+        .iter()
+        .map(|p| {
+            let k = reduced.kept[p.vertex.index()];
+            (k != u32::MAX).then_some(Pin {
+                vertex: ChartVertexId(k),
+                uv: p.uv,
+            })
+        })
+        .collect();
+    // A pin on a flap vertex: nothing sound to do but try the chart as it is.
+    let Some(kept_pins) = kept_pins else {
+        return solve_mesh(mesh, &chart.topology, settings, pins, listening, on_iterate);
+    };
+    let mut on_reduced_iterate = |iterate: &Iterate| {
+        let uvs = reduced.expand(mesh, iterate.uvs);
+        on_iterate(&Iterate {
+            uvs: &uvs,
+            ..*iterate
+        })
+    };
+    let mut result = solve_mesh(
+        &reduced.mesh,
+        &reduced.topology,
+        settings,
+        &kept_pins,
+        listening,
+        &mut on_reduced_iterate,
+    )?;
+    result.uvs = reduced.expand(mesh, &result.uvs);
+    for pin in &mut result.diagnostics.pins {
+        pin.vertex = ChartVertexId(chart_vertex[pin.vertex.index()]);
+    }
+    let flap_vertices = reduced.kept.iter().filter(|&&k| k == u32::MAX).count();
+    result.diagnostics.notes.push(format!(
+        "{flap_vertices} vertices lie on no triangle with area (collinear or collapsed corners): \
+         the chart was solved without their triangles, and they were placed along them"
+    ));
+    Ok(result)
+}
+
+/// [`solve_chart`] on a mesh whose every vertex has a triangle with area.
+fn solve_mesh(
+    mesh: &TriMesh,
+    topology: &Topology,
+    settings: &Settings,
+    pins: &[Pin],
+    listening: bool,
+    on_iterate: &mut dyn FnMut(&Iterate) -> bool,
+) -> Result<ParamResult, ParamError> {
     let (shape, spacing) = (settings.boundary, settings.spacing);
     let iterations = settings.iterative.iterations_for(settings.method);
     let mut result = match settings.method {

@@ -9,6 +9,7 @@
 
 mod chart_pieces;
 pub mod charts;
+mod flaps;
 pub mod iterates;
 mod methods;
 pub mod pipeline;

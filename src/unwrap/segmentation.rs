@@ -158,7 +158,16 @@ pub fn segment_and_solve(
         let halves = crate::parallel::map_items(&to_split, |(faces, seeds)| {
             split_in_two(mesh, topology, faces, *seeds, 0)
         });
-        for (k, ((faces, _), half)) in to_split.iter().zip(halves).enumerate() {
+        for (k, ((faces, _), mut half)) in to_split.iter().zip(halves).enumerate() {
+            // A half with no area (zero-area triangles split off) has nothing to flatten: such
+            // a chart stays whole instead, as it was (and solved).
+            let mut area = [0.0; 2];
+            for (&f, &h) in faces.iter().zip(&half) {
+                area[h as usize] += mesh.triangle_area(f as usize);
+            }
+            if area[0].min(area[1]) <= 1e-12 * (area[0] + area[1]) {
+                half.fill(0);
+            }
             for (&f, &h) in faces.iter().zip(&half) {
                 labels[f as usize] = first_label + 2 * k as u32 + h;
             }
