@@ -35,7 +35,9 @@ fn has_no_area(mesh: &TriMesh, f: usize) -> bool {
         .max((p2 - p1).length_squared())
         .max((p0 - p2).length_squared());
     let twice_area = (p1 - p0).cross(p2 - p0).length();
-    !(twice_area > 2.0 * NO_AREA * longest)
+    // Written so that a NaN (non-finite corners) counts as no area.
+    let has_area = twice_area > 2.0 * NO_AREA * longest;
+    !has_area
 }
 
 /// `mesh` without the triangles at vertices that lie on no triangle with area, when it has
@@ -43,6 +45,15 @@ fn has_no_area(mesh: &TriMesh, f: usize) -> bool {
 /// taking it off would leave something that is not a disk).
 pub fn without_flaps(mesh: &TriMesh) -> Option<WithoutFlaps> {
     let n = mesh.vertex_count();
+    let mut used = vec![false; n];
+    mesh.triangles
+        .iter()
+        .flatten()
+        .for_each(|&v| used[v as usize] = true);
+    // A chart uses all its vertices; anything else is not this function's to fix.
+    if used.contains(&false) {
+        return None;
+    }
     let mut on_area = vec![false; n];
     let no_area: Vec<bool> = (0..mesh.face_count())
         .map(|f| has_no_area(mesh, f))
@@ -148,7 +159,7 @@ fn along(mesh: &TriMesh, uvs: &[Option<DVec2>], a: u32, b: u32, c: u32) -> DVec2
         mesh.positions[c as usize],
     );
     let length_squared = (pb - pa).length_squared();
-    if !(length_squared > 0.0) {
+    if length_squared.is_nan() || length_squared <= 0.0 {
         return ua;
     }
     let t = (pc - pa).dot(pb - pa) / length_squared;
@@ -191,6 +202,7 @@ mod tests {
     fn nothing_is_taken_off_a_chart_without_flaps_or_without_area() {
         let mut square = square_with_flap();
         square.triangles.pop();
+        square.positions.pop();
         assert!(without_flaps(&square).is_none());
         let collinear = TriMesh::new(
             vec![DVec3::ZERO, DVec3::X, DVec3::new(2.0, 0.0, 0.0)],
