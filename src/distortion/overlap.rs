@@ -5,10 +5,11 @@
 //! orders of magnitude, as they do in a free-boundary map of a cut closed surface. The tree
 //! is descended against itself, node pair by node pair, so each pair of triangles whose boxes
 //! meet is tested once, without a walk from the root per triangle.
-//! Narrow phase: the separating axis test on the six edge normals, with a tolerance, so that
-//! triangles that only touch along an edge or at a vertex do not count. Neighbours that share
-//! an edge and have the same orientation lie on opposite sides of it and are skipped.
-//! Degenerate UV triangles have no interior and are left out.
+//! Narrow phase, on compact records in the tree's order: neighbours that share an edge (same
+//! orientation) or a corner (sectors apart there) are settled by exact cheap tests; the rest by
+//! the separating axis test on the six edge normals, with a tolerance, so that triangles that
+//! only touch along an edge or at a vertex do not count. Degenerate UV triangles have no
+//! interior and are left out.
 
 use glam::DVec2;
 
@@ -35,74 +36,72 @@ struct Hierarchy {
 
 impl Hierarchy {
     fn build(boxes: &[(DVec2, DVec2)], items: Vec<u32>) -> Self {
-        // Twice each box's centre, read by every comparison of the median splits.
-        let centres: Vec<DVec2> = boxes.iter().map(|(lo, hi)| *lo + *hi).collect();
-        let mut this = Self {
-            nodes: Vec::with_capacity(2 * items.len() / LEAF_SIZE + 1),
-            items,
-        };
-        this.nodes.push(Node {
+        // Each item with twice its box's centre beside it: the median splits compare centres
+        // all the time, and reading them in place instead of by face number halves the build.
+        let mut keyed: Vec<(DVec2, u32)> = items
+            .iter()
+            .map(|&f| (boxes[f as usize].0 + boxes[f as usize].1, f))
+            .collect();
+        let mut nodes = Vec::with_capacity(2 * items.len() / LEAF_SIZE + 1);
+        nodes.push(Node {
             lo: DVec2::ZERO,
             hi: DVec2::ZERO,
             start: 0,
             count: 0,
         });
-        let len = this.items.len();
-        this.split(boxes, &centres, 0, 0, len);
-        this
-    }
-
-    fn split(
-        &mut self,
-        boxes: &[(DVec2, DVec2)],
-        centres: &[DVec2],
-        node: usize,
-        start: usize,
-        end: usize,
-    ) {
-        let (lo, hi) = self.items[start..end]
-            .iter()
-            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &f| {
-                (lo.min(boxes[f as usize].0), hi.max(boxes[f as usize].1))
-            });
-        if end - start <= LEAF_SIZE {
-            self.nodes[node] = Node {
-                lo,
-                hi,
-                start: start as u32,
-                count: (end - start) as u32,
-            };
-            return;
+        let len = keyed.len();
+        split(&mut nodes, boxes, &mut keyed, 0, 0, len);
+        Self {
+            nodes,
+            items: keyed.into_iter().map(|(_, f)| f).collect(),
         }
-        let axis = if hi.x - lo.x >= hi.y - lo.y { 0 } else { 1 };
-        let centre = |f: &u32| centres[*f as usize][axis];
-        let mid = (start + end) / 2;
-        // Ties broken by index: the tree, and so the test order, is the same every run.
-        self.items[start..end].select_nth_unstable_by(mid - start, |a, b| {
-            centre(a).total_cmp(&centre(b)).then(a.cmp(b))
-        });
-        let first_child = self.nodes.len();
-        self.nodes.push(Node {
-            lo,
-            hi,
-            start: 0,
-            count: 0,
-        });
-        self.nodes.push(Node {
-            lo,
-            hi,
-            start: 0,
-            count: 0,
-        });
-        self.nodes[node] = Node {
-            lo,
-            hi,
-            start: first_child as u32,
-            count: 0,
-        };
-        self.split(boxes, centres, first_child, start, mid);
-        self.split(boxes, centres, first_child + 1, mid, end);
     }
+}
+
+/// Makes `node` the subtree of `keyed[start..end]`: a leaf, or two children split at the
+/// median centre along the longer side of its box.
+fn split(
+    nodes: &mut Vec<Node>,
+    boxes: &[(DVec2, DVec2)],
+    keyed: &mut [(DVec2, u32)],
+    node: usize,
+    start: usize,
+    end: usize,
+) {
+    let (lo, hi) = keyed[start..end].iter().fold(
+        (DVec2::INFINITY, DVec2::NEG_INFINITY),
+        |(lo, hi), &(_, f)| (lo.min(boxes[f as usize].0), hi.max(boxes[f as usize].1)),
+    );
+    if end - start <= LEAF_SIZE {
+        nodes[node] = Node {
+            lo,
+            hi,
+            start: start as u32,
+            count: (end - start) as u32,
+        };
+        return;
+    }
+    let axis = if hi.x - lo.x >= hi.y - lo.y { 0 } else { 1 };
+    let mid = (start + end) / 2;
+    // Ties broken by index: the tree, and so the test order, is the same every run.
+    keyed[start..end].select_nth_unstable_by(mid - start, |a, b| {
+        a.0[axis].total_cmp(&b.0[axis]).then(a.1.cmp(&b.1))
+    });
+    let first_child = nodes.len();
+    let placeholder = Node {
+        lo,
+        hi,
+        start: 0,
+        count: 0,
+    };
+    nodes.push(placeholder);
+    nodes.push(placeholder);
+    nodes[node] = Node {
+        start: first_child as u32,
+        ..placeholder
+    };
+    split(nodes, boxes, keyed, first_child, start, mid);
+    split(nodes, boxes, keyed, first_child + 1, mid, end);
 }
 
 /// A unit of the tree's descent against itself: the pairs within one node's subtree, or the
@@ -251,40 +250,37 @@ pub fn overlapping_pairs_among(
     if active.len() < 2 {
         return Vec::new();
     }
-    let tree = Hierarchy::build(&boxes, active.clone());
-    let shares_edge_same_side = |a: usize, b: usize| -> bool {
-        if orientation[a] != orientation[b] || layout.face_chart[a] != layout.face_chart[b] {
-            return false;
-        }
-        // Two corners with the same vertex and the same UV make a shared edge in UV.
-        let (ta, tb) = (mesh.triangles[a], mesh.triangles[b]);
-        let shared = (0..3)
-            .filter(|&i| {
-                (0..3).any(|j| {
-                    ta[i] == tb[j] && layout.corner_uvs[3 * a + i] == layout.corner_uvs[3 * b + j]
-                })
-            })
-            .count();
-        shared >= 2
-    };
-
+    let mut tree = Hierarchy::build(&boxes, active);
+    // What the narrow phase reads, in the tree's order: the triangles of a leaf pair then lie
+    // side by side in memory instead of wherever their face numbers put them.
+    let records: Vec<Record> = tree
+        .items
+        .iter()
+        .map(|&f| {
+            let f = f as usize;
+            Record {
+                lo: boxes[f].0,
+                hi: boxes[f].1,
+                uv: triangle(f),
+                vertices: mesh.triangles[f],
+                chart: layout.face_chart[f],
+                orientation: orientation[f],
+                face: f as u32,
+            }
+        })
+        .collect();
+    for (k, item) in tree.items.iter_mut().enumerate() {
+        *item = k as u32;
+    }
     let candidate = |a: u32, b: u32, pairs: &mut Vec<(u32, u32)>| {
-        let (a_lo, a_hi) = boxes[a as usize];
-        let (b_lo, b_hi) = boxes[b as usize];
-        if b_lo.x > a_hi.x || a_lo.x > b_hi.x || b_lo.y > a_hi.y || a_lo.y > b_hi.y {
+        let (a, b) = (&records[a as usize], &records[b as usize]);
+        if b.lo.x > a.hi.x || a.lo.x > b.hi.x || b.lo.y > a.hi.y || a.lo.y > b.hi.y {
             return;
         }
-        if shares_edge_same_side(a as usize, b as usize) {
-            return;
-        }
-        if interiors_overlap(triangle(a as usize), triangle(b as usize)) {
-            pairs.push((a.min(b), a.max(b)));
+        if !apart_as_neighbours(a, b) && interiors_overlap(a.uv, b.uv) {
+            pairs.push((a.face.min(b.face), a.face.max(b.face)));
         }
     };
-    // The tree is descended against itself (pairs of nodes whose boxes meet), which visits
-    // each such pair once instead of walking down from the root for every triangle. The top
-    // of the descent is spread over the threads; the result is sorted, so it is the same
-    // however the work is split.
     let threads = crate::parallel::thread_count();
     let tasks = tree.frontier(NodePair::Within(0), 32 * threads);
     let mut pairs: Vec<(u32, u32)> = std::thread::scope(|scope| {
@@ -309,6 +305,63 @@ pub fn overlapping_pairs_among(
     });
     pairs.sort_unstable();
     pairs
+}
+
+/// One triangle as the narrow phase reads it.
+struct Record {
+    lo: DVec2,
+    hi: DVec2,
+    uv: [DVec2; 3],
+    vertices: [u32; 3],
+    chart: u32,
+    orientation: i8,
+    face: u32,
+}
+
+/// Neighbours in UV (corners of one vertex at one UV) make most of the pairs whose boxes
+/// meet. Two that share an edge and have the same orientation lie on opposite sides of it;
+/// two that share a corner lie in angular sectors at it, and when the sectors are apart so are
+/// the triangles. Both tests are exact, cheaper than the separating axis test, and never call
+/// apart what it would call overlapping (a sector's side is one of its axes).
+fn apart_as_neighbours(a: &Record, b: &Record) -> bool {
+    let mut shared = 0;
+    let mut corners = (0, 0);
+    for i in 0..3 {
+        for j in 0..3 {
+            if a.vertices[i] == b.vertices[j] && a.uv[i] == b.uv[j] {
+                shared += 1;
+                corners = (i, j);
+            }
+        }
+    }
+    match shared {
+        0 => false,
+        1 => sectors_apart(
+            corner_rays(&a.uv, corners.0, a.orientation),
+            corner_rays(&b.uv, corners.1, b.orientation),
+        ),
+        _ => a.orientation == b.orientation && a.chart == b.chart,
+    }
+}
+
+/// The rays from corner `k` of a UV triangle to its other two corners, in counter-clockwise
+/// order (`orientation` is the triangle's, ±1).
+fn corner_rays(triangle: &[DVec2; 3], k: usize, orientation: i8) -> (DVec2, DVec2) {
+    let p = triangle[k];
+    let (u, v) = (triangle[(k + 1) % 3] - p, triangle[(k + 2) % 3] - p);
+    if orientation > 0 { (u, v) } else { (v, u) }
+}
+
+/// Whether two sectors at one point (each from its first ray counter-clockwise to its second,
+/// narrower than a half turn) have no interior in common: then a line along one of the four
+/// rays has one sector on each side.
+fn sectors_apart(a: (DVec2, DVec2), b: (DVec2, DVec2)) -> bool {
+    let right_of = |ray: DVec2, x: DVec2| ray.perp_dot(x) <= 0.0;
+    let left_of = |ray: DVec2, x: DVec2| ray.perp_dot(x) >= 0.0;
+    (right_of(a.0, b.0) && right_of(a.0, b.1))
+        || (left_of(a.1, b.0) && left_of(a.1, b.1))
+        || (right_of(b.0, a.0) && right_of(b.0, a.1))
+        || (left_of(b.1, a.0) && left_of(b.1, a.1))
 }
 
 /// Separating axis test: the interiors overlap unless some edge normal separates the
