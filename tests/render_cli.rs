@@ -189,3 +189,63 @@ fn bad_size_and_missing_file_are_clear_errors() {
     );
     assert!(!out.exists(), "a failed render leaves no image");
 }
+
+/// A mesh too large for one buffer (1.4M faces take 282 MB; wgpu allows 256 MB) is drawn from
+/// several, each a whole number of triangles: camelhead drawn from buffers of 300 vertices
+/// gives the same pixels as from one buffer, wireframe and all.
+#[test]
+fn a_mesh_in_many_buffers_draws_the_same_pixels() {
+    use uvlab::render::headless::Headless;
+    use uvlab::render::scene::{self, FaceMarks, HeatRange};
+    use uvlab::render::{GpuMesh, OrbitCamera, Overlays, Shading, Style, View, Viewport};
+    use uvlab::unwrap::pipeline::{self, Progress};
+    let Ok(headless) = Headless::new() else {
+        eprintln!("no graphics adapter: skipped");
+        return;
+    };
+    let mesh = uvlab::fixtures::shared_mesh("camelhead.obj");
+    let topology = uvlab::mesh::Topology::build(&mesh);
+    let outcome = pipeline::compute(
+        &mesh,
+        &topology,
+        &uvlab::unwrap::Settings::default(),
+        &Progress::none(),
+    )
+    .unwrap();
+    let (colors, _) = scene::face_colors(
+        &outcome.maps,
+        &outcome.layout,
+        Shading::Heatmap,
+        uvlab::distortion::Measure::ConformalRatio,
+        HeatRange::Auto,
+    );
+    let marks = FaceMarks::new(mesh.face_count(), &outcome.maps, &outcome.overlapping_pairs);
+    let vertices = scene::build_vertices(&mesh, &topology, &outcome.layout, &colors, &marks);
+    let (min, max) = mesh.bounding_box().unwrap();
+    let view = View::Surface(OrbitCamera::framing(min.as_vec3(), max.as_vec3()));
+    let viewport = Viewport {
+        x: 0,
+        y: 0,
+        width: 640,
+        height: 480,
+    };
+    let style = Style {
+        shading: Shading::Heatmap,
+        overlays: Overlays {
+            wireframe: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let draw = |gpu_mesh: &GpuMesh| {
+        headless
+            .render(gpu_mesh, 640, 480, &[(viewport, view)], &style)
+            .unwrap()
+    };
+    let whole = draw(&GpuMesh::new(&headless.device, &vertices));
+    let chunked = draw(&GpuMesh::in_chunks_of(&headless.device, &vertices, 300));
+    assert!(whole == chunked, "the chunked draw differs");
+    let background = whole.get_pixel(0, 0);
+    let drawn = whole.pixels().filter(|p| *p != background).count();
+    assert!(drawn > 20_000, "only {drawn} pixels drawn");
+}

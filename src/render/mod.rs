@@ -155,14 +155,25 @@ impl Default for Style {
     }
 }
 
-/// The mesh's vertices on the GPU.
+/// The mesh's vertices on the GPU, in buffers no larger than the device allows (256 MB by
+/// default: a 1.4M-face mesh's corners take 282 MB), each a whole number of triangles.
 pub struct GpuMesh {
-    buffer: wgpu::Buffer,
+    chunks: Vec<(wgpu::Buffer, u32)>,
     vertex_count: u32,
 }
 
 impl GpuMesh {
     pub fn new(device: &wgpu::Device, vertices: &[Vertex]) -> Self {
+        Self::in_chunks_of(device, vertices, Self::vertices_per_chunk(device))
+    }
+
+    /// [`Self::new`] with at most `per_chunk` vertices (a multiple of 3) per buffer; the
+    /// tests draw a small mesh in many buffers with it.
+    pub fn in_chunks_of(device: &wgpu::Device, vertices: &[Vertex], per_chunk: usize) -> Self {
+        assert!(
+            per_chunk > 0 && per_chunk % 3 == 0,
+            "whole triangles per buffer"
+        );
         // An empty buffer is not allowed: keep one (degenerate) vertex and draw none.
         let dummy = [Vertex::default()];
         let contents: &[Vertex] = if vertices.is_empty() {
@@ -170,21 +181,36 @@ impl GpuMesh {
         } else {
             vertices
         };
-        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("uvlab mesh vertices"),
-            contents: bytemuck::cast_slice(contents),
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-        });
+        let chunks = contents
+            .chunks(per_chunk)
+            .map(|chunk| {
+                let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("uvlab mesh vertices"),
+                    contents: bytemuck::cast_slice(chunk),
+                    usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                });
+                (buffer, chunk.len() as u32)
+            })
+            .collect();
         Self {
-            buffer,
+            chunks,
             vertex_count: vertices.len() as u32,
         }
     }
 
-    /// Replaces the vertices; same count writes in place, otherwise a new buffer.
+    /// Vertices in one buffer: as many whole triangles as the device's largest buffer holds.
+    fn vertices_per_chunk(device: &wgpu::Device) -> usize {
+        let limit = device.limits().max_buffer_size as usize / std::mem::size_of::<Vertex>();
+        (limit / 3 * 3).max(3)
+    }
+
+    /// Replaces the vertices; same count writes in place, otherwise new buffers.
     pub fn update(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, vertices: &[Vertex]) {
         if vertices.len() as u32 == self.vertex_count && !vertices.is_empty() {
-            queue.write_buffer(&self.buffer, 0, bytemuck::cast_slice(vertices));
+            let per_chunk = self.chunks[0].1 as usize;
+            for ((buffer, _), chunk) in self.chunks.iter().zip(vertices.chunks(per_chunk)) {
+                queue.write_buffer(buffer, 0, bytemuck::cast_slice(chunk));
+            }
         } else {
             *self = Self::new(device, vertices);
         }
@@ -521,8 +547,11 @@ impl Renderer {
         if mesh.vertex_count > 0 {
             pass.set_pipeline(&self.mesh_pipeline);
             pass.set_bind_group(0, &mesh_group, &[]);
-            pass.set_vertex_buffer(0, mesh.buffer.slice(..));
-            pass.draw(0..mesh.vertex_count, 0..1);
+            // Each buffer starts at a triangle, so `vertex_index % 3` still names the corner.
+            for (buffer, count) in &mesh.chunks {
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                pass.draw(0..*count, 0..1);
+            }
         }
     }
 }
