@@ -171,7 +171,7 @@ impl GpuMesh {
     /// tests draw a small mesh in many buffers with it.
     pub fn in_chunks_of(device: &wgpu::Device, vertices: &[Vertex], per_chunk: usize) -> Self {
         assert!(
-            per_chunk > 0 && per_chunk % 3 == 0,
+            per_chunk > 0 && per_chunk.is_multiple_of(3),
             "whole triangles per buffer"
         );
         // An empty buffer is not allowed: keep one (degenerate) vertex and draw none.
