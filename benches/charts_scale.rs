@@ -8,38 +8,9 @@
 //! `cargo bench --bench charts_scale -- 1383712`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use uvlab::mesh::{SurfaceWithAttributes, Topology, TriMesh};
+use uvlab::mesh::SurfaceWithAttributes;
 use uvlab::unwrap::pipeline::{self, Progress};
 use uvlab::unwrap::{SeamChoice, Settings};
-
-/// Every triangle split in four at its edges' midpoints (the midpoint of edge `e` is vertex
-/// `n + e`), children grouped by kind: all first-corner children, then all second, third and
-/// middle ones.
-fn subdivided(mesh: &TriMesh) -> TriMesh {
-    let topology = Topology::build(mesh);
-    let n = mesh.vertex_count() as u32;
-    let mut positions = mesh.positions.clone();
-    positions.extend(
-        topology
-            .edges
-            .iter()
-            .map(|&[a, b]| (mesh.positions[a as usize] + mesh.positions[b as usize]) / 2.0),
-    );
-    let mid = |f: usize, side: usize| n + topology.face_edges[f][side];
-    let mut triangles = Vec::with_capacity(4 * mesh.face_count());
-    for child in 0..4 {
-        for (f, &[p, q, r]) in mesh.triangles.iter().enumerate() {
-            let (a, b, c) = (mid(f, 0), mid(f, 1), mid(f, 2));
-            triangles.push(match child {
-                0 => [p, a, c],
-                1 => [a, q, b],
-                2 => [c, b, r],
-                _ => [a, b, c],
-            });
-        }
-    }
-    TriMesh::new(positions, triangles)
-}
 
 fn peak_memory() -> String {
     std::fs::read_to_string("/proc/self/status")
@@ -66,7 +37,7 @@ fn charts_at_scale(c: &mut Criterion) {
     let mut mesh = uvlab::fixtures::shared_mesh("armadillo.obj");
     for level in 0..3 {
         if level > 0 {
-            mesh = subdivided(&mesh);
+            mesh = uvlab::fixtures::subdivided(&mesh);
         }
         let surface = SurfaceWithAttributes {
             mesh: mesh.clone(),

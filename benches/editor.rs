@@ -10,7 +10,7 @@ use uvlab::distortion::Measure;
 use uvlab::mesh::{Topology, TriMesh};
 use uvlab::render::headless::Headless;
 use uvlab::render::scene::{self, FaceMarks, HeatRange};
-use uvlab::render::{GpuMesh, OrbitCamera, Shading, Style, Target, View, Viewport};
+use uvlab::render::{GpuMesh, OrbitCamera, Shading, Style, Target, UvCamera, View, Viewport};
 use uvlab::unwrap::Method;
 use uvlab::unwrap::Settings;
 use uvlab::unwrap::pipeline::{self, Outcome, Progress};
@@ -97,6 +97,78 @@ fn frame(c: &mut Criterion) {
     group.finish();
 }
 
+/// One frame of both views (3D and UV) of armadillo subdivided twice (1,383,712 faces, 4.15M
+/// corners in several vertex buffers): issue 14 asks for frames within 100 ms on the
+/// software renderer.
+fn frame_large(c: &mut Criterion) {
+    let Ok(headless) = Headless::new() else {
+        eprintln!("no graphics adapter: frame bench skipped");
+        return;
+    };
+    let once = fixtures::subdivided(&fixtures::shared_mesh("armadillo.obj"));
+    let mesh = fixtures::subdivided(&once);
+    let topology = Topology::build(&mesh);
+    let outcome =
+        pipeline::compute(&mesh, &topology, &Settings::default(), &Progress::none()).unwrap();
+    let vertices = heatmap_vertices(&mesh, &topology, &outcome);
+    let gpu_mesh = GpuMesh::new(&headless.device, &vertices);
+    let target = Target::new(&headless.device, 1280, 800);
+    let (min, max) = mesh.bounding_box().unwrap();
+    let surface = View::Surface(OrbitCamera::framing(min.as_vec3(), max.as_vec3()));
+    let (left, right) = (
+        Viewport {
+            x: 0,
+            y: 0,
+            width: 640,
+            height: 800,
+        },
+        Viewport {
+            x: 640,
+            y: 0,
+            width: 640,
+            height: 800,
+        },
+    );
+    let (lo, hi) = outcome.layout.uv_bounds();
+    let uv = View::Uv(UvCamera::framing(lo, hi, right.aspect()));
+    let style = Style {
+        shading: Shading::Heatmap,
+        ..Default::default()
+    };
+    let mut group = c.benchmark_group(format!("frame on {}", headless.adapter_info));
+    group.sample_size(10);
+    group.bench_function(
+        "armadillo subdivided twice, 1.38M faces, 3D + UV, 1280x800",
+        |b| {
+            b.iter(|| {
+                let mut encoder = headless.device.create_command_encoder(&Default::default());
+                for (i, (viewport, view)) in [(left, surface), (right, uv)].into_iter().enumerate()
+                {
+                    headless.renderer.draw(
+                        &headless.device,
+                        &mut encoder,
+                        &target,
+                        viewport,
+                        i == 0,
+                        &gpu_mesh,
+                        &view,
+                        &style,
+                    );
+                }
+                let submission = headless.queue.submit([encoder.finish()]);
+                headless
+                    .device
+                    .poll(wgpu::PollType::Wait {
+                        submission_index: Some(submission),
+                        timeout: None,
+                    })
+                    .unwrap();
+            })
+        },
+    );
+    group.finish();
+}
+
 /// Picking on 86k faces: the BVH build (once per mesh or layout) and one ray (per pointer move).
 fn picking(c: &mut Criterion) {
     use uvlab::mesh::bvh::TriangleBvh;
@@ -166,5 +238,12 @@ fn pin_drag_frame(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, method_change, frame, picking, pin_drag_frame);
+criterion_group!(
+    benches,
+    method_change,
+    frame,
+    frame_large,
+    picking,
+    pin_drag_frame
+);
 criterion_main!(benches);

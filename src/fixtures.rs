@@ -207,6 +207,35 @@ pub fn non_manifold_fin() -> TriMesh {
     )
 }
 
+/// Every triangle split in four at its edges' midpoints (the midpoint of edge `e` is vertex
+/// `n + e`), children grouped by kind: all first-corner children, then all second, third and
+/// middle ones.
+pub fn subdivided(mesh: &TriMesh) -> TriMesh {
+    let topology = Topology::build(mesh);
+    let n = mesh.vertex_count() as u32;
+    let mut positions = mesh.positions.clone();
+    positions.extend(
+        topology
+            .edges
+            .iter()
+            .map(|&[a, b]| (mesh.positions[a as usize] + mesh.positions[b as usize]) / 2.0),
+    );
+    let mid = |f: usize, side: usize| n + topology.face_edges[f][side];
+    let mut triangles = Vec::with_capacity(4 * mesh.face_count());
+    for child in 0..4 {
+        for (f, &[p, q, r]) in mesh.triangles.iter().enumerate() {
+            let (a, b, c) = (mid(f, 0), mid(f, 1), mid(f, 2));
+            triangles.push(match child {
+                0 => [p, a, c],
+                1 => [a, q, b],
+                2 => [c, b, r],
+                _ => [a, b, c],
+            });
+        }
+    }
+    TriMesh::new(positions, triangles)
+}
+
 /// The path of a public mesh in `../shared/meshes/` beside the checkout; panics with where it
 /// looked when it is missing.
 pub fn shared_mesh_path(name: &str) -> PathBuf {
