@@ -635,3 +635,41 @@ fn a_zero_area_face_under_charts_does_not_abort() {
         );
     }
 }
+
+/// A strip of slivers 1e-7 high: LSCM and SLIM cannot factorize its system in floating point,
+/// and say so naming the slivers and what to do; harmonic (a fixed boundary) unwraps it.
+#[test]
+fn slivers_are_named_when_they_break_the_factorization() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(
+        dir.path(),
+        "sliver.obj",
+        b"v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1e-7 0\nv 1 1e-7 0\nv 2 1e-7 0\n\
+          f 1 2 5\nf 1 5 4\nf 2 3 6\nf 2 6 5\n",
+    );
+    let out = dir.path().join("out.obj");
+    let unwrap = |method: &str| {
+        let args = [
+            "unwrap",
+            &file,
+            "-o",
+            out.to_str().unwrap(),
+            "--method",
+            method,
+        ];
+        uvlab_within(30, &args)
+    };
+    for method in ["lscm", "slim"] {
+        let output = unwrap(method);
+        assert_eq!(output.status.code(), Some(2), "{method}");
+        let err = stderr(&output);
+        assert!(
+            err.contains("sliver.obj") && err.contains("4 of its triangles are slivers"),
+            "{method}: {err}"
+        );
+        assert_eq!(err.lines().count(), 1, "{method}: {err}");
+        assert!(!out.exists(), "{method}: an output was written");
+    }
+    let harmonic = unwrap("harmonic");
+    assert!(harmonic.status.success(), "{}", stderr(&harmonic));
+}

@@ -108,6 +108,13 @@ pub enum ParamError {
          there is nothing to flatten; remove them or fix the geometry"
     )]
     NoArea,
+    #[error(
+        "its system cannot be factorized: {count} of its triangles are slivers, thinner than \
+         1e-6 of their longest edge (the first is face {first_face}), and their cotangent \
+         weights swamp the others' in floating point; remove or repair the slivers, or use \
+         the harmonic, Tutte or ARAP method for this mesh"
+    )]
+    Slivers { count: usize, first_face: u32 },
     #[error(transparent)]
     Solve(#[from] SolveError),
 }

@@ -11,6 +11,7 @@ use glam::DVec2;
 
 use super::flaps::without_flaps;
 use super::{Method, Settings};
+use crate::linalg::SolveError;
 use crate::mesh::{ChartVertexId, Topology, TriMesh};
 use crate::param::abf::{AbfOptions, abf};
 use crate::param::arap::{ArapOptions, arap};
@@ -34,6 +35,49 @@ pub fn solve_chart(
     if has_no_area(mesh) {
         return Err(ParamError::NoArea);
     }
+    let result = solve_around_flaps(chart, settings, pins, listening, on_iterate);
+    match result {
+        Err(ParamError::Solve(SolveError::NotPositiveDefinite | SolveError::Singular)) => {
+            Err(sliver_diagnosis(chart).unwrap_or_else(|| result.unwrap_err()))
+        }
+        other => other,
+    }
+}
+
+/// Relative to its longest edge, a triangle lower than this is a sliver.
+const SLIVER_HEIGHT: f64 = 1e-6;
+
+/// Why a chart's factorization failed, when slivers are the cause.
+fn sliver_diagnosis(chart: &Chart) -> Option<ParamError> {
+    let slivers: Vec<usize> = (0..chart.mesh.face_count())
+        .filter(|&f| {
+            let [p0, p1, p2] = chart.mesh.triangle_positions(f);
+            let longest = (p1 - p0)
+                .length_squared()
+                .max((p2 - p1).length_squared())
+                .max((p0 - p2).length_squared());
+            let twice_area = (p1 - p0).cross(p2 - p0).length();
+            // height = 2A / longest edge; compared with the longest edge.
+            twice_area > 0.0 && twice_area < SLIVER_HEIGHT * longest
+        })
+        .collect();
+    let first = *slivers.first()?;
+    Some(ParamError::Slivers {
+        count: slivers.len(),
+        first_face: chart.faces[first],
+    })
+}
+
+/// [`solve_chart`], with vertices that lie on no triangle with area placed after the rest
+/// (`super::flaps`).
+fn solve_around_flaps(
+    chart: &Chart,
+    settings: &Settings,
+    pins: &[Pin],
+    listening: bool,
+    on_iterate: &mut dyn FnMut(&Iterate) -> bool,
+) -> Result<ParamResult, ParamError> {
+    let mesh = &chart.mesh;
     let Some(reduced) = without_flaps(mesh) else {
         return solve_mesh(mesh, &chart.topology, settings, pins, listening, on_iterate);
     };
