@@ -70,31 +70,45 @@ fn frame(c: &mut Criterion) {
     group.sample_size(20);
     group.bench_function("armadillo 86k faces, 3D heatmap, 1280x800", |b| {
         b.iter(|| {
-            let mut encoder = headless.device.create_command_encoder(&Default::default());
-            headless.renderer.draw(
-                &headless.device,
-                &mut encoder,
-                &target,
-                Viewport::whole(&target),
-                true,
-                &gpu_mesh,
-                &view,
-                &style,
-            );
-            let submission = headless.queue.submit([encoder.finish()]);
-            headless
-                .device
-                .poll(wgpu::PollType::Wait {
-                    submission_index: Some(submission),
-                    timeout: None,
-                })
-                .unwrap();
+            let views = [(Viewport::whole(&target), view)];
+            draw_and_wait(&headless, &target, &views, &gpu_mesh, &style)
         })
     });
     group.bench_function("armadillo vertex buffer build (CPU)", |b| {
         b.iter(|| heatmap_vertices(&mesh, &topology, &outcome))
     });
     group.finish();
+}
+
+/// Draws `views` into `target` and waits for the GPU to finish.
+fn draw_and_wait(
+    headless: &Headless,
+    target: &Target,
+    views: &[(Viewport, View)],
+    mesh: &GpuMesh,
+    style: &Style,
+) {
+    let mut encoder = headless.device.create_command_encoder(&Default::default());
+    for (i, &(viewport, view)) in views.iter().enumerate() {
+        headless.renderer.draw(
+            &headless.device,
+            &mut encoder,
+            target,
+            viewport,
+            i == 0,
+            mesh,
+            &view,
+            style,
+        );
+    }
+    let submission = headless.queue.submit([encoder.finish()]);
+    headless
+        .device
+        .poll(wgpu::PollType::Wait {
+            submission_index: Some(submission),
+            timeout: None,
+        })
+        .unwrap();
 }
 
 /// One frame of both views (3D and UV) of armadillo subdivided twice (1,383,712 faces, 4.15M
@@ -141,28 +155,8 @@ fn frame_large(c: &mut Criterion) {
         "armadillo subdivided twice, 1.38M faces, 3D + UV, 1280x800",
         |b| {
             b.iter(|| {
-                let mut encoder = headless.device.create_command_encoder(&Default::default());
-                for (i, (viewport, view)) in [(left, surface), (right, uv)].into_iter().enumerate()
-                {
-                    headless.renderer.draw(
-                        &headless.device,
-                        &mut encoder,
-                        &target,
-                        viewport,
-                        i == 0,
-                        &gpu_mesh,
-                        &view,
-                        &style,
-                    );
-                }
-                let submission = headless.queue.submit([encoder.finish()]);
-                headless
-                    .device
-                    .poll(wgpu::PollType::Wait {
-                        submission_index: Some(submission),
-                        timeout: None,
-                    })
-                    .unwrap();
+                let views = [(left, surface), (right, uv)];
+                draw_and_wait(&headless, &target, &views, &gpu_mesh, &style)
             })
         },
     );
