@@ -1,8 +1,11 @@
 //! Segmentation into charts, then unwrapping, then splitting in two the charts that fail their
 //! checks (flips, self-overlaps, too much distortion), until none fails or the rounds run out.
 //!
-//! Charts are grown by normal cone (`seams::segment`), small ones merged; each round solves
-//! only the charts that changed (the [`ChartCache`]), and the solve time reported is the sum.
+//! Charts are grown by normal cone (`seams::segment`), small ones merged. Each round cuts
+//! only the labels that changed (`super::chart_pieces`, label by label, on all cores) and
+//! solves only the charts that changed (the [`ChartCache`]); the solve time reported is the
+//! sum. A chart already failing is not searched for overlaps, and a split that would leave a
+//! half with no area is not made.
 
 use std::collections::BTreeSet;
 
