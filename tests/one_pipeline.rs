@@ -174,6 +174,7 @@ fn iterative_methods_stream_through_compute_and_stop_or_cancel_between_iteration
             cancel: cancel_instead.then_some(&flag),
             stop_iterating: (!cancel_instead).then_some(&flag),
             on_iterate: Some(&on_iterate),
+            ..Progress::default()
         };
         let result = compute(&mesh, &topology, &settings, &progress);
         assert_eq!(seen.get(), 2, "stops within one iteration");
@@ -272,4 +273,90 @@ fn one_core_and_all_cores_write_the_same_bytes() {
         "the OBJ differs between one core and all"
     );
     assert_eq!(one_report, all_report);
+}
+
+/// The progress a caller hears while charts are solved: each pass (a segmentation round)
+/// counts up to its total, and listening changes no byte of the result (charts are solved
+/// in batches between reports).
+#[test]
+fn chart_progress_counts_each_pass_to_its_end_and_changes_nothing() {
+    use uvlab::unwrap::pipeline::{self, Progress};
+    use uvlab::unwrap::{SeamChoice, Settings};
+    let mesh = uvlab::fixtures::shared_mesh("fertility.obj");
+    let topology = uvlab::mesh::Topology::build(&mesh);
+    let settings = Settings {
+        seams: SeamChoice::Charts(Default::default()),
+        ..Default::default()
+    };
+    let heard = std::cell::RefCell::new(Vec::new());
+    let on_charts_solved = |done: usize, total: usize| heard.borrow_mut().push((done, total));
+    let listening = Progress {
+        on_charts_solved: Some(&on_charts_solved),
+        ..Progress::default()
+    };
+    let with = pipeline::compute(&mesh, &topology, &settings, &listening).unwrap();
+    let without = pipeline::compute(&mesh, &topology, &settings, &Progress::none()).unwrap();
+    assert!(with.layout.corner_uvs == without.layout.corner_uvs);
+    let heard = heard.into_inner();
+    let passes: Vec<&[(usize, usize)]> = heard.split_inclusive(|&(d, t)| d == t).collect();
+    assert!(
+        passes.len() > 1,
+        "a segmentation solves a pass a round: {heard:?}"
+    );
+    for pass in &passes {
+        let total = pass[0].1;
+        assert_eq!(pass[0].0, 0, "{pass:?}");
+        assert!(pass.iter().all(|&(_, t)| t == total), "{pass:?}");
+        assert!(pass.windows(2).all(|w| w[0].0 < w[1].0), "{pass:?}");
+        assert_eq!(pass.last().unwrap().0, total);
+    }
+    // The first pass solves every chart the segmentation started with.
+    assert!(passes[0][0].1 >= 100, "{:?}", passes[0]);
+}
+
+/// Cancel abandons a running solve: the worker is idle at once, the layout from before stays,
+/// and the next change solves as usual.
+#[test]
+fn cancel_keeps_the_layout_shown_and_the_next_change_solves() {
+    use uvlab::app::Command;
+    use uvlab::unwrap::{Iterative, Method};
+
+    let mut harness = support::harness();
+    // Armadillo, so that SLIM runs for seconds and the cancel comes while it runs.
+    harness.state_mut().open(&shared_mesh("armadillo.obj"));
+    support::settle(&mut harness);
+    let before = harness
+        .state()
+        .outcome
+        .as_ref()
+        .unwrap()
+        .layout
+        .corner_uvs
+        .clone();
+    let slow = Iterative {
+        iterations: Some(400),
+        ..Default::default()
+    };
+    harness.state_mut().send(Command::SetIterative(slow));
+    harness.state_mut().send(Command::SetMethod(Method::Slim));
+    harness.run_steps(2);
+    assert!(harness.state().is_solving());
+    harness.state_mut().send(Command::CancelSolve);
+    harness.run_steps(2);
+    let app = harness.state();
+    assert!(!app.is_solving());
+    assert!(app.status.starts_with("Cancelled"), "{}", app.status);
+    assert!(app.outcome.as_ref().unwrap().layout.corner_uvs == before);
+    // A reply that was on its way is dropped.
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    harness.run_steps(2);
+    assert!(harness.state().outcome.as_ref().unwrap().layout.corner_uvs == before);
+
+    harness
+        .state_mut()
+        .send(Command::SetMethod(Method::Harmonic));
+    support::settle(&mut harness);
+    let app = harness.state();
+    assert!(app.status.starts_with("Harmonic"), "{}", app.status);
+    assert!(app.outcome.as_ref().unwrap().layout.corner_uvs != before);
 }

@@ -24,6 +24,8 @@ pub enum Command {
     SetIterative(Iterative),
     /// End the running method's iterations with the iterate reached.
     StopIterating,
+    /// Abandon the running solve; the layout shown stays.
+    CancelSolve,
     SetShading(Shading),
     SetMeasure(Measure),
     FrameAll,
@@ -86,6 +88,7 @@ impl Command {
             Command::SetMethod(method) => method.label().into(),
             Command::SetIterative(_) => "Iteration options".into(),
             Command::StopIterating => "Stop".into(),
+            Command::CancelSolve => "Cancel".into(),
             Command::SetShading(shading) => shading.label().into(),
             Command::SetMeasure(measure) => measure.name().into(),
             Command::FrameAll => "Frame all".into(),
@@ -144,6 +147,9 @@ impl Command {
             Command::ResetSplit => "The UV panel back to half of the views".into(),
             Command::StopIterating => {
                 "End the iterations here and keep the iterate reached (Esc)".into()
+            }
+            Command::CancelSolve => {
+                "Abandon this solve; the layout shown stays until a setting changes".into()
             }
             other => other.label(),
         }

@@ -189,6 +189,7 @@ impl UvlabApp {
         );
         match command {
             Command::StopIterating => self.worker.stop_iterating(),
+            Command::CancelSolve => self.cancel_solve(),
             Command::SetShading(shading) => self.look.shading = shading,
             Command::SetMeasure(measure) => {
                 self.look.measure = measure;

@@ -60,8 +60,8 @@ pub fn status_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
     ui.horizontal(|ui| {
         if app.is_solving() {
             ui.add(egui::Spinner::new());
-            match &app.iterating {
-                Some(progress) => {
+            match (&app.iterating, app.worker.charts_solved) {
+                (Some(progress), _) => {
                     ui.label(format!(
                         "{}: {}",
                         app.settings.method.label(),
@@ -69,10 +69,20 @@ pub fn status_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
                     ));
                     command_button(ui, app, Command::StopIterating);
                 }
-                None => {
+                (None, Some(count)) if count.total > 1 => {
+                    let fraction = count.done as f32 / count.total as f32;
+                    let text = format!("{} of {} charts solved", count.done, count.total);
+                    ui.add(
+                        egui::ProgressBar::new(fraction)
+                            .desired_width(160.0)
+                            .text(text),
+                    );
+                }
+                (None, _) => {
                     ui.label("Solving…");
                 }
             }
+            command_button(ui, app, Command::CancelSolve);
         }
         ui.label(&app.status);
         if app.iterating.is_none() {

@@ -24,6 +24,22 @@ impl UvlabApp {
         );
     }
 
+    /// Abandons the running solve: the layout from before it (and before its previews) stays,
+    /// and so do the settings, so a setting changed next solves again.
+    pub(super) fn cancel_solve(&mut self) {
+        if !self.worker.busy {
+            return;
+        }
+        self.worker.cancel();
+        self.iterating = None;
+        if let (Some(outcome), Some(layout)) =
+            (&mut self.outcome, self.layout_before_preview.take())
+        {
+            outcome.layout = layout;
+        }
+        self.status = "Cancelled; the previous layout is still shown.".into();
+    }
+
     pub(super) fn take_reply(&mut self, reply: worker::Reply) {
         self.iterating = None;
         let before_preview = self.layout_before_preview.take();

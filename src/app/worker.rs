@@ -78,8 +78,17 @@ pub struct Preview {
     pub corner_uvs: Vec<[DVec2; 3]>,
 }
 
+/// How far the newest request's chart solves are (a segmentation makes a pass a round).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChartsSolved {
+    pub generation: u64,
+    pub done: usize,
+    pub total: usize,
+}
+
 enum Message {
     Preview(Preview),
+    Charts(ChartsSolved),
     Reply(Box<Reply>),
 }
 
@@ -93,6 +102,8 @@ pub struct Worker {
     pub busy: bool,
     /// The newest preview of the newest request, until taken.
     preview: Option<Preview>,
+    /// How far the newest request's chart solves are, while it runs.
+    pub charts_solved: Option<ChartsSolved>,
 }
 
 impl Worker {
@@ -111,6 +122,7 @@ impl Worker {
             newest: 0,
             busy: false,
             preview: None,
+            charts_solved: None,
         }
     }
 
@@ -127,6 +139,7 @@ impl Worker {
         self.newest_flags = Some((cancel.clone(), stop.clone()));
         self.busy = true;
         self.preview = None;
+        self.charts_solved = None;
         let request = Request {
             generation: self.newest,
             mesh,
@@ -145,6 +158,17 @@ impl Worker {
         if let Some((_, stop)) = &self.newest_flags {
             stop.store(true, Ordering::Relaxed);
         }
+    }
+
+    /// Cancels the newest request: it stops at its next check and never replies, and the
+    /// layout shown stays.
+    pub fn cancel(&mut self) {
+        if let Some((cancel, _)) = self.newest_flags.take() {
+            cancel.store(true, Ordering::Relaxed);
+        }
+        self.busy = false;
+        self.preview = None;
+        self.charts_solved = None;
     }
 
     /// The reply to the newest request, if it has arrived (older replies are dropped); the
@@ -167,9 +191,13 @@ impl Worker {
             Message::Preview(preview) if preview.generation == self.newest && self.busy => {
                 self.preview = Some(preview);
             }
-            Message::Reply(reply) if reply.generation == self.newest => {
+            Message::Charts(count) if count.generation == self.newest && self.busy => {
+                self.charts_solved = Some(count);
+            }
+            Message::Reply(reply) if reply.generation == self.newest && self.busy => {
                 self.busy = false;
                 self.preview = None;
+                self.charts_solved = None;
                 *newest = Some(*reply);
             }
             _ => {}
@@ -292,10 +320,28 @@ fn run(
             wake();
         }
     };
+    let last_count = std::cell::Cell::new(None::<Instant>);
+    let on_charts_solved = |done: usize, total: usize| {
+        let due = last_count
+            .get()
+            .is_none_or(|t| t.elapsed() >= PREVIEW_INTERVAL);
+        if due || done == total {
+            last_count.set(Some(Instant::now()));
+            let count = ChartsSolved {
+                generation: request.generation,
+                done,
+                total,
+            };
+            if outbox.send(Message::Charts(count)).is_ok() {
+                wake();
+            }
+        }
+    };
     let progress = Progress {
         cancel: Some(&request.cancel),
         stop_iterating: Some(&request.stop),
         on_iterate: Some(&on_iterate),
+        on_charts_solved: Some(&on_charts_solved),
     };
     let result = pipeline::compute(
         &request.mesh,

@@ -421,31 +421,45 @@ pub fn solve_charts(
     let solve = |index: usize, progress: &Progress| {
         solve_fresh_chart(charts, index, settings, &local_pins[index], progress)
     };
-    let solved: Vec<Result<CachedChart, UnwrapError>> = if progress.on_iterate.is_some() {
+    let report = |done: usize| {
+        if let Some(report) = progress.on_charts_solved {
+            report(done, to_solve.len());
+        }
+    };
+    report(0);
+    let mut solved: Vec<Result<CachedChart, UnwrapError>> = Vec::with_capacity(to_solve.len());
+    if progress.on_iterate.is_some() && settings.method.is_iterative() {
         // Iterates are reported chart by chart, in order, so these charts are solved in turn.
-        let mut solved = Vec::with_capacity(to_solve.len());
         for &index in &to_solve {
             let result = solve(index, progress);
             let failed = result.is_err();
             solved.push(result);
+            report(solved.len());
             if failed {
                 break;
             }
         }
-        solved
     } else {
         // Each chart's solve is sequential and depends on that chart only, so solving them
-        // on all cores gives the same bytes; the first error in chart order is the one reported.
+        // on all cores gives the same bytes; the first error in chart order is the one
+        // reported. Batches let the progress be reported (and a cancel be seen) as they end.
         let (cancel, stop_iterating) = (progress.cancel, progress.stop_iterating);
-        crate::parallel::map_items(&to_solve, |&index| {
-            let quiet = Progress {
-                cancel,
-                stop_iterating,
-                on_iterate: None,
-            };
-            solve(index, &quiet)
-        })
-    };
+        let batch = 8 * crate::parallel::thread_count();
+        for indices in to_solve.chunks(batch) {
+            solved.extend(crate::parallel::map_items(indices, |&index| {
+                let quiet = Progress {
+                    cancel,
+                    stop_iterating,
+                    ..Progress::default()
+                };
+                solve(index, &quiet)
+            }));
+            report(solved.len());
+            if solved.iter().any(Result::is_err) {
+                break;
+            }
+        }
+    }
     for (&index, result) in to_solve.iter().zip(solved) {
         cache.insert(charts[index].faces.clone(), result?);
     }

@@ -45,6 +45,9 @@ pub struct Progress<'a> {
     pub stop_iterating: Option<&'a AtomicBool>,
     /// Called after every accepted iterate of an iterative method.
     pub on_iterate: Option<&'a dyn Fn(&ChartIterate)>,
+    /// Called as charts are solved: how many of the charts to solve in this pass are done, of
+    /// how many (a segmentation solves one pass per round).
+    pub on_charts_solved: Option<&'a dyn Fn(usize, usize)>,
 }
 
 impl<'a> Progress<'a> {
