@@ -444,7 +444,7 @@ pub fn solve_charts(
         // on all cores gives the same bytes; the first error in chart order is the one
         // reported. Batches let the progress be reported (and a cancel be seen) as they end.
         let (cancel, stop_iterating) = (progress.cancel, progress.stop_iterating);
-        let batch = 8 * crate::parallel::thread_count();
+        let batch = 32 * crate::parallel::thread_count();
         for indices in to_solve.chunks(batch) {
             solved.extend(crate::parallel::map_items(indices, |&index| {
                 let quiet = Progress {
