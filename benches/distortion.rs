@@ -11,6 +11,10 @@ fn armadillo(c: &mut Criterion) {
     let (mesh, topology) = fixtures::armadillo_cut();
     let uvs = param::lscm(&mesh, &topology, &[]).unwrap().uvs;
     let layout = uvlab::mesh::UvLayout::single_chart(&mesh, &uvs);
+    assert_eq!(
+        distortion::overlapping_pairs(&mesh, &layout),
+        distortion::overlapping_pairs_testing_all(&mesh, &layout)
+    );
     let mut group = c.benchmark_group("armadillo cut, 86k faces");
     group.sample_size(20);
     group.bench_function("distortion summary (no overlaps)", |b| {
@@ -21,6 +25,9 @@ fn armadillo(c: &mut Criterion) {
     });
     group.bench_function("overlap check", |b| {
         b.iter(|| distortion::overlapping_pairs(&mesh, &layout))
+    });
+    group.bench_function("overlap check, every pair whose boxes meet", |b| {
+        b.iter(|| distortion::overlapping_pairs_testing_all(&mesh, &layout))
     });
     group.bench_function("topology", |b| b.iter(|| Topology::build(&mesh)));
     group.finish();

@@ -394,3 +394,43 @@ fn non_manifold_and_duplicate_faces_unwrap_with_warnings() {
     assert_eq!(stats["overlapping_pairs"], 0);
     let _ = DVec3::ZERO;
 }
+
+#[test]
+fn the_overlap_search_finds_what_testing_every_pair_finds() {
+    // Layouts with and without overlaps and flips: free and fixed boundaries on one cut,
+    // and charts packed into the square (charts close together, many boundary edges).
+    let mut found = 0;
+    for name in MESHES {
+        let mesh = load(name);
+        let topology = Topology::build(&mesh);
+        for (method, seams, pack) in [
+            (Method::Lscm, SeamChoice::Auto, None),
+            (Method::Harmonic, SeamChoice::Auto, None),
+            (
+                Method::Lscm,
+                SeamChoice::Charts(unwrap::Segmentation::default()),
+                Some(Default::default()),
+            ),
+        ] {
+            let settings = Settings {
+                method,
+                seams,
+                pack,
+                ..Default::default()
+            };
+            let Ok(result) = pipeline::compute(&mesh, &topology, &settings, &Progress::none())
+            else {
+                continue;
+            };
+            let pairs = overlapping_pairs(&mesh, &result.layout);
+            let every = uvlab::distortion::overlapping_pairs_testing_all(&mesh, &result.layout);
+            assert_eq!(pairs, every, "{name} {method:?}");
+            eprintln!("{name} {method:?}: {} pairs", pairs.len());
+            found += pairs.len();
+        }
+    }
+    assert!(
+        found > 0,
+        "no layout overlapped: the search was not put to the test"
+    );
+}

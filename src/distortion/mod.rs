@@ -13,9 +13,10 @@
 
 mod measures;
 mod overlap;
+mod overlap_regions;
 
 pub use measures::{Direction, Measure, MeasureOptions};
-pub use overlap::{overlapping_pairs, overlapping_pairs_among};
+pub use overlap::{overlapping_pairs, overlapping_pairs_among, overlapping_pairs_testing_all};
 
 use glam::{DVec2, DVec3};
 

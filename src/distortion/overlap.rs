@@ -17,25 +17,29 @@ use crate::mesh::{TriMesh, UvLayout};
 
 /// Overlap shorter than this fraction of the pair's size counts as touching.
 const TOUCH_TOLERANCE: f64 = 1e-9;
+/// Triangles closer than this fraction of their size count as near (see [`flood`]).
+pub(super) const NEAR_RATIO: f64 = 1e-6;
 const LEAF_SIZE: usize = 4;
 
 #[derive(Clone, Copy)]
-struct Node {
-    lo: DVec2,
-    hi: DVec2,
+pub(super) struct Node {
+    pub(super) lo: DVec2,
+    pub(super) hi: DVec2,
     /// Leaf: `start..start + count` in the item order; inner: children at `start` and
     /// `start + 1`, `count == 0`.
-    start: u32,
-    count: u32,
+    pub(super) start: u32,
+    pub(super) count: u32,
 }
 
-struct Hierarchy {
-    nodes: Vec<Node>,
-    items: Vec<u32>,
+/// A tree over the boxes of some items (triangles, or segments).
+pub(super) struct Hierarchy {
+    pub(super) nodes: Vec<Node>,
+    /// The items in the leaves' order.
+    pub(super) items: Vec<u32>,
 }
 
 impl Hierarchy {
-    fn build(boxes: &[(DVec2, DVec2)], items: Vec<u32>) -> Self {
+    pub(super) fn build(boxes: &[(DVec2, DVec2)], items: Vec<u32>) -> Self {
         // Each item with twice its box's centre beside it: the median splits compare centres
         // all the time, and reading them in place instead of by face number halves the build.
         let mut keyed: Vec<(DVec2, u32)> = items
@@ -107,7 +111,7 @@ fn split(
 /// A unit of the tree's descent against itself: the pairs within one node's subtree, or the
 /// pairs between two nodes' subtrees.
 #[derive(Clone, Copy, Debug)]
-enum NodePair {
+pub(super) enum NodePair {
     Within(u32),
     Between(u32, u32),
 }
@@ -117,7 +121,8 @@ impl Hierarchy {
         self.nodes[n as usize]
     }
 
-    fn leaf_items(&self, node: Node) -> &[u32] {
+    /// The items of a leaf.
+    pub(super) fn leaf(&self, node: Node) -> &[u32] {
         &self.items[node.start as usize..(node.start + node.count) as usize]
     }
 
@@ -183,6 +188,11 @@ impl Hierarchy {
         }
     }
 
+    /// [`Hierarchy::descend`] from the root: every pair of items in leaves whose boxes meet.
+    pub(super) fn descend_all(&self, stack: &mut Vec<NodePair>, visit: &mut impl FnMut(u32, u32)) {
+        self.descend(NodePair::Within(0), stack, visit);
+    }
+
     /// Calls `visit(a, b)` for every pair of distinct items in leaves whose boxes meet, below
     /// `task`, each pair once.
     fn descend(&self, task: NodePair, stack: &mut Vec<NodePair>, visit: &mut impl FnMut(u32, u32)) {
@@ -194,7 +204,7 @@ impl Hierarchy {
             }
             match task {
                 NodePair::Within(n) => {
-                    let items = self.leaf_items(self.node(n));
+                    let items = self.leaf(self.node(n));
                     for (i, &a) in items.iter().enumerate() {
                         for &b in &items[i + 1..] {
                             visit(a, b);
@@ -202,8 +212,8 @@ impl Hierarchy {
                     }
                 }
                 NodePair::Between(a, b) => {
-                    let items_b = self.leaf_items(self.node(b));
-                    for &a in self.leaf_items(self.node(a)) {
+                    let items_b = self.leaf(self.node(b));
+                    for &a in self.leaf(self.node(a)) {
                         for &b in items_b {
                             visit(a, b);
                         }
@@ -220,54 +230,150 @@ pub fn overlapping_pairs(mesh: &TriMesh, layout: &UvLayout) -> Vec<(u32, u32)> {
     overlapping_pairs_among(mesh, layout, &all)
 }
 
+/// Below this many triangles every pair whose boxes meet is tested: finding where overlaps
+/// can start would cost more than it saves.
+const SEARCH_FROM_SEEDS_MIN: usize = 2048;
+/// Searches from more seeds than this test every pair instead.
+const SEED_LIMIT: usize = 512;
+
 /// The overlapping pairs among the faces `faces` (sorted face ids) only.
 pub fn overlapping_pairs_among(
     mesh: &TriMesh,
     layout: &UvLayout,
     faces: &[u32],
 ) -> Vec<(u32, u32)> {
-    let face_count = mesh.face_count();
-    let triangle = |f: usize| -> [DVec2; 3] { layout.face_uvs(crate::mesh::FaceId::from_index(f)) };
-    let mut boxes: Vec<(DVec2, DVec2)> = Vec::with_capacity(face_count);
-    let mut orientation = vec![0i8; face_count];
-    let mut active = Vec::with_capacity(face_count);
-    let mut considered = vec![false; face_count];
-    for &f in faces {
-        considered[f as usize] = true;
-    }
-    for f in 0..face_count {
-        let [a, b, c] = triangle(f);
-        let lo = a.min(b).min(c);
-        let hi = a.max(b).max(c);
-        boxes.push((lo, hi));
-        let twice_area = (b - a).perp_dot(c - a);
-        let size = (hi - lo).max_element();
-        if considered[f] && twice_area.is_finite() && twice_area.abs() > 1e-12 * size * size {
-            orientation[f] = twice_area.signum() as i8;
-            active.push(f as u32);
-        }
-    }
-    if active.len() < 2 {
+    pairs_searched(mesh, layout, faces, SEARCH_FROM_SEEDS_MIN)
+}
+
+/// [`overlapping_pairs`] by testing every pair of triangles whose boxes meet: the reference the
+/// search from seeds is checked against.
+pub fn overlapping_pairs_testing_all(mesh: &TriMesh, layout: &UvLayout) -> Vec<(u32, u32)> {
+    let all: Vec<u32> = (0..mesh.face_count() as u32).collect();
+    pairs_searched(mesh, layout, &all, usize::MAX)
+}
+
+/// The overlapping pairs among `faces`, searched from seeds when there are at least
+/// `seeds_from` triangles.
+fn pairs_searched(
+    mesh: &TriMesh,
+    layout: &UvLayout,
+    faces: &[u32],
+    seeds_from: usize,
+) -> Vec<(u32, u32)> {
+    let records = records(mesh, layout, faces);
+    if records.len() < 2 {
         return Vec::new();
     }
-    let mut tree = Hierarchy::build(&boxes, active);
+    if records.len() >= seeds_from {
+        let seeds = super::overlap_regions::seeds(&records, mesh.vertex_count());
+        if seeds.is_empty() {
+            return Vec::new();
+        }
+        if seeds.len() <= SEED_LIMIT
+            && let Some(pairs) = flood(&records, &seeds, 4 * SEED_LIMIT)
+        {
+            return pairs;
+        }
+    }
+    all_pairs(records)
+}
+
+/// The triangles of `faces` with an interior in UV (degenerate ones have none), in face order.
+fn records(mesh: &TriMesh, layout: &UvLayout, faces: &[u32]) -> Vec<Record> {
+    faces
+        .iter()
+        .filter_map(|&f| {
+            let uv = layout.face_uvs(crate::mesh::FaceId::from_index(f as usize));
+            let [a, b, c] = uv;
+            let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
+            let twice_area = (b - a).perp_dot(c - a);
+            let size = (hi - lo).max_element();
+            (twice_area.is_finite() && twice_area.abs() > 1e-12 * size * size).then(|| Record {
+                lo,
+                hi,
+                uv,
+                vertices: mesh.triangles[f as usize],
+                chart: layout.face_chart[f as usize],
+                orientation: twice_area.signum() as i8,
+                face: f,
+            })
+        })
+        .collect()
+}
+
+/// Every overlapping pair that a chain of near pairs links to a seed: the search of
+/// `overlap_regions`, from its seeds. Each triangle reached is tested against all whose boxes
+/// meet its own, and every triangle near it (overlapping, touching or within a hair, and not
+/// apart as a neighbour) is reached in turn, so that a region covered twice is followed to its
+/// far end even where it narrows to nothing. `None` when more than `limit` are reached.
+fn flood(records: &[Record], seeds: &[u32], limit: usize) -> Option<Vec<(u32, u32)>> {
+    let boxes: Vec<(DVec2, DVec2)> = records.iter().map(|r| (r.lo, r.hi)).collect();
+    let tree = Hierarchy::build(&boxes, (0..records.len() as u32).collect());
+    let mut reached = vec![false; records.len()];
+    let mut queue: Vec<u32> = seeds.to_vec();
+    for &s in seeds {
+        reached[s as usize] = true;
+    }
+    let mut pairs = Vec::new();
+    let mut stack = Vec::new();
+    let mut next = 0;
+    while next < queue.len() {
+        if queue.len() > limit {
+            return None;
+        }
+        let a = queue[next] as usize;
+        next += 1;
+        let record = &records[a];
+        let margin = NEAR_RATIO * (record.hi - record.lo).max_element();
+        let (lo, hi) = (record.lo - margin, record.hi + margin);
+        stack.clear();
+        stack.push(0u32);
+        while let Some(n) = stack.pop() {
+            let node = tree.node(n);
+            if node.lo.x > hi.x || lo.x > node.hi.x || node.lo.y > hi.y || lo.y > node.hi.y {
+                continue;
+            }
+            if node.count == 0 {
+                stack.push(node.start);
+                stack.push(node.start + 1);
+                continue;
+            }
+            for &b in tree.leaf(node) {
+                let other = &records[b as usize];
+                if b as usize == a || apart_as_neighbours(record, other) {
+                    continue;
+                }
+                if !interiors_near(record.uv, other.uv) {
+                    continue;
+                }
+                if interiors_overlap(record.uv, other.uv) {
+                    let (x, y) = (record.face, other.face);
+                    pairs.push((x.min(y), x.max(y)));
+                }
+                if !reached[b as usize] {
+                    reached[b as usize] = true;
+                    queue.push(b);
+                }
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    Some(pairs)
+}
+
+/// Every pair of triangles whose boxes meet, tested: the tree descended against itself on
+/// all cores.
+fn all_pairs(records: Vec<Record>) -> Vec<(u32, u32)> {
+    let boxes: Vec<(DVec2, DVec2)> = records.iter().map(|r| (r.lo, r.hi)).collect();
+    let mut tree = Hierarchy::build(&boxes, (0..records.len() as u32).collect());
     // What the narrow phase reads, in the tree's order: the triangles of a leaf pair then lie
     // side by side in memory instead of wherever their face numbers put them.
+    let mut slots: Vec<Option<Record>> = records.into_iter().map(Some).collect();
     let records: Vec<Record> = tree
         .items
         .iter()
-        .map(|&f| {
-            let f = f as usize;
-            Record {
-                lo: boxes[f].0,
-                hi: boxes[f].1,
-                uv: triangle(f),
-                vertices: mesh.triangles[f],
-                chart: layout.face_chart[f],
-                orientation: orientation[f],
-                face: f as u32,
-            }
-        })
+        .map(|&r| slots[r as usize].take().expect("each record once"))
         .collect();
     for (k, item) in tree.items.iter_mut().enumerate() {
         *item = k as u32;
@@ -308,14 +414,15 @@ pub fn overlapping_pairs_among(
 }
 
 /// One triangle as the narrow phase reads it.
-struct Record {
-    lo: DVec2,
-    hi: DVec2,
-    uv: [DVec2; 3],
-    vertices: [u32; 3],
-    chart: u32,
-    orientation: i8,
-    face: u32,
+pub(super) struct Record {
+    pub(super) lo: DVec2,
+    pub(super) hi: DVec2,
+    pub(super) uv: [DVec2; 3],
+    pub(super) vertices: [u32; 3],
+    pub(super) chart: u32,
+    /// ±1: the sign of the UV area.
+    pub(super) orientation: i8,
+    pub(super) face: u32,
 }
 
 /// Neighbours in UV (corners of one vertex at one UV) make most of the pairs whose boxes
@@ -401,6 +508,38 @@ pub fn interiors_overlap(a: [DVec2; 3], b: [DVec2; 3]) -> bool {
     true
 }
 
+/// Whether two triangles overlap, touch or come within [`NEAR_RATIO`] of their size: unless
+/// an edge normal separates them by more than that. Never false where [`interiors_overlap`] is
+/// true.
+fn interiors_near(a: [DVec2; 3], b: [DVec2; 3]) -> bool {
+    let size = a
+        .iter()
+        .chain(&b)
+        .fold(0.0f64, |m, p| m.max((*p - a[0]).abs().max_element()));
+    for triangle in [&a, &b] {
+        for k in 0..3 {
+            let axis = (triangle[(k + 1) % 3] - triangle[k]).perp();
+            let length = axis.length();
+            if length == 0.0 {
+                continue;
+            }
+            let project = |t: &[DVec2; 3]| {
+                t.iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                        let d = axis.dot(*p);
+                        (lo.min(d), hi.max(d))
+                    })
+            };
+            let (a_lo, a_hi) = project(&a);
+            let (b_lo, b_hi) = project(&b);
+            if (b_lo - a_hi).max(a_lo - b_hi) > NEAR_RATIO * size * length {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -448,5 +587,175 @@ mod tests {
         // The sliver lies in the lower triangle of square 0 (face 0) and crosses both triangles
         // of square 1 (faces 2 and 3), whose shared diagonal it straddles.
         assert_eq!(pairs, vec![(0, extra), (2, extra), (3, extra)]);
+    }
+
+    /// A grid of `n × n` squares (two triangles each) as one chart, vertex `(i, j)` at
+    /// `uv(i, j)`, its vertices numbered from `first_vertex`.
+    fn grid(
+        n: usize,
+        first_vertex: u32,
+        uv: impl Fn(usize, usize) -> DVec2,
+    ) -> (Vec<[u32; 3]>, Vec<DVec2>) {
+        let id = |i: usize, j: usize| first_vertex + (j * (n + 1) + i) as u32;
+        let (mut triangles, mut corner_uvs) = (Vec::new(), Vec::new());
+        for j in 0..n {
+            for i in 0..n {
+                for tri in [
+                    [(i, j), (i + 1, j), (i + 1, j + 1)],
+                    [(i, j), (i + 1, j + 1), (i, j + 1)],
+                ] {
+                    triangles.push(tri.map(|(a, b)| id(a, b)));
+                    corner_uvs.extend(tri.map(|(a, b)| uv(a, b)));
+                }
+            }
+        }
+        (triangles, corner_uvs)
+    }
+
+    /// A layout of the given charts (triangles with their corner UVs).
+    fn layout_of(charts: Vec<(Vec<[u32; 3]>, Vec<DVec2>)>) -> (TriMesh, UvLayout) {
+        let (mut triangles, mut corner_uvs, mut face_chart) = (Vec::new(), Vec::new(), Vec::new());
+        let chart_count = charts.len();
+        for (c, (t, uv)) in charts.into_iter().enumerate() {
+            face_chart.extend(std::iter::repeat_n(c as u32, t.len()));
+            triangles.extend(t);
+            corner_uvs.extend(uv);
+        }
+        let vertices = triangles
+            .iter()
+            .flatten()
+            .max()
+            .map_or(0, |&v| v as usize + 1);
+        let mesh = TriMesh::new(vec![glam::DVec3::ZERO; vertices], triangles);
+        let layout = UvLayout {
+            corner_uvs,
+            face_chart,
+            chart_count,
+        };
+        (mesh, layout)
+    }
+
+    /// The search from seeds against testing every pair; returns (pairs, seed count).
+    fn searched_as_all(mesh: &TriMesh, layout: &UvLayout) -> (Vec<(u32, u32)>, usize) {
+        let all: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        let searched = pairs_searched(mesh, layout, &all, 0);
+        let every = overlapping_pairs_testing_all(mesh, layout);
+        assert_eq!(searched, every);
+        let seeds =
+            super::super::overlap_regions::seeds(&records(mesh, layout, &all), mesh.vertex_count());
+        (every, seeds.len())
+    }
+
+    fn at(x: f64, y: f64) -> DVec2 {
+        DVec2::new(x, y)
+    }
+
+    #[test]
+    fn an_injective_grid_has_no_seeds() {
+        let (mesh, layout) = layout_of(vec![grid(12, 0, |i, j| at(i as f64, j as f64))]);
+        assert_eq!(searched_as_all(&mesh, &layout), (vec![], 0));
+        // Mirrored (clockwise in UV), still injective.
+        let (mesh, layout) = layout_of(vec![grid(12, 0, |i, j| at(-(i as f64), j as f64))]);
+        assert_eq!(searched_as_all(&mesh, &layout), (vec![], 0));
+    }
+
+    #[test]
+    fn a_chart_inside_another_is_found_without_crossing_edges() {
+        let outer = grid(12, 0, |i, j| at(i as f64, j as f64));
+        let inner = grid(3, 1000, |i, j| {
+            at(4.1 + 0.5 * i as f64, 5.2 + 0.5 * j as f64)
+        });
+        let (mesh, layout) = layout_of(vec![outer, inner]);
+        let (pairs, seeds) = searched_as_all(&mesh, &layout);
+        assert!(pairs.len() > 18 && seeds > 0, "{} pairs", pairs.len());
+        // The same inside a mirrored outer chart.
+        let outer = grid(12, 0, |i, j| at(12.0 - i as f64, j as f64));
+        let inner = grid(3, 1000, |i, j| {
+            at(4.1 + 0.5 * i as f64, 5.2 + 0.5 * j as f64)
+        });
+        let (mesh, layout) = layout_of(vec![outer, inner]);
+        assert!(!searched_as_all(&mesh, &layout).0.is_empty());
+    }
+
+    /// A ring of `n` squares around the origin, radii 2 to 3, its seam closed.
+    fn ring(n: usize, turns: f64) -> (Vec<[u32; 3]>, Vec<DVec2>) {
+        let (mut triangles, mut uv) = grid(n, 0, |i, j| {
+            // Column n at exactly column 0's UV when the ring closes.
+            let i = if turns == 1.0 { i % n } else { i };
+            let angle = turns * std::f64::consts::TAU * i as f64 / n as f64;
+            let radius = 2.0 + j as f64 / n as f64;
+            at(radius * angle.cos(), radius * angle.sin())
+        });
+        // Only the first row of squares, radius 2 to 2 + 1/n; close the ring by numbering
+        // column n as column 0 (same UVs for one full turn).
+        triangles.truncate(2 * n);
+        uv.truncate(6 * n);
+        let wrap = |v: u32| {
+            let (i, j) = (v as usize % (n + 1), v as usize / (n + 1));
+            if i == n { (j * (n + 1)) as u32 } else { v }
+        };
+        if turns == 1.0 {
+            for t in &mut triangles {
+                *t = t.map(wrap);
+            }
+        }
+        (triangles, uv)
+    }
+
+    #[test]
+    fn a_chart_in_a_rings_hole_is_apart_and_one_on_the_ring_is_not() {
+        let in_hole = grid(2, 5000, |i, j| {
+            at(-0.5 + 0.5 * i as f64, -0.5 + 0.5 * j as f64)
+        });
+        let (mesh, layout) = layout_of(vec![ring(64, 1.0), in_hole]);
+        assert_eq!(searched_as_all(&mesh, &layout), (vec![], 0));
+        let on_ring = grid(2, 5000, |i, j| {
+            at(1.98 + 0.01 * i as f64, -0.01 + 0.01 * j as f64)
+        });
+        let (mesh, layout) = layout_of(vec![ring(64, 1.0), on_ring]);
+        assert!(!searched_as_all(&mesh, &layout).0.is_empty());
+    }
+
+    #[test]
+    fn a_strip_wound_past_a_full_turn_overlaps_itself() {
+        let (mesh, layout) = layout_of(vec![ring(64, 1.3)]);
+        let (pairs, seeds) = searched_as_all(&mesh, &layout);
+        assert!(!pairs.is_empty() && seeds > 0);
+    }
+
+    #[test]
+    fn a_branch_point_is_a_seed() {
+        // z ↦ z² on a grid centred on 0: the centre's fan goes around twice.
+        let (mesh, layout) = layout_of(vec![grid(8, 0, |i, j| {
+            let (x, y) = (i as f64 - 4.0, j as f64 - 4.0);
+            at(x * x - y * y, 2.0 * x * y)
+        })]);
+        let (pairs, seeds) = searched_as_all(&mesh, &layout);
+        assert!(!pairs.is_empty() && seeds > 0);
+    }
+
+    #[test]
+    fn random_folds_and_charts_are_searched_as_testing_all() {
+        let mut state = 99u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..60 {
+            let amplitude = [0.0, 0.2, 0.45, 0.7, 1.5][case % 5];
+            let n = 6 + case % 9;
+            let noise: Vec<DVec2> = (0..(n + 1) * (n + 1))
+                .map(|_| at(next() - 0.5, next() - 0.5) * amplitude)
+                .collect();
+            let jittered = grid(n, 0, |i, j| at(i as f64, j as f64) + noise[j * (n + 1) + i]);
+            let (ox, oy, scale) = (next() * n as f64, next() * n as f64, 0.2 + next());
+            let second = grid(3, 10_000, |i, j| {
+                at(ox + scale * i as f64, oy + scale * j as f64)
+            });
+            let (mesh, layout) = layout_of(vec![jittered, second]);
+            searched_as_all(&mesh, &layout);
+        }
     }
 }
