@@ -10,7 +10,9 @@ use uvlab::distortion::Measure;
 use uvlab::mesh::{Topology, TriMesh};
 use uvlab::render::headless::Headless;
 use uvlab::render::scene::{self, FaceMarks, HeatRange};
-use uvlab::render::{GpuMesh, OrbitCamera, Shading, Style, Target, UvCamera, View, Viewport};
+use uvlab::render::{
+    GpuMesh, OrbitCamera, Shading, Style, Target, UvCamera, View, Viewport, coarse,
+};
 use uvlab::unwrap::Method;
 use uvlab::unwrap::Settings;
 use uvlab::unwrap::pipeline::{self, Outcome, Progress};
@@ -160,6 +162,63 @@ fn frame_large(c: &mut Criterion) {
             })
         },
     );
+    // What the editor draws instead: the coarse stand-in while a view changes, then the full
+    // mesh a part per frame (app::viewport).
+    let coarse_vertices =
+        coarse::coarse_vertices(&vertices, &mesh.triangles, &outcome.layout.face_chart);
+    eprintln!("coarse stand-in: {} faces", coarse_vertices.len() / 3);
+    let coarse_mesh = GpuMesh::new(&headless.device, &coarse_vertices);
+    let view_target = Target::new(&headless.device, 640, 800);
+    let whole = Viewport::whole(&view_target);
+    group.bench_function("coarse stand-in built, 1.38M faces", |b| {
+        b.iter(|| coarse::coarse_vertices(&vertices, &mesh.triangles, &outcome.layout.face_chart))
+    });
+    let mut yaw = 0.0;
+    group.bench_function("3D view while the camera turns: coarse, 640x800", |b| {
+        b.iter(|| {
+            let View::Surface(mut camera) = surface else {
+                unreachable!()
+            };
+            yaw += 0.05;
+            camera.yaw += yaw;
+            let views = [(whole, View::Surface(camera))];
+            draw_and_wait(&headless, &view_target, &views, &coarse_mesh, &style)
+        })
+    });
+    group.bench_function("UV view while it pans: coarse, 640x800", |b| {
+        b.iter(|| {
+            let views = [(whole, uv)];
+            draw_and_wait(&headless, &view_target, &views, &coarse_mesh, &style)
+        })
+    });
+    let mut part = 0;
+    // As many as app::viewport::REFINE_FACES_PER_FRAME.
+    group.bench_function("one part of the full mesh, 150k faces, 3D, 640x800", |b| {
+        b.iter(|| {
+            let faces = gpu_mesh.face_count();
+            let start = (part * 150_000) % faces;
+            part += 1;
+            let mut encoder = headless.device.create_command_encoder(&Default::default());
+            headless.renderer.draw_part(
+                &headless.device,
+                &mut encoder,
+                &view_target,
+                &gpu_mesh,
+                start..(start + 150_000).min(faces),
+                start > 0,
+                &surface,
+                &style,
+            );
+            let submission = headless.queue.submit([encoder.finish()]);
+            headless
+                .device
+                .poll(wgpu::PollType::Wait {
+                    submission_index: Some(submission),
+                    timeout: None,
+                })
+                .unwrap();
+        })
+    });
     group.finish();
 }
 

@@ -249,3 +249,100 @@ fn a_mesh_in_many_buffers_draws_the_same_pixels() {
     let drawn = whole.pixels().filter(|p| *p != background).count();
     assert!(drawn > 20_000, "only {drawn} pixels drawn");
 }
+
+/// The editor draws a large mesh coarse while a view moves, then in parts: the parts add up
+/// to exactly the whole drawing, and the coarse stand-in covers the same pixels as the full
+/// mesh, with the same pattern, to within a sliver along the outline.
+#[test]
+fn a_large_mesh_in_parts_is_the_whole_and_its_coarse_stand_in_looks_alike() {
+    use uvlab::render::headless::{Headless, read_back};
+    use uvlab::render::scene::{self, FaceMarks};
+    use uvlab::render::{GpuMesh, OrbitCamera, Shading, Style, Target, View, Viewport, coarse};
+    use uvlab::unwrap::pipeline::{self, Progress};
+    let Ok(headless) = Headless::new() else {
+        eprintln!("no graphics adapter: skipped");
+        return;
+    };
+    let once = uvlab::fixtures::subdivided(&uvlab::fixtures::shared_mesh("camelhead.obj"));
+    let mesh = uvlab::fixtures::subdivided(&once);
+    assert!(mesh.face_count() > coarse::COARSE_ABOVE_FACES);
+    let topology = uvlab::mesh::Topology::build(&mesh);
+    let settings = uvlab::unwrap::Settings {
+        method: uvlab::unwrap::Method::Tutte,
+        ..Default::default()
+    };
+    let outcome = pipeline::compute(&mesh, &topology, &settings, &Progress::none()).unwrap();
+    let marks = FaceMarks::new(mesh.face_count(), &outcome.maps, &outcome.overlapping_pairs);
+    let vertices = scene::build_vertices(&mesh, &topology, &outcome.layout, &[], &marks);
+    let full = GpuMesh::new(&headless.device, &vertices);
+    let coarse_vertices =
+        coarse::coarse_vertices(&vertices, &mesh.triangles, &outcome.layout.face_chart);
+    let coarse_mesh = GpuMesh::new(&headless.device, &coarse_vertices);
+    assert!(coarse_mesh.face_count() < mesh.face_count() as u32 / 3);
+
+    let (min, max) = mesh.bounding_box().unwrap();
+    let view = View::Surface(OrbitCamera::framing(min.as_vec3(), max.as_vec3()));
+    let (width, height) = (480, 480);
+    let viewport = Viewport {
+        x: 0,
+        y: 0,
+        width,
+        height,
+    };
+    let style = Style {
+        shading: Shading::Checker,
+        pattern_scale: 48.0,
+        ..Default::default()
+    };
+    let whole = headless
+        .render(&full, width, height, &[(viewport, view)], &style)
+        .unwrap();
+    let target = Target::new(&headless.device, width, height);
+    let mut encoder = headless.device.create_command_encoder(&Default::default());
+    for start in (0..full.face_count()).step_by(100_000) {
+        let end = (start + 100_000).min(full.face_count());
+        headless.renderer.draw_part(
+            &headless.device,
+            &mut encoder,
+            &target,
+            &full,
+            start..end,
+            start > 0,
+            &view,
+            &style,
+        );
+    }
+    headless.queue.submit([encoder.finish()]);
+    let parts = read_back(&headless.device, &headless.queue, &target.color).unwrap();
+    assert!(parts == whole, "the parts differ from the whole");
+
+    let stand_in = headless
+        .render(&coarse_mesh, width, height, &[(viewport, view)], &style)
+        .unwrap();
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    whole.save(out.join("large-full.png")).unwrap();
+    stand_in.save(out.join("large-coarse.png")).unwrap();
+    let background = whole.get_pixel(0, 0);
+    let (mut covered, mut outline, mut pattern) = (0, 0, 0);
+    for (a, b) in whole.pixels().zip(stand_in.pixels()) {
+        let (in_a, in_b) = (a != background, b != background);
+        covered += in_a as usize;
+        if in_a != in_b {
+            outline += 1;
+        } else if in_a {
+            // Light or dark square of the checker, in both.
+            let light = |p: &image::Rgba<u8>| p.0[0] as u32 + p.0[1] as u32 + p.0[2] as u32 > 300;
+            pattern += (light(a) != light(b)) as usize;
+        }
+    }
+    assert!(covered > 30_000, "only {covered} pixels drawn");
+    assert!(
+        outline * 100 < covered,
+        "{outline} of {covered} pixels differ in outline"
+    );
+    assert!(
+        pattern * 100 < covered * 3,
+        "{pattern} of {covered} pixels differ in pattern"
+    );
+    eprintln!("covered {covered}, outline differs {outline}, pattern differs {pattern}");
+}

@@ -74,6 +74,8 @@ struct Gpu {
     render_state: egui_wgpu::RenderState,
     renderer: Renderer,
     mesh: GpuMesh,
+    /// The coarse stand-in of a large mesh (`render::coarse`), drawn while a view changes.
+    coarse: Option<GpuMesh>,
     surface_view: viewport::OffscreenView,
     uv_view: viewport::OffscreenView,
 }
@@ -283,6 +285,7 @@ impl eframe::App for UvlabApp {
                 render_state: render_state.clone(),
                 renderer,
                 mesh,
+                coarse: None,
                 surface_view: Default::default(),
                 uv_view: Default::default(),
             });

@@ -7,8 +7,9 @@ use glam::DVec2;
 
 use super::UvlabApp;
 use super::worker;
-use crate::mesh::FaceId;
+use crate::mesh::{FaceId, TriMesh};
 use crate::render::scene::{self, FaceMarks, HeatRange};
+use crate::render::{GpuMesh, coarse};
 
 impl UvlabApp {
     pub(super) fn request_solve_if_changed(&mut self) {
@@ -136,8 +137,7 @@ impl UvlabApp {
                 &[],
                 &FaceMarks::default(),
             );
-            let state = &gpu.render_state;
-            gpu.mesh.update(&state.device, &state.queue, &vertices);
+            gpu.show_vertices(&vertices, mesh, &layout.face_chart);
             self.vertices = vertices;
             self.legend = None;
             self.scene_generation += 1;
@@ -164,8 +164,7 @@ impl UvlabApp {
             &colors,
             &marks,
         );
-        let state = &gpu.render_state;
-        gpu.mesh.update(&state.device, &state.queue, &vertices);
+        gpu.show_vertices(&vertices, mesh, &outcome.layout.face_chart);
         self.vertices = vertices;
         self.scene_generation += 1;
         self.scene_stale = false;
@@ -188,6 +187,21 @@ impl UvlabApp {
         }
         let state = &gpu.render_state;
         gpu.mesh.update(&state.device, &state.queue, &self.vertices);
+        // The coarse mesh would show the chart where it was: the full mesh is drawn instead
+        // until the scene is rebuilt (a drag ends in a new outcome).
+        gpu.coarse = None;
         self.scene_generation += 1;
+    }
+}
+
+impl super::Gpu {
+    /// Puts `vertices` on the GPU, and their coarse stand-in when the mesh is large.
+    fn show_vertices(&mut self, vertices: &[scene::Vertex], mesh: &TriMesh, face_chart: &[u32]) {
+        let state = &self.render_state;
+        self.mesh.update(&state.device, &state.queue, vertices);
+        self.coarse = (mesh.face_count() > coarse::COARSE_ABOVE_FACES).then(|| {
+            let coarse = coarse::coarse_vertices(vertices, &mesh.triangles, face_chart);
+            GpuMesh::new(&state.device, &coarse)
+        });
     }
 }

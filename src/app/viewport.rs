@@ -11,16 +11,34 @@ pub struct Scene<'a> {
     pub render_state: &'a egui_wgpu::RenderState,
     pub renderer: &'a Renderer,
     pub mesh: &'a GpuMesh,
+    /// A coarse stand-in for a large mesh ([`crate::render::coarse`]), drawn while the view
+    /// changes.
+    pub coarse: Option<&'a GpuMesh>,
     pub generation: u64,
 }
 
+/// Faces of the full mesh drawn per frame while a coarse view is refined: 60–80 ms on a
+/// software rasterizer (`cargo bench --bench editor`).
+pub const REFINE_FACES_PER_FRAME: u32 = 150_000;
+
+/// What a view's texture shows: view, style, scene generation, size.
+type Shown = (View, Style, u64, [u32; 2]);
+
 /// One view's texture, redrawn only when what it shows changed.
+///
+/// A large mesh is drawn coarse at first, each time the view changes, and the full mesh is
+/// then drawn into a second texture a part per frame while the view stays as it is; when it
+/// is whole, the two textures swap. So no frame draws more than a part of a large mesh, and a
+/// camera that moves sees the coarse mesh at once.
 #[derive(Default)]
 pub struct OffscreenView {
     target: Option<Target>,
     texture: Option<egui::TextureId>,
-    /// What the texture shows: view, style, scene generation, size.
-    drawn: Option<(View, Style, u64, [u32; 2])>,
+    drawn: Option<Shown>,
+    /// The full mesh being drawn, and the faces drawn so far.
+    refining: Option<(Target, u32)>,
+    /// The texture shown before the last refinement, to draw the next one in.
+    spare: Option<Target>,
 }
 
 /// What the user did in a view this frame.
@@ -43,9 +61,8 @@ impl OffscreenView {
     ) -> ViewInput {
         let Scene {
             render_state,
-            renderer,
-            mesh,
             generation: scene_generation,
+            ..
         } = *scene;
         let (rect, response) =
             ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
@@ -57,24 +74,16 @@ impl OffscreenView {
             (rect.width() * pixels_per_point).round().max(1.0) as u32,
             (rect.height() * pixels_per_point).round().max(1.0) as u32,
         ];
-        let device = &render_state.device;
         self.ensure_target(render_state, size);
-        let target = self.target.as_ref().expect("created above");
         let state = (view, *style, scene_generation, size);
         if self.drawn.as_ref() != Some(&state) {
-            let mut encoder = device.create_command_encoder(&Default::default());
-            renderer.draw(
-                device,
-                &mut encoder,
-                target,
-                Viewport::whole(target),
-                true,
-                mesh,
-                &view,
-                style,
-            );
-            render_state.queue.submit([encoder.finish()]);
+            self.draw_changed(scene, view, style);
             self.drawn = Some(state);
+        } else if self.refining.is_some() {
+            self.refine(render_state, scene, view, style);
+        }
+        if self.refining.is_some() {
+            ui.ctx().request_repaint();
         }
         if let Some(id) = self.texture {
             ui.painter().image(
@@ -90,6 +99,81 @@ impl OffscreenView {
             hover_pixel,
             size_pixels: size,
         }
+    }
+
+    /// Draws a view that changed: whole, or coarse with the full mesh to follow.
+    fn draw_changed(&mut self, scene: &Scene<'_>, view: View, style: &Style) {
+        let device = &scene.render_state.device;
+        let target = self.target.as_ref().expect("made by ensure_target");
+        let mesh = scene.coarse.unwrap_or(scene.mesh);
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let whole = Viewport::whole(target);
+        scene.renderer.draw(
+            device,
+            &mut encoder,
+            target,
+            whole,
+            true,
+            mesh,
+            &view,
+            style,
+        );
+        scene.render_state.queue.submit([encoder.finish()]);
+        self.refining = scene.coarse.is_some().then(|| {
+            // A texture of the last refinement is reused when it has the right size.
+            let spare = self.refining.take().map(|(t, _)| t).or(self.spare.take());
+            let spare = spare.filter(|t| [t.width, t.height] == [target.width, target.height]);
+            (
+                spare.unwrap_or_else(|| Target::new(device, target.width, target.height)),
+                0,
+            )
+        });
+    }
+
+    /// Draws the next part of the full mesh into the refining texture, and shows it when it
+    /// is whole.
+    fn refine(
+        &mut self,
+        render_state: &egui_wgpu::RenderState,
+        scene: &Scene<'_>,
+        view: View,
+        style: &Style,
+    ) {
+        let Some((target, drawn)) = self.refining.take() else {
+            return;
+        };
+        let device = &render_state.device;
+        let end = (drawn + REFINE_FACES_PER_FRAME).min(scene.mesh.face_count());
+        let mut encoder = device.create_command_encoder(&Default::default());
+        scene.renderer.draw_part(
+            device,
+            &mut encoder,
+            &target,
+            scene.mesh,
+            drawn..end,
+            drawn > 0,
+            &view,
+            style,
+        );
+        render_state.queue.submit([encoder.finish()]);
+        if end < scene.mesh.face_count() {
+            self.refining = Some((target, end));
+            return;
+        }
+        // Whole: it becomes the shown texture, and the coarse one the spare.
+        let shown = std::mem::replace(self.target.as_mut().expect("shown"), target);
+        if let Some(id) = self.texture {
+            render_state
+                .renderer
+                .write()
+                .update_egui_texture_from_wgpu_texture(
+                    device,
+                    &self.target.as_ref().expect("just set").view,
+                    wgpu::FilterMode::Nearest,
+                    id,
+                );
+        }
+        self.spare = Some(shown);
     }
 
     /// A texture of `size` pixels registered with egui, made anew when the size changes.

@@ -112,6 +112,7 @@ impl UvlabApp {
             render_state: &gpu.render_state,
             renderer: &gpu.renderer,
             mesh: &gpu.mesh,
+            coarse: gpu.coarse.as_ref(),
             generation,
         };
         let (uv_view, surface_view) = (&mut gpu.uv_view, &mut gpu.surface_view);

@@ -6,6 +6,7 @@
 //! ([`scene::Vertex`]) and knows nothing of the app.
 
 pub mod camera;
+pub mod coarse;
 pub mod colormap;
 pub mod headless;
 pub mod scene;
@@ -196,6 +197,11 @@ impl GpuMesh {
             chunks,
             vertex_count: vertices.len() as u32,
         }
+    }
+
+    /// Faces drawn (three vertices each).
+    pub fn face_count(&self) -> u32 {
+        self.vertex_count / 3
     }
 
     /// Vertices in one buffer: as many whole triangles as the device's largest buffer holds.
@@ -461,6 +467,56 @@ impl Renderer {
         view: &View,
         style: &Style,
     ) {
+        let start = if clear {
+            PassStart::Clear
+        } else {
+            PassStart::NewView
+        };
+        let faces = 0..mesh.vertex_count / 3;
+        self.draw_faces(
+            device, encoder, target, viewport, start, mesh, faces, view, style,
+        );
+    }
+
+    /// Records the drawing of the faces `faces` of `mesh` into the whole of `target`: the
+    /// first part (`continuing` false) clears it, the next ones add to it, depth and all, so
+    /// that a large mesh can be drawn over several frames.
+    #[allow(clippy::too_many_arguments)]
+    pub fn draw_part(
+        &self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &Target,
+        mesh: &GpuMesh,
+        faces: std::ops::Range<u32>,
+        continuing: bool,
+        view: &View,
+        style: &Style,
+    ) {
+        let start = if continuing {
+            PassStart::Continue
+        } else {
+            PassStart::Clear
+        };
+        let viewport = Viewport::whole(target);
+        self.draw_faces(
+            device, encoder, target, viewport, start, mesh, faces, view, style,
+        );
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn draw_faces(
+        &self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &Target,
+        viewport: Viewport,
+        start: PassStart,
+        mesh: &GpuMesh,
+        faces: std::ops::Range<u32>,
+        view: &View,
+        style: &Style,
+    ) {
         let aspect = viewport.aspect();
         let (view_proj, uv_view, light) = match view {
             View::Surface(camera) => {
@@ -484,7 +540,8 @@ impl Renderer {
             light: [light.x, light.y, light.z, 0.0],
         };
         let mesh_group = self.uniform_group(device, bytemuck::bytes_of(&uniforms));
-        let backdrop_group = if let View::Uv(camera) = view {
+        let backdrop_group = if let (View::Uv(camera), false) = (view, start == PassStart::Continue)
+        {
             let pixels_per_unit = viewport.height as f32 / (2.0 * camera.half_height);
             let spacing = grid_spacing(camera.half_height);
             let uniforms = BackdropUniforms {
@@ -509,7 +566,7 @@ impl Renderer {
                 resolve_target: None,
                 depth_slice: None,
                 ops: wgpu::Operations {
-                    load: if clear {
+                    load: if start == PassStart::Clear {
                         wgpu::LoadOp::Clear(background)
                     } else {
                         wgpu::LoadOp::Load
@@ -521,7 +578,11 @@ impl Renderer {
                 view: &target.depth_view,
                 // Each view has its own depth: cleared whole (the views do not overlap).
                 depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
+                    load: if start == PassStart::Continue {
+                        wgpu::LoadOp::Load
+                    } else {
+                        wgpu::LoadOp::Clear(1.0)
+                    },
                     store: wgpu::StoreOp::Store,
                 }),
                 stencil_ops: None,
@@ -548,12 +609,29 @@ impl Renderer {
             pass.set_pipeline(&self.mesh_pipeline);
             pass.set_bind_group(0, &mesh_group, &[]);
             // Each buffer starts at a triangle, so `vertex_index % 3` still names the corner.
+            let (first, end) = (3 * faces.start, 3 * faces.end.min(mesh.vertex_count / 3));
+            let mut chunk_start = 0;
             for (buffer, count) in &mesh.chunks {
-                pass.set_vertex_buffer(0, buffer.slice(..));
-                pass.draw(0..*count, 0..1);
+                let (lo, hi) = (first.max(chunk_start), end.min(chunk_start + count));
+                if lo < hi {
+                    pass.set_vertex_buffer(0, buffer.slice(..));
+                    pass.draw(lo - chunk_start..hi - chunk_start, 0..1);
+                }
+                chunk_start += count;
             }
         }
     }
+}
+
+/// How a pass begins.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum PassStart {
+    /// Colour and depth cleared: the first view of a frame, or the first part of a view.
+    Clear,
+    /// Colour kept (another view is beside it), depth cleared.
+    NewView,
+    /// Colour and depth kept: a later part of the same view.
+    Continue,
 }
 
 /// A power-of-ten-ish grid spacing (1, 0.5, 0.25, 0.1, …) that keeps lines 30 or more pixels
