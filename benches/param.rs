@@ -27,6 +27,27 @@ fn camelhead(c: &mut Criterion) {
     group.bench_function("lscm", |b| {
         b.iter(|| param::lscm(&mesh, &topology, &pins).unwrap())
     });
+    group.bench_function(
+        "lscm, first solve of the pattern (ordering and analysis too)",
+        |b| {
+            b.iter(|| {
+                uvlab::param::lscm::forget_kept_analyses();
+                param::lscm(&mesh, &topology, &pins).unwrap()
+            })
+        },
+    );
+    group.bench_function(
+        "lscm, AMD on the full matrix (the default before the Schur complement)",
+        |b| {
+            b.iter(|| {
+                let solver =
+                    LscmSolver::new(&mesh, &topology, &[3261, 4359], LscmOrdering::FullMatrix)
+                        .unwrap();
+                let uvs = solver.solve(&[DVec2::ZERO, DVec2::X]);
+                solver.residual(&uvs)
+            })
+        },
+    );
     group.bench_function("lscm vertex-graph ordering", |b| {
         b.iter(|| {
             LscmSolver::new(&mesh, &topology, &[3261, 4359], LscmOrdering::VertexGraph)

@@ -32,8 +32,8 @@ impl ColumnFactor {
         let n = symbolic.nrows();
         let mut inverse_diagonal = vec![0.0; n];
         let mut col_ptr = vec![0u32; n + 1];
-        let mut row_idx = Vec::new();
-        let mut below = Vec::new();
+        let mut row_idx = Vec::with_capacity(values.len());
+        let mut below = Vec::with_capacity(values.len());
         match symbolic.raw() {
             SymbolicCholeskyRaw::Supernodal(s) => {
                 let (begin, end) = (s.supernode_begin(), s.supernode_end());
@@ -86,6 +86,37 @@ impl ColumnFactor {
 
     pub fn size(&self) -> usize {
         self.inverse_diagonal.len()
+    }
+
+    /// Non-zeros of `L`.
+    pub fn nonzeros(&self) -> usize {
+        self.size() + self.values.len()
+    }
+
+    /// `L_TT L_TTᵀ` for the trailing block `T` of the last `count` columns (in the factor's
+    /// order), dense and row-major. When `T` was ordered last, it is the Schur complement of
+    /// the rest of the matrix on `T`.
+    pub fn trailing_gram(&self, count: usize) -> Vec<f64> {
+        let first = self.size() - count;
+        let mut block = vec![0.0; count * count]; // L_TT, row-major
+        for c in first..self.size() {
+            let j = c - first;
+            block[j * count + j] = 1.0 / self.inverse_diagonal[c];
+            let range = self.col_ptr[c] as usize..self.col_ptr[c + 1] as usize;
+            for (&r, &l) in self.row_idx[range.clone()].iter().zip(&self.values[range]) {
+                block[(r as usize - first) * count + j] = l;
+            }
+        }
+        let mut gram = vec![0.0; count * count];
+        for i in 0..count {
+            for k in 0..=i {
+                let (row_i, row_k) = (&block[i * count..][..=k], &block[k * count..][..=k]);
+                let value: f64 = row_i.iter().zip(row_k).map(|(a, b)| a * b).sum();
+                gram[i * count + k] = value;
+                gram[k * count + i] = value;
+            }
+        }
+        gram
     }
 
     /// Solves `A x = b` in place for `K` right-hand sides stored row by row (`rhs[i][k]`).

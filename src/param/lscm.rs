@@ -16,6 +16,8 @@ use std::time::Instant;
 
 use glam::DVec2;
 
+use super::lscm_boundary::BoundarySchur;
+pub use super::lscm_boundary::forget_kept_analyses;
 use super::{
     Diagnostics, ParamError, ParamResult, Pin, boundary_half_edges, disk_boundary, elapsed_ms,
 };
@@ -30,9 +32,13 @@ use crate::mesh::{ChartVertexId, Topology, TriMesh};
 /// How the free unknowns are ordered for the factorization.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum LscmOrdering {
+    /// Through the boundary's Schur complement (`lscm_boundary`): one factorization of the
+    /// Laplacian, boundary last, and a dense system on the boundary; for charts whose
+    /// boundary is short for their size, and [`LscmOrdering::FullMatrix`] for the others.
+    #[default]
+    BoundarySchur,
     /// AMD on the full 2n × 2n matrix. It finds for itself that interior u and v are not
     /// coupled, and orders the boundary's unknowns where they fill least.
-    #[default]
     FullMatrix,
     /// AMD on the vertex graph, expanded blockwise: interior u's, interior v's, then the
     /// boundary's unknowns. The boundary block ends up dense: fine for a short boundary, but
@@ -41,13 +47,19 @@ pub enum LscmOrdering {
     VertexGraph,
 }
 
+/// The factored free block `H_ff`.
+enum Factorization {
+    Whole(Box<SparseCholesky>),
+    Boundary(BoundarySchur),
+}
+
 /// A factorized LSCM system for a fixed chart and a fixed set of pinned vertices.
 pub struct LscmSolver {
     vertex_count: usize,
     pinned_vertices: Vec<u32>,
     /// For each vertex, its index among the free vertices, or `u32::MAX` when pinned.
     free_index: Vec<u32>,
-    factor: SparseCholesky,
+    factor: Factorization,
     /// `H_fp`: free unknowns × pinned unknowns (2 per pin, u then v).
     coupling: SparseMatrix,
     /// The full energy matrix `H` as triplets, for the residual.
@@ -123,19 +135,31 @@ impl LscmSolver {
                 coupling.push((r, 2 * pin_slot[cv] + col % 2, value));
             }
         }
-        let free_matrix = matrix_from_triplets(2 * m, &free_block);
         let coupling = matrix_from_triplets_rect(2 * m, 2 * pinned_vertices.len(), &coupling);
         let assembly_ms = elapsed_ms(start);
 
         let factor_start = Instant::now();
-        let ordering = match ordering {
-            LscmOrdering::FullMatrix => CholeskyOrdering::Amd,
-            LscmOrdering::VertexGraph => {
-                let boundary = boundary_vertices(topology, n);
-                CholeskyOrdering::Custom(vertex_graph_ordering(mesh, &free_index, &boundary, m)?)
+        let schur = match ordering {
+            LscmOrdering::BoundarySchur => BoundarySchur::new(&free_block, m, || {
+                vertex_graph_amd(&mesh.triangles, &free_index, m)
+            })?,
+            _ => None,
+        };
+        let factor = match schur {
+            Some(schur) => Factorization::Boundary(schur),
+            None => {
+                let ordering = match ordering {
+                    LscmOrdering::VertexGraph => {
+                        let boundary = boundary_vertices(topology, n);
+                        let order = vertex_graph_ordering(mesh, &free_index, &boundary, m)?;
+                        CholeskyOrdering::Custom(order)
+                    }
+                    _ => CholeskyOrdering::Amd,
+                };
+                let free_matrix = matrix_from_triplets(2 * m, &free_block);
+                Factorization::Whole(Box::new(SparseCholesky::new(&free_matrix, ordering)?))
             }
         };
-        let factor = SparseCholesky::new(&free_matrix, ordering)?;
         Ok(Self {
             vertex_count: n,
             pinned_vertices: pinned_vertices.to_vec(),
@@ -150,7 +174,10 @@ impl LscmSolver {
 
     /// Non-zeros stored in the Cholesky factor (a measure of fill-in).
     pub fn factor_len(&self) -> usize {
-        self.factor.factor_len()
+        match &self.factor {
+            Factorization::Whole(factor) => factor.factor_len(),
+            Factorization::Boundary(schur) => schur.factor_len(),
+        }
     }
 
     /// ‖∇E_C at the free unknowns‖ relative to the size of its terms: zero at the minimiser.
@@ -185,10 +212,13 @@ impl LscmSolver {
             "one UV per pinned vertex"
         );
         let pinned: Vec<f64> = pin_uvs.iter().flat_map(|uv| [uv.x, uv.y]).collect();
-        let mut rhs = vec![0.0; self.factor.size()];
+        let mut rhs = vec![0.0; 2 * (self.vertex_count - self.pinned_vertices.len())];
         multiply_add(&self.coupling, &pinned, &mut rhs);
         rhs.iter_mut().for_each(|x| *x = -*x);
-        self.factor.solve_in_place(&mut rhs);
+        match &self.factor {
+            Factorization::Whole(factor) => factor.solve_in_place(&mut rhs),
+            Factorization::Boundary(schur) => schur.solve_in_place(&mut rhs),
+        }
         let mut uvs = vec![DVec2::ZERO; self.vertex_count];
         for v in 0..self.vertex_count {
             let f = self.free_index[v];

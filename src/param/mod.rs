@@ -9,6 +9,7 @@ pub mod boundary;
 pub mod fixed_boundary;
 mod flat_triangles;
 pub mod lscm;
+mod lscm_boundary;
 pub mod slim;
 pub mod spectral_conformal;
 

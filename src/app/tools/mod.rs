@@ -102,9 +102,9 @@ impl Hover {
 /// How a dragged pin's chart follows it.
 pub enum DragSolver {
     /// LSCM: factorized once, a back-substitution per frame.
-    Lscm(LscmSolver),
+    Lscm(Box<LscmSolver>),
     /// SLIM with soft pins: iterations per frame from the last frame's map, never folding.
-    Slim(SoftPinDrag),
+    Slim(Box<SoftPinDrag>),
 }
 
 /// A brush stroke in progress.

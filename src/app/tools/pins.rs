@@ -298,7 +298,7 @@ impl UvlabApp {
             ) else {
                 return false;
             };
-            DragSolver::Slim(drag)
+            DragSolver::Slim(Box::new(drag))
         } else {
             let Ok(solver) = LscmSolver::new(
                 &chart.mesh,
@@ -308,7 +308,7 @@ impl UvlabApp {
             ) else {
                 return false;
             };
-            DragSolver::Lscm(solver)
+            DragSolver::Lscm(Box::new(solver))
         };
         let dragged = pins.iter().position(|p| p.vertex == vertex).unwrap();
         self.pin_drag = Some(PinDrag {
