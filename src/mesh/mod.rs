@@ -74,6 +74,18 @@ impl TriMesh {
         (p1 - p0).cross(p2 - p0)
     }
 
+    /// Twice the area of `face` and the square of its longest edge. Their ratio is twice its
+    /// height over its longest edge: how thin it is, whatever its size (NaN for a face with a
+    /// non-finite corner).
+    pub fn twice_area_and_longest_squared(&self, face: usize) -> (f64, f64) {
+        let [p0, p1, p2] = self.triangle_positions(face);
+        let longest = (p1 - p0)
+            .length_squared()
+            .max((p2 - p1).length_squared())
+            .max((p0 - p2).length_squared());
+        ((p1 - p0).cross(p2 - p0).length(), longest)
+    }
+
     pub fn triangle_area(&self, face: usize) -> f64 {
         0.5 * self.triangle_area_vector(face).length()
     }

@@ -159,12 +159,7 @@ fn degenerate_faces(mesh: &TriMesh) -> Vec<u32> {
             if a == b || b == c || a == c {
                 return false;
             }
-            let [p0, p1, p2] = mesh.triangle_positions(f as usize);
-            let longest = (p1 - p0)
-                .length_squared()
-                .max((p2 - p1).length_squared())
-                .max((p0 - p2).length_squared());
-            let twice_area = (p1 - p0).cross(p2 - p0).length();
+            let (twice_area, longest) = mesh.twice_area_and_longest_squared(f as usize);
             // NaN compares false, so a non-finite triangle is reported as non-finite only.
             twice_area <= 2.0 * DEGENERATE_RELATIVE_AREA * longest
         })

@@ -15,9 +15,9 @@
 //!
 //! Two solves with the factor of `L` (two right-hand sides each), and dense work of size
 //! |B|³. The factor of `L` has about half the non-zeros of the factor of `H`, and its numeric
-//! factorization takes about half the time. A chart with a long boundary for its size (the
-//! segmentation's charts) would make the dense part dominate: [`BoundarySchur::new`] declines
-//! those, and the caller factors `H` itself.
+//! factorization takes about half the time. A chart with a long boundary for its size (most of
+//! the segmentation's charts) would make the dense part dominate: [`BoundarySchur::new`]
+//! declines those, and the caller factors `H` itself.
 
 use crate::linalg::{
     CholeskyOrdering, ColumnFactor, SolveError, SparseCholesky, matrix_from_triplets,
@@ -65,7 +65,10 @@ impl BoundarySchur {
         }
         let boundary: Vec<u32> = (0..m as u32).filter(|&f| on_boundary[f as usize]).collect();
         let b = boundary.len();
-        if b == 0 || b > MOST_BOUNDARY_VERTICES || 8 * b > m {
+        // The dense part costs about b³; factoring H, about m^1.5 (nested dissection's count
+        // for a surface mesh), and the Schur complement saves about half of it.
+        let dense_work = (b as f64).powi(3);
+        if b == 0 || b > MOST_BOUNDARY_VERTICES || dense_work > 4.0 * (m as f64).powf(1.5) {
             return Ok(None);
         }
         let l = matrix_from_triplets(m, &laplacian);

@@ -34,24 +34,14 @@ pub fn cut_piece(
     topology: &Topology,
     faces: &[u32],
 ) -> Result<Vec<PieceChart>, UnwrapError> {
-    let mut vertices: Vec<u32> = faces
-        .iter()
-        .flat_map(|&f| mesh.triangles[f as usize])
-        .collect();
-    vertices.sort_unstable();
-    vertices.dedup();
-    let local = |v: u32| vertices.binary_search(&v).unwrap() as u32;
-    let piece = TriMesh::new(
-        vertices
-            .iter()
-            .map(|&v| mesh.positions[v as usize])
-            .collect(),
-        faces
-            .iter()
-            .map(|&f| mesh.triangles[f as usize].map(local))
-            .collect(),
-    );
-    let piece_topology = Topology::build(&piece);
+    // The label's faces as a mesh of their own, vertices numbered in input order.
+    let Chart {
+        vertices,
+        mesh: piece,
+        topology: piece_topology,
+        ..
+    } = Chart::extract(mesh, faces.to_vec());
+    let vertices: Vec<u32> = vertices.iter().map(|v| v.0).collect();
     // An edge with two faces here may have more in the whole mesh, which always splits it.
     let split: Vec<bool> = piece_topology
         .edges

@@ -29,12 +29,7 @@ pub struct WithoutFlaps {
 }
 
 fn has_no_area(mesh: &TriMesh, f: usize) -> bool {
-    let [p0, p1, p2] = mesh.triangle_positions(f);
-    let longest = (p1 - p0)
-        .length_squared()
-        .max((p2 - p1).length_squared())
-        .max((p0 - p2).length_squared());
-    let twice_area = (p1 - p0).cross(p2 - p0).length();
+    let (twice_area, longest) = mesh.twice_area_and_longest_squared(f);
     // Written so that a NaN (non-finite corners) counts as no area.
     let has_area = twice_area > 2.0 * NO_AREA * longest;
     !has_area

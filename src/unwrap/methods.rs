@@ -51,12 +51,7 @@ const SLIVER_HEIGHT: f64 = 1e-6;
 fn sliver_diagnosis(chart: &Chart) -> Option<ParamError> {
     let slivers: Vec<usize> = (0..chart.mesh.face_count())
         .filter(|&f| {
-            let [p0, p1, p2] = chart.mesh.triangle_positions(f);
-            let longest = (p1 - p0)
-                .length_squared()
-                .max((p2 - p1).length_squared())
-                .max((p0 - p2).length_squared());
-            let twice_area = (p1 - p0).cross(p2 - p0).length();
+            let (twice_area, longest) = chart.mesh.twice_area_and_longest_squared(f);
             // height = 2A / longest edge; compared with the longest edge.
             twice_area > 0.0 && twice_area < SLIVER_HEIGHT * longest
         })
