@@ -360,3 +360,56 @@ fn cancel_keeps_the_layout_shown_and_the_next_change_solves() {
     assert!(app.status.starts_with("Harmonic"), "{}", app.status);
     assert!(app.outcome.as_ref().unwrap().layout.corner_uvs != before);
 }
+
+/// The stages a caller hears begin, in order: cutting, solving, packing and measuring, or a
+/// segmentation's rounds in place of the first two; without packing, no packing stage.
+#[test]
+fn each_stage_is_heard_as_it_begins() {
+    use uvlab::unwrap::pipeline::{self, Progress, Stage};
+    use uvlab::unwrap::{SeamChoice, Settings};
+    let mesh = uvlab::fixtures::shared_mesh("spot.obj");
+    let topology = uvlab::mesh::Topology::build(&mesh);
+    let stages_of = |settings: &Settings| {
+        let heard = std::cell::RefCell::new(Vec::new());
+        let on_stage = |stage: Stage| heard.borrow_mut().push(stage);
+        let progress = Progress {
+            on_stage: Some(&on_stage),
+            ..Progress::default()
+        };
+        pipeline::compute(&mesh, &topology, settings, &progress).unwrap();
+        heard.into_inner()
+    };
+    let packed = Settings {
+        pack: Some(Default::default()),
+        ..Default::default()
+    };
+    assert_eq!(
+        stages_of(&packed),
+        [
+            Stage::Cutting,
+            Stage::Solving,
+            Stage::Packing,
+            Stage::Measuring
+        ]
+    );
+    let unpacked = Settings {
+        pack: None,
+        ..Default::default()
+    };
+    assert_eq!(
+        stages_of(&unpacked),
+        [Stage::Cutting, Stage::Solving, Stage::Measuring]
+    );
+    let charts = Settings {
+        seams: SeamChoice::Charts(Default::default()),
+        pack: Some(Default::default()),
+        ..Default::default()
+    };
+    let heard = stages_of(&charts);
+    let (rounds, rest) = heard.split_at(heard.len() - 2);
+    assert_eq!(rest, [Stage::Packing, Stage::Measuring]);
+    assert!(rounds.len() > 1, "{heard:?}");
+    for (k, stage) in rounds.iter().enumerate() {
+        assert_eq!(*stage, Stage::Segmenting { round: k + 1 });
+    }
+}

@@ -2,6 +2,7 @@
 
 use super::{Command, UvlabApp};
 use crate::render::Shading;
+use crate::unwrap::pipeline::Stage;
 
 /// A menu entry that sends `command`, with its shortcut shown.
 pub(super) fn command_button(ui: &mut egui::Ui, app: &mut UvlabApp, command: Command) {
@@ -60,6 +61,8 @@ pub fn status_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
     ui.horizontal(|ui| {
         if app.is_solving() {
             ui.add(egui::Spinner::new());
+            let stage = app.worker.stage;
+            let counting = stage.is_none_or(|s| s.solves_charts());
             match (&app.iterating, app.worker.charts_solved) {
                 (Some(progress), _) => {
                     ui.label(format!(
@@ -69,17 +72,21 @@ pub fn status_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
                     ));
                     command_button(ui, app, Command::StopIterating);
                 }
-                (None, Some(count)) if count.total > 1 => {
+                (None, Some(count)) if count.total > 1 && counting => {
                     let fraction = count.done as f32 / count.total as f32;
-                    let text = format!("{} of {} charts solved", count.done, count.total);
+                    let round = match stage {
+                        Some(Stage::Segmenting { round }) => format!("round {round}: "),
+                        _ => String::new(),
+                    };
+                    let text = format!("{round}{} of {} charts solved", count.done, count.total);
                     ui.add(
                         egui::ProgressBar::new(fraction)
-                            .desired_width(160.0)
+                            .desired_width(240.0)
                             .text(text),
                     );
                 }
                 (None, _) => {
-                    ui.label("Solving…");
+                    ui.label(stage.map_or("Solving…".to_string(), Stage::describe));
                 }
             }
             command_button(ui, app, Command::CancelSolve);

@@ -19,7 +19,7 @@ use glam::DVec2;
 use crate::mesh::{Topology, TriMesh};
 use crate::unwrap::Settings;
 use crate::unwrap::iterates::{IterateHistory, KeptIterate};
-use crate::unwrap::pipeline::{self, ChartIterate, Outcome, PipelineError, Progress};
+use crate::unwrap::pipeline::{self, ChartIterate, Outcome, PipelineError, Progress, Stage};
 
 /// The shortest time between two previews sent to the UI (about 30 a second).
 const PREVIEW_INTERVAL: Duration = Duration::from_millis(33);
@@ -89,6 +89,8 @@ pub struct ChartsSolved {
 enum Message {
     Preview(Preview),
     Charts(ChartsSolved),
+    /// A request's generation, and the stage it began.
+    Stage(u64, Stage),
     Reply(Box<Reply>),
 }
 
@@ -104,6 +106,8 @@ pub struct Worker {
     preview: Option<Preview>,
     /// How far the newest request's chart solves are, while it runs.
     pub charts_solved: Option<ChartsSolved>,
+    /// The stage the newest request is in, while it runs.
+    pub stage: Option<Stage>,
 }
 
 impl Worker {
@@ -123,6 +127,7 @@ impl Worker {
             busy: false,
             preview: None,
             charts_solved: None,
+            stage: None,
         }
     }
 
@@ -140,6 +145,7 @@ impl Worker {
         self.busy = true;
         self.preview = None;
         self.charts_solved = None;
+        self.stage = None;
         let request = Request {
             generation: self.newest,
             mesh,
@@ -169,6 +175,7 @@ impl Worker {
         self.busy = false;
         self.preview = None;
         self.charts_solved = None;
+        self.stage = None;
     }
 
     /// The reply to the newest request, if it has arrived (older replies are dropped); the
@@ -194,10 +201,14 @@ impl Worker {
             Message::Charts(count) if count.generation == self.newest && self.busy => {
                 self.charts_solved = Some(count);
             }
+            Message::Stage(generation, stage) if generation == self.newest && self.busy => {
+                self.stage = Some(stage);
+            }
             Message::Reply(reply) if reply.generation == self.newest && self.busy => {
                 self.busy = false;
                 self.preview = None;
                 self.charts_solved = None;
+                self.stage = None;
                 *newest = Some(*reply);
             }
             _ => {}
@@ -337,11 +348,20 @@ fn run(
             }
         }
     };
+    let on_stage = |stage: Stage| {
+        if outbox
+            .send(Message::Stage(request.generation, stage))
+            .is_ok()
+        {
+            wake();
+        }
+    };
     let progress = Progress {
         cancel: Some(&request.cancel),
         stop_iterating: Some(&request.stop),
         on_iterate: Some(&on_iterate),
         on_charts_solved: Some(&on_charts_solved),
+        on_stage: Some(&on_stage),
     };
     let result = pipeline::compute(
         &request.mesh,

@@ -48,6 +48,42 @@ pub struct Progress<'a> {
     /// Called as charts are solved: how many of the charts to solve in this pass are done, of
     /// how many (a segmentation solves one pass per round).
     pub on_charts_solved: Option<&'a dyn Fn(usize, usize)>,
+    /// Called as each stage begins.
+    pub on_stage: Option<&'a dyn Fn(Stage)>,
+}
+
+/// A stage of [`compute`], as [`Progress::on_stage`] hears it begin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Cutting the mesh along its seams into charts.
+    Cutting,
+    /// A round of the segmentation: cutting, solving and checking the charts it changed.
+    Segmenting {
+        round: usize,
+    },
+    /// Solving the charts.
+    Solving,
+    Packing,
+    /// Measuring the layout's distortion and overlaps.
+    Measuring,
+}
+
+impl Stage {
+    /// What the status bar says.
+    pub fn describe(self) -> String {
+        match self {
+            Stage::Cutting => "Cutting into charts…".to_string(),
+            Stage::Segmenting { round } => format!("Segmenting, round {round}…"),
+            Stage::Solving => "Solving…".to_string(),
+            Stage::Packing => "Packing…".to_string(),
+            Stage::Measuring => "Measuring distortion…".to_string(),
+        }
+    }
+
+    /// Whether charts are solved in this stage (so a count of them means something).
+    pub fn solves_charts(self) -> bool {
+        matches!(self, Stage::Segmenting { .. } | Stage::Solving)
+    }
 }
 
 impl<'a> Progress<'a> {
@@ -74,6 +110,12 @@ impl<'a> Progress<'a> {
             || self
                 .stop_iterating
                 .is_some_and(|f| f.load(Ordering::Relaxed))
+    }
+
+    pub(crate) fn stage(&self, stage: Stage) {
+        if let Some(report) = self.on_stage {
+            report(stage);
+        }
     }
 
     fn check(&self) -> Result<(), PipelineError> {
@@ -194,8 +236,10 @@ pub fn compute(
             segment_and_solve(mesh, topology, segmentation, settings, progress)?
         }
         seams => {
+            progress.stage(Stage::Cutting);
             let chart_set = cut_into_charts(mesh, topology, seams)?;
             progress.check()?;
+            progress.stage(Stage::Solving);
             let (solved, _) = solve_charts(
                 &chart_set.cut_mesh,
                 &chart_set.charts,
@@ -210,6 +254,9 @@ pub fn compute(
     progress.check()?;
 
     let pack_start = Instant::now();
+    if settings.pack.is_some() {
+        progress.stage(Stage::Packing);
+    }
     let keep = pinned_charts(settings.method, &solved.charts);
     let packing = settings
         .pack
@@ -218,6 +265,7 @@ pub fn compute(
     progress.check()?;
 
     let distortion_start = Instant::now();
+    progress.stage(Stage::Measuring);
     let mut outcome = describe(mesh, solved.layout);
     let distortion_ms = elapsed_ms(distortion_start);
     outcome.seam_edges = chart_set.seam_edges.clone();

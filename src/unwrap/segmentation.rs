@@ -44,6 +44,7 @@ pub fn segment_and_solve(
     // Indexed by label (labels stay few: two more per split).
     let mut pieces: Vec<Option<Vec<PieceChart>>> = Vec::new();
     loop {
+        progress.stage(super::pipeline::Stage::Segmenting { round: round + 1 });
         let label_count = labels.iter().max().map_or(0, |&m| m as usize + 1);
         pieces.resize_with(label_count, || None);
         let mut faces_of: Vec<Vec<u32>> = vec![Vec::new(); label_count];
