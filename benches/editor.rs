@@ -103,6 +103,10 @@ fn draw_and_wait(
             style,
         );
     }
+    submit_and_wait(headless, encoder);
+}
+
+fn submit_and_wait(headless: &Headless, encoder: wgpu::CommandEncoder) {
     let submission = headless.queue.submit([encoder.finish()]);
     headless
         .device
@@ -209,14 +213,7 @@ fn frame_large(c: &mut Criterion) {
                 &surface,
                 &style,
             );
-            let submission = headless.queue.submit([encoder.finish()]);
-            headless
-                .device
-                .poll(wgpu::PollType::Wait {
-                    submission_index: Some(submission),
-                    timeout: None,
-                })
-                .unwrap();
+            submit_and_wait(&headless, encoder);
         })
     });
     group.finish();

@@ -286,12 +286,41 @@ fn serve(inbox: Receiver<Request>, outbox: Sender<Message>, wake: impl Fn() + Se
     }
 }
 
+/// The preview of an iterate of the request `generation`: its chart's corner UVs.
+fn preview_of(generation: u64, it: &ChartIterate) -> Preview {
+    let corner_uvs = it
+        .chart_mesh
+        .triangles
+        .iter()
+        .map(|t| t.map(|v| it.iterate.uvs[v as usize]))
+        .collect();
+    Preview {
+        generation,
+        progress: IterationProgress {
+            chart: it.chart,
+            charts: it.charts,
+            iteration: it.iterate.iteration,
+            iterations: it.iterations,
+            energy: it.iterate.energy,
+            elapsed_ms: it.iterate.elapsed_ms,
+        },
+        faces: it.faces.to_vec(),
+        corner_uvs,
+    }
+}
+
 /// One request through the pipeline, keeping its iterates and sending previews.
 fn run(
     request: &Request,
     outbox: &Sender<Message>,
     wake: &(impl Fn() + Send + Sync),
 ) -> (Result<Outcome, PipelineError>, IterateHistory) {
+    // Each message wakes the app to repaint (unless the app is gone).
+    let send = |message: Message| {
+        if outbox.send(message).is_ok() {
+            wake();
+        }
+    };
     let history = std::cell::RefCell::new(IterateHistory::default());
     let last_preview = std::cell::Cell::new(None::<Instant>);
     let on_iterate = |it: &ChartIterate| {
@@ -308,28 +337,7 @@ fn run(
             return;
         }
         last_preview.set(Some(Instant::now()));
-        let corner_uvs = it
-            .chart_mesh
-            .triangles
-            .iter()
-            .map(|t| t.map(|v| it.iterate.uvs[v as usize]))
-            .collect();
-        let preview = Preview {
-            generation: request.generation,
-            progress: IterationProgress {
-                chart: it.chart,
-                charts: it.charts,
-                iteration: it.iterate.iteration,
-                iterations: it.iterations,
-                energy: it.iterate.energy,
-                elapsed_ms: it.iterate.elapsed_ms,
-            },
-            faces: it.faces.to_vec(),
-            corner_uvs,
-        };
-        if outbox.send(Message::Preview(preview)).is_ok() {
-            wake();
-        }
+        send(Message::Preview(preview_of(request.generation, it)));
     };
     let last_count = std::cell::Cell::new(None::<Instant>);
     let on_charts_solved = |done: usize, total: usize| {
@@ -338,24 +346,14 @@ fn run(
             .is_none_or(|t| t.elapsed() >= PREVIEW_INTERVAL);
         if due || done == total {
             last_count.set(Some(Instant::now()));
-            let count = ChartsSolved {
+            send(Message::Charts(ChartsSolved {
                 generation: request.generation,
                 done,
                 total,
-            };
-            if outbox.send(Message::Charts(count)).is_ok() {
-                wake();
-            }
+            }));
         }
     };
-    let on_stage = |stage: Stage| {
-        if outbox
-            .send(Message::Stage(request.generation, stage))
-            .is_ok()
-        {
-            wake();
-        }
-    };
+    let on_stage = |stage: Stage| send(Message::Stage(request.generation, stage));
     let progress = Progress {
         cancel: Some(&request.cancel),
         stop_iterating: Some(&request.stop),

@@ -474,11 +474,7 @@ fn sectors_apart(a: (DVec2, DVec2), b: (DVec2, DVec2)) -> bool {
 /// Separating axis test: the interiors overlap unless some edge normal separates the
 /// triangles' projections (touching within tolerance counts as separated).
 pub fn interiors_overlap(a: [DVec2; 3], b: [DVec2; 3]) -> bool {
-    let size = a
-        .iter()
-        .chain(&b)
-        .fold(0.0f64, |m, p| m.max((*p - a[0]).abs().max_element()));
-    let tolerance = TOUCH_TOLERANCE * size.max(1e-300);
+    let tolerance = TOUCH_TOLERANCE * pair_size(&a, &b).max(1e-300);
     for triangle in [&a, &b] {
         for k in 0..3 {
             let edge = triangle[(k + 1) % 3] - triangle[k];
@@ -488,18 +484,8 @@ pub fn interiors_overlap(a: [DVec2; 3], b: [DVec2; 3]) -> bool {
             }
             // Projections on the edge's normal, not normalized (no square root): the gap
             // and the tolerance are both compared at the scale of the edge's length.
-            let axis = edge.perp();
-            let project = |t: &[DVec2; 3]| {
-                t.iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                        let d = axis.dot(*p);
-                        (lo.min(d), hi.max(d))
-                    })
-            };
-            let (a_lo, a_hi) = project(&a);
-            let (b_lo, b_hi) = project(&b);
+            let gap = gap_along(edge.perp(), &a, &b);
             // Separated (or touching) when the gap is at least −tolerance · length.
-            let gap = (b_lo - a_hi).max(a_lo - b_hi);
             if gap >= 0.0 || gap * gap <= tolerance * tolerance * length_squared {
                 return false;
             }
@@ -512,32 +498,39 @@ pub fn interiors_overlap(a: [DVec2; 3], b: [DVec2; 3]) -> bool {
 /// an edge normal separates them by more than that. Never false where [`interiors_overlap`] is
 /// true.
 fn interiors_near(a: [DVec2; 3], b: [DVec2; 3]) -> bool {
-    let size = a
-        .iter()
-        .chain(&b)
-        .fold(0.0f64, |m, p| m.max((*p - a[0]).abs().max_element()));
+    let size = pair_size(&a, &b);
     for triangle in [&a, &b] {
         for k in 0..3 {
             let axis = (triangle[(k + 1) % 3] - triangle[k]).perp();
             let length = axis.length();
-            if length == 0.0 {
-                continue;
-            }
-            let project = |t: &[DVec2; 3]| {
-                t.iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                        let d = axis.dot(*p);
-                        (lo.min(d), hi.max(d))
-                    })
-            };
-            let (a_lo, a_hi) = project(&a);
-            let (b_lo, b_hi) = project(&b);
-            if (b_lo - a_hi).max(a_lo - b_hi) > NEAR_RATIO * size * length {
+            if length > 0.0 && gap_along(axis, &a, &b) > NEAR_RATIO * size * length {
                 return false;
             }
         }
     }
     true
+}
+
+/// The largest coordinate difference from `a`'s first corner: the pair's size, for tolerances.
+fn pair_size(a: &[DVec2; 3], b: &[DVec2; 3]) -> f64 {
+    a.iter()
+        .chain(b)
+        .fold(0.0f64, |m, p| m.max((*p - a[0]).abs().max_element()))
+}
+
+/// The gap between the two triangles' projections on `axis` (negative where they overlap),
+/// at the scale of the axis's length.
+fn gap_along(axis: DVec2, a: &[DVec2; 3], b: &[DVec2; 3]) -> f64 {
+    let project = |t: &[DVec2; 3]| {
+        t.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                let d = axis.dot(*p);
+                (lo.min(d), hi.max(d))
+            })
+    };
+    let (a_lo, a_hi) = project(a);
+    let (b_lo, b_hi) = project(b);
+    (b_lo - a_hi).max(a_lo - b_hi)
 }
 
 #[cfg(test)]
