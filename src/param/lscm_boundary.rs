@@ -83,8 +83,11 @@ impl BoundarySchur {
         let schur = factor.trailing_gram(b);
 
         // The boundary system, [u_B; v_B], row-major.
-        let position: std::collections::BTreeMap<u32, usize> =
-            boundary.iter().enumerate().map(|(k, &f)| (f, k)).collect();
+        // Each boundary vertex's place in `boundary`.
+        let mut position = vec![usize::MAX; m];
+        for (k, &f) in boundary.iter().enumerate() {
+            position[f as usize] = k;
+        }
         let n = 2 * b;
         let mut system = vec![0.0; n * n];
         for i in 0..b {
@@ -93,7 +96,7 @@ impl BoundarySchur {
                 system[(b + i) * n + b + j] = schur[i * b + j];
             }
         }
-        let unknown = |x: u32| (x % 2) as usize * b + position[&(x / 2)];
+        let unknown = |x: u32| (x % 2) as usize * b + position[(x / 2) as usize];
         for &(r, c, value) in &area {
             let (i, j) = (unknown(r), unknown(c));
             system[i * n + j] += value;
