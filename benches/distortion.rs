@@ -20,6 +20,15 @@ fn armadillo(c: &mut Criterion) {
     group.bench_function("distortion summary (no overlaps)", |b| {
         b.iter(|| distortion::report(&mesh, &layout, MeasureOptions::default(), false))
     });
+    group.bench_function(
+        "distortion summary, first measure of the mesh (surface frames too)",
+        |b| {
+            b.iter(|| {
+                distortion::forget_kept_frames();
+                distortion::report(&mesh, &layout, MeasureOptions::default(), false)
+            })
+        },
+    );
     group.bench_function("triangle maps only", |b| {
         b.iter(|| distortion::triangle_maps(&mesh, &layout))
     });

@@ -14,11 +14,15 @@
 mod measures;
 mod overlap;
 mod overlap_regions;
+mod surface_frames;
 
 pub use measures::{Direction, Measure, MeasureOptions};
 pub use overlap::{overlapping_pairs, overlapping_pairs_among, overlapping_pairs_testing_all};
+pub use surface_frames::forget_kept_frames;
 
-use glam::{DVec2, DVec3};
+use surface_frames::SurfaceFrame;
+
+use glam::DVec2;
 
 use crate::mesh::{TriMesh, UvLayout};
 
@@ -96,19 +100,20 @@ fn maps_of_faces(
     count: usize,
     face: impl Fn(usize) -> usize + Sync,
 ) -> Vec<TriangleMap> {
+    let frames = surface_frames::frames_of(mesh);
+    let frames = &frames.frames;
     // Per chart: 3D area, signed UV area (for its orientation) and unsigned UV area.
     let mut area_3d = vec![0.0; layout.chart_count];
     let mut signed_uv = vec![0.0; layout.chart_count];
     let mut unsigned_uv = vec![0.0; layout.chart_count];
     let uv_triangle =
         |f: usize| -> [DVec2; 3] { layout.face_uvs(crate::mesh::FaceId::from_index(f)) };
-    let face_area: Vec<f64> = (0..count).map(|k| mesh.triangle_area(face(k))).collect();
-    for (k, &area) in face_area.iter().enumerate() {
+    for k in 0..count {
         let f = face(k);
         let chart = layout.face_chart[f] as usize;
         let [a, b, c] = uv_triangle(f);
         let uv_area = 0.5 * (b - a).perp_dot(c - a);
-        area_3d[chart] += area;
+        area_3d[chart] += frames[f].area;
         signed_uv[chart] += uv_area;
         unsigned_uv[chart] += uv_area.abs();
     }
@@ -123,69 +128,53 @@ fn maps_of_faces(
                 let chart = layout.face_chart[f] as usize;
                 let orientation = if signed_uv[chart] >= 0.0 { 1.0 } else { -1.0 };
                 let uv = uv_triangle(f).map(|w| w * scale[chart]);
-                triangle_map(mesh.triangle_positions(f), uv, face_area[k], orientation)
+                triangle_map(&frames[f], uv, orientation)
             })
             .collect()
     })
 }
 
-/// The map of one triangle from its surface corners to its (normalized) UV corners;
+/// The map of one triangle from its surface frame to its (normalized) UV corners;
 /// `orientation` is its chart's (±1).
-fn triangle_map(surface: [DVec3; 3], uv: [DVec2; 3], area: f64, orientation: f64) -> TriangleMap {
-    let [p0, p1, p2] = surface;
+fn triangle_map(surface: &SurfaceFrame, uv: [DVec2; 3], orientation: f64) -> TriangleMap {
     let [w0, w1, w2] = uv;
-    let e1 = (p1 - p0).normalize_or_zero();
-    let e2 = (p1 - p0).cross(p2 - p0).normalize_or_zero().cross(e1);
-    let (q1, q2) = (
-        DVec2::new((p1 - p0).length(), 0.0),
-        DVec2::new((p2 - p0).dot(e1), (p2 - p0).dot(e2)),
-    );
-    let det_q = q1.x * q2.y - q2.x * q1.y;
     let (d1, d2) = (w1 - w0, w2 - w0);
-    // J = [d1 d2] · [q1 q2]⁻¹
-    let inv = [[q2.y / det_q, -q2.x / det_q], [-q1.y / det_q, q1.x / det_q]];
+    // J = [d1 d2] · Q⁻¹
+    let [i00, i01, i11] = surface.inverse;
     let jacobian = [
-        [
-            d1.x * inv[0][0] + d2.x * inv[1][0],
-            d1.x * inv[0][1] + d2.x * inv[1][1],
-        ],
-        [
-            d1.y * inv[0][0] + d2.y * inv[1][0],
-            d1.y * inv[0][1] + d2.y * inv[1][1],
-        ],
+        [d1.x * i00, d1.x * i01 + d2.x * i11],
+        [d1.y * i00, d1.y * i01 + d2.y * i11],
     ];
     let (s1, signed_s2) = singular_values_2x2(jacobian);
     let determinant = jacobian[0][0] * jacobian[1][1] - jacobian[0][1] * jacobian[1][0];
     let degenerate = determinant.abs().partial_cmp(&DEGENERATE_AREA_RATIO)
         != Some(std::cmp::Ordering::Greater)
-        || !det_q.is_finite()
-        || det_q == 0.0;
+        || !surface.twice_area.is_finite()
+        || surface.twice_area == 0.0;
     TriangleMap {
         jacobian,
         s1,
         s2: signed_s2.abs(),
         flipped: !degenerate && determinant * orientation < 0.0,
         degenerate,
-        angle_distortion_degrees: angle_distortion(surface, uv),
-        area,
+        angle_distortion_degrees: angle_distortion(surface, uv, d1.perp_dot(d2).abs()),
+        area: surface.area,
     }
 }
 
-/// Mean |UV angle − 3D angle| over the corners, in degrees. The third corner's difference
-/// follows from the first two, since both triangles' angles sum to π (for a flipped triangle
-/// the UV angles are measured unsigned and still sum to π).
-fn angle_distortion(surface: [DVec3; 3], uv: [DVec2; 3]) -> f64 {
+/// Mean |UV angle − 3D angle| over the corners, in degrees, given twice the UV triangle's
+/// area. The third corner's difference follows from the first two, since both triangles'
+/// angles sum to π (for a flipped triangle the UV angles are measured unsigned and still sum
+/// to π).
+fn angle_distortion(surface: &SurfaceFrame, uv: [DVec2; 3], twice_area_uv: f64) -> f64 {
     // The difference of two angles from one atan2: arg(z_uv · conj(z_3d)), where each z is
-    // (dot, |cross|) of the corner's edges. Both angles lie in [0, π], so the difference lies
-    // in [−π, π] and atan2 returns it; two calls per triangle instead of four.
+    // (dot, |cross|) of the corner's edges; |cross| is twice the area at every corner. Both
+    // angles lie in [0, π], so the difference lies in [−π, π] and atan2 returns it; two calls
+    // per triangle instead of four.
+    let (s3, s2) = (surface.twice_area, twice_area_uv);
     let difference = |k: usize| {
-        let (a, b) = (
-            surface[(k + 1) % 3] - surface[k],
-            surface[(k + 2) % 3] - surface[k],
-        );
-        let (c3, s3) = (a.dot(b), a.cross(b).length());
-        let (a, b) = (uv[(k + 1) % 3] - uv[k], uv[(k + 2) % 3] - uv[k]);
-        let (c2, s2) = (a.dot(b), a.perp_dot(b).abs());
+        let c3 = surface.corner_dots[k];
+        let c2 = (uv[(k + 1) % 3] - uv[k]).dot(uv[(k + 2) % 3] - uv[k]);
         (s2 * c3 - c2 * s3).atan2(c2 * c3 + s2 * s3)
     };
     let (d0, d1) = (difference(0), difference(1));
@@ -203,28 +192,135 @@ pub struct Summary {
 
 /// Area-weighted mean, max, median and 95th percentile of `(value, weight)` pairs; NaN and
 /// infinite values are left out.
-pub fn summarize(mut samples: Vec<(f64, f64)>) -> Summary {
-    if !samples.iter().all(|(v, w)| v.is_finite() && w.is_finite()) {
-        samples.retain(|(v, w)| v.is_finite() && w.is_finite());
+pub fn summarize(samples: Vec<(f64, f64)>) -> Summary {
+    let (values, weights): (Vec<f64>, Vec<f64>) = samples.into_iter().unzip();
+    summarize_weighted(&values, &weights)
+}
+
+/// [`summarize`] of values and their weights in two slices of one length.
+fn summarize_weighted(values: &[f64], weights: &[f64]) -> Summary {
+    summarize_with_totals(values, weights, Totals::of(values, weights))
+}
+
+/// [`summarize_weighted`] with the samples' totals read already.
+fn summarize_with_totals(values: &[f64], weights: &[f64], totals: Totals) -> Summary {
+    if !totals.finite {
+        let (values, weights): (Vec<f64>, Vec<f64>) = values
+            .iter()
+            .zip(weights)
+            .filter(|(v, w)| v.is_finite() && w.is_finite())
+            .unzip();
+        return summarize_weighted(&values, &weights);
     }
-    if samples.is_empty() {
+    if values.is_empty() {
         return Summary::default();
     }
-    let (total, weighted, sum, max) = samples.iter().fold(
-        (0.0, 0.0, 0.0, f64::NEG_INFINITY),
-        |(total, weighted, sum, max), &(v, w)| (total + w, weighted + v * w, sum + v, max.max(v)),
-    );
-    let mean = if total > 0.0 {
-        weighted / total
+    let mean = if totals.weight > 0.0 {
+        totals.weighted / totals.weight
     } else {
-        sum / samples.len() as f64
+        totals.sum / values.len() as f64
     };
-    let [median, p95] = weighted_quantiles(&samples, [0.5 * total, 0.95 * total]);
+    let samples = Samples {
+        values,
+        weights,
+        low: totals.low,
+        high: totals.high,
+    };
+    let total = totals.weight;
+    let [median, p95] = weighted_quantiles(samples, [0.5 * total, 0.95 * total]);
     Summary {
         mean,
-        max,
+        max: totals.max,
         median,
         p95,
+    }
+}
+
+/// What one read of the samples gives: the sums for the mean, the max, the range of the
+/// order keys and whether every value and weight is finite.
+#[derive(Clone, Copy)]
+struct Totals {
+    weight: f64,
+    weighted: f64,
+    sum: f64,
+    max: f64,
+    low: u64,
+    high: u64,
+    finite: bool,
+}
+
+impl Totals {
+    const EMPTY: Self = Self {
+        weight: 0.0,
+        weighted: 0.0,
+        sum: 0.0,
+        max: f64::NEG_INFINITY,
+        low: u64::MAX,
+        high: 0,
+        finite: true,
+    };
+
+    fn of(values: &[f64], weights: &[f64]) -> Self {
+        let mut lanes = [Self::EMPTY; 4];
+        for (i, (&v, &w)) in values.iter().zip(weights).enumerate() {
+            lanes[i % 4].add(v, w);
+        }
+        Self::joined(lanes)
+    }
+
+    /// The totals of `value(t)` weighted by each triangle's area, the values pushed onto
+    /// `values` as they are read.
+    fn evaluating(
+        measured: &[MeasuredTriangle],
+        values: &mut Vec<f64>,
+        value: impl Fn(&MeasuredTriangle) -> f64,
+    ) -> Self {
+        let mut lanes = [Self::EMPTY; 4];
+        let quads = measured.chunks_exact(4);
+        let tail = quads.remainder();
+        for quad in quads {
+            for (lane, t) in lanes.iter_mut().zip(quad) {
+                let v = value(t);
+                lane.add(v, t.area);
+                values.push(v);
+            }
+        }
+        for (lane, t) in lanes.iter_mut().zip(tail) {
+            let v = value(t);
+            lane.add(v, t.area);
+            values.push(v);
+        }
+        Self::joined(lanes)
+    }
+
+    /// Four interleaved running totals joined: one running total waits for the addition
+    /// before it at every value, four keep the adder busy. (The sums' rounding depends on the
+    /// values' order only, not on the machine.)
+    fn joined([a, b, c, d]: [Self; 4]) -> Self {
+        a.join(b).join(c.join(d))
+    }
+
+    fn add(&mut self, v: f64, w: f64) {
+        self.finite &= v.is_finite() & w.is_finite();
+        self.weight += w;
+        self.weighted += v * w;
+        self.sum += v;
+        self.max = self.max.max(v);
+        let key = order_key(v);
+        self.low = self.low.min(key);
+        self.high = self.high.max(key);
+    }
+
+    fn join(self, other: Self) -> Self {
+        Self {
+            weight: self.weight + other.weight,
+            weighted: self.weighted + other.weighted,
+            sum: self.sum + other.sum,
+            max: self.max.max(other.max),
+            low: self.low.min(other.low),
+            high: self.high.max(other.high),
+            finite: self.finite & other.finite,
+        }
     }
 }
 
@@ -241,34 +337,60 @@ fn order_key(value: f64) -> u64 {
     }
 }
 
+/// Values with their weights, and the lowest and highest of their order keys.
+#[derive(Clone, Copy)]
+struct Samples<'a> {
+    values: &'a [f64],
+    weights: &'a [f64],
+    low: u64,
+    high: u64,
+}
+
+/// The values (and weights) that one pass of the selection keeps, with their keys' range.
+#[derive(Clone)]
+struct Kept {
+    values: Vec<f64>,
+    weights: Vec<f64>,
+    low: u64,
+    high: u64,
+}
+
+impl Kept {
+    fn samples(&self) -> Samples<'_> {
+        Samples {
+            values: &self.values,
+            weights: &self.weights,
+            low: self.low,
+            high: self.high,
+        }
+    }
+}
+
 /// One pass of the radix selection: the weight and count of the values per digit, where the
-/// digit is the 11 bits of the order key below the bits all the values share.
+/// digit is the key's offset from the lowest key, shifted right until the highest key's fits
+/// in 11 bits (so the keys' range spreads over 1,024 to 2,048 digits).
 struct DigitPass {
+    low: u64,
     shift: u32,
-    mask: u64,
     weights: Vec<f64>,
     counts: Vec<u32>,
 }
 
 impl DigitPass {
     /// `None` when there are too few values, or all are equal, for a pass to pay.
-    fn new(samples: &[(f64, f64)]) -> Option<Self> {
-        let (low, high) = samples.iter().fold((u64::MAX, 0), |(lo, hi), s| {
-            let key = order_key(s.0);
-            (lo.min(key), hi.max(key))
-        });
-        if samples.len() <= 32 || low == high {
+    fn new(samples: Samples) -> Option<Self> {
+        let (low, high) = (samples.low, samples.high);
+        if samples.values.len() <= 32 || low >= high {
             return None;
         }
-        let differing = 64 - (low ^ high).leading_zeros();
-        let shift = differing.saturating_sub(QUANTILE_DIGIT_BITS);
+        let range_bits = 64 - (high - low).leading_zeros();
         let mut pass = Self {
-            shift,
-            mask: (1u64 << (differing - shift)) - 1,
+            low,
+            shift: range_bits.saturating_sub(QUANTILE_DIGIT_BITS),
             weights: vec![0.0; 1 << QUANTILE_DIGIT_BITS],
             counts: vec![0; 1 << QUANTILE_DIGIT_BITS],
         };
-        for &(v, w) in samples {
+        for (&v, &w) in samples.values.iter().zip(samples.weights) {
             let d = pass.digit(v);
             pass.weights[d] += w;
             pass.counts[d] += 1;
@@ -277,7 +399,7 @@ impl DigitPass {
     }
 
     fn digit(&self, value: f64) -> usize {
-        ((order_key(value) >> self.shift) & self.mask) as usize
+        ((order_key(value) - self.low) >> self.shift) as usize
     }
 
     /// The first digit with values where the cumulative weight reaches `target`, and the
@@ -297,42 +419,66 @@ impl DigitPass {
         (last, below - self.weights[last])
     }
 
-    /// The values in `digit`: a strict subset, since the lowest and highest keys differ in
-    /// the digit's top bit.
-    fn values_in(&self, samples: &[(f64, f64)], digit: usize) -> Vec<(f64, f64)> {
-        let mut kept = Vec::with_capacity(self.counts[digit] as usize);
-        kept.extend(samples.iter().filter(|s| self.digit(s.0) == digit));
+    /// The values in each of `digits`, in one read of the samples: strict subsets, since the
+    /// lowest and highest keys fall in different digits.
+    fn values_in<const K: usize>(&self, samples: Samples, digits: [usize; K]) -> [Kept; K] {
+        let mut kept = digits.map(|d| Kept {
+            values: Vec::with_capacity(self.counts[d] as usize),
+            weights: Vec::with_capacity(self.counts[d] as usize),
+            low: u64::MAX,
+            high: 0,
+        });
+        for (&v, &w) in samples.values.iter().zip(samples.weights) {
+            let d = self.digit(v);
+            for (k, &digit) in kept.iter_mut().zip(&digits) {
+                if d == digit {
+                    let key = order_key(v);
+                    k.values.push(v);
+                    k.weights.push(w);
+                    (k.low, k.high) = (k.low.min(key), k.high.max(key));
+                }
+            }
+        }
         kept
     }
 }
 
 /// For each target, the smallest value whose cumulative weight (values in increasing order)
-/// reaches it. A radix selection on the values' order keys: each pass takes the next 11 bits
-/// below the bits all remaining values share (for values that span decades, the first pass
-/// reads their exponents: a log scale), sums the weights per digit, and keeps only the digit
-/// where the cumulative weight reaches the target. A pass reads the data twice and moves
-/// nothing, where a selection moves elements at every step; there are at most six, whatever
-/// the values, and the first is shared by all targets. The answer is exact.
-fn weighted_quantiles<const K: usize>(samples: &[(f64, f64)], targets: [f64; K]) -> [f64; K] {
+/// reaches it. A radix selection on the values' order keys: each pass splits the remaining
+/// keys' range into up to 2,048 equal digits (keys grow with the value's logarithm, so for
+/// values that span decades the digits are a log scale), sums the weights per digit, and
+/// keeps only the digit where the cumulative weight reaches the target. A pass reads the data
+/// twice and moves nothing, where a selection moves elements at every step; each narrows the
+/// range by 2¹⁰ or more, so there are at most seven, whatever the values, and the first is
+/// shared by all targets. The answer is exact.
+fn weighted_quantiles<const K: usize>(samples: Samples, targets: [f64; K]) -> [f64; K] {
     let Some(first) = DigitPass::new(samples) else {
         return targets.map(|t| quantile_by_sorting(samples, t));
     };
-    targets.map(|target| {
-        let (digit, below) = first.choose(target);
-        let mut kept = first.values_in(samples, digit);
-        let mut target = target - below;
-        while let Some(pass) = DigitPass::new(&kept) {
+    let chosen = targets.map(|target| first.choose(target));
+    let kept = first.values_in(samples, chosen.map(|(digit, _)| digit));
+    let mut answers = targets;
+    for ((answer, (_, below)), mut kept) in answers.iter_mut().zip(chosen).zip(kept) {
+        let mut target = *answer - below;
+        while let Some(pass) = DigitPass::new(kept.samples()) {
             let (digit, below) = pass.choose(target);
-            kept = pass.values_in(&kept, digit);
+            let [narrower] = pass.values_in(kept.samples(), [digit]);
+            kept = narrower;
             target -= below;
         }
-        quantile_by_sorting(&kept, target)
-    })
+        *answer = quantile_by_sorting(kept.samples(), target);
+    }
+    answers
 }
 
 /// [`weighted_quantiles`] on a few values (or values the bins cannot split): sort and walk.
-fn quantile_by_sorting(samples: &[(f64, f64)], target: f64) -> f64 {
-    let mut sorted = samples.to_vec();
+fn quantile_by_sorting(samples: Samples, target: f64) -> f64 {
+    let mut sorted: Vec<(f64, f64)> = samples
+        .values
+        .iter()
+        .copied()
+        .zip(samples.weights.iter().copied())
+        .collect();
     sorted.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
     let mut cumulative = 0.0;
     for &(v, w) in &sorted {
@@ -342,6 +488,14 @@ fn quantile_by_sorting(samples: &[(f64, f64)], target: f64) -> f64 {
         }
     }
     sorted.last().map_or(f64::NAN, |s| s.0)
+}
+
+/// What the measures read of a non-degenerate triangle's map.
+struct MeasuredTriangle {
+    sigma1: f64,
+    sigma2: f64,
+    angle: f64,
+    area: f64,
 }
 
 /// Everything `uvlab stats` reports about a layout.
@@ -389,15 +543,36 @@ pub fn report_from_maps(
     maps: &[TriangleMap],
     options: MeasureOptions,
 ) -> DistortionReport {
-    // Each measure's samples and summary on a thread of its own: they share nothing.
-    let measured: Vec<&TriangleMap> = maps.iter().filter(|t| !t.degenerate).collect();
+    // The singular values in the chosen direction, the angle term and the weight of the
+    // measured (non-degenerate) triangles, in one compact read; then each measure's values
+    // and summary on a thread of its own: they share nothing.
+    let measured: Vec<MeasuredTriangle> = crate::parallel::map_ranges(maps.len(), |range| {
+        maps[range]
+            .iter()
+            .filter(|t| !t.degenerate)
+            .map(|t| {
+                let (sigma1, sigma2) = t.singular_values(options.direction);
+                MeasuredTriangle {
+                    sigma1,
+                    sigma2,
+                    angle: t.angle_distortion_degrees,
+                    area: t.area,
+                }
+            })
+            .collect()
+    });
+    let weights: Vec<f64> = measured.iter().map(|t| t.area).collect();
+    let theta = options.amips_theta;
     let summaries = crate::parallel::map_items(&Measure::ALL, |&m| {
-        summarize(
-            measured
-                .iter()
-                .map(|t| (m.evaluate(t, options), t.area))
-                .collect(),
-        )
+        let mut values = Vec::with_capacity(measured.len());
+        let totals = if m == Measure::AngleDistortion {
+            Totals::evaluating(&measured, &mut values, |t| t.angle)
+        } else {
+            Totals::evaluating(&measured, &mut values, |t| {
+                m.from_singular_values(t.sigma1, t.sigma2, theta)
+            })
+        };
+        summarize_with_totals(&values, &weights, totals)
     });
     let measures = Measure::ALL.into_iter().zip(summaries).collect();
     let uv_area = (0..mesh.face_count())
@@ -425,6 +600,7 @@ pub fn report_from_maps(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DVec3;
 
     #[test]
     fn singular_values_of_known_matrices() {
@@ -505,9 +681,23 @@ mod tests {
             // (Not 1: there, which of the largest values is reached depends on rounding.)
             for fraction in [0.0, 0.01, 0.5, 0.95, 0.999] {
                 let target = fraction * total;
+                let (values, weights): (Vec<f64>, Vec<f64>) = samples.iter().copied().unzip();
+                let keys = values.iter().map(|&v| order_key(v));
+                let samples = Samples {
+                    values: &values,
+                    weights: &weights,
+                    low: keys.clone().min().unwrap(),
+                    high: keys.max().unwrap(),
+                };
+                let pair = [target, 0.95 * total];
                 assert_eq!(
-                    weighted_quantiles(&samples, [target])[0],
-                    quantile_by_sorting(&samples, target),
+                    weighted_quantiles(samples, pair),
+                    pair.map(|t| quantile_by_sorting(samples, t)),
+                    "case {case}, n {n}, fractions {fraction} and 0.95"
+                );
+                assert_eq!(
+                    weighted_quantiles(samples, [target])[0],
+                    quantile_by_sorting(samples, target),
                     "case {case}, n {n}, fraction {fraction}"
                 );
             }

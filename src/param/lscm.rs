@@ -140,9 +140,7 @@ impl LscmSolver {
 
         let factor_start = Instant::now();
         let schur = match ordering {
-            LscmOrdering::BoundarySchur => BoundarySchur::new(&free_block, m, || {
-                vertex_graph_amd(&mesh.triangles, &free_index, m)
-            })?,
+            LscmOrdering::BoundarySchur => BoundarySchur::new(&free_block, m)?,
             _ => None,
         };
         let factor = match schur {

@@ -19,6 +19,7 @@
 //! the segmentation's charts) would make the dense part dominate: [`BoundarySchur::new`]
 //! declines those, and the caller factors `H` itself.
 
+use crate::linalg::ordering::amd_of_pattern;
 use crate::linalg::{
     CholeskyOrdering, ColumnFactor, SolveError, SparseCholesky, matrix_from_triplets,
 };
@@ -39,14 +40,9 @@ pub struct BoundarySchur {
 
 impl BoundarySchur {
     /// From the lower triangle of `H` (`free_block`: triplets over the 2m interleaved free
-    /// unknowns, `2f` for u and `2f + 1` for v), with `amd_order` giving a fill-reducing order
-    /// of the m free vertices. `None` when `H` is not of the form above or its boundary is too
-    /// long.
-    pub fn new(
-        free_block: &[(u32, u32, f64)],
-        m: usize,
-        amd_order: impl FnOnce() -> Result<Vec<u32>, SolveError>,
-    ) -> Result<Option<Self>, SolveError> {
+    /// unknowns, `2f` for u and `2f + 1` for v). `None` when `H` is not of the form above or
+    /// its boundary is too long.
+    pub fn new(free_block: &[(u32, u32, f64)], m: usize) -> Result<Option<Self>, SolveError> {
         let mut laplacian = Vec::with_capacity(free_block.len() / 2);
         let mut laplacian_v = Vec::with_capacity(free_block.len() / 2);
         let mut area = Vec::new();
@@ -79,7 +75,7 @@ impl BoundarySchur {
         {
             return Ok(None);
         }
-        let factor = factor_laplacian(&l, &boundary, &on_boundary, amd_order)?;
+        let factor = factor_laplacian(&l, &boundary, &on_boundary)?;
         let schur = factor.trailing_gram(b);
 
         // The boundary system, [u_B; v_B], row-major.
@@ -181,13 +177,12 @@ pub fn forget_kept_analyses() {
         .clear();
 }
 
-/// The factor of `l` with the free vertices `boundary` last and the others in `amd_order`,
-/// from a kept analysis of the same pattern when there is one.
+/// The factor of `l` with the free vertices `boundary` last and the others in AMD's order of
+/// `l`'s own pattern, from a kept analysis of the same pattern when there is one.
 fn factor_laplacian(
     l: &crate::linalg::SparseMatrix,
     boundary: &[u32],
     on_boundary: &[bool],
-    amd_order: impl FnOnce() -> Result<Vec<u32>, SolveError>,
 ) -> Result<ColumnFactor, SolveError> {
     let pattern = l.symbolic();
     let same = |kept: &KeptAnalysis| {
@@ -205,7 +200,7 @@ fn factor_laplacian(
             return factor;
         }
     }
-    let mut forward: Vec<u32> = amd_order()?
+    let mut forward: Vec<u32> = amd_of_pattern(pattern)?
         .into_iter()
         .filter(|&f| !on_boundary[f as usize])
         .collect();
