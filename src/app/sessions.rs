@@ -125,6 +125,7 @@ impl UvlabApp {
             session_path,
             self.document.path.as_deref(),
             &self.settings,
+            &self.document.mesh,
             &self.document.topology,
             Some(self.view_state()),
         )

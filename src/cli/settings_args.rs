@@ -129,6 +129,7 @@ impl SettingsArgs {
             spacing: self.spacing,
             seams,
             pins,
+            moves: Vec::new(),
             iterative: Iterative {
                 iterations: self.iterations.map(|n| n as usize),
                 energy: self.energy,

@@ -10,6 +10,7 @@
 mod chart_pieces;
 pub mod charts;
 mod flaps;
+pub mod island_moves;
 pub mod iterates;
 mod methods;
 pub mod pipeline;
@@ -34,6 +35,8 @@ pub enum UnwrapError {
     },
     #[error("pin on vertex {0}, which no face uses")]
     PinOnUnusedVertex(crate::mesh::VertexId),
+    #[error("island move on face {face}, but the mesh has {count} faces")]
+    MoveOutOfRange { face: u32, count: usize },
     #[error("chart {chart} ({faces} faces): {cause}")]
     Chart {
         chart: usize,

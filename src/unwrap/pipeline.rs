@@ -10,7 +10,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
+use glam::DVec2;
+
 use super::charts::{ChartCache, ChartReport, ChartSet, cut_into_charts, solve_charts};
+use super::island_moves::{self, Affine2, IslandMove};
 use super::segmentation::segment_and_solve;
 use super::{Method, SeamChoice, Settings, UnwrapError};
 use crate::distortion::{self, DistortionReport, MeasureOptions, TriangleMap};
@@ -160,6 +163,9 @@ pub struct Outcome {
     /// The pins each chart was solved with (vertices of the whole mesh), and whether they were
     /// chosen automatically. Empty for a file's own layout.
     pub chart_pins: Vec<ChartPins>,
+    /// Each chart's map from its solved UVs to the UVs shown (packing's scale, turn and shift,
+    /// or the user's move), when the layout was computed here.
+    pub chart_placements: Vec<Affine2>,
     /// The cut mesh and its charts (for live pin drags), when the layout was computed here.
     pub chart_set: Option<Arc<ChartSet>>,
     pub timings: StageTimings,
@@ -231,6 +237,16 @@ pub fn compute(
 ) -> Result<Outcome, PipelineError> {
     let start = Instant::now();
     settings.validate().map_err(UnwrapError::from)?;
+    if let Some(m) = settings
+        .moves
+        .iter()
+        .find(|m| m.face as usize >= mesh.face_count())
+    {
+        return Err(PipelineError::Unwrap(UnwrapError::MoveOutOfRange {
+            face: m.face,
+            count: mesh.face_count(),
+        }));
+    }
     let (chart_set, mut solved) = match &settings.seams {
         SeamChoice::Charts(segmentation) => {
             segment_and_solve(mesh, topology, segmentation, settings, progress)?
@@ -257,10 +273,19 @@ pub fn compute(
     if settings.pack.is_some() {
         progress.stage(Stage::Packing);
     }
-    let keep = pinned_charts(settings.method, &solved.charts);
+    // Charts moved by hand take their placement, and packing leaves them (and pinned charts)
+    // where they are.
+    let solved_uvs = solved.layout.corner_uvs.clone();
+    let moved = island_moves::apply(&mut solved.layout, &settings.moves);
+    let keep: Vec<bool> = pinned_charts(settings.method, &solved.charts)
+        .iter()
+        .zip(&moved)
+        .map(|(&pinned, &moved)| pinned || moved)
+        .collect();
     let packing = settings
         .pack
         .and_then(|options| pack::pack_keeping(mesh, &mut solved.layout, options, &keep));
+    let chart_placements = placements(&solved.layout, &solved_uvs, &moved, &settings.moves);
     let pack_ms = elapsed_ms(pack_start);
     progress.check()?;
 
@@ -308,6 +333,7 @@ pub fn compute(
         })
         .collect();
     outcome.charts = solved.charts;
+    outcome.chart_placements = chart_placements;
     outcome.chart_set = Some(Arc::new(chart_set));
     outcome.timings = StageTimings {
         seams: seams_ms,
@@ -317,6 +343,24 @@ pub fn compute(
         total: elapsed_ms(start),
     };
     Ok(outcome)
+}
+
+/// Each chart's map from `solved_uvs` to the layout's UVs: the move itself for a chart moved by
+/// hand, the fitted one for the others.
+fn placements(
+    layout: &UvLayout,
+    solved_uvs: &[DVec2],
+    moved: &[bool],
+    moves: &[IslandMove],
+) -> Vec<Affine2> {
+    let mut placements = island_moves::chart_placements(layout, solved_uvs);
+    for m in moves {
+        let chart = layout.face_chart[m.face as usize] as usize;
+        if moved[chart] {
+            placements[chart] = m.transform;
+        }
+    }
+    placements
 }
 
 /// Which charts the user pinned: those stay where their pins put them when packing. Only
@@ -349,6 +393,7 @@ pub fn describe(mesh: &TriMesh, layout: UvLayout) -> Outcome {
         notes: Vec::new(),
         charts: Vec::new(),
         chart_pins: Vec::new(),
+        chart_placements: Vec::new(),
         chart_set: None,
         timings: StageTimings {
             distortion: distortion_ms,

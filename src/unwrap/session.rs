@@ -22,6 +22,7 @@ use crate::distortion::Measure;
 use crate::mesh::{SurfaceWithAttributes, Topology, TriMesh};
 use crate::pack::PackOptions;
 use crate::param::{BoundaryShape, BoundarySpacing, Pin};
+use crate::unwrap::island_moves::{Affine2, IslandMove};
 
 /// The version this uvlab writes. Version 1 (method at the top level, flat options) is still
 /// read.
@@ -67,11 +68,25 @@ pub struct SessionFile {
     pub seams: Vec<[u32; 2]>,
     #[serde(default)]
     pub pins: Vec<(u32, f64, f64)>,
+    /// Islands moved by hand: a face of each (its three vertices) and the map from the chart
+    /// as solved to the chart as shown.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub moves: Vec<SessionMove>,
     /// Everything else that determines the layout: the serde form of [`Settings`].
     #[serde(default)]
     pub options: Settings,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub view: Option<SessionView>,
+}
+
+/// An island moved by hand, as a session stores it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SessionMove {
+    /// The vertices of one of the island's faces (in the mesh file's order), in the face's
+    /// order.
+    pub face: [u32; 3],
+    /// `[[a, b, c], [d, e, f]]`: `(u, v) ↦ (a u + b v + c, d u + e v + f)`.
+    pub transform: [[f64; 3]; 2],
 }
 
 /// Version 1's options, read and turned into [`Settings`].
@@ -147,6 +162,7 @@ impl SessionFileV1 {
             mesh_hash: self.mesh_hash,
             seams: self.seams,
             pins: self.pins,
+            moves: Vec::new(),
             options: Settings {
                 method: self.method,
                 boundary: o.boundary,
@@ -159,6 +175,7 @@ impl SessionFileV1 {
                 }),
                 pins: Vec::new(),
                 iterative: Default::default(),
+                moves: Vec::new(),
             },
             view: self.view,
         }
@@ -250,6 +267,17 @@ pub enum SessionError {
     },
     #[error("{}: pin {index} has a UV that is not a finite number within ±1e6", path.display())]
     PinNotFinite { path: PathBuf, index: usize },
+    #[error(
+        "{}: island move {index} names the face ({a}, {b}, {c}), which the mesh does not have",
+        path.display()
+    )]
+    MoveNotAFace {
+        path: PathBuf,
+        index: usize,
+        a: u32,
+        b: u32,
+        c: u32,
+    },
     #[error("{}: {cause}", path.display())]
     Settings {
         path: PathBuf,
@@ -400,6 +428,22 @@ pub fn settings_of(
             uv: glam::DVec2::new(u, v),
         });
     }
+    settings.moves = Vec::with_capacity(file.moves.len());
+    for (index, m) in file.moves.iter().enumerate() {
+        let [a, b, c] = m.face;
+        let face = find_face(mesh, topology, m.face).ok_or(SessionError::MoveNotAFace {
+            path: path.to_path_buf(),
+            index,
+            a,
+            b,
+            c,
+        })?;
+        settings.moves.push(IslandMove {
+            face,
+            transform: Affine2(m.transform),
+        });
+    }
+    settings.moves.sort_by_key(|m| m.face);
     settings
         .validate()
         .map_err(|cause| SessionError::Settings {
@@ -409,12 +453,24 @@ pub fn settings_of(
     Ok(settings)
 }
 
+/// The face with the vertices `[a, b, c]` in this order (up to a rotation).
+fn find_face(mesh: &TriMesh, topology: &Topology, [a, b, c]: [u32; 3]) -> Option<u32> {
+    if a as usize >= mesh.vertex_count() {
+        return None;
+    }
+    topology.vertex_faces(a).iter().copied().find(|&f| {
+        let t = mesh.triangles[f as usize];
+        (0..3).any(|k| t[k] == a && t[(k + 1) % 3] == b && t[(k + 2) % 3] == c)
+    })
+}
+
 /// The session of `settings` on the mesh at `mesh_path` (`None`: the built-in mesh), to be
 /// saved at `session_path`.
 pub fn describe(
     session_path: &Path,
     mesh_path: Option<&Path>,
     settings: &Settings,
+    surface: &TriMesh,
     topology: &Topology,
     view: Option<SessionView>,
 ) -> SessionFile {
@@ -444,6 +500,14 @@ pub fn describe(
             .pins
             .iter()
             .map(|p| (p.vertex.0, p.uv.x, p.uv.y))
+            .collect(),
+        moves: settings
+            .moves
+            .iter()
+            .map(|m| SessionMove {
+                face: surface.triangles[m.face as usize],
+                transform: m.transform.0,
+            })
             .collect(),
         options: settings.clone(),
         view,

@@ -13,6 +13,7 @@ use crate::mesh::VertexId;
 use crate::pack::PackOptions;
 use crate::param::slim::SlimEnergy;
 use crate::param::{BoundaryShape, BoundarySpacing, Pin};
+use crate::unwrap::island_moves::IslandMove;
 
 /// The parametrization method of every chart.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -227,6 +228,11 @@ pub struct Settings {
     /// Pins by vertex of the input mesh (LSCM only). A session lists them at its top level.
     #[serde(skip)]
     pub pins: Vec<Pin<VertexId>>,
+    /// Charts moved by hand (by a face of the input mesh), sorted by face: they keep their
+    /// placement, and packing leaves them where they are. A session lists them at its top
+    /// level.
+    #[serde(skip)]
+    pub moves: Vec<IslandMove>,
 }
 
 impl Default for Settings {
@@ -239,6 +245,7 @@ impl Default for Settings {
             pins: Vec::new(),
             iterative: Iterative::default(),
             pack: Some(PackOptions::default()),
+            moves: Vec::new(),
         }
     }
 }
@@ -264,12 +271,19 @@ pub enum SettingsError {
         u: f64,
         v: f64,
     },
+    #[error(
+        "island move {index} (face {face}) is not a finite, invertible map with entries within \
+         ±1e6"
+    )]
+    MoveNotValid { index: usize, face: u32 },
 }
 
 /// Largest texture size the packer takes, in texels.
 pub const MAX_TEXTURE_SIZE: u32 = 65_536;
 /// Largest pin coordinate: beyond it the solve loses every digit of the chart's shape.
 pub const MAX_PIN_COORDINATE: f64 = 1e6;
+/// Smallest |determinant| of an island move: below it the chart collapses to a line.
+pub const MIN_MOVE_DETERMINANT: f64 = 1e-12;
 
 impl Settings {
     /// Checks every value against the range it allows, naming the setting and the range.
@@ -340,6 +354,16 @@ impl Settings {
                     vertex: pin.vertex,
                     u: pin.uv.x,
                     v: pin.uv.y,
+                });
+            }
+        }
+        for (index, m) in self.moves.iter().enumerate() {
+            let t = &m.transform;
+            let bounded = t.0.iter().flatten().all(|x| x.abs() <= MAX_PIN_COORDINATE);
+            if !(t.is_finite() && bounded && t.determinant().abs() >= MIN_MOVE_DETERMINANT) {
+                return Err(SettingsError::MoveNotValid {
+                    index,
+                    face: m.face,
                 });
             }
         }
