@@ -136,7 +136,7 @@ pub fn chart_placements(layout: &UvLayout, before: &[DVec2]) -> Vec<Affine2> {
             let [xx, xy, yy] = gram[c];
             let det = xx * yy - xy * xy;
             let (p, q) = centroid[c];
-            if !(det.abs() > 1e-300) {
+            if det.is_nan() || det.abs() <= 1e-300 {
                 // A chart with no extent: only its shift is known.
                 return Affine2::translation(q - p);
             }
