@@ -40,6 +40,7 @@ const EDGE_SEAM: u32 = 1u;
 const EDGE_BOUNDARY: u32 = 2u;
 const FACE_FLIPPED: u32 = 64u;
 const FACE_OVERLAPS: u32 = 128u;
+const FACE_SELECTED: u32 = 256u;
 
 struct VertexIn {
     @builtin(vertex_index) index: u32,
@@ -132,6 +133,10 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         // Hatched magenta, so an overlap reads differently from a flip.
         let stripe = fract((in.clip.x + in.clip.y) / 8.0) < 0.5;
         color = select(color, vec3<f32>(0.85, 0.0, 0.75), stripe);
+    }
+    if ((in.flags & FACE_SELECTED) != 0u) {
+        // A selected island: an orange tint, as Blender's selected faces.
+        color = mix(color, vec3<f32>(1.0, 0.38, 0.02), 0.45);
     }
     if (u.params.z < 0.5) {
         // Headlight with a floor, so faces seen edge-on stay readable; both sides lit.

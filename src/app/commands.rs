@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use super::island_transform::TransformKind;
 use super::tools::Tool;
 use crate::distortion::Measure;
 use crate::param::{BoundaryShape, BoundarySpacing};
@@ -72,6 +73,20 @@ pub enum Command {
     SaveOverSource,
     /// Back to the UV panel taking half of the views (after the window was resized small).
     ResetSplit,
+    /// Island selection (view state, not undone).
+    SelectAll,
+    SelectNone,
+    SelectInvert,
+    /// The island under the pointer, added to the selection.
+    SelectLinked,
+    /// The next drag in the UV panel selects the islands it boxes.
+    BoxSelect,
+    /// Move, turn, scale or mirror the selected islands with the pointer or typed values.
+    StartTransform(TransformKind),
+    /// The selected islands carried by this map of the UV plane (what a transform ends in).
+    TransformIslands(crate::unwrap::island_moves::Affine2),
+    /// Pack the selected islands again (all, with none selected): their moves are dropped.
+    PackIslands,
 }
 
 impl Command {
@@ -124,6 +139,14 @@ impl Command {
             Command::SaveSessionTo(path) => format!("Save the session as {}", path.display()),
             Command::SaveOverSource => "Overwrite the opened mesh".into(),
             Command::ResetSplit => "Reset the split between the views".into(),
+            Command::SelectAll => "Select all islands".into(),
+            Command::SelectNone => "Select none".into(),
+            Command::SelectInvert => "Invert the selection".into(),
+            Command::SelectLinked => "Select the island under the pointer".into(),
+            Command::BoxSelect => "Box select (drag in the UV panel)".into(),
+            Command::StartTransform(kind) => kind.label().into(),
+            Command::TransformIslands(_) => "Transform islands".into(),
+            Command::PackIslands => "Pack islands (the selected, or all)".into(),
         }
     }
 
@@ -171,6 +194,13 @@ impl Command {
             Command::SetTool(Tool::Seams) => key(Modifiers::NONE, Key::S),
             Command::SetTool(Tool::Pins) => key(Modifiers::NONE, Key::P),
             Command::StopIterating => key(Modifiers::NONE, Key::Escape),
+            Command::SelectAll => key(Modifiers::NONE, Key::A),
+            Command::SelectNone => key(Modifiers::ALT, Key::A),
+            Command::SelectInvert => key(Modifiers::COMMAND, Key::I),
+            Command::SelectLinked => key(Modifiers::NONE, Key::L),
+            Command::BoxSelect => key(Modifiers::NONE, Key::B),
+            Command::StartTransform(kind) => key(kind.modifiers(), kind.key()),
+            Command::PackIslands => key(Modifiers::COMMAND, Key::P),
             _ => None,
         }
     }
@@ -204,6 +234,16 @@ impl Command {
             Command::SetTool(Tool::Seams),
             Command::SetTool(Tool::Pins),
             Command::StopIterating,
+            Command::SelectAll,
+            Command::SelectNone,
+            Command::SelectInvert,
+            Command::SelectLinked,
+            Command::BoxSelect,
+            Command::StartTransform(TransformKind::Grab),
+            Command::StartTransform(TransformKind::Rotate),
+            Command::StartTransform(TransformKind::Scale),
+            Command::StartTransform(TransformKind::Mirror),
+            Command::PackIslands,
         ]
     }
 }

@@ -1,5 +1,7 @@
 //! The dialogs: errors, unsaved work, saving over the opened mesh, crash recovery, and the
-//! list of shortcuts.
+//! list of shortcuts; and the in-app path field where no file dialog could be shown.
+
+use std::path::PathBuf;
 
 use super::{Command, Confirm, UvlabApp};
 
@@ -178,4 +180,41 @@ fn shortcuts_window(ctx: &egui::Context, app: &mut UvlabApp) {
             });
         app.show_help = open;
     }
+}
+
+/// What a typed path is for, when no file dialog could be shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PathPurpose {
+    Open,
+    SaveMesh,
+    ExportPng,
+    SaveSession,
+}
+
+impl PathPurpose {
+    /// The command that does it with `path`.
+    pub fn command(self, path: PathBuf) -> Command {
+        match self {
+            PathPurpose::Open => Command::OpenPath(path),
+            PathPurpose::SaveMesh => Command::SaveTo(path),
+            PathPurpose::ExportPng => Command::ExportPngTo(path),
+            PathPurpose::SaveSession => Command::SaveSessionTo(path),
+        }
+    }
+
+    pub fn title(self) -> &'static str {
+        match self {
+            PathPurpose::Open => "Open a mesh or session",
+            PathPurpose::SaveMesh => "Save the mesh with its UVs",
+            PathPurpose::ExportPng => "Export the UV layout as PNG",
+            PathPurpose::SaveSession => "Save the session",
+        }
+    }
+}
+
+/// The in-app path field shown where no file dialog could open.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathPrompt {
+    pub purpose: PathPurpose,
+    pub text: String,
 }

@@ -41,6 +41,7 @@ impl UvlabApp {
         self.picking = None;
         self.pin_drag = None;
         self.stroke = None;
+        self.islands = Default::default();
         self.hover = Default::default();
         self.settings = Settings::default();
         self.saved_settings = Some(self.settings.clone());

@@ -41,7 +41,15 @@ impl UvlabApp {
             | Command::ClearPins
             | Command::ToggleSeam(_)
             | Command::PaintSeams { .. }
-            | Command::TogglePin(_) => self.apply_edit(command),
+            | Command::TogglePin(_)
+            | Command::TransformIslands(_)
+            | Command::PackIslands => self.apply_edit(command),
+            Command::SelectAll
+            | Command::SelectNone
+            | Command::SelectInvert
+            | Command::SelectLinked
+            | Command::BoxSelect
+            | Command::StartTransform(_) => self.apply_selection_command(command),
             other => self.apply_view_command(other),
         }
     }
@@ -171,6 +179,8 @@ impl UvlabApp {
             Command::ToggleSeam(edge) => self.toggle_seam(edge),
             Command::PaintSeams { from, to, erase } => self.paint_seams(from, to, erase),
             Command::TogglePin(vertex) => self.toggle_pin(vertex),
+            Command::TransformIslands(t) => self.transform_islands(t),
+            Command::PackIslands => self.pack_islands(),
             _ => unreachable!("only edits are sent here"),
         }
     }
@@ -220,7 +230,29 @@ impl UvlabApp {
     }
 
     pub(super) fn handle_shortcuts(&mut self, ctx: &egui::Context) {
+        // A transform in progress takes every key.
+        if self.islands.transform.is_some() {
+            self.update_transform(ctx);
+            return;
+        }
+        // G, R, S and Ctrl+M act on the selected islands with the pointer over the UV panel;
+        // elsewhere S stays the seam brush.
+        let over_uv = ctx
+            .input(|i| i.pointer.hover_pos())
+            .is_some_and(|p| self.view_rects.is_some_and(|(_, uv, _)| uv.contains(p)));
+        let island_keys = over_uv && self.islands.any_selected() && !ctx.text_edit_focused();
         for command in Command::with_shortcuts() {
+            if let (Command::StartTransform(_), Some(shortcut)) = (&command, command.shortcut())
+                && island_keys
+                && ctx.input_mut(|i| Command::consume_exact(i, &shortcut))
+            {
+                self.pending.push(command);
+            }
+        }
+        for command in Command::with_shortcuts() {
+            if matches!(command, Command::StartTransform(_)) {
+                continue;
+            }
             if let Some(shortcut) = command.shortcut() {
                 // Plain-key shortcuts only when no text field has the focus.
                 let plain = shortcut.modifiers.is_none();

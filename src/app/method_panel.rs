@@ -347,11 +347,16 @@ fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {
             "Overlapping pairs",
             outcome.overlapping_pairs.len().to_string(),
         );
+        let unpacked = if app.settings.pack.is_some() && !app.settings.moves.is_empty() {
+            "placed by hand"
+        } else {
+            "not packed"
+        };
         row(
             "Utilization",
             outcome
                 .packing
-                .map_or("not packed".into(), |p| format!("{:.3}", p.utilization)),
+                .map_or(unpacked.into(), |p| format!("{:.3}", p.utilization)),
         );
         row("Seam length", format!("{:.3}", outcome.seam_length));
         if app.show_timings {

@@ -11,6 +11,8 @@ mod dialogs;
 mod document;
 mod files;
 mod handling;
+mod island_transform;
+mod islands;
 mod menus;
 mod method_panel;
 mod pin_markers;
@@ -30,6 +32,7 @@ use std::time::Instant;
 use eframe::egui_wgpu;
 
 pub use commands::Command;
+pub use dialogs::{PathPrompt, PathPurpose};
 pub use document::Document;
 
 use crate::distortion::Measure;
@@ -78,43 +81,6 @@ struct Gpu {
     coarse: Option<GpuMesh>,
     surface_view: viewport::OffscreenView,
     uv_view: viewport::OffscreenView,
-}
-
-/// What a typed path is for, when no file dialog could be shown.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PathPurpose {
-    Open,
-    SaveMesh,
-    ExportPng,
-    SaveSession,
-}
-
-impl PathPurpose {
-    /// The command that does it with `path`.
-    pub fn command(self, path: PathBuf) -> Command {
-        match self {
-            PathPurpose::Open => Command::OpenPath(path),
-            PathPurpose::SaveMesh => Command::SaveTo(path),
-            PathPurpose::ExportPng => Command::ExportPngTo(path),
-            PathPurpose::SaveSession => Command::SaveSessionTo(path),
-        }
-    }
-
-    pub fn title(self) -> &'static str {
-        match self {
-            PathPurpose::Open => "Open a mesh or session",
-            PathPurpose::SaveMesh => "Save the mesh with its UVs",
-            PathPurpose::ExportPng => "Export the UV layout as PNG",
-            PathPurpose::SaveSession => "Save the session",
-        }
-    }
-}
-
-/// The in-app path field shown where no file dialog could open.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PathPrompt {
-    pub purpose: PathPurpose,
-    pub text: String,
 }
 
 /// A question waiting for the user: discard unsaved work before `then`?
@@ -172,6 +138,8 @@ pub struct UvlabApp {
     press_pin: Option<crate::mesh::VertexId>,
     stroke: Option<tools::Stroke>,
     pin_drag: Option<tools::PinDrag>,
+    /// The selected islands and the island transform in progress.
+    pub islands: islands::IslandEditing,
     pub status: String,
     pub error: Option<String>,
     /// Settings as last saved or loaded: anything else is unsaved work.
@@ -238,6 +206,7 @@ impl UvlabApp {
             press_pin: None,
             stroke: None,
             pin_drag: None,
+            islands: Default::default(),
             status: String::new(),
             error: None,
             saved_settings: None,

@@ -43,6 +43,8 @@ impl UvlabApp {
 
     pub(super) fn take_reply(&mut self, reply: worker::Reply) {
         self.iterating = None;
+        // A new layout replaces the one a transform in progress was showing.
+        self.islands.transform = None;
         let before_preview = self.layout_before_preview.take();
         if !reply.cached {
             self.history = reply.history;
@@ -157,13 +159,14 @@ impl UvlabApp {
         );
         self.legend = legend;
         let marks = FaceMarks::new(mesh.face_count(), &outcome.maps, &outcome.overlapping_pairs);
-        let vertices = scene::build_vertices(
+        let mut vertices = scene::build_vertices(
             mesh,
             &self.document.topology,
             &outcome.layout,
             &colors,
             &marks,
         );
+        super::islands::mark_selected(&mut vertices, &self.islands.selected);
         gpu.show_vertices(&vertices, mesh, &outcome.layout.face_chart);
         self.vertices = vertices;
         self.scene_generation += 1;

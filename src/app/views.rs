@@ -43,9 +43,19 @@ impl UvlabApp {
             pointer_uv = Some(self.uv_camera.uv_at(texel.x, texel.y, w, h).as_dvec2());
         }
         self.track_press(ui, hover, &uv);
+        // A transform follows the pointer outside the UV panel too.
+        self.islands.pointer = if self.islands.transform.is_some() {
+            ui.input(|i| i.pointer.latest_pos()).map(|p| {
+                let texel = viewport::to_texel(p, uv.response.rect, uv.size_pixels);
+                let [w, h] = uv.size_pixels.map(|v| v as f32);
+                self.uv_camera.uv_at(texel.x, texel.y, w, h).as_dvec2()
+            })
+        } else {
+            pointer_uv
+        };
         for (input, in_uv) in [(&surface, false), (&uv, true)] {
             match self.tool {
-                tools::Tool::Navigate => {}
+                tools::Tool::Navigate => self.select_tool(input, in_uv, hover, pointer.shift),
                 tools::Tool::Seams => self.seam_tool(&input.response, hover, pointer.command),
                 tools::Tool::Pins => self.pin_tool(&input.response, in_uv, hover, pointer_uv),
             }
@@ -53,6 +63,7 @@ impl UvlabApp {
         self.hover = hover;
         self.view_rects = Some((surface.response.rect, uv.response.rect, uv.size_pixels));
         self.draw_pins(ui, &surface, &uv);
+        self.draw_box(ui);
     }
 
     /// Picking structures follow the document and the layout on screen (not during a pin
@@ -102,9 +113,11 @@ impl UvlabApp {
         let views_width = ui.available_width();
         let (uv_width, least, most, imposed) = self.uv_panel_width(views_width);
         // Until the user pans or zooms it, the UV view keeps the whole layout framed; not
-        // while a pin is dragged, or the panel would move under the pointer.
+        // while a pin is dragged or islands transformed, or the panel would move under the
+        // pointer.
         let bounds = self.outcome.as_ref().map(|o| o.layout.uv_bounds());
-        let uv_auto = self.uv_auto_frame && self.pin_drag.is_none();
+        let uv_auto =
+            self.uv_auto_frame && self.pin_drag.is_none() && self.islands.transform.is_none();
         let mut uv_camera = self.uv_camera;
         let (generation, camera) = (self.scene_generation, self.camera);
         let gpu = self.gpu.as_mut().expect("checked by show_views");
@@ -189,7 +202,8 @@ impl UvlabApp {
         let [w, h] = input.size_pixels.map(|v| v as f32);
         let drag = response.drag_delta() * pointer.pixels_per_point;
         let primary = response.dragged_by(egui::PointerButton::Primary);
-        if (primary && self.tool == tools::Tool::Navigate)
+        let selecting = self.islands.box_armed || self.islands.transform.is_some();
+        if (primary && self.tool == tools::Tool::Navigate && !selecting)
             || response.dragged_by(egui::PointerButton::Secondary)
             || response.dragged_by(egui::PointerButton::Middle)
         {

@@ -19,7 +19,7 @@ pub struct Vertex {
     pub color: [f32; 4],
     pub face: u32,
     /// Two bits per corner `k` for the edge opposite it ([`EDGE_SEAM`], [`EDGE_BOUNDARY`]),
-    /// then [`FACE_FLIPPED`] and [`FACE_OVERLAPS`].
+    /// then [`FACE_FLIPPED`], [`FACE_OVERLAPS`] and [`FACE_SELECTED`].
     pub flags: u32,
     /// Per corner `k`, the colour of the seam opposite it in the UV view (RGBA8, linear).
     pub edge_colors: [u32; 3],
@@ -29,6 +29,8 @@ pub const EDGE_SEAM: u32 = 1;
 pub const EDGE_BOUNDARY: u32 = 2;
 pub const FACE_FLIPPED: u32 = 64;
 pub const FACE_OVERLAPS: u32 = 128;
+/// The face's island is selected (set by the editor on the built vertices).
+pub const FACE_SELECTED: u32 = 256;
 
 /// Per-face state the overlays show.
 #[derive(Clone, Debug, Default)]

@@ -1,0 +1,261 @@
+//! Islands in the UV panel, as Blender's UV editor has them: selection (click, shift-click,
+//! box, linked, all, none, invert, synchronized between the views) and the island tools: grab
+//! (G), rotate (R), scale (S) and mirror (Ctrl+M, then X or Y), with the pointer or a typed
+//! value, X or Y to constrain, Ctrl to snap; Enter or a click confirms, Esc or a right click
+//! cancels. A confirmed transform is an edit: the islands keep their place through later
+//! solves and packing (`unwrap::island_moves`), until they are packed again (Ctrl+P).
+//!
+//! While a transform runs, the islands follow the pointer on screen only; the layout is
+//! solved again once, when it is confirmed.
+
+use glam::DVec2;
+
+use super::{Command, UvlabApp};
+use crate::render::scene::FACE_SELECTED;
+use crate::unwrap::island_moves::{Affine2, IslandMove};
+
+/// Selection and the transform in progress.
+#[derive(Clone, Debug, Default)]
+pub struct IslandEditing {
+    /// Per face of the document: selected.
+    pub selected: Vec<bool>,
+    /// B was pressed: the next drag in the UV panel boxes islands.
+    pub box_armed: bool,
+    pub transform: Option<super::island_transform::IslandTransform>,
+    /// Where the box drag began, in points.
+    pub box_from: Option<egui::Pos2>,
+    /// The UV under the pointer this frame (followed outside the UV panel while a transform
+    /// runs).
+    pub pointer: Option<DVec2>,
+}
+
+impl IslandEditing {
+    pub fn any_selected(&self) -> bool {
+        self.selected.iter().any(|&s| s)
+    }
+}
+
+impl UvlabApp {
+    /// The charts with a selected face, in the layout on screen.
+    pub fn selected_charts(&self) -> Vec<bool> {
+        let Some(outcome) = &self.outcome else {
+            return Vec::new();
+        };
+        let layout = &outcome.layout;
+        let mut charts = vec![false; layout.chart_count];
+        for (f, &chart) in layout.face_chart.iter().enumerate() {
+            if self.islands.selected.get(f).copied().unwrap_or(false) {
+                charts[chart as usize] = true;
+            }
+        }
+        charts
+    }
+
+    /// Selects the faces of `charts` (and only those).
+    fn select_charts(&mut self, charts: &[bool]) {
+        let Some(outcome) = &self.outcome else { return };
+        self.islands.selected = outcome
+            .layout
+            .face_chart
+            .iter()
+            .map(|&c| charts.get(c as usize).copied().unwrap_or(false))
+            .collect();
+        self.refresh_selection();
+    }
+
+    /// A click on `face` (or on nothing): its island alone, or added or taken away with
+    /// Shift.
+    pub(super) fn click_island(&mut self, face: Option<u32>, extend: bool) {
+        let Some(outcome) = &self.outcome else { return };
+        let mut charts = if extend {
+            self.selected_charts()
+        } else {
+            vec![false; outcome.layout.chart_count]
+        };
+        if let Some(face) = face {
+            let chart = outcome.layout.face_chart[face as usize] as usize;
+            charts[chart] = !(extend && charts[chart]);
+        }
+        self.select_charts(&charts);
+    }
+
+    /// Clicks and box drags with the navigate tool: a click selects the island under it (or
+    /// none), Shift adds or takes away; after B, a drag in the UV panel boxes islands.
+    pub(super) fn select_tool(
+        &mut self,
+        input: &super::viewport::ViewInput,
+        in_uv: bool,
+        hover: super::tools::Hover,
+        shift: bool,
+    ) {
+        let transforming = self.islands.transform.is_some()
+            || self
+                .pending
+                .iter()
+                .any(|c| matches!(c, Command::TransformIslands(_)));
+        let response = &input.response;
+        if transforming || !response.hovered() && !response.dragged() {
+            return;
+        }
+        if in_uv && self.islands.box_armed {
+            if response.drag_started_by(egui::PointerButton::Primary) {
+                self.islands.box_from = response.ctx.input(|i| i.pointer.press_origin());
+            }
+            if response.drag_stopped()
+                && let (Some(from), Some(to)) = (
+                    self.islands.box_from.take(),
+                    response.ctx.input(|i| i.pointer.latest_pos()),
+                )
+                && let (Some(a), Some(b)) = (self.screen_to_uv(from), self.screen_to_uv(to))
+            {
+                self.islands.box_armed = false;
+                self.box_select(a.min(b), a.max(b));
+            }
+            return;
+        }
+        if response.clicked() {
+            self.click_island(hover.face, shift);
+        }
+    }
+
+    /// The box being dragged, over the views.
+    pub(super) fn draw_box(&self, ui: &egui::Ui) {
+        if let (Some(from), Some(to)) =
+            (self.islands.box_from, ui.input(|i| i.pointer.latest_pos()))
+        {
+            let rect = egui::Rect::from_two_pos(from, to);
+            let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 140, 20));
+            ui.painter()
+                .rect_stroke(rect, 0.0, stroke, egui::StrokeKind::Middle);
+        }
+    }
+
+    /// Adds the islands with a face centre inside the UV box `lo`–`hi`.
+    pub(super) fn box_select(&mut self, lo: DVec2, hi: DVec2) {
+        let Some(outcome) = &self.outcome else { return };
+        let layout = &outcome.layout;
+        let mut charts = self.selected_charts();
+        for (f, &chart) in layout.face_chart.iter().enumerate() {
+            let [a, b, c] = layout.face_uvs(crate::mesh::FaceId::from_index(f));
+            let centre = (a + b + c) / 3.0;
+            if centre.cmpge(lo).all() && centre.cmple(hi).all() {
+                charts[chart as usize] = true;
+            }
+        }
+        self.select_charts(&charts);
+    }
+
+    pub(super) fn apply_selection_command(&mut self, command: Command) {
+        let charts = self.selected_charts();
+        match command {
+            Command::SelectAll => self.select_charts(&vec![true; charts.len()]),
+            Command::SelectNone => self.select_charts(&vec![false; charts.len()]),
+            Command::SelectInvert => {
+                let inverted: Vec<bool> = charts.iter().map(|&s| !s).collect();
+                self.select_charts(&inverted);
+            }
+            Command::SelectLinked => {
+                if let (Some(face), Some(outcome)) = (self.hover.face, &self.outcome) {
+                    let mut charts = charts;
+                    charts[outcome.layout.face_chart[face as usize] as usize] = true;
+                    self.select_charts(&charts);
+                }
+            }
+            Command::BoxSelect => self.islands.box_armed = true,
+            Command::StartTransform(kind) => self.start_transform(kind),
+            _ => unreachable!("only selection commands are sent here"),
+        }
+    }
+
+    /// The edit a confirmed transform makes: each selected island's move becomes `t` after its
+    /// placement now, and every other island is held where it is shown (moving one island
+    /// leaves the others in place, as in Blender, until they are packed again). An island
+    /// with pins of the user's (under a method that honours them) moves its pins instead:
+    /// they place it.
+    pub(super) fn transform_islands(&mut self, t: Affine2) {
+        let Some(outcome) = &self.outcome else { return };
+        let layout = &outcome.layout;
+        let charts = self.selected_charts();
+        let pinned = crate::unwrap::pipeline::pinned_charts(self.settings.method, &outcome.charts);
+        let is_pinned = |c: usize| pinned.get(c).copied().unwrap_or(false);
+        let chart_of_vertex = |v: u32| {
+            let face = self
+                .document
+                .topology
+                .vertex_faces(v)
+                .iter()
+                .copied()
+                .min()?;
+            Some(layout.face_chart[face as usize] as usize)
+        };
+        for pin in &mut self.settings.pins {
+            if let Some(c) = chart_of_vertex(pin.vertex.0)
+                && charts[c]
+                && is_pinned(c)
+            {
+                pin.uv = t.apply(pin.uv);
+            }
+        }
+        let mut first_face = vec![u32::MAX; layout.chart_count];
+        for (f, &c) in layout.face_chart.iter().enumerate().rev() {
+            first_face[c as usize] = f as u32;
+        }
+        self.settings.moves = first_face
+            .iter()
+            .enumerate()
+            .filter(|&(c, &face)| !is_pinned(c) && face != u32::MAX)
+            .map(|(c, &face)| {
+                let placement = outcome.chart_placements.get(c).copied();
+                let placement = placement.unwrap_or(Affine2::IDENTITY);
+                IslandMove {
+                    face,
+                    transform: if charts[c] {
+                        t.after(&placement)
+                    } else {
+                        placement
+                    },
+                }
+            })
+            .collect();
+    }
+
+    /// Ctrl+P: the selected islands (all, with none selected) packed again with the rest.
+    pub(super) fn pack_islands(&mut self) {
+        let charts = self.selected_charts();
+        let any = charts.iter().any(|&s| s);
+        if let Some(outcome) = &self.outcome {
+            let face_chart = &outcome.layout.face_chart;
+            self.settings
+                .moves
+                .retain(|m| any && !charts[face_chart[m.face as usize] as usize]);
+        }
+        if self.settings.pack.is_none() {
+            self.settings.pack = Some(Default::default());
+        }
+    }
+
+    /// The selection's flag on the vertices on the GPU.
+    pub(super) fn refresh_selection(&mut self) {
+        mark_selected(&mut self.vertices, &self.islands.selected);
+        if let Some(gpu) = &mut self.gpu {
+            let state = &gpu.render_state;
+            gpu.mesh.update(&state.device, &state.queue, &self.vertices);
+            gpu.coarse = None;
+        }
+        self.scene_generation += 1;
+    }
+}
+
+/// Sets or clears [`FACE_SELECTED`] on each face's three vertices.
+pub(super) fn mark_selected(vertices: &mut [crate::render::Vertex], selected: &[bool]) {
+    for (f, face) in vertices.chunks_mut(3).enumerate() {
+        let on = selected.get(f).copied().unwrap_or(false);
+        for v in face {
+            v.flags = if on {
+                v.flags | FACE_SELECTED
+            } else {
+                v.flags & !FACE_SELECTED
+            };
+        }
+    }
+}

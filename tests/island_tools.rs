@@ -1,0 +1,345 @@
+//! The island tools in the window, driven with pointer and key events as a user would: select
+//! by click, Shift-click, box, L, A / Alt+A / Ctrl+I; grab, rotate, scale and mirror with typed
+//! values; cancel; undo and redo; pack again with Ctrl+P.
+
+mod support;
+
+use egui::{Key, Modifiers};
+use egui_kittest::Harness;
+use glam::DVec2;
+use support::{harness, settle, snapshot};
+use uvlab::app::UvlabApp;
+use uvlab::mesh::FaceId;
+
+/// The mug's charts, largest first (the body, then the handle).
+fn charts_by_size(harness: &Harness<'static, UvlabApp>) -> Vec<u32> {
+    let layout = &harness.state().outcome.as_ref().unwrap().layout;
+    let mut sizes = vec![0usize; layout.chart_count];
+    for &c in &layout.face_chart {
+        sizes[c as usize] += 1;
+    }
+    let mut charts: Vec<u32> = (0..layout.chart_count as u32).collect();
+    charts.sort_by_key(|&c| std::cmp::Reverse(sizes[c as usize]));
+    charts
+}
+
+/// A point of the UV panel inside `chart` (the centre of its middle face).
+fn point_in(harness: &Harness<'static, UvlabApp>, chart: u32) -> egui::Pos2 {
+    let state = harness.state();
+    let layout = &state.outcome.as_ref().unwrap().layout;
+    let faces: Vec<usize> = (0..layout.face_chart.len())
+        .filter(|&f| layout.face_chart[f] == chart)
+        .collect();
+    let [a, b, c] = layout.face_uvs(FaceId::from_index(faces[faces.len() / 2]));
+    state.uv_to_screen((a + b + c) / 3.0).unwrap()
+}
+
+fn click(harness: &mut Harness<'static, UvlabApp>, at: egui::Pos2, modifiers: Modifiers) {
+    harness.hover_at(at);
+    harness.run_steps(1);
+    harness.event(egui::Event::ModifiersChanged(modifiers));
+    for pressed in [true, false] {
+        harness.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers,
+        });
+        harness.run_steps(1);
+    }
+    harness.event(egui::Event::ModifiersChanged(Modifiers::NONE));
+    harness.run_steps(1);
+}
+
+/// Alt+A, then Ctrl+P: every island packed again.
+fn pack_all(harness: &mut Harness<'static, UvlabApp>) {
+    harness.key_press_modifiers(Modifiers::ALT, Key::A);
+    harness.run_steps(1);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::P);
+    settle(harness);
+}
+
+fn selected(harness: &Harness<'static, UvlabApp>) -> Vec<bool> {
+    harness.state().selected_charts()
+}
+
+fn chart_uvs(harness: &Harness<'static, UvlabApp>, chart: u32) -> Vec<DVec2> {
+    let layout = &harness.state().outcome.as_ref().unwrap().layout;
+    layout
+        .corner_uvs
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| layout.face_chart[k / 3] == chart)
+        .map(|(_, &uv)| uv)
+        .collect()
+}
+
+fn layout_uvs(harness: &Harness<'static, UvlabApp>) -> Vec<DVec2> {
+    harness
+        .state()
+        .outcome
+        .as_ref()
+        .unwrap()
+        .layout
+        .corner_uvs
+        .clone()
+}
+
+/// Waits out the undoer's stable-time, so that the next edit is its own step.
+fn let_undo_keep(harness: &mut Harness<'static, UvlabApp>) {
+    std::thread::sleep(std::time::Duration::from_millis(1100));
+    harness.run_steps(2);
+}
+
+#[test]
+fn islands_are_selected_by_click_shift_click_box_and_keys() {
+    let mut harness = harness();
+    let charts = charts_by_size(&harness);
+    let (body, handle) = (charts[0] as usize, charts[1] as usize);
+    let at_body = point_in(&harness, body as u32);
+    let at_handle = point_in(&harness, handle as u32);
+
+    click(&mut harness, at_handle, Modifiers::NONE);
+    assert!(selected(&harness)[handle]);
+    assert!(!selected(&harness)[body]);
+    // The faces of the island are selected, in the 3D view too (one selection for both).
+    let faces = harness
+        .state()
+        .islands
+        .selected
+        .iter()
+        .filter(|&&s| s)
+        .count();
+    let layout_faces = harness
+        .state()
+        .outcome
+        .as_ref()
+        .unwrap()
+        .layout
+        .face_chart
+        .iter()
+        .filter(|&&c| c as usize == handle)
+        .count();
+    assert_eq!(faces, layout_faces);
+    snapshot(&mut harness, "island_selected");
+
+    click(&mut harness, at_body, Modifiers::SHIFT);
+    assert_eq!(selected(&harness), vec![true, true]);
+    click(&mut harness, at_handle, Modifiers::SHIFT);
+    assert!(!selected(&harness)[handle], "Shift-click takes away");
+    click(&mut harness, at_handle, Modifiers::NONE);
+    assert!(
+        !selected(&harness)[body],
+        "a click selects its island alone"
+    );
+
+    // Keys, with the pointer over the UV panel.
+    harness.hover_at(at_body);
+    harness.key_press_modifiers(Modifiers::ALT, Key::A);
+    harness.run_steps(1);
+    assert_eq!(selected(&harness), vec![false, false]);
+    harness.key_press(Key::A);
+    harness.run_steps(1);
+    assert_eq!(selected(&harness), vec![true, true]);
+    click(&mut harness, at_handle, Modifiers::NONE);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::I);
+    harness.run_steps(1);
+    assert!(selected(&harness)[body]);
+    assert!(!selected(&harness)[handle]);
+    harness.hover_at(at_handle);
+    harness.run_steps(1);
+    harness.key_press(Key::L);
+    harness.run_steps(1);
+    assert_eq!(
+        selected(&harness),
+        vec![true, true],
+        "L adds the island under the pointer"
+    );
+
+    // B, then a drag around the handle's middle face only.
+    harness.key_press_modifiers(Modifiers::ALT, Key::A);
+    harness.run_steps(1);
+    harness.key_press(Key::B);
+    harness.run_steps(1);
+    let from = at_handle - egui::vec2(6.0, 6.0);
+    let to = at_handle + egui::vec2(6.0, 6.0);
+    support::drag(&mut harness, &[from, at_handle, to]);
+    assert!(selected(&harness)[handle]);
+    assert!(!selected(&harness)[body]);
+    // A click on nothing selects nothing.
+    let (_, uv_rect, _) = harness.state().view_rects.unwrap();
+    click(
+        &mut harness,
+        uv_rect.left_top() + egui::vec2(4.0, 4.0),
+        Modifiers::NONE,
+    );
+    assert_eq!(selected(&harness), vec![false, false]);
+}
+
+#[test]
+fn a_grab_with_a_typed_value_moves_its_island_exactly_and_undoes() {
+    let mut harness = harness();
+    let charts = charts_by_size(&harness);
+    let handle = charts[1];
+    let at_handle = point_in(&harness, handle);
+    let before = layout_uvs(&harness);
+    let handle_before = chart_uvs(&harness, handle);
+    let body_before = chart_uvs(&harness, charts[0]);
+    click(&mut harness, at_handle, Modifiers::NONE);
+    let_undo_keep(&mut harness);
+
+    // G, X (along U), 0.25, Enter.
+    harness.key_press(Key::G);
+    harness.run_steps(1);
+    harness.key_press(Key::X);
+    harness.event(egui::Event::Text("0.25".into()));
+    harness.run_steps(1);
+    assert!(
+        harness.state().status.contains("typed 0.25"),
+        "{}",
+        harness.state().status
+    );
+    harness.key_press(Key::Enter);
+    harness.run_steps(1);
+    settle(&mut harness);
+    // Both islands are held: the handle where it was put, the body where it was.
+    assert_eq!(harness.state().settings.moves.len(), 2);
+    for (a, b) in handle_before.iter().zip(chart_uvs(&harness, handle)) {
+        assert!(
+            (b - (*a + DVec2::new(0.25, 0.0))).length() < 1e-9,
+            "{a} → {b}"
+        );
+    }
+    for (a, b) in body_before.iter().zip(chart_uvs(&harness, charts[0])) {
+        assert!((b - *a).length() < 1e-9, "the body stays: {a} → {b}");
+    }
+    snapshot(&mut harness, "island_moved");
+
+    // One undo step back to the same bytes, and redo.
+    let_undo_keep(&mut harness);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    settle(&mut harness);
+    assert!(harness.state().settings.moves.is_empty());
+    assert!(layout_uvs(&harness) == before, "undo gives the layout back");
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    settle(&mut harness);
+    assert_eq!(harness.state().settings.moves.len(), 2);
+    for (a, b) in handle_before.iter().zip(chart_uvs(&harness, handle)) {
+        assert!((b - (*a + DVec2::new(0.25, 0.0))).length() < 1e-9);
+    }
+
+    // Ctrl+P with the handle selected packs the handle again around the body, held in place.
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::P);
+    settle(&mut harness);
+    assert_eq!(harness.state().settings.moves.len(), 1);
+    for (a, b) in body_before.iter().zip(chart_uvs(&harness, charts[0])) {
+        assert!((b - *a).length() < 1e-9);
+    }
+    let report = &harness.state().outcome.as_ref().unwrap().report;
+    assert_eq!(report.overlapping_pairs, Some(0));
+    assert!(
+        report.inside_unit_square,
+        "the handle is packed back into the square"
+    );
+    // With nothing selected, every island: the packed layout is back, byte for byte.
+    pack_all(&mut harness);
+    assert!(harness.state().settings.moves.is_empty());
+    assert!(layout_uvs(&harness) == before);
+}
+
+#[test]
+fn rotate_scale_and_mirror_take_typed_values_and_esc_cancels() {
+    let mut harness = harness();
+    let charts = charts_by_size(&harness);
+    let handle = charts[1];
+    let at_handle = point_in(&harness, handle);
+    let before = layout_uvs(&harness);
+    click(&mut harness, at_handle, Modifiers::NONE);
+
+    // Esc leaves everything as it was, byte for byte, and no edit.
+    harness.key_press(Key::G);
+    harness.run_steps(1);
+    harness.hover_at(at_handle + egui::vec2(80.0, 40.0));
+    harness.run_steps(2);
+    assert!(
+        layout_uvs(&harness) != before,
+        "the island follows the pointer"
+    );
+    harness.key_press(Key::Escape);
+    harness.run_steps(2);
+    assert!(layout_uvs(&harness) == before);
+    assert!(harness.state().settings.moves.is_empty());
+
+    // Each transform's map, read from the island's new corners: R 90 turns it a quarter
+    // (determinant 1), S 0.5 halves it (1/4), mirror X flips it (−1).
+    let handle_uvs = chart_uvs(&harness, handle);
+    let centre_and_spread = |uvs: &[DVec2]| {
+        let (lo, hi) = uvs.iter().fold((DVec2::MAX, DVec2::MIN), |(lo, hi), &p| {
+            (lo.min(p), hi.max(p))
+        });
+        (0.5 * (lo + hi), hi - lo)
+    };
+    let (centre, spread) = centre_and_spread(&handle_uvs);
+    for (keys, typed, check) in [
+        (
+            vec![(Modifiers::NONE, Key::R)],
+            "90",
+            Box::new(move |c: DVec2, s: DVec2| {
+                (c - centre).length() < 1e-9 && (s - DVec2::new(spread.y, spread.x)).length() < 1e-9
+            }) as Box<dyn Fn(DVec2, DVec2) -> bool>,
+        ),
+        (
+            vec![(Modifiers::NONE, Key::S)],
+            "0.5",
+            Box::new(move |c: DVec2, s: DVec2| {
+                (c - centre).length() < 1e-9 && (s - 0.5 * spread).length() < 1e-9
+            }),
+        ),
+    ] {
+        for (modifiers, key) in keys {
+            harness.key_press_modifiers(modifiers, key);
+        }
+        harness.run_steps(1);
+        harness.event(egui::Event::Text(typed.into()));
+        harness.run_steps(1);
+        harness.key_press(Key::Enter);
+        settle(&mut harness);
+        let (c, s) = centre_and_spread(&chart_uvs(&harness, handle));
+        assert!(
+            check(c, s),
+            "{typed}: centre {c}, spread {s} (from {centre}, {spread})"
+        );
+        // Back to the packed layout for the next one.
+        pack_all(&mut harness);
+        assert!(layout_uvs(&harness) == before);
+        let at = point_in(&harness, handle);
+        click(&mut harness, at, Modifiers::NONE);
+    }
+
+    // Ctrl+M, then X: mirrored in U about its centre.
+    let at = point_in(&harness, handle);
+    harness.hover_at(at);
+    harness.run_steps(1);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::M);
+    harness.run_steps(1);
+    harness.key_press(Key::X);
+    harness.run_steps(1);
+    settle(&mut harness);
+    let moves = &harness.state().settings.moves;
+    assert_eq!(moves.len(), 2);
+    let negative = moves
+        .iter()
+        .filter(|m| m.transform.determinant() < 0.0)
+        .count();
+    assert_eq!(negative, 1, "one island mirrored");
+    let mirrored = chart_uvs(&harness, handle);
+    for (a, b) in handle_uvs.iter().zip(&mirrored) {
+        let wanted = DVec2::new(2.0 * centre.x - a.x, a.y);
+        assert!((*b - wanted).length() < 1e-9, "{a} → {b}, not {wanted}");
+    }
+    let report = &harness.state().outcome.as_ref().unwrap().report;
+    assert_eq!(
+        report.flipped_triangles, 0,
+        "a mirrored chart is not flipped"
+    );
+}
