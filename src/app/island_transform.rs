@@ -26,12 +26,19 @@ pub enum TransformKind {
 }
 
 impl TransformKind {
+    pub const ALL: [TransformKind; 4] = [
+        TransformKind::Grab,
+        TransformKind::Rotate,
+        TransformKind::Scale,
+        TransformKind::Mirror,
+    ];
+
     pub fn label(self) -> &'static str {
         match self {
-            TransformKind::Grab => "Grab islands (over the UV panel)",
-            TransformKind::Rotate => "Rotate islands (over the UV panel)",
-            TransformKind::Scale => "Scale islands (over the UV panel)",
-            TransformKind::Mirror => "Mirror islands, then X or Y (over the UV panel)",
+            TransformKind::Grab => "Grab islands",
+            TransformKind::Rotate => "Rotate islands",
+            TransformKind::Scale => "Scale islands (S over the UV panel)",
+            TransformKind::Mirror => "Mirror islands, then X or Y",
         }
     }
 
@@ -69,8 +76,9 @@ pub struct IslandTransform {
     base: Vec<DVec2>,
     /// The islands' bounding-box centre: what turns and scales stay about.
     center: DVec2,
-    /// The pointer's UV when it began.
-    start: DVec2,
+    /// The pointer's UV when it began (for a transform begun from a menu, when the pointer
+    /// first came over the UV panel).
+    start: Option<DVec2>,
     /// A typed value (digits, sign, point): a distance, degrees or a factor.
     pub typed: String,
     pub axis: Option<Axis>,
@@ -81,6 +89,7 @@ pub struct IslandTransform {
 impl IslandTransform {
     /// The map for the pointer at `pointer` (typed values win over the pointer).
     fn map_for(&self, pointer: DVec2, snap: bool) -> Affine2 {
+        let start = self.start.unwrap_or(pointer);
         let typed: Option<f64> = self.typed.parse().ok().filter(|x: &f64| x.is_finite());
         let snapped = |x: f64, step: f64| if snap { (x / step).round() * step } else { x };
         match self.kind {
@@ -90,7 +99,7 @@ impl IslandTransform {
                         Some(Axis::V) => DVec2::new(0.0, x),
                         _ => DVec2::new(x, 0.0),
                     },
-                    None => (pointer - self.start).map(|x| snapped(x, GRAB_SNAP)),
+                    None => (pointer - start).map(|x| snapped(x, GRAB_SNAP)),
                 };
                 match self.axis {
                     Some(Axis::U) => d.y = 0.0,
@@ -103,14 +112,14 @@ impl IslandTransform {
                 let angle_of = |p: DVec2| (p - self.center).to_angle();
                 let degrees = typed.unwrap_or_else(|| {
                     snapped(
-                        (angle_of(pointer) - angle_of(self.start)).to_degrees(),
+                        (angle_of(pointer) - angle_of(start)).to_degrees(),
                         ROTATE_SNAP_DEGREES,
                     )
                 });
                 Affine2::rotation_about(self.center, degrees.to_radians())
             }
             TransformKind::Scale => {
-                let from = (self.start - self.center).length().max(1e-9);
+                let from = (start - self.center).length().max(1e-9);
                 let factor = typed.unwrap_or_else(|| {
                     snapped((pointer - self.center).length() / from, SCALE_SNAP)
                 });
@@ -157,9 +166,10 @@ impl IslandTransform {
 }
 
 impl UvlabApp {
-    /// Begins a transform of the selected islands at the pointer.
+    /// Begins a transform of the selected islands at the pointer (begun from a menu, when
+    /// the pointer comes over the UV panel).
     pub(super) fn start_transform(&mut self, kind: TransformKind) {
-        let (Some(outcome), Some(pointer)) = (&self.outcome, self.islands.pointer) else {
+        let Some(outcome) = &self.outcome else {
             return;
         };
         let layout = &outcome.layout;
@@ -187,7 +197,11 @@ impl UvlabApp {
             faces,
             base: layout.corner_uvs.clone(),
             center: 0.5 * (lo + hi),
-            start: pointer,
+            start: self
+                .islands
+                .pointer_over_uv
+                .then_some(self.islands.pointer)
+                .flatten(),
             typed: String::new(),
             axis: None,
             current: Affine2::IDENTITY,
@@ -201,7 +215,13 @@ impl UvlabApp {
             return;
         };
         let (confirm, cancel, snap) = transform_keys(ctx, &mut transform);
-        let pointer = self.islands.pointer.unwrap_or(transform.start);
+        if transform.start.is_none() && self.islands.pointer_over_uv {
+            transform.start = self.islands.pointer;
+        }
+        let pointer = match transform.start {
+            Some(start) => self.islands.pointer.unwrap_or(start),
+            None => transform.center,
+        };
         transform.current = transform.map_for(pointer, snap);
         let confirm =
             confirm || (transform.kind == TransformKind::Mirror && transform.axis.is_some());

@@ -24,6 +24,8 @@ pub struct IslandEditing {
     pub transform: Option<super::island_transform::IslandTransform>,
     /// Where the box drag began, in points.
     pub box_from: Option<egui::Pos2>,
+    /// Whether the pointer is over the UV panel this frame.
+    pub pointer_over_uv: bool,
     /// The UV under the pointer this frame (followed outside the UV panel while a transform
     /// runs).
     pub pointer: Option<DVec2>,

@@ -1,5 +1,6 @@
 //! The menu bar and the status bar. Every entry is a [`Command`], with its shortcut shown.
 
+use super::island_transform::TransformKind;
 use super::{Command, UvlabApp};
 use crate::render::Shading;
 use crate::unwrap::pipeline::Stage;
@@ -39,6 +40,20 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
         ui.menu_button("Edit", |ui| {
             command_button(ui, app, Command::Undo);
             command_button(ui, app, Command::Redo);
+            ui.separator();
+            for command in [
+                Command::SelectAll,
+                Command::SelectNone,
+                Command::SelectInvert,
+                Command::BoxSelect,
+            ] {
+                command_button(ui, app, command);
+            }
+            ui.separator();
+            for kind in TransformKind::ALL {
+                command_button(ui, app, Command::StartTransform(kind));
+            }
+            command_button(ui, app, Command::PackIslands);
         });
         ui.menu_button("View", |ui| {
             command_button(ui, app, Command::FrameAll);

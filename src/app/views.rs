@@ -44,8 +44,10 @@ impl UvlabApp {
         }
         self.track_press(ui, hover, &uv);
         // A transform follows the pointer outside the UV panel too.
+        let latest = ui.input(|i| i.pointer.latest_pos());
+        self.islands.pointer_over_uv = latest.is_some_and(|p| uv.response.rect.contains(p));
         self.islands.pointer = if self.islands.transform.is_some() {
-            ui.input(|i| i.pointer.latest_pos()).map(|p| {
+            latest.map(|p| {
                 let texel = viewport::to_texel(p, uv.response.rect, uv.size_pixels);
                 let [w, h] = uv.size_pixels.map(|v| v as f32);
                 self.uv_camera.uv_at(texel.x, texel.y, w, h).as_dvec2()
