@@ -343,3 +343,84 @@ fn rotate_scale_and_mirror_take_typed_values_and_esc_cancels() {
         "a mirrored chart is not flipped"
     );
 }
+
+#[test]
+fn stitch_joins_two_islands_along_their_seam_without_flips_and_undoes() {
+    let mut harness = harness();
+    harness.state_mut().send(uvlab::app::Command::SegmentCharts);
+    settle(&mut harness);
+    let topology = harness.state().document.topology.clone();
+    let (a, b, seam_before, charts_before) = {
+        let outcome = harness.state().outcome.as_ref().unwrap();
+        let chart_of = |f: u32| outcome.layout.face_chart[f as usize];
+        // Two islands that share a seam: the first seam edge between different charts.
+        let e = *outcome
+            .seam_edges
+            .iter()
+            .find(|&&e| {
+                let faces = topology.edge_faces(e);
+                faces.len() == 2 && chart_of(faces[0]) != chart_of(faces[1])
+            })
+            .expect("the segmentation has neighbouring charts");
+        let faces = topology.edge_faces(e);
+        (
+            chart_of(faces[0]),
+            chart_of(faces[1]),
+            outcome.seam_edges.clone(),
+            outcome.layout.chart_count,
+        )
+    };
+    let shared: Vec<u32> = {
+        let layout = &harness.state().outcome.as_ref().unwrap().layout;
+        seam_before
+            .iter()
+            .copied()
+            .filter(|&e| {
+                let faces = topology.edge_faces(e);
+                let mut pair: Vec<u32> = faces
+                    .iter()
+                    .map(|&f| layout.face_chart[f as usize])
+                    .collect();
+                pair.sort_unstable();
+                faces.len() == 2 && pair == [a.min(b), a.max(b)]
+            })
+            .collect()
+    };
+    assert!(!shared.is_empty());
+    let at_a = point_in(&harness, a);
+    let at_b = point_in(&harness, b);
+    click(&mut harness, at_a, Modifiers::NONE);
+    click(&mut harness, at_b, Modifiers::SHIFT);
+    let_undo_keep(&mut harness);
+    harness.key_press(Key::V);
+    harness.run_steps(1);
+    settle(&mut harness);
+
+    let outcome = harness.state().outcome.as_ref().unwrap();
+    let layout = &outcome.layout;
+    assert_eq!(
+        layout.chart_count,
+        charts_before - 1,
+        "two islands became one"
+    );
+    let mesh = &harness.state().document.mesh;
+    for &e in &shared {
+        assert!(
+            outcome.seam_edges.binary_search(&e).is_err(),
+            "edge {e} is no seam now"
+        );
+        // Both sides of the stitched edge have one UV at each end.
+        let faces = topology.edge_faces(e);
+        for v in topology.edges[e as usize] {
+            let uv = |f: u32| layout.uv(mesh.corner_of(FaceId(f), v).unwrap());
+            assert_eq!(uv(faces[0]), uv(faces[1]), "edge {e}, vertex {v}");
+        }
+    }
+    assert_eq!(outcome.report.flipped_triangles, 0, "no flip introduced");
+
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    settle(&mut harness);
+    let outcome = harness.state().outcome.as_ref().unwrap();
+    assert_eq!(outcome.seam_edges, seam_before, "undo gives the seams back");
+    assert_eq!(outcome.layout.chart_count, charts_before);
+}

@@ -87,6 +87,8 @@ pub enum Command {
     TransformIslands(crate::unwrap::island_moves::Affine2),
     /// Pack the selected islands again (all, with none selected): their moves are dropped.
     PackIslands,
+    /// Join the selected islands along the seams they share.
+    StitchIslands,
 }
 
 impl Command {
@@ -147,6 +149,7 @@ impl Command {
             Command::StartTransform(kind) => kind.label().into(),
             Command::TransformIslands(_) => "Transform islands".into(),
             Command::PackIslands => "Pack islands (the selected, or all)".into(),
+            Command::StitchIslands => "Stitch the selected islands".into(),
         }
     }
 
@@ -201,6 +204,7 @@ impl Command {
             Command::BoxSelect => key(Modifiers::NONE, Key::B),
             Command::StartTransform(kind) => key(kind.modifiers(), kind.key()),
             Command::PackIslands => key(Modifiers::COMMAND, Key::P),
+            Command::StitchIslands => key(Modifiers::NONE, Key::V),
             _ => None,
         }
     }
@@ -244,6 +248,7 @@ impl Command {
             Command::StartTransform(TransformKind::Scale),
             Command::StartTransform(TransformKind::Mirror),
             Command::PackIslands,
+            Command::StitchIslands,
         ]
     }
 }

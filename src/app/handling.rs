@@ -43,7 +43,8 @@ impl UvlabApp {
             | Command::PaintSeams { .. }
             | Command::TogglePin(_)
             | Command::TransformIslands(_)
-            | Command::PackIslands => self.apply_edit(command),
+            | Command::PackIslands
+            | Command::StitchIslands => self.apply_edit(command),
             Command::SelectAll
             | Command::SelectNone
             | Command::SelectInvert
@@ -181,6 +182,7 @@ impl UvlabApp {
             Command::TogglePin(vertex) => self.toggle_pin(vertex),
             Command::TransformIslands(t) => self.transform_islands(t),
             Command::PackIslands => self.pack_islands(),
+            Command::StitchIslands => self.stitch_islands(),
             _ => unreachable!("only edits are sent here"),
         }
     }

@@ -221,6 +221,48 @@ impl UvlabApp {
             .collect();
     }
 
+    /// V: the selected islands stitched along the seams they share. The seam edges between
+    /// two selected islands are removed, so the islands are solved as one: the corners on
+    /// both sides of each stitched edge get one UV. The largest island keeps its place (its
+    /// move, if it was moved), and the others' moves are dropped: they join it.
+    pub(super) fn stitch_islands(&mut self) {
+        let Some(outcome) = &self.outcome else { return };
+        let layout = &outcome.layout;
+        let charts = self.selected_charts();
+        let topology = &self.document.topology;
+        let in_selected = |f: u32| charts[layout.face_chart[f as usize] as usize];
+        let stitched: Vec<u32> = outcome
+            .seam_edges
+            .iter()
+            .copied()
+            .filter(|&e| {
+                let faces = topology.edge_faces(e);
+                faces.len() == 2 && in_selected(faces[0]) && in_selected(faces[1])
+            })
+            .collect();
+        if stitched.is_empty() {
+            self.status =
+                "Stitch: select islands that share a seam (Shift-click the second).".into();
+            return;
+        }
+        let mut sizes = vec![0usize; layout.chart_count];
+        for &c in &layout.face_chart {
+            sizes[c as usize] += 1;
+        }
+        let largest = (0..layout.chart_count)
+            .filter(|&c| charts[c])
+            .max_by_key(|&c| (sizes[c], std::cmp::Reverse(c)));
+        let face_chart = layout.face_chart.clone();
+        self.settings.moves.retain(|m| {
+            let c = face_chart[m.face as usize] as usize;
+            !charts[c] || Some(c) == largest
+        });
+        let count = stitched.len();
+        let edges = self.editable_seams();
+        edges.retain(|e| stitched.binary_search(e).is_err());
+        self.status = format!("Stitched {count} seam edges.");
+    }
+
     /// Ctrl+P: the selected islands (all, with none selected) packed again with the rest.
     pub(super) fn pack_islands(&mut self) {
         let charts = self.selected_charts();

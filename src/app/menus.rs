@@ -53,6 +53,7 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
             for kind in TransformKind::ALL {
                 command_button(ui, app, Command::StartTransform(kind));
             }
+            command_button(ui, app, Command::StitchIslands);
             command_button(ui, app, Command::PackIslands);
         });
         ui.menu_button("View", |ui| {

@@ -46,7 +46,7 @@ impl UvlabApp {
 
     /// The user's seam list, made editable: starting from the seams on screen when they came
     /// from another source (automatic cuts, segmentation, sharp edges).
-    fn editable_seams(&mut self) -> &mut Vec<u32> {
+    pub(in crate::app) fn editable_seams(&mut self) -> &mut Vec<u32> {
         if !matches!(self.settings.seams, SeamChoice::Edges { .. }) {
             let current = self
                 .outcome
