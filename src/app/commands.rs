@@ -181,7 +181,8 @@ impl Command {
         }
     }
 
-    pub fn shortcut(&self) -> Option<egui::KeyboardShortcut> {
+    /// Blender's key for the command (the keymap may bind another).
+    pub fn default_shortcut(&self) -> Option<egui::KeyboardShortcut> {
         use egui::{Key, KeyboardShortcut, Modifiers};
         let key = |modifiers, key| Some(KeyboardShortcut::new(modifiers, key));
         match self {
@@ -207,6 +208,36 @@ impl Command {
             Command::StitchIslands => key(Modifiers::NONE, Key::V),
             _ => None,
         }
+    }
+
+    /// The command's name in the keymap file, for the commands with a shortcut.
+    pub fn key_name(&self) -> Option<&'static str> {
+        Some(match self {
+            Command::Open => "open",
+            Command::Save => "save",
+            Command::SaveAs => "save-as",
+            Command::Quit => "quit",
+            Command::Undo => "undo",
+            Command::Redo => "redo",
+            Command::FrameAll => "frame-all",
+            Command::ToggleWireframe => "wireframe",
+            Command::SetTool(Tool::Navigate) => "navigate",
+            Command::SetTool(Tool::Seams) => "seam-brush",
+            Command::SetTool(Tool::Pins) => "pins",
+            Command::StopIterating => "stop",
+            Command::SelectAll => "select-all",
+            Command::SelectNone => "select-none",
+            Command::SelectInvert => "select-invert",
+            Command::SelectLinked => "select-linked",
+            Command::BoxSelect => "box-select",
+            Command::StartTransform(TransformKind::Grab) => "grab",
+            Command::StartTransform(TransformKind::Rotate) => "rotate",
+            Command::StartTransform(TransformKind::Scale) => "scale",
+            Command::StartTransform(TransformKind::Mirror) => "mirror",
+            Command::PackIslands => "pack",
+            Command::StitchIslands => "stitch",
+            _ => return None,
+        })
     }
 
     /// Whether `modifiers` are exactly this shortcut's (Ctrl+Shift+Z is not Ctrl+Z): egui's own

@@ -164,7 +164,7 @@ fn shortcuts_window(ctx: &egui::Context, app: &mut UvlabApp) {
             .show(ctx, |ui| {
                 egui::Grid::new("shortcuts").show(ui, |ui| {
                     for command in Command::with_shortcuts() {
-                        if let Some(shortcut) = command.shortcut() {
+                        if let Some(shortcut) = app.keymap.shortcut(&command) {
                             ui.label(command.label());
                             ui.label(ctx.format_shortcut(&shortcut));
                             ui.end_row();
@@ -177,6 +177,12 @@ fn shortcuts_window(ctx: &egui::Context, app: &mut UvlabApp) {
                     ui.label("drag / scroll");
                     ui.end_row();
                 });
+                if let Some(path) = &app.keymap.path {
+                    ui.label(format!(
+                        "Rebind keys in {} (see the README)",
+                        path.display()
+                    ));
+                }
             });
         app.show_help = open;
     }

@@ -244,7 +244,8 @@ impl UvlabApp {
             .is_some_and(|p| self.view_rects.is_some_and(|(_, uv, _)| uv.contains(p)));
         let island_keys = over_uv && self.islands.any_selected() && !ctx.text_edit_focused();
         for command in Command::with_shortcuts() {
-            if let (Command::StartTransform(_), Some(shortcut)) = (&command, command.shortcut())
+            if let (Command::StartTransform(_), Some(shortcut)) =
+                (&command, self.keymap.shortcut(&command))
                 && island_keys
                 && ctx.input_mut(|i| Command::consume_exact(i, &shortcut))
             {
@@ -255,7 +256,7 @@ impl UvlabApp {
             if matches!(command, Command::StartTransform(_)) {
                 continue;
             }
-            if let Some(shortcut) = command.shortcut() {
+            if let Some(shortcut) = self.keymap.shortcut(&command) {
                 // Plain-key shortcuts only when no text field has the focus.
                 let plain = shortcut.modifiers.is_none();
                 if plain && ctx.text_edit_focused() {

@@ -8,7 +8,7 @@ use crate::unwrap::pipeline::Stage;
 /// A menu entry that sends `command`, with its shortcut shown.
 pub(super) fn command_button(ui: &mut egui::Ui, app: &mut UvlabApp, command: Command) {
     let mut button = egui::Button::new(command.label());
-    if let Some(shortcut) = command.shortcut() {
+    if let Some(shortcut) = app.keymap.shortcut(&command) {
         button = button.shortcut_text(ui.ctx().format_shortcut(&shortcut));
     }
     if ui.add(button).clicked() {

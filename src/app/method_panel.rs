@@ -29,8 +29,9 @@ fn tools_section(ui: &mut egui::Ui, app: &mut UvlabApp) {
     ui.horizontal(|ui| {
         for tool in [Tool::Navigate, Tool::Seams, Tool::Pins] {
             let command = Command::SetTool(tool);
-            let hint = command
-                .shortcut()
+            let hint = app
+                .keymap
+                .shortcut(&command)
                 .map(|s| format!(" ({})", ui.ctx().format_shortcut(&s)))
                 .unwrap_or_default();
             if ui

@@ -13,6 +13,7 @@ mod files;
 mod handling;
 mod island_transform;
 mod islands;
+pub mod keymap;
 mod menus;
 mod method_panel;
 mod pin_markers;
@@ -140,6 +141,8 @@ pub struct UvlabApp {
     pin_drag: Option<tools::PinDrag>,
     /// The selected islands and the island transform in progress.
     pub islands: islands::IslandEditing,
+    /// The shortcut of every command (Blender's defaults, rebindable in a file).
+    pub keymap: keymap::Keymap,
     pub status: String,
     pub error: Option<String>,
     /// Settings as last saved or loaded: anything else is unsaved work.
@@ -207,6 +210,7 @@ impl UvlabApp {
             stroke: None,
             pin_drag: None,
             islands: Default::default(),
+            keymap: Default::default(),
             status: String::new(),
             error: None,
             saved_settings: None,
@@ -355,7 +359,8 @@ pub fn run(file: Option<PathBuf>) -> anyhow::Result<()> {
         Box::new(move |cc| {
             let mut app = UvlabApp::new(&cc.egui_ctx, document)
                 .with_recovery(sessions::default_recovery_path())
-                .with_recent_file(sessions::default_recent_path());
+                .with_recent_file(sessions::default_recent_path())
+                .with_keymap_file(keymap::default_keymap_path());
             if let Some(path) = &file {
                 if is_session {
                     app.open_session(path);

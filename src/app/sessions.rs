@@ -55,6 +55,19 @@ pub struct Autosave {
 
 impl UvlabApp {
     /// Keeps the recent-files list in `path` (one path a line), reading what is there.
+    /// The keymap from `path` (none there: Blender's defaults); what was wrong with the
+    /// file is shown once, and the rest of it applies.
+    pub fn with_keymap_file(mut self, path: Option<PathBuf>) -> Self {
+        if let Some(path) = path {
+            let (keymap, problems) = super::keymap::Keymap::load(&path);
+            self.keymap = keymap;
+            if !problems.is_empty() {
+                self.error = Some(problems.join("\n"));
+            }
+        }
+        self
+    }
+
     pub fn with_recent_file(mut self, path: Option<PathBuf>) -> Self {
         if let Some(text) = path
             .as_deref()
