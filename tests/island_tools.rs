@@ -424,3 +424,78 @@ fn stitch_joins_two_islands_along_their_seam_without_flips_and_undoes() {
     assert_eq!(outcome.seam_edges, seam_before, "undo gives the seams back");
     assert_eq!(outcome.layout.chart_count, charts_before);
 }
+
+/// Each chart's texel density, √(UV area / surface area).
+fn densities(harness: &Harness<'static, UvlabApp>) -> Vec<f64> {
+    let state = harness.state();
+    let layout = &state.outcome.as_ref().unwrap().layout;
+    let mesh = &state.document.mesh;
+    let mut uv = vec![0.0; layout.chart_count];
+    let mut surface = vec![0.0; layout.chart_count];
+    for (f, &c) in layout.face_chart.iter().enumerate() {
+        let [a, b, d] = layout.face_uvs(FaceId::from_index(f));
+        uv[c as usize] += 0.5 * (b - a).perp_dot(d - a).abs();
+        surface[c as usize] += mesh.triangle_area(f);
+    }
+    uv.iter()
+        .zip(&surface)
+        .map(|(u, s)| (u / s).sqrt())
+        .collect()
+}
+
+#[test]
+fn average_scale_gives_the_islands_one_texel_density_again() {
+    let mut harness = harness();
+    let charts = charts_by_size(&harness);
+    let (body, handle) = (charts[0] as usize, charts[1] as usize);
+    let packed = densities(&harness);
+    assert!(
+        (packed[body] / packed[handle] - 1.0).abs() < 1e-9,
+        "packing scales all alike"
+    );
+    // The handle shrunk to half by hand: half the density.
+    let at_handle = point_in(&harness, handle as u32);
+    click(&mut harness, at_handle, Modifiers::NONE);
+    harness.key_press(Key::S);
+    harness.run_steps(1);
+    harness.event(egui::Event::Text("0.5".into()));
+    harness.key_press(Key::Enter);
+    harness.run_steps(1);
+    settle(&mut harness);
+    let shrunk = densities(&harness);
+    assert!(
+        (shrunk[handle] / shrunk[body] - 0.5).abs() < 1e-9,
+        "{shrunk:?}"
+    );
+    let_undo_keep(&mut harness);
+
+    // Ctrl+A on every island (none selected): one density, the area-weighted mean.
+    harness.key_press_modifiers(Modifiers::ALT, Key::A);
+    harness.run_steps(1);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    harness.run_steps(1);
+    settle(&mut harness);
+    let averaged = densities(&harness);
+    assert!(
+        (averaged[handle] / averaged[body] - 1.0).abs() < 1e-9,
+        "{averaged:?}"
+    );
+    assert!(averaged[body] < shrunk[body] && averaged[body] > shrunk[handle]);
+    assert_eq!(
+        harness
+            .state()
+            .outcome
+            .as_ref()
+            .unwrap()
+            .report
+            .flipped_triangles,
+        0
+    );
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    settle(&mut harness);
+    let undone = densities(&harness);
+    assert!(
+        (undone[handle] / undone[body] - 0.5).abs() < 1e-9,
+        "undo: {undone:?}"
+    );
+}

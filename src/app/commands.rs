@@ -89,6 +89,8 @@ pub enum Command {
     PackIslands,
     /// Join the selected islands along the seams they share.
     StitchIslands,
+    /// Scale the selected islands (all, with none selected) to one texel density.
+    AverageIslandScale,
 }
 
 impl Command {
@@ -150,6 +152,7 @@ impl Command {
             Command::TransformIslands(_) => "Transform islands".into(),
             Command::PackIslands => "Pack islands (the selected, or all)".into(),
             Command::StitchIslands => "Stitch the selected islands".into(),
+            Command::AverageIslandScale => "Average the islands' scale (texel density)".into(),
         }
     }
 
@@ -206,6 +209,7 @@ impl Command {
             Command::StartTransform(kind) => key(kind.modifiers(), kind.key()),
             Command::PackIslands => key(Modifiers::COMMAND, Key::P),
             Command::StitchIslands => key(Modifiers::NONE, Key::V),
+            Command::AverageIslandScale => key(Modifiers::COMMAND, Key::A),
             _ => None,
         }
     }
@@ -236,6 +240,7 @@ impl Command {
             Command::StartTransform(TransformKind::Mirror) => "mirror",
             Command::PackIslands => "pack",
             Command::StitchIslands => "stitch",
+            Command::AverageIslandScale => "average-scale",
             _ => return None,
         })
     }
@@ -280,6 +285,7 @@ impl Command {
             Command::StartTransform(TransformKind::Mirror),
             Command::PackIslands,
             Command::StitchIslands,
+            Command::AverageIslandScale,
         ]
     }
 }

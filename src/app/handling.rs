@@ -44,7 +44,8 @@ impl UvlabApp {
             | Command::TogglePin(_)
             | Command::TransformIslands(_)
             | Command::PackIslands
-            | Command::StitchIslands => self.apply_edit(command),
+            | Command::StitchIslands
+            | Command::AverageIslandScale => self.apply_edit(command),
             Command::SelectAll
             | Command::SelectNone
             | Command::SelectInvert
@@ -183,6 +184,7 @@ impl UvlabApp {
             Command::TransformIslands(t) => self.transform_islands(t),
             Command::PackIslands => self.pack_islands(),
             Command::StitchIslands => self.stitch_islands(),
+            Command::AverageIslandScale => self.average_island_scale(),
             _ => unreachable!("only edits are sent here"),
         }
     }

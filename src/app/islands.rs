@@ -175,9 +175,15 @@ impl UvlabApp {
     /// with pins of the user's (under a method that honours them) moves its pins instead:
     /// they place it.
     pub(super) fn transform_islands(&mut self, t: Affine2) {
+        let charts = self.selected_charts();
+        self.transform_each_island(|c| charts[c].then_some(t));
+    }
+
+    /// [`UvlabApp::transform_islands`] with a map of each island's own (`None`: held where it
+    /// is).
+    fn transform_each_island(&mut self, map_of: impl Fn(usize) -> Option<Affine2>) {
         let Some(outcome) = &self.outcome else { return };
         let layout = &outcome.layout;
-        let charts = self.selected_charts();
         let pinned = crate::unwrap::pipeline::pinned_charts(self.settings.method, &outcome.charts);
         let is_pinned = |c: usize| pinned.get(c).copied().unwrap_or(false);
         let chart_of_vertex = |v: u32| {
@@ -192,8 +198,8 @@ impl UvlabApp {
         };
         for pin in &mut self.settings.pins {
             if let Some(c) = chart_of_vertex(pin.vertex.0)
-                && charts[c]
                 && is_pinned(c)
+                && let Some(t) = map_of(c)
             {
                 pin.uv = t.apply(pin.uv);
             }
@@ -211,14 +217,52 @@ impl UvlabApp {
                 let placement = placement.unwrap_or(Affine2::IDENTITY);
                 IslandMove {
                     face,
-                    transform: if charts[c] {
-                        t.after(&placement)
-                    } else {
-                        placement
+                    transform: match map_of(c) {
+                        Some(t) => t.after(&placement),
+                        None => placement,
                     },
                 }
             })
             .collect();
+    }
+
+    /// Ctrl+A: the selected islands (all, with none selected) scaled about their centres to
+    /// one texel density, the area-weighted mean of theirs (UV area over surface area).
+    pub(super) fn average_island_scale(&mut self) {
+        let Some(outcome) = &self.outcome else { return };
+        let layout = &outcome.layout;
+        let mut charts = self.selected_charts();
+        if !charts.iter().any(|&s| s) {
+            charts.iter_mut().for_each(|s| *s = true);
+        }
+        let n = layout.chart_count;
+        let (mut uv_area, mut area) = (vec![0.0; n], vec![0.0; n]);
+        let (mut lo, mut hi) = (vec![DVec2::MAX; n], vec![DVec2::MIN; n]);
+        for (f, &c) in layout.face_chart.iter().enumerate() {
+            let [a, b, d] = layout.face_uvs(crate::mesh::FaceId::from_index(f));
+            let c = c as usize;
+            uv_area[c] += 0.5 * (b - a).perp_dot(d - a).abs();
+            area[c] += self.document.mesh.triangle_area(f);
+            for p in [a, b, d] {
+                (lo[c], hi[c]) = (lo[c].min(p), hi[c].max(p));
+            }
+        }
+        let chosen = |c: usize| charts[c] && area[c] > 0.0 && uv_area[c] > 0.0;
+        let (total_uv, total) = (0..n)
+            .filter(|&c| chosen(c))
+            .fold((0.0, 0.0), |(u, a), c| (u + uv_area[c], a + area[c]));
+        if total <= 0.0 {
+            return;
+        }
+        // Density as a length ratio: √(UV area / surface area).
+        let target = (total_uv / total).sqrt();
+        self.transform_each_island(|c| {
+            chosen(c).then(|| {
+                let factor = target / (uv_area[c] / area[c]).sqrt();
+                Affine2::scale_about(0.5 * (lo[c] + hi[c]), factor, factor)
+            })
+        });
+        self.status = "Islands scaled to one texel density.".into();
     }
 
     /// V: the selected islands stitched along the seams they share. The seam edges between

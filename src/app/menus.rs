@@ -54,6 +54,7 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
                 command_button(ui, app, Command::StartTransform(kind));
             }
             command_button(ui, app, Command::StitchIslands);
+            command_button(ui, app, Command::AverageIslandScale);
             command_button(ui, app, Command::PackIslands);
         });
         ui.menu_button("View", |ui| {
