@@ -5,7 +5,7 @@ mod common;
 mod support;
 
 use egui_kittest::kittest::Queryable as _;
-use support::{drag, harness, harness_with, settle, snapshot};
+use support::{drag, harness, harness_with, let_undo_keep, settle, snapshot};
 use uvlab::app::Command;
 use uvlab::app::tools::Tool;
 use uvlab::mesh::Topology;
@@ -371,13 +371,6 @@ fn a_recovery_file_left_behind_is_offered() {
         uvlab::unwrap::Method::Harmonic
     );
     assert!(harness.state().recovery_offered().is_none());
-}
-
-/// Lets the undoer take the current state as a step of its own (it keeps a state once it has
-/// been stable for a second; a harness step is a quarter of one), with the solve finished.
-fn let_undo_keep(harness: &mut egui_kittest::Harness<'static, uvlab::app::UvlabApp>) {
-    harness.run_steps(6);
-    settle(harness);
 }
 
 #[test]

@@ -7,7 +7,7 @@ mod support;
 use egui::{Key, Modifiers};
 use egui_kittest::Harness;
 use glam::DVec2;
-use support::{harness, settle, snapshot};
+use support::{harness, let_undo_keep, settle, shown_uvs, snapshot};
 use uvlab::app::UvlabApp;
 use uvlab::mesh::FaceId;
 
@@ -72,23 +72,6 @@ fn chart_uvs(harness: &Harness<'static, UvlabApp>, chart: u32) -> Vec<DVec2> {
         .filter(|(k, _)| layout.face_chart[k / 3] == chart)
         .map(|(_, &uv)| uv)
         .collect()
-}
-
-fn layout_uvs(harness: &Harness<'static, UvlabApp>) -> Vec<DVec2> {
-    harness
-        .state()
-        .outcome
-        .as_ref()
-        .unwrap()
-        .layout
-        .corner_uvs
-        .clone()
-}
-
-/// Waits out the undoer's stable-time, so that the next edit is its own step.
-fn let_undo_keep(harness: &mut Harness<'static, UvlabApp>) {
-    std::thread::sleep(std::time::Duration::from_millis(1100));
-    harness.run_steps(2);
 }
 
 #[test]
@@ -182,7 +165,7 @@ fn a_grab_with_a_typed_value_moves_its_island_exactly_and_undoes() {
     let charts = charts_by_size(&harness);
     let handle = charts[1];
     let at_handle = point_in(&harness, handle);
-    let before = layout_uvs(&harness);
+    let before = shown_uvs(&harness);
     let handle_before = chart_uvs(&harness, handle);
     let body_before = chart_uvs(&harness, charts[0]);
     click(&mut harness, at_handle, Modifiers::NONE);
@@ -220,7 +203,7 @@ fn a_grab_with_a_typed_value_moves_its_island_exactly_and_undoes() {
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     settle(&mut harness);
     assert!(harness.state().settings.moves.is_empty());
-    assert!(layout_uvs(&harness) == before, "undo gives the layout back");
+    assert!(shown_uvs(&harness) == before, "undo gives the layout back");
     harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
     settle(&mut harness);
     assert_eq!(harness.state().settings.moves.len(), 2);
@@ -244,7 +227,7 @@ fn a_grab_with_a_typed_value_moves_its_island_exactly_and_undoes() {
     // With nothing selected, every island: the packed layout is back, byte for byte.
     pack_all(&mut harness);
     assert!(harness.state().settings.moves.is_empty());
-    assert!(layout_uvs(&harness) == before);
+    assert!(shown_uvs(&harness) == before);
 }
 
 #[test]
@@ -253,7 +236,7 @@ fn rotate_scale_and_mirror_take_typed_values_and_esc_cancels() {
     let charts = charts_by_size(&harness);
     let handle = charts[1];
     let at_handle = point_in(&harness, handle);
-    let before = layout_uvs(&harness);
+    let before = shown_uvs(&harness);
     click(&mut harness, at_handle, Modifiers::NONE);
 
     // Esc leaves everything as it was, byte for byte, and no edit.
@@ -262,12 +245,12 @@ fn rotate_scale_and_mirror_take_typed_values_and_esc_cancels() {
     harness.hover_at(at_handle + egui::vec2(80.0, 40.0));
     harness.run_steps(2);
     assert!(
-        layout_uvs(&harness) != before,
+        shown_uvs(&harness) != before,
         "the island follows the pointer"
     );
     harness.key_press(Key::Escape);
     harness.run_steps(2);
-    assert!(layout_uvs(&harness) == before);
+    assert!(shown_uvs(&harness) == before);
     assert!(harness.state().settings.moves.is_empty());
 
     // Each transform's map, read from the island's new corners: R 90 turns it a quarter
@@ -311,7 +294,7 @@ fn rotate_scale_and_mirror_take_typed_values_and_esc_cancels() {
         );
         // Back to the packed layout for the next one.
         pack_all(&mut harness);
-        assert!(layout_uvs(&harness) == before);
+        assert!(shown_uvs(&harness) == before);
         let at = point_in(&harness, handle);
         click(&mut harness, at, Modifiers::NONE);
     }

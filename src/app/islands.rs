@@ -196,13 +196,24 @@ impl UvlabApp {
                 .min()?;
             Some(layout.face_chart[face as usize] as usize)
         };
+        // A conformal solve keeps orientation: mirrored pins would fold their chart.
+        let mut mirrored_pins = false;
         for pin in &mut self.settings.pins {
             if let Some(c) = chart_of_vertex(pin.vertex.0)
                 && is_pinned(c)
                 && let Some(t) = map_of(c)
             {
-                pin.uv = t.apply(pin.uv);
+                if t.determinant() < 0.0 {
+                    mirrored_pins = true;
+                } else {
+                    pin.uv = t.apply(pin.uv);
+                }
             }
+        }
+        if mirrored_pins {
+            self.status = "Pinned islands are placed by their pins and cannot be mirrored; \
+                           unpin them first."
+                .into();
         }
         let mut first_face = vec![u32::MAX; layout.chart_count];
         for (f, &c) in layout.face_chart.iter().enumerate().rev() {

@@ -63,3 +63,22 @@ pub fn drag(harness: &mut Harness<'static, UvlabApp>, points: &[egui::Pos2]) {
     harness.drop_at(*points.last().unwrap());
     harness.run_steps(1);
 }
+
+/// The corner UVs of the layout on screen.
+pub fn shown_uvs(harness: &Harness<'static, UvlabApp>) -> Vec<glam::DVec2> {
+    harness
+        .state()
+        .outcome
+        .as_ref()
+        .unwrap()
+        .layout
+        .corner_uvs
+        .clone()
+}
+
+/// Lets the undoer take the current state as a step of its own (it keeps a state once it has
+/// been stable for a second; a harness step is a quarter of one), with the solve finished.
+pub fn let_undo_keep(harness: &mut Harness<'static, UvlabApp>) {
+    harness.run_steps(6);
+    settle(harness);
+}
