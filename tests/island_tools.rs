@@ -482,3 +482,66 @@ fn average_scale_gives_the_islands_one_texel_density_again() {
         "undo: {undone:?}"
     );
 }
+
+#[test]
+fn faces_are_selected_grown_shrunk_and_split_into_an_island() {
+    let mut harness = harness();
+    let charts_before = harness.state().outcome.as_ref().unwrap().layout.chart_count;
+    let body = charts_by_size(&harness)[0];
+    let at_body = point_in(&harness, body);
+    let count = |harness: &Harness<'static, UvlabApp>| {
+        harness
+            .state()
+            .islands
+            .selected
+            .iter()
+            .filter(|&&s| s)
+            .count()
+    };
+    harness.key_press(Key::Num3);
+    harness.run_steps(1);
+    click(&mut harness, at_body, Modifiers::NONE);
+    assert_eq!(count(&harness), 1, "face mode: a click takes one face");
+    let one = harness.state().islands.selected.clone();
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Equals);
+    harness.run_steps(1);
+    let grown = count(&harness);
+    assert!((6..=16).contains(&grown), "one ring around a face: {grown}");
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Minus);
+    harness.run_steps(1);
+    assert!(
+        harness.state().islands.selected == one,
+        "shrink undoes a grow"
+    );
+    for _ in 0..3 {
+        harness.key_press_modifiers(Modifiers::COMMAND, Key::Equals);
+        harness.run_steps(1);
+    }
+    let patch = harness.state().islands.selected.clone();
+    let_undo_keep(&mut harness);
+
+    // Y: the patch becomes an island of its own.
+    harness.key_press(Key::Y);
+    harness.run_steps(1);
+    settle(&mut harness);
+    let outcome = harness.state().outcome.as_ref().unwrap();
+    let layout = &outcome.layout;
+    assert_eq!(layout.chart_count, charts_before + 1);
+    let patch_charts: std::collections::BTreeSet<u32> = (0..patch.len())
+        .filter(|&f| patch[f])
+        .map(|f| layout.face_chart[f])
+        .collect();
+    assert_eq!(patch_charts.len(), 1, "the patch is one island");
+    let chart = *patch_charts.first().unwrap();
+    assert!(
+        (0..patch.len()).all(|f| patch[f] == (layout.face_chart[f] == chart)),
+        "and nothing else is in it"
+    );
+    assert_eq!(outcome.report.flipped_triangles, 0);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    settle(&mut harness);
+    assert_eq!(
+        harness.state().outcome.as_ref().unwrap().layout.chart_count,
+        charts_before
+    );
+}

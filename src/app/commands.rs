@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use super::face_selection::SelectMode;
 use super::island_transform::TransformKind;
 use super::tools::Tool;
 use crate::distortion::Measure;
@@ -91,6 +92,13 @@ pub enum Command {
     StitchIslands,
     /// Scale the selected islands (all, with none selected) to one texel density.
     AverageIslandScale,
+    /// Whether clicks and boxes select faces or islands.
+    SetSelectMode(super::face_selection::SelectMode),
+    /// The selection grown by the faces around it, or shrunk by its border.
+    GrowSelection,
+    ShrinkSelection,
+    /// Seams along the border of the selected faces: they become an island of their own.
+    SplitSelection,
 }
 
 impl Command {
@@ -153,6 +161,10 @@ impl Command {
             Command::PackIslands => "Pack islands (the selected, or all)".into(),
             Command::StitchIslands => "Stitch the selected islands".into(),
             Command::AverageIslandScale => "Average the islands' scale (texel density)".into(),
+            Command::SetSelectMode(mode) => mode.label().into(),
+            Command::GrowSelection => "Grow the selection".into(),
+            Command::ShrinkSelection => "Shrink the selection".into(),
+            Command::SplitSelection => "Split the selected faces into an island".into(),
         }
     }
 
@@ -210,6 +222,11 @@ impl Command {
             Command::PackIslands => key(Modifiers::COMMAND, Key::P),
             Command::StitchIslands => key(Modifiers::NONE, Key::V),
             Command::AverageIslandScale => key(Modifiers::COMMAND, Key::A),
+            Command::SetSelectMode(SelectMode::Faces) => key(Modifiers::NONE, Key::Num3),
+            Command::SetSelectMode(SelectMode::Islands) => key(Modifiers::NONE, Key::Num4),
+            Command::GrowSelection => key(Modifiers::COMMAND, Key::Equals),
+            Command::ShrinkSelection => key(Modifiers::COMMAND, Key::Minus),
+            Command::SplitSelection => key(Modifiers::NONE, Key::Y),
             _ => None,
         }
     }
@@ -241,6 +258,11 @@ impl Command {
             Command::PackIslands => "pack",
             Command::StitchIslands => "stitch",
             Command::AverageIslandScale => "average-scale",
+            Command::SetSelectMode(SelectMode::Faces) => "face-mode",
+            Command::SetSelectMode(SelectMode::Islands) => "island-mode",
+            Command::GrowSelection => "grow",
+            Command::ShrinkSelection => "shrink",
+            Command::SplitSelection => "split",
             _ => return None,
         })
     }
@@ -286,6 +308,11 @@ impl Command {
             Command::PackIslands,
             Command::StitchIslands,
             Command::AverageIslandScale,
+            Command::SetSelectMode(SelectMode::Faces),
+            Command::SetSelectMode(SelectMode::Islands),
+            Command::GrowSelection,
+            Command::ShrinkSelection,
+            Command::SplitSelection,
         ]
     }
 }

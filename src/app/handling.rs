@@ -45,12 +45,16 @@ impl UvlabApp {
             | Command::TransformIslands(_)
             | Command::PackIslands
             | Command::StitchIslands
-            | Command::AverageIslandScale => self.apply_edit(command),
+            | Command::AverageIslandScale
+            | Command::SplitSelection => self.apply_edit(command),
             Command::SelectAll
             | Command::SelectNone
             | Command::SelectInvert
             | Command::SelectLinked
             | Command::BoxSelect
+            | Command::SetSelectMode(_)
+            | Command::GrowSelection
+            | Command::ShrinkSelection
             | Command::StartTransform(_) => self.apply_selection_command(command),
             other => self.apply_view_command(other),
         }
@@ -185,6 +189,7 @@ impl UvlabApp {
             Command::PackIslands => self.pack_islands(),
             Command::StitchIslands => self.stitch_islands(),
             Command::AverageIslandScale => self.average_island_scale(),
+            Command::SplitSelection => self.split_selection(),
             _ => unreachable!("only edits are sent here"),
         }
     }

@@ -10,6 +10,7 @@
 
 use glam::DVec2;
 
+use super::face_selection::SelectMode;
 use super::{Command, UvlabApp};
 use crate::render::scene::FACE_SELECTED;
 use crate::unwrap::island_moves::{Affine2, IslandMove};
@@ -19,6 +20,8 @@ use crate::unwrap::island_moves::{Affine2, IslandMove};
 pub struct IslandEditing {
     /// Per face of the document: selected.
     pub selected: Vec<bool>,
+    /// Whether a click or a box takes faces or whole islands.
+    pub mode: super::face_selection::SelectMode,
     /// B was pressed: the next drag in the UV panel boxes islands.
     pub box_armed: bool,
     pub transform: Option<super::island_transform::IslandTransform>,
@@ -116,7 +119,10 @@ impl UvlabApp {
             return;
         }
         if response.clicked() {
-            self.click_island(hover.face, shift);
+            match self.islands.mode {
+                SelectMode::Faces => self.click_face(hover.face, shift),
+                SelectMode::Islands => self.click_island(hover.face, shift),
+            }
         }
     }
 
@@ -132,19 +138,29 @@ impl UvlabApp {
         }
     }
 
-    /// Adds the islands with a face centre inside the UV box `lo`–`hi`.
+    /// Adds the faces (in island mode, the islands of the faces) whose centre lies inside the
+    /// UV box `lo`–`hi`.
     pub(super) fn box_select(&mut self, lo: DVec2, hi: DVec2) {
         let Some(outcome) = &self.outcome else { return };
         let layout = &outcome.layout;
         let mut charts = self.selected_charts();
+        let mut faces = self.islands.selected.clone();
+        faces.resize(layout.face_chart.len(), false);
         for (f, &chart) in layout.face_chart.iter().enumerate() {
             let [a, b, c] = layout.face_uvs(crate::mesh::FaceId::from_index(f));
             let centre = (a + b + c) / 3.0;
             if centre.cmpge(lo).all() && centre.cmple(hi).all() {
                 charts[chart as usize] = true;
+                faces[f] = true;
             }
         }
-        self.select_charts(&charts);
+        match self.islands.mode {
+            SelectMode::Faces => {
+                self.islands.selected = faces;
+                self.refresh_selection();
+            }
+            SelectMode::Islands => self.select_charts(&charts),
+        }
     }
 
     pub(super) fn apply_selection_command(&mut self, command: Command) {
@@ -152,10 +168,19 @@ impl UvlabApp {
         match command {
             Command::SelectAll => self.select_charts(&vec![true; charts.len()]),
             Command::SelectNone => self.select_charts(&vec![false; charts.len()]),
+            Command::SelectInvert if self.islands.mode == SelectMode::Faces => {
+                let mut faces = self.islands.selected.clone();
+                faces.resize(self.document.mesh.face_count(), false);
+                self.islands.selected = faces.iter().map(|&s| !s).collect();
+                self.refresh_selection();
+            }
             Command::SelectInvert => {
                 let inverted: Vec<bool> = charts.iter().map(|&s| !s).collect();
                 self.select_charts(&inverted);
             }
+            Command::SetSelectMode(mode) => self.islands.mode = mode,
+            Command::GrowSelection => self.grow_selection(true),
+            Command::ShrinkSelection => self.grow_selection(false),
             Command::SelectLinked => {
                 if let (Some(face), Some(outcome)) = (self.hover.face, &self.outcome) {
                     let mut charts = charts;

@@ -1,5 +1,6 @@
 //! The menu bar and the status bar. Every entry is a [`Command`], with its shortcut shown.
 
+use super::face_selection::SelectMode;
 use super::island_transform::TransformKind;
 use super::{Command, UvlabApp};
 use crate::render::Shading;
@@ -42,10 +43,14 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
             command_button(ui, app, Command::Redo);
             ui.separator();
             for command in [
+                Command::SetSelectMode(SelectMode::Faces),
+                Command::SetSelectMode(SelectMode::Islands),
                 Command::SelectAll,
                 Command::SelectNone,
                 Command::SelectInvert,
                 Command::BoxSelect,
+                Command::GrowSelection,
+                Command::ShrinkSelection,
             ] {
                 command_button(ui, app, command);
             }
@@ -54,6 +59,7 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
                 command_button(ui, app, Command::StartTransform(kind));
             }
             command_button(ui, app, Command::StitchIslands);
+            command_button(ui, app, Command::SplitSelection);
             command_button(ui, app, Command::AverageIslandScale);
             command_button(ui, app, Command::PackIslands);
         });

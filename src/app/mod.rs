@@ -9,6 +9,7 @@
 mod commands;
 mod dialogs;
 mod document;
+mod face_selection;
 mod files;
 mod handling;
 mod island_transform;
