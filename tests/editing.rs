@@ -5,7 +5,7 @@ mod common;
 mod support;
 
 use egui_kittest::kittest::Queryable as _;
-use support::{drag, harness, harness_with, let_undo_keep, settle, snapshot};
+use support::{drag, harness, harness_with, let_undo_keep, settle, shown_uvs, snapshot};
 use uvlab::app::Command;
 use uvlab::app::tools::Tool;
 use uvlab::mesh::Topology;
@@ -376,16 +376,7 @@ fn a_recovery_file_left_behind_is_offered() {
 #[test]
 fn every_kind_of_edit_undoes_and_redoes_in_order() {
     let mut harness = harness();
-    let layout = |harness: &egui_kittest::Harness<'static, uvlab::app::UvlabApp>| {
-        harness
-            .state()
-            .outcome
-            .as_ref()
-            .unwrap()
-            .layout
-            .corner_uvs
-            .clone()
-    };
+    let layout = shown_uvs;
     // Each edit's name, the edit state after it and the layout solved from that state.
     let mut states = vec![("start", harness.state().settings.clone(), layout(&harness))];
     let mut record = |harness: &mut egui_kittest::Harness<'static, uvlab::app::UvlabApp>,

@@ -325,14 +325,7 @@ fn cancel_keeps_the_layout_shown_and_the_next_change_solves() {
     // Armadillo, so that SLIM runs for seconds and the cancel comes while it runs.
     harness.state_mut().open(&shared_mesh("armadillo.obj"));
     support::settle(&mut harness);
-    let before = harness
-        .state()
-        .outcome
-        .as_ref()
-        .unwrap()
-        .layout
-        .corner_uvs
-        .clone();
+    let before = support::shown_uvs(&harness);
     let slow = Iterative {
         iterations: Some(400),
         ..Default::default()
