@@ -124,7 +124,7 @@ fn heatmap_with_its_legend() {
     harness.run_steps(3);
     let legend = harness.state().legend.expect("a heatmap has a legend");
     assert!(
-        legend.diverging_log,
+        legend.kind == uvlab::render::heat_scale::ScaleKind::DivergingLog,
         "area ratio is drawn on a diverging log scale"
     );
     assert!(legend.low < 1.0 && legend.high > 1.0);

@@ -9,6 +9,7 @@ use crate::distortion::Measure;
 use crate::param::slim::SlimEnergy;
 use crate::param::{BoundaryShape, BoundarySpacing};
 use crate::render::Shading;
+use crate::render::legend;
 use crate::render::scene::HeatScale;
 use crate::unwrap::settings::MAX_ITERATIONS;
 use crate::unwrap::{Method, SeamChoice};
@@ -260,7 +261,7 @@ fn display_section(ui: &mut egui::Ui, app: &mut UvlabApp) {
         app.send(Command::SetOverlays(overlays));
     }
     if let Some(legend) = app.legend {
-        legend_bar(ui, &legend);
+        legend_bar(ui, app, &legend);
     }
 }
 
@@ -285,46 +286,15 @@ fn range_controls(ui: &mut egui::Ui, app: &mut UvlabApp) {
     }
 }
 
-/// The heatmap's colour bar with five ticks.
-fn legend_bar(ui: &mut egui::Ui, scale: &HeatScale) {
-    ui.label(format!(
-        "{}{}",
-        scale.measure.name(),
-        if scale.diverging_log {
-            " (log scale)"
-        } else {
-            ""
-        }
-    ));
-    let width = ui.available_width().min(260.0);
-    let (rect, _) = ui.allocate_exact_size(egui::vec2(width, 16.0), egui::Sense::hover());
-    let steps = 64;
-    for i in 0..steps {
-        let t = (i as f32 + 0.5) / steps as f32;
-        let [r, g, b] = scale.color_at(t);
-        let color = egui::Rgba::from_rgb(r, g, b);
-        let x0 = rect.left() + rect.width() * i as f32 / steps as f32;
-        let x1 = rect.left() + rect.width() * (i + 1) as f32 / steps as f32;
-        ui.painter().rect_filled(
-            egui::Rect::from_min_max(
-                egui::pos2(x0, rect.top()),
-                egui::pos2(x1 + 0.5, rect.bottom()),
-            ),
-            0.0,
-            egui::Color32::from(color),
-        );
-    }
-    ui.horizontal(|ui| {
-        ui.spacing_mut().item_spacing.x = 0.0;
-        let tick_width = width / 5.0;
-        for k in 0..5 {
-            let value = scale.value_at(k as f64 / 4.0);
-            ui.add_sized(
-                [tick_width, 14.0],
-                egui::Label::new(egui::RichText::new(format!("{value:.3}")).small()),
-            );
-        }
-    });
+/// The heatmap's legend, with the value of the triangle under the pointer.
+fn legend_bar(ui: &mut egui::Ui, app: &UvlabApp, scale: &HeatScale) {
+    let width = ui.available_width().min(340.0);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(width, legend::HEIGHT), egui::Sense::hover());
+    let pointer = app
+        .hovered_value(scale.measure)
+        .map_or(legend::Pointer::Away, legend::Pointer::Over);
+    let text = ui.visuals().text_color();
+    legend::paint(&ui.painter_at(rect), rect, scale, pointer, text);
 }
 
 fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {

@@ -23,6 +23,17 @@ impl UvlabApp {
         self.hover
     }
 
+    /// The value of `measure` on the triangle under the pointer (NaN for a degenerate one).
+    pub fn hovered_value(&self, measure: crate::distortion::Measure) -> Option<f64> {
+        let face = self.hover.face? as usize;
+        let map = self.outcome.as_ref()?.maps.get(face)?;
+        Some(if map.degenerate {
+            f64::NAN
+        } else {
+            measure.evaluate(map, Default::default())
+        })
+    }
+
     /// The point of the UV panel (in points) that shows `uv`.
     pub fn uv_to_screen(&self, uv: glam::DVec2) -> Option<egui::Pos2> {
         let (_, rect, size) = self.view_rects?;

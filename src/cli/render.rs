@@ -52,6 +52,9 @@ pub struct RenderArgs {
     /// Draw every edge.
     #[arg(long)]
     pub wireframe: bool,
+    /// Leave the heatmap's legend out of the image (it is drawn in the bottom-left corner).
+    #[arg(long)]
+    pub no_legend: bool,
 }
 
 fn parse_size(text: &str) -> anyhow::Result<(u32, u32)> {
@@ -153,7 +156,14 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         },
         ..Default::default()
     };
-    let image = headless.render(&gpu_mesh, width, height, &views, &style)?;
+    let canvas =
+        egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(width as f32, height as f32));
+    let shown_legend = legend.filter(|_| !args.no_legend);
+    let image = headless.render_painted(&gpu_mesh, width, height, &views, &style, |painter| {
+        if let Some(scale) = &shown_legend {
+            crate::render::legend::paint_panel(painter, canvas, scale);
+        }
+    })?;
     save_png(&image, &args.output)?;
     let legend = legend
         .map(|s| format!(", {} from {:.4} to {:.4}", s.measure.name(), s.low, s.high))

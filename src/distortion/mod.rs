@@ -11,6 +11,7 @@
 //! Before measuring, each chart's UVs are scaled so that its UV area equals its 3D area:
 //! otherwise a uniform scale, which a texture's resolution absorbs, would read as distortion.
 
+pub mod histogram;
 mod measures;
 mod overlap;
 mod overlap_regions;
@@ -198,6 +199,10 @@ pub fn summarize(samples: Vec<(f64, f64)>) -> Summary {
 }
 
 /// [`summarize`] of values and their weights in two slices of one length.
+pub fn summarize_values(values: &[f64], weights: &[f64]) -> Summary {
+    summarize_weighted(values, weights)
+}
+
 fn summarize_weighted(values: &[f64], weights: &[f64]) -> Summary {
     summarize_with_totals(values, weights, Totals::of(values, weights))
 }

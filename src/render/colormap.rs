@@ -64,6 +64,22 @@ pub fn diverging(t: f32) -> [f32; 3] {
     sample(&PURPLE_ORANGE, t)
 }
 
+/// Beyond the top of a scale: magenta, a hue neither viridis nor PuOr has, so a clipped value
+/// never passes for the end of the bar (sRGB).
+const OVER_RANGE_SRGB: [f32; 3] = [0.933, 0.235, 0.667];
+/// Below the bottom of the diverging scale: cyan, far from PuOr's purple (sRGB).
+const UNDER_RANGE_SRGB: [f32; 3] = [0.0, 0.745, 0.851];
+
+/// The colour of a value above a heatmap's range, linear.
+pub fn over_range() -> [f32; 3] {
+    OVER_RANGE_SRGB.map(srgb_to_linear)
+}
+
+/// The colour of a value below a diverging heatmap's range, linear.
+pub fn under_range() -> [f32; 3] {
+    UNDER_RANGE_SRGB.map(srgb_to_linear)
+}
+
 /// The 3D colour of chart `index`: well-separated hues by the golden angle, muted so overlays
 /// stay visible, deterministic.
 pub fn chart_color(index: u32) -> [f32; 3] {

@@ -91,6 +91,20 @@ impl Headless {
         views: &[(Viewport, View)],
         style: &Style,
     ) -> Result<image::RgbaImage, HeadlessError> {
+        self.render_painted(mesh, width, height, views, style, |_| {})
+    }
+
+    /// [`Headless::render`], then `paint` over the views with egui shapes (a legend, labels),
+    /// at one point per pixel, before the frame is read back.
+    pub fn render_painted(
+        &self,
+        mesh: &GpuMesh,
+        width: u32,
+        height: u32,
+        views: &[(Viewport, View)],
+        style: &Style,
+        paint: impl FnMut(&egui::Painter),
+    ) -> Result<image::RgbaImage, HeadlessError> {
         let target = Target::new(&self.device, width, height);
         let mut encoder = self.device.create_command_encoder(&Default::default());
         for (i, (viewport, view)) in views.iter().enumerate() {
@@ -105,8 +119,69 @@ impl Headless {
                 style,
             );
         }
+        self.paint_shapes(&mut encoder, &target, paint);
         self.queue.submit([encoder.finish()]);
         read_back(&self.device, &self.queue, &target.color)
+    }
+
+    /// Runs one egui pass that paints with `paint` on the whole target, and records drawing
+    /// its shapes over what the target holds (egui's own wgpu renderer, as in the app).
+    fn paint_shapes(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &Target,
+        mut paint: impl FnMut(&egui::Painter),
+    ) {
+        let (width, height) = (target.color.width(), target.color.height());
+        let context = egui::Context::default();
+        let input = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(width as f32, height as f32),
+            )),
+            ..Default::default()
+        };
+        let output = context.run_pass(input, |ctx| {
+            paint(&ctx.layer_painter(egui::LayerId::background()));
+        });
+        if output.shapes.is_empty() {
+            return;
+        }
+        let primitives = context.tessellate(output.shapes, 1.0);
+        let mut egui_renderer = eframe::egui_wgpu::Renderer::new(
+            &self.device,
+            super::TARGET_FORMAT,
+            Default::default(),
+        );
+        for (id, deltas) in &output.textures_delta.set {
+            for delta in deltas {
+                egui_renderer.update_texture(&self.device, &self.queue, *id, delta);
+            }
+        }
+        let screen = eframe::egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [width, height],
+            pixels_per_point: 1.0,
+        };
+        let uploads =
+            egui_renderer.update_buffers(&self.device, &self.queue, encoder, &primitives, &screen);
+        self.queue.submit(uploads);
+        let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("uvlab shapes"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &target.view,
+                resolve_target: None,
+                depth_slice: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            occlusion_query_set: None,
+            timestamp_writes: None,
+            multiview_mask: None,
+        });
+        egui_renderer.render(&mut pass.forget_lifetime(), &primitives, &screen);
     }
 }
 

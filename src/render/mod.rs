@@ -9,6 +9,8 @@ pub mod camera;
 pub mod coarse;
 pub mod colormap;
 pub mod headless;
+pub mod heat_scale;
+pub mod legend;
 pub mod scene;
 
 use eframe::egui_wgpu::wgpu;

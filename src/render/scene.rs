@@ -4,6 +4,7 @@
 use glam::DVec3;
 
 use super::colormap;
+pub use super::heat_scale::{HeatRange, HeatScale};
 use crate::distortion::{Measure, MeasureOptions, TriangleMap};
 use crate::mesh::{NO_EDGE, Topology, TriMesh, UvLayout};
 
@@ -142,103 +143,6 @@ pub fn edge_sides(topology: &Topology, edge: u32) -> [u32; 4] {
     sides
 }
 
-/// The colour range of a heatmap: fixed, or chosen from the values.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum HeatRange {
-    /// From the measure's ideal to the area-weighted 95th percentile (for the area ratio: a
-    /// symmetric log range covering the 5th to 95th percentiles).
-    Auto,
-    Fixed {
-        low: f64,
-        high: f64,
-    },
-}
-
-/// The scale a heatmap is drawn on, with what its legend shows.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HeatScale {
-    pub measure: Measure,
-    pub low: f64,
-    pub high: f64,
-    /// Diverging on a log scale (area ratio) rather than sequential.
-    pub diverging_log: bool,
-}
-
-impl HeatScale {
-    /// The scale for `values` (one per face, weighted by `weights`) under `range`.
-    pub fn new(measure: Measure, values: &[f64], weights: &[f64], range: HeatRange) -> Self {
-        let diverging_log = measure == Measure::AreaRatio;
-        let (low, high) = match range {
-            HeatRange::Fixed { low, high } => (low, high),
-            HeatRange::Auto if diverging_log => {
-                let logs: Vec<(f64, f64)> = values
-                    .iter()
-                    .zip(weights)
-                    .filter(|(v, _)| **v > 0.0)
-                    .map(|(v, w)| (v.ln().abs(), *w))
-                    .collect();
-                let spread = crate::distortion::summarize(logs).p95.max(0.05);
-                ((-spread).exp(), spread.exp())
-            }
-            HeatRange::Auto => {
-                let samples = values
-                    .iter()
-                    .copied()
-                    .zip(weights.iter().copied())
-                    .collect();
-                let p95 = crate::distortion::summarize(samples).p95;
-                let ideal = measure.ideal(MeasureOptions::default().amips_theta);
-                // A perfect map still gets a readable (if flat) scale.
-                (ideal, p95.max(ideal + 1e-3 * ideal.abs().max(1.0)))
-            }
-        };
-        Self {
-            measure,
-            low,
-            high,
-            diverging_log,
-        }
-    }
-
-    /// Position of `value` on the scale, 0 to 1 (clamped).
-    pub fn position(&self, value: f64) -> f32 {
-        let t = if self.diverging_log {
-            let (a, b) = (self.low.max(1e-300).ln(), self.high.max(1e-300).ln());
-            (value.max(1e-300).ln() - a) / (b - a)
-        } else {
-            (value - self.low) / (self.high - self.low)
-        };
-        if t.is_nan() {
-            f32::NAN
-        } else {
-            t.clamp(0.0, 1.0) as f32
-        }
-    }
-
-    /// The colour at position `t` of the scale.
-    pub fn color_at(&self, t: f32) -> [f32; 3] {
-        if self.diverging_log {
-            colormap::diverging(t)
-        } else {
-            colormap::sequential(t)
-        }
-    }
-
-    pub fn color(&self, value: f64) -> [f32; 3] {
-        self.color_at(self.position(value))
-    }
-
-    /// The value at position `t` (for the legend's ticks).
-    pub fn value_at(&self, t: f64) -> f64 {
-        if self.diverging_log {
-            (self.low.ln() + t * (self.high.ln() - self.low.ln())).exp()
-        } else {
-            self.low + t * (self.high - self.low)
-        }
-    }
-}
-
-/// Per-face values of `measure` (NaN for degenerate triangles).
 /// The per-face colours of `shading` (empty where the shader computes them from the UVs) and,
 /// for the heatmap, its scale for the legend. The app, `uvlab render` and the benches colour
 /// faces through this one function.
@@ -262,6 +166,7 @@ pub fn face_colors(
     }
 }
 
+/// Per-face values of `measure` (NaN for degenerate triangles).
 pub fn face_values(maps: &[TriangleMap], measure: Measure) -> Vec<f64> {
     maps.iter()
         .map(|m| {
@@ -281,26 +186,4 @@ pub fn chart_colors(layout: &UvLayout) -> Vec<[f32; 3]> {
         .iter()
         .map(|&c| colormap::chart_color(c))
         .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn area_ratio_scale_is_centred_on_one() {
-        let values = [0.5, 1.0, 2.0, 1.0];
-        let scale = HeatScale::new(Measure::AreaRatio, &values, &[1.0; 4], HeatRange::Auto);
-        assert!((scale.position(1.0) - 0.5).abs() < 1e-6);
-        assert!(scale.position(0.5) < 0.1 && scale.position(2.0) > 0.9);
-    }
-
-    #[test]
-    fn sequential_scale_starts_at_the_ideal() {
-        let values = [1.0, 1.2, 1.5];
-        let scale = HeatScale::new(Measure::ConformalRatio, &values, &[1.0; 3], HeatRange::Auto);
-        assert_eq!(scale.low, 1.0);
-        assert_eq!(scale.position(1.0), 0.0);
-        assert_eq!(scale.position(10.0), 1.0);
-    }
 }
