@@ -41,6 +41,7 @@ const EDGE_BOUNDARY: u32 = 2u;
 const FACE_FLIPPED: u32 = 64u;
 const FACE_OVERLAPS: u32 = 128u;
 const FACE_SELECTED: u32 = 256u;
+const FACE_BRUSHED: u32 = 512u;
 
 struct VertexIn {
     @builtin(vertex_index) index: u32,
@@ -133,6 +134,11 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         // Hatched magenta, so an overlap reads differently from a flip.
         let stripe = fract((in.clip.x + in.clip.y) / 8.0) < 0.5;
         color = select(color, vec3<f32>(0.85, 0.0, 0.75), stripe);
+    }
+    if (u.modes.z != 0u && (in.flags & FACE_BRUSHED) == 0u) {
+        // A histogram brush is on and this face is outside it: dimmed, so the brushed ones
+        // stand out in both views.
+        color = color * 0.18;
     }
     if ((in.flags & FACE_SELECTED) != 0u) {
         // A selected island: an orange tint, as Blender's selected faces.

@@ -191,3 +191,86 @@ fn tool_shortcuts() {
     harness.run_steps(2);
     assert_eq!(harness.state().tool, uvlab::app::tools::Tool::Pins);
 }
+
+/// Mean brightness of pixels (RGB mean).
+fn brightness(pixels: &[[u8; 4]]) -> f64 {
+    let sum: f64 = pixels
+        .iter()
+        .map(|p| (p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0)
+        .sum();
+    sum / pixels.len().max(1) as f64
+}
+
+/// The pixels of `after` where `before` shows the mesh (not the views' dark backdrop), in
+/// both images.
+fn mesh_pixels(before: &[[u8; 4]], after: &[[u8; 4]]) -> (Vec<[u8; 4]>, Vec<[u8; 4]>) {
+    before
+        .iter()
+        .zip(after)
+        .filter(|(b, _)| b[0] > 45 || b[1] > 45 || b[2] > 50)
+        .map(|(b, a)| (*b, *a))
+        .unzip()
+}
+
+/// A brush on the histogram's top bins keeps the triangles in them lit and dims the rest, in
+/// the 3D view and in the UV panel alike; clearing it gives the views back.
+#[test]
+fn histogram_brush_lights_its_triangles_in_both_views() {
+    let mut harness = harness();
+    harness
+        .state_mut()
+        .send(Command::SetMeasure(Measure::ConformalRatio));
+    harness.run_steps(3);
+    let (surface, uv, _) = harness.state().view_rects.expect("the views are drawn");
+    let before = [
+        view_pixels(&mut harness, surface),
+        view_pixels(&mut harness, uv),
+    ];
+    harness.state_mut().send(Command::Brush(Some((30, 41))));
+    harness.run_steps(3);
+    let app = harness.state();
+    let brushing = app.brushing.as_ref().expect("the heatmap has a histogram");
+    let brushed = brushing.brushed_faces();
+    let count = brushed.iter().filter(|&&b| b).count();
+    assert!(
+        count > 0 && count < brushed.len() / 2,
+        "the top bins hold some of the triangles: {count} of {}",
+        brushed.len()
+    );
+    let after = [
+        view_pixels(&mut harness, surface),
+        view_pixels(&mut harness, uv),
+    ];
+    // Most of the mesh lies outside the top bins: most of its pixels turn much darker.
+    for (k, view) in ["3D", "UV"].iter().enumerate() {
+        let (b, a) = mesh_pixels(&before[k], &after[k]);
+        let dimmed = b
+            .iter()
+            .zip(&a)
+            .filter(|(b, a)| brightness(&[**a]) < 0.6 * brightness(&[**b]))
+            .count();
+        assert!(
+            dimmed > b.len() / 2,
+            "the {view} view dims what the brush leaves out: {dimmed} of {} pixels",
+            b.len()
+        );
+    }
+    // The side panel scrolled down to the histogram, as a wheel over it would.
+    harness.hover_at(egui::pos2(150.0, 400.0));
+    for _ in 0..6 {
+        harness.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: egui::vec2(0.0, -120.0),
+            modifiers: egui::Modifiers::NONE,
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Unknown,
+        });
+        harness.run_steps(1);
+    }
+    harness.run_steps(2);
+    snapshot(&mut harness, "histogram_brushed");
+    harness.state_mut().send(Command::Brush(None));
+    harness.run_steps(3);
+    let cleared = view_pixels(&mut harness, surface);
+    assert_eq!(cleared, before[0], "a cleared brush gives the 3D view back");
+}

@@ -52,6 +52,8 @@ pub enum Command {
     SetOverlays(Overlays),
     /// A heatmap range shared by every method, or `None` for automatic.
     SetFixedRange(Option<(f64, f64)>),
+    /// Brush the histogram's bins, first to last (inclusive); `None` ends the brush.
+    Brush(Option<(usize, usize)>),
     /// The seam brush: toggle one edge.
     ToggleSeam(u32),
     /// The seam brush: paint (or erase) the shortest edge path between two vertices.
@@ -140,6 +142,8 @@ impl Command {
             Command::SetOverlays(_) => "Overlays".into(),
             Command::SetFixedRange(Some(_)) => "Fixed colour range".into(),
             Command::SetFixedRange(None) => "Automatic colour range".into(),
+            Command::Brush(Some((a, b))) => format!("Brush histogram bins {a} to {b}"),
+            Command::Brush(None) => "Clear the histogram brush".into(),
             Command::ToggleSeam(edge) => format!("Toggle seam on edge {edge}"),
             Command::PaintSeams { erase: false, .. } => "Paint seams".into(),
             Command::PaintSeams { erase: true, .. } => "Erase seams".into(),

@@ -43,6 +43,7 @@ impl UvlabApp {
         self.stroke = None;
         self.islands = Default::default();
         self.hover = Default::default();
+        self.brushing = None;
         self.settings = Settings::default();
         self.saved_settings = Some(self.settings.clone());
         self.undoer = Default::default();

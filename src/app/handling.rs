@@ -205,6 +205,7 @@ impl UvlabApp {
                 | Command::SetTool(_)
                 | Command::SetSharpAngle(_)
                 | Command::StopIterating
+                | Command::Brush(_)
         );
         match command {
             Command::StopIterating => self.worker.stop_iterating(),
@@ -231,6 +232,7 @@ impl UvlabApp {
             Command::ResetSplit => self.reset_split = true,
             Command::SetTool(tool) => self.tool = tool,
             Command::SetSharpAngle(angle) => self.sharp_angle = angle,
+            Command::Brush(range) => self.set_brush(range),
             _ => unreachable!("only view commands are sent here"),
         }
         if look_changed {

@@ -361,6 +361,12 @@ impl UvlabApp {
     /// The selection's flag on the vertices on the GPU.
     pub(super) fn refresh_selection(&mut self) {
         mark_selected(&mut self.vertices, &self.islands.selected);
+        self.upload_vertices();
+    }
+
+    /// The vertices, with flags changed in place, to the GPU (the coarse stand-in would not
+    /// show the flags: the full mesh is drawn until the next rebuild).
+    pub(super) fn upload_vertices(&mut self) {
         if let Some(gpu) = &mut self.gpu {
             let state = &gpu.render_state;
             gpu.mesh.update(&state.device, &state.queue, &self.vertices);
@@ -372,14 +378,5 @@ impl UvlabApp {
 
 /// Sets or clears [`FACE_SELECTED`] on each face's three vertices.
 pub(super) fn mark_selected(vertices: &mut [crate::render::Vertex], selected: &[bool]) {
-    for (f, face) in vertices.chunks_mut(3).enumerate() {
-        let on = selected.get(f).copied().unwrap_or(false);
-        for v in face {
-            v.flags = if on {
-                v.flags | FACE_SELECTED
-            } else {
-                v.flags & !FACE_SELECTED
-            };
-        }
-    }
+    crate::render::scene::set_face_flag(vertices, selected, FACE_SELECTED);
 }

@@ -9,6 +9,7 @@ use crate::distortion::Measure;
 use crate::param::slim::SlimEnergy;
 use crate::param::{BoundaryShape, BoundarySpacing};
 use crate::render::Shading;
+use crate::render::heat_scale::format_value;
 use crate::render::legend;
 use crate::render::scene::HeatScale;
 use crate::unwrap::settings::MAX_ITERATIONS;
@@ -20,6 +21,11 @@ pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
     method_section(ui, app);
     ui.separator();
     display_section(ui, app);
+    if app.legend.is_some() {
+        ui.separator();
+        ui.heading("Histogram");
+        super::histogram_panel::histogram_section(ui, app);
+    }
     ui.separator();
     ui.heading("Statistics");
     statistics(ui, app);
@@ -288,13 +294,15 @@ fn range_controls(ui: &mut egui::Ui, app: &mut UvlabApp) {
 
 /// The heatmap's legend, with the value of the triangle under the pointer.
 fn legend_bar(ui: &mut egui::Ui, app: &UvlabApp, scale: &HeatScale) {
+    // Painted first, then its height taken: the lines wrap to the panel's width.
     let width = ui.available_width().min(340.0);
-    let (rect, _) = ui.allocate_exact_size(egui::vec2(width, legend::HEIGHT), egui::Sense::hover());
+    let rect = egui::Rect::from_min_size(ui.cursor().min, egui::vec2(width, 1000.0));
     let pointer = app
         .hovered_value(scale.measure)
         .map_or(legend::Pointer::Away, legend::Pointer::Over);
     let text = ui.visuals().text_color();
-    legend::paint(&ui.painter_at(rect), rect, scale, pointer, text);
+    let height = legend::paint(ui.painter(), rect, scale, pointer, text);
+    ui.allocate_space(egui::vec2(width, height));
 }
 
 fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {
@@ -340,17 +348,18 @@ fn statistics(ui: &mut egui::Ui, app: &UvlabApp) {
     });
     ui.add_space(4.0);
     egui::Grid::new("measures")
-        .num_columns(3)
+        .num_columns(5)
         .striped(true)
         .show(ui, |ui| {
-            ui.strong("Measure");
-            ui.strong("Mean");
-            ui.strong("Max");
+            for heading in ["Measure", "Mean", "Median", "95th pct", "Max"] {
+                ui.strong(heading);
+            }
             ui.end_row();
-            for (measure, summary) in &report.measures {
+            for (measure, s) in &report.measures {
                 ui.label(measure.name());
-                ui.label(format!("{:.4}", summary.mean));
-                ui.label(format!("{:.4}", summary.max));
+                for value in [s.mean, s.median, s.p95, s.max] {
+                    ui.label(format_value(value));
+                }
                 ui.end_row();
             }
         });

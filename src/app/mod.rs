@@ -12,6 +12,7 @@ mod document;
 mod face_selection;
 mod files;
 mod handling;
+pub mod histogram_panel;
 mod island_transform;
 mod islands;
 pub mod keymap;
@@ -122,6 +123,8 @@ pub struct UvlabApp {
     vertices: Vec<crate::render::Vertex>,
     scene_stale: bool,
     pub legend: Option<HeatScale>,
+    /// The heatmap's histogram and its brush (with the heatmap only).
+    pub brushing: Option<histogram_panel::Brushing>,
     pub camera: OrbitCamera,
     pub uv_camera: UvCamera,
     /// The UV view follows the layout until the user pans or zooms it.
@@ -198,6 +201,7 @@ impl UvlabApp {
             vertices: Vec::new(),
             scene_stale: true,
             legend: None,
+            brushing: None,
             uv_camera: UvCamera::default(),
             uv_auto_frame: true,
             autosave: Default::default(),
@@ -224,7 +228,7 @@ impl UvlabApp {
             uv_fraction: 0.5,
             views_width: 0.0,
             reset_split: false,
-            side_width: 300.0,
+            side_width: 330.0,
             window_width: 0.0,
             pending: Vec::new(),
             quitting: false,

@@ -6,6 +6,7 @@ use std::time::Instant;
 use glam::DVec2;
 
 use super::UvlabApp;
+use super::histogram_panel::Brushing;
 use super::worker;
 use crate::mesh::{FaceId, TriMesh};
 use crate::render::scene::{self, FaceMarks, HeatRange};
@@ -142,6 +143,7 @@ impl UvlabApp {
             gpu.show_vertices(&vertices, mesh, &layout.face_chart);
             self.vertices = vertices;
             self.legend = None;
+            self.brushing = None;
             self.scene_generation += 1;
             self.scene_stale = false;
             return;
@@ -158,6 +160,11 @@ impl UvlabApp {
             range,
         );
         self.legend = legend;
+        self.brushing = legend.map(|scale| {
+            let values = scene::face_values(&outcome.maps, scale.measure);
+            let areas: Vec<f64> = outcome.maps.iter().map(|m| m.area).collect();
+            Brushing::new(values, &areas, &scale, self.brushing.as_ref())
+        });
         let marks = FaceMarks::new(mesh.face_count(), &outcome.maps, &outcome.overlapping_pairs);
         let mut vertices = scene::build_vertices(
             mesh,
@@ -167,6 +174,9 @@ impl UvlabApp {
             &marks,
         );
         super::islands::mark_selected(&mut vertices, &self.islands.selected);
+        if let Some(brushing) = &self.brushing {
+            super::histogram_panel::mark_brushed(&mut vertices, &brushing.brushed_faces());
+        }
         gpu.show_vertices(&vertices, mesh, &outcome.layout.face_chart);
         self.vertices = vertices;
         self.scene_generation += 1;

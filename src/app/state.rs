@@ -63,6 +63,8 @@ impl UvlabApp {
             pattern_scale: self.look.pattern_scale,
             pattern_colors: self.look.pattern_colors,
             highlight: self.hover.face,
+            brush_active: self.brushing.as_ref().is_some_and(|b| b.brush.is_some())
+                && self.look.shading == crate::render::Shading::Heatmap,
             ..Default::default()
         }
     }

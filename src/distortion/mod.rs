@@ -16,6 +16,7 @@ mod measures;
 mod overlap;
 mod overlap_regions;
 mod surface_frames;
+pub mod tissot;
 
 pub use measures::{Direction, Measure, MeasureOptions};
 pub use overlap::{overlapping_pairs, overlapping_pairs_among, overlapping_pairs_testing_all};

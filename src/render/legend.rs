@@ -13,8 +13,8 @@ use egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Stroke, pos2, vec2};
 use super::colormap;
 use super::heat_scale::{HeatScale, ScaleKind, format_value};
 
-/// The legend's height in points.
-pub const HEIGHT: f32 = 104.0;
+/// The legend's height in points on one line per paragraph (an exported image's panel).
+const HEIGHT: f32 = 88.0;
 /// Tick labels and the statistics line, in points (readable: at least 11 px at 1 point per
 /// pixel).
 const LABEL_SIZE: f32 = 12.0;
@@ -47,6 +47,14 @@ pub fn statistics_line(scale: &HeatScale) -> String {
         format_value(s.p95),
         format_value(s.max),
     )
+}
+
+/// Paints `text` from `top` across `rect`'s width, wrapped; returns the height it took.
+fn paragraph(painter: &Painter, rect: Rect, top: f32, text: String, color: Color32) -> f32 {
+    let galley = painter.layout(text, FontId::proportional(LABEL_SIZE), color, rect.width());
+    let height = galley.size().y;
+    painter.galley(pos2(rect.left(), top), galley, color);
+    height
 }
 
 /// What lies beyond the bar's ends, in words (empty when nothing does).
@@ -99,9 +107,15 @@ pub enum Pointer {
     Over(f64),
 }
 
-/// Paints the legend of `scale` into `rect` (at least [`HEIGHT`] tall) in `text` colour.
-pub fn paint(painter: &Painter, rect: Rect, scale: &HeatScale, pointer: Pointer, text: Color32) {
-    let label = FontId::proportional(LABEL_SIZE);
+/// Paints the legend of `scale` from the top of `rect`, across its width, in `text` colour;
+/// returns the height it took (the lines wrap in a narrow rect).
+pub fn paint(
+    painter: &Painter,
+    rect: Rect,
+    scale: &HeatScale,
+    pointer: Pointer,
+    text: Color32,
+) -> f32 {
     let mut y = rect.top();
     painter.text(
         pos2(rect.left(), y),
@@ -134,29 +148,16 @@ pub fn paint(painter: &Painter, rect: Rect, scale: &HeatScale, pointer: Pointer,
     paint_ticks(painter, bar, scale, y, text);
     y += 3.0 + LABEL_SIZE + 6.0;
 
-    painter.text(
-        pos2(rect.left(), y),
-        Align2::LEFT_TOP,
-        statistics_line(scale),
-        label.clone(),
-        text,
-    );
-    y += LABEL_SIZE + 4.0;
-    painter.text(
-        pos2(rect.left(), y),
-        Align2::LEFT_TOP,
-        clipping_line(scale),
-        label.clone(),
-        text,
-    );
-    y += LABEL_SIZE + 4.0;
+    y += paragraph(painter, rect, y, statistics_line(scale), text) + 3.0;
+    y += paragraph(painter, rect, y, clipping_line(scale), text) + 3.0;
     let line = match pointer {
-        Pointer::Absent => return,
+        Pointer::Absent => return y - 3.0 - rect.top(),
         Pointer::Over(value) if value.is_nan() => "under the pointer: a degenerate triangle".into(),
         Pointer::Over(value) => format!("under the pointer: {}", format_value(value)),
         Pointer::Away => "under the pointer: (point at a triangle to read its value)".to_string(),
     };
-    painter.text(pos2(rect.left(), y), Align2::LEFT_TOP, line, label, text);
+    y += paragraph(painter, rect, y, line, text);
+    y - rect.top()
 }
 
 /// The colour bar itself, in thin strips.
@@ -237,7 +238,7 @@ pub fn paint_panel(painter: &Painter, canvas: Rect, scale: &HeatScale) {
     let margin = 10.0;
     let padding = 8.0;
     let width = (canvas.width() - 2.0 * margin).min(380.0);
-    let height = HEIGHT - LABEL_SIZE - 4.0 + 2.0 * padding;
+    let height = HEIGHT + 2.0 * padding;
     if width < 240.0 || canvas.height() < height + 2.0 * margin {
         return;
     }

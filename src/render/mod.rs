@@ -142,6 +142,8 @@ pub struct Style {
     /// An edge to highlight, as (face, corner opposite the edge) for each of its sides
     /// (`u32::MAX` where there is no second side).
     pub highlight_edge: Option<[u32; 4]>,
+    /// A histogram brush is on: faces without [`scene::FACE_BRUSHED`] are dimmed.
+    pub brush_active: bool,
 }
 
 impl Default for Style {
@@ -154,6 +156,7 @@ impl Default for Style {
             line_width: 1.5,
             highlight: None,
             highlight_edge: None,
+            brush_active: false,
         }
     }
 }
@@ -537,7 +540,12 @@ impl Renderer {
                 uv_view,
                 style.highlight.map_or(0.0, |f| f as f32 + 1.0),
             ],
-            modes: [style.shading.shader_mode(), style.overlays.bits(), 0, 0],
+            modes: [
+                style.shading.shader_mode(),
+                style.overlays.bits(),
+                style.brush_active as u32,
+                0,
+            ],
             highlight_edge: style.highlight_edge.unwrap_or([u32::MAX; 4]),
             light: [light.x, light.y, light.z, 0.0],
         };
