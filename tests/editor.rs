@@ -274,3 +274,31 @@ fn histogram_brush_lights_its_triangles_in_both_views() {
     let cleared = view_pixels(&mut harness, surface);
     assert_eq!(cleared, before[0], "a cleared brush gives the 3D view back");
 }
+
+/// Tissot's indicatrices over both views, coloured by the measure; off again, the views are
+/// what they were.
+#[test]
+fn tissot_ellipses_over_both_views() {
+    let mut harness = harness();
+    let (surface, uv, _) = harness.state().view_rects.expect("the views are drawn");
+    let before = [
+        view_pixels(&mut harness, surface),
+        view_pixels(&mut harness, uv),
+    ];
+    let options = uvlab::distortion::tissot::TissotOptions::default();
+    harness.state_mut().send(Command::SetTissot(Some(options)));
+    harness.run_steps(3);
+    for (k, rect) in [surface, uv].into_iter().enumerate() {
+        let after = view_pixels(&mut harness, rect);
+        let changed = before[k].iter().zip(&after).filter(|(b, a)| b != a).count();
+        assert!(
+            changed > after.len() / 20,
+            "view {k}: {changed} of {} pixels under ellipses",
+            after.len()
+        );
+    }
+    snapshot(&mut harness, "tissot_ellipses");
+    harness.state_mut().send(Command::SetTissot(None));
+    harness.run_steps(3);
+    assert_eq!(view_pixels(&mut harness, uv), before[1]);
+}

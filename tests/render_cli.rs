@@ -346,3 +346,85 @@ fn a_large_mesh_in_parts_is_the_whole_and_its_coarse_stand_in_looks_alike() {
     );
     eprintln!("covered {covered}, outline differs {outline}, pattern differs {pattern}");
 }
+
+/// The heatmap's legend is in the PNG, in its bottom-left corner and nowhere else: with
+/// `--no-legend` only that corner changes.
+#[test]
+fn exported_heatmaps_carry_their_legend() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("camelhead.obj");
+    let base = [
+        "render",
+        mesh.to_str().unwrap(),
+        "--view",
+        "split",
+        "--shading",
+        "heatmap",
+        "--measure",
+        "dirichlet",
+        "--size",
+        "800x400",
+    ];
+    let with = render(&base, &dir.path().join("with.png"));
+    let mut bare_args = base.to_vec();
+    bare_args.push("--no-legend");
+    let without = render(&bare_args, &dir.path().join("without.png"));
+    let [with, without] = [with, without].map(|b| image::load_from_memory(&b).unwrap().to_rgba8());
+    let (mut inside, mut outside) = (0, 0);
+    for (x, y, p) in with.enumerate_pixels() {
+        if p != without.get_pixel(x, y) {
+            if x < 400 && y > 400 - 130 {
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+        }
+    }
+    assert!(
+        inside > 5000,
+        "the legend panel changes the corner: {inside} pixels"
+    );
+    assert_eq!(outside, 0, "nothing else changes");
+}
+
+/// `--tissot N` draws ellipses over both views, the same bytes each time; a count out of
+/// range is refused by name.
+#[test]
+fn tissot_ellipses_render_over_both_views() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("camelhead.obj");
+    let base = [
+        "render",
+        mesh.to_str().unwrap(),
+        "--view",
+        "split",
+        "--size",
+        "640x320",
+    ];
+    let plain = render(&base, &dir.path().join("plain.png"));
+    let mut args = base.to_vec();
+    args.extend(["--tissot", "120"]);
+    let first = render(&args, &dir.path().join("a.png"));
+    let second = render(&args, &dir.path().join("b.png"));
+    assert!(first == second, "two renders with ellipses differ");
+    let [plain, ellipses] = [plain, first].map(|b| image::load_from_memory(&b).unwrap().to_rgba8());
+    for (name, x0, x1) in [("3D", 0, 320), ("UV", 320, 640)] {
+        let changed = (0..320)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .filter(|&(x, y)| plain.get_pixel(x, y) != ellipses.get_pixel(x, y))
+            .count();
+        assert!(
+            changed > 3000,
+            "{name} view: {changed} pixels under ellipses"
+        );
+    }
+    let mut bad = base.to_vec();
+    bad.extend(["--tissot", "0", "-o", "/tmp/never.png"]);
+    let refused = uvlab(&bad);
+    assert!(!refused.status.success());
+    assert!(
+        stderr(&refused).contains("--tissot"),
+        "{}",
+        stderr(&refused)
+    );
+}

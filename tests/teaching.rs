@@ -112,3 +112,80 @@ fn brushing_a_bin_range_selects_exactly_the_triangles_in_it() {
         }
     }
 }
+
+/// Each chart's 3D length per UV length, as the measures normalize it.
+fn chart_scale(mesh: &uvlab::mesh::TriMesh, layout: &uvlab::mesh::UvLayout, chart: u32) -> f64 {
+    let (mut area_3d, mut area_uv) = (0.0, 0.0);
+    for (f, t) in mesh.triangles.iter().enumerate() {
+        if layout.face_chart[f] != chart {
+            continue;
+        }
+        let [a, b, c] = t.map(|v| mesh.positions[v as usize]);
+        area_3d += 0.5 * (b - a).cross(c - a).length();
+        let [x, y, z] = layout.face_uvs(uvlab::mesh::FaceId(f as u32));
+        area_uv += 0.5 * (y - x).perp_dot(z - x).abs();
+    }
+    (area_3d / area_uv).sqrt()
+}
+
+/// Tissot's ellipse of a triangle has the triangle's singular values for semi-axes: in UV
+/// (the image of a unit circle) `s1` and `s2`, on the surface (the preimage of a unit circle)
+/// `1/s1` and `1/s2`, as `distortion::triangle_maps` computes them. And it is the image: points
+/// of a circle in the triangle's plane, carried to UV by the triangle's own barycentric
+/// interpolation, lie on it.
+#[test]
+fn tissot_axes_are_the_singular_values() {
+    use uvlab::distortion::tissot::{TissotOptions, indicatrix, sample_faces};
+    let (mesh, outcome) = camelhead_lscm();
+    let layout = &outcome.layout;
+    let (faces, _) = sample_faces(
+        &mesh,
+        TissotOptions {
+            samples: 200,
+            size: 0.35,
+        },
+    );
+    assert!(faces.len() > 100, "{} samples", faces.len());
+    let scale = chart_scale(&mesh, layout, 0);
+    for &f in &faces {
+        let map = &outcome.maps[f as usize];
+        let t = indicatrix(&mesh, layout, f, scale, 1.0).expect("a proper triangle");
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-7 * b.abs().max(1e-12);
+        assert!(close(t.s1, map.s1) && close(t.s2, map.s2), "face {f}");
+        let [a, b] = t.uv_axes.map(|v| v * scale);
+        assert!(
+            close(a.length(), map.s1) && close(b.length(), map.s2),
+            "face {f}"
+        );
+        assert!(
+            a.dot(b).abs() <= 1e-9 * a.length() * b.length(),
+            "face {f}: orthogonal"
+        );
+        let [p, q] = t.surface_axes;
+        assert!(close(p.length(), 1.0 / map.s1) && close(q.length(), 1.0 / map.s2));
+        // The image of a small circle about the centroid, through the triangle's own map.
+        let [p0, p1, p2] = mesh.triangles[f as usize].map(|v| mesh.positions[v as usize]);
+        let [w0, w1, w2] = layout.face_uvs(uvlab::mesh::FaceId(f));
+        let x = (p1 - p0).normalize();
+        let y = t.normal.cross(x);
+        let r = 1e-3 * (p1 - p0).length();
+        for k in 0..8 {
+            let angle = k as f64 * std::f64::consts::TAU / 8.0;
+            let point = t.center_surface + (x * angle.cos() + y * angle.sin()) * r;
+            // Barycentric coordinates of `point` in the triangle.
+            let (e1, e2, d) = (p1 - p0, p2 - p0, point - p0);
+            let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+            let (d1, d2) = (d.dot(e1), d.dot(e2));
+            let det = d11 * d22 - d12 * d12;
+            let (beta, gamma) = ((d22 * d1 - d12 * d2) / det, (d11 * d2 - d12 * d1) / det);
+            let uv = w0 + (w1 - w0) * beta + (w2 - w0) * gamma;
+            let offset = (uv - t.center_uv) * scale / r;
+            let on = (offset.dot(a) / a.length_squared()).powi(2)
+                + (offset.dot(b) / b.length_squared()).powi(2);
+            assert!(
+                (on - 1.0).abs() < 1e-6,
+                "face {f}: the image is on the ellipse ({on})"
+            );
+        }
+    }
+}

@@ -52,6 +52,8 @@ pub enum Command {
     SetOverlays(Overlays),
     /// A heatmap range shared by every method, or `None` for automatic.
     SetFixedRange(Option<(f64, f64)>),
+    /// Show Tissot's indicatrices with these options, or hide them.
+    SetTissot(Option<crate::distortion::tissot::TissotOptions>),
     /// Brush the histogram's bins, first to last (inclusive); `None` ends the brush.
     Brush(Option<(usize, usize)>),
     /// The seam brush: toggle one edge.
@@ -144,6 +146,8 @@ impl Command {
             Command::SetFixedRange(None) => "Automatic colour range".into(),
             Command::Brush(Some((a, b))) => format!("Brush histogram bins {a} to {b}"),
             Command::Brush(None) => "Clear the histogram brush".into(),
+            Command::SetTissot(Some(_)) => "Tissot's indicatrices".into(),
+            Command::SetTissot(None) => "Hide Tissot's indicatrices".into(),
             Command::ToggleSeam(edge) => format!("Toggle seam on edge {edge}"),
             Command::PaintSeams { erase: false, .. } => "Paint seams".into(),
             Command::PaintSeams { erase: true, .. } => "Erase seams".into(),

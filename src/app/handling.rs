@@ -233,6 +233,7 @@ impl UvlabApp {
             Command::SetTool(tool) => self.tool = tool,
             Command::SetSharpAngle(angle) => self.sharp_angle = angle,
             Command::Brush(range) => self.set_brush(range),
+            Command::SetTissot(options) => self.look.tissot = options,
             _ => unreachable!("only view commands are sent here"),
         }
         if look_changed {

@@ -21,6 +21,7 @@ pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
     method_section(ui, app);
     ui.separator();
     display_section(ui, app);
+    super::teaching_panel::tissot_controls(ui, app);
     if app.legend.is_some() {
         ui.separator();
         ui.heading("Histogram");

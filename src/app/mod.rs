@@ -22,6 +22,7 @@ mod pin_markers;
 mod sessions;
 mod solving;
 mod state;
+mod teaching_panel;
 pub mod tools;
 mod viewport;
 mod views;
@@ -60,6 +61,8 @@ pub struct Look {
     pub pattern_scale: f32,
     /// The pattern's two colours, sRGB.
     pub pattern_colors: [[u8; 3]; 2],
+    /// Tissot's indicatrices over both views, coloured by `measure`.
+    pub tissot: Option<crate::distortion::tissot::TissotOptions>,
 }
 
 impl Default for Look {
@@ -71,6 +74,7 @@ impl Default for Look {
             overlays: Overlays::default(),
             pattern_scale: 16.0,
             pattern_colors: Style::default().pattern_colors,
+            tissot: None,
         }
     }
 }
@@ -82,6 +86,8 @@ struct Gpu {
     mesh: GpuMesh,
     /// The coarse stand-in of a large mesh (`render::coarse`), drawn while a view changes.
     coarse: Option<GpuMesh>,
+    /// Tissot's indicatrices, the UV set and the surface set, when they are shown.
+    tissot: Option<[GpuMesh; 2]>,
     surface_view: viewport::OffscreenView,
     uv_view: viewport::OffscreenView,
 }
@@ -264,6 +270,7 @@ impl eframe::App for UvlabApp {
                 renderer,
                 mesh,
                 coarse: None,
+                tissot: None,
                 surface_view: Default::default(),
                 uv_view: Default::default(),
             });

@@ -141,6 +141,7 @@ impl UvlabApp {
                 &FaceMarks::default(),
             );
             gpu.show_vertices(&vertices, mesh, &layout.face_chart);
+            gpu.tissot = None;
             self.vertices = vertices;
             self.legend = None;
             self.brushing = None;
@@ -178,6 +179,13 @@ impl UvlabApp {
             super::histogram_panel::mark_brushed(&mut vertices, &brushing.brushed_faces());
         }
         gpu.show_vertices(&vertices, mesh, &outcome.layout.face_chart);
+        gpu.tissot = self.look.tissot.map(|options| {
+            let measure = self.look.measure;
+            let sets =
+                crate::render::tissot_geometry::for_outcome(mesh, outcome, measure, range, options);
+            let device = &gpu.render_state.device;
+            sets.map(|vertices| GpuMesh::new(device, &vertices))
+        });
         self.vertices = vertices;
         self.scene_generation += 1;
         self.scene_stale = false;

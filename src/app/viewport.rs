@@ -14,7 +14,27 @@ pub struct Scene<'a> {
     /// A coarse stand-in for a large mesh ([`crate::render::coarse`]), drawn while the view
     /// changes.
     pub coarse: Option<&'a GpuMesh>,
+    /// Tissot's indicatrices drawn over the views: the UV set, then the surface set.
+    pub tissot: Option<&'a [GpuMesh; 2]>,
     pub generation: u64,
+}
+
+impl Scene<'_> {
+    /// Records drawing the overlay of `view` (if any) over `target`.
+    fn draw_overlay(&self, encoder: &mut wgpu::CommandEncoder, target: &Target, view: &View) {
+        let Some([uv, surface]) = self.tissot else {
+            return;
+        };
+        let overlay = if matches!(view, View::Surface(_)) {
+            surface
+        } else {
+            uv
+        };
+        let device = &self.render_state.device;
+        let whole = Viewport::whole(target);
+        self.renderer
+            .draw_overlay(device, encoder, target, whole, overlay, view);
+    }
 }
 
 /// Faces of the full mesh drawn per frame while a coarse view is refined: 60–80 ms on a
@@ -118,6 +138,7 @@ impl OffscreenView {
             &view,
             style,
         );
+        scene.draw_overlay(&mut encoder, target, &view);
         scene.render_state.queue.submit([encoder.finish()]);
         self.refining = scene.coarse.is_some().then(|| {
             // A texture of the last refinement is reused when it has the right size.
@@ -155,6 +176,9 @@ impl OffscreenView {
             &view,
             style,
         );
+        if end == scene.mesh.face_count() {
+            scene.draw_overlay(&mut encoder, &target, &view);
+        }
         render_state.queue.submit([encoder.finish()]);
         if end < scene.mesh.face_count() {
             self.refining = Some((target, end));

@@ -128,6 +128,7 @@ impl UvlabApp {
             renderer: &gpu.renderer,
             mesh: &gpu.mesh,
             coarse: gpu.coarse.as_ref(),
+            tissot: gpu.tissot.as_ref(),
             generation,
         };
         let (uv_view, surface_view) = (&mut gpu.uv_view, &mut gpu.surface_view);

@@ -11,9 +11,11 @@ use anyhow::Context as _;
 
 use super::settings_args::{SettingsArgs, choice};
 use crate::distortion::Measure;
+use crate::distortion::tissot::TissotOptions;
 use crate::mesh::UvLayout;
 use crate::render::headless::Headless;
 use crate::render::scene::{self, FaceMarks, HeatRange};
+use crate::render::tissot_geometry;
 use crate::render::{GpuMesh, OrbitCamera, Shading, Style, UvCamera, View, Viewport};
 use crate::unwrap::pipeline::{self, Progress};
 
@@ -55,6 +57,13 @@ pub struct RenderArgs {
     /// Leave the heatmap's legend out of the image (it is drawn in the bottom-left corner).
     #[arg(long)]
     pub no_legend: bool,
+    /// Draw Tissot's indicatrix on about N evenly spread triangles (1 to 5000), coloured by
+    /// the measure: the image of a small circle in UV, the preimage of one on the surface.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=5000))]
+    pub tissot: Option<u32>,
+    /// The indicatrices' circle radius, as a share of the spacing between them.
+    #[arg(long, default_value_t = 0.35, value_name = "SHARE")]
+    pub tissot_size: f64,
 }
 
 fn parse_size(text: &str) -> anyhow::Result<(u32, u32)> {
@@ -156,14 +165,51 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         },
         ..Default::default()
     };
+    if !(args.tissot_size > 0.0 && args.tissot_size <= 2.0) {
+        anyhow::bail!(
+            "--tissot-size {}: give a share of the spacing between ellipses, above 0 and at most 2",
+            args.tissot_size
+        );
+    }
+    // Tissot's indicatrices: the UV set over the UV view, the surface set over the 3D view.
+    let tissot = args.tissot.map(|samples| {
+        let options = TissotOptions {
+            samples: samples as usize,
+            size: args.tissot_size,
+        };
+        let [uv, surface] = tissot_geometry::for_outcome(mesh, &outcome, measure, range, options);
+        [
+            GpuMesh::new(&headless.device, &uv),
+            GpuMesh::new(&headless.device, &surface),
+        ]
+    });
+    let overlays: Vec<Option<&GpuMesh>> = views
+        .iter()
+        .map(|(_, view)| {
+            let [uv, surface] = tissot.as_ref()?;
+            Some(if matches!(view, View::Surface(_)) {
+                surface
+            } else {
+                uv
+            })
+        })
+        .collect();
     let canvas =
         egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(width as f32, height as f32));
     let shown_legend = legend.filter(|_| !args.no_legend);
-    let image = headless.render_painted(&gpu_mesh, width, height, &views, &style, |painter| {
-        if let Some(scale) = &shown_legend {
-            crate::render::legend::paint_panel(painter, canvas, scale);
-        }
-    })?;
+    let image = headless.render_painted(
+        &gpu_mesh,
+        width,
+        height,
+        &views,
+        &style,
+        &overlays,
+        |painter| {
+            if let Some(scale) = &shown_legend {
+                crate::render::legend::paint_panel(painter, canvas, scale);
+            }
+        },
+    )?;
     save_png(&image, &args.output)?;
     let legend = legend
         .map(|s| format!(", {} from {:.4} to {:.4}", s.measure.name(), s.low, s.high))

@@ -24,6 +24,8 @@ pub struct Indicatrix {
     /// The triangle's centroid, in UV as shown and on the surface.
     pub center_uv: DVec2,
     pub center_surface: DVec3,
+    /// The triangle's unit normal.
+    pub normal: DVec3,
     /// Singular values of the normalized map surface → UV, `s1 ≥ s2` (see [`super::TriangleMap`]).
     pub s1: f64,
     pub s2: f64,
@@ -122,6 +124,7 @@ pub fn indicatrix(
         face,
         center_uv: (w0 + w1 + w2) / 3.0,
         center_surface: (p0 + p1 + p2) / 3.0,
+        normal: normal / twice_area,
         s1,
         s2,
         uv_axes: [
@@ -196,10 +199,21 @@ pub fn sample_faces(mesh: &TriMesh, options: TissotOptions) -> (Vec<u32>, f64) {
 /// The indicatrices of `layout` on evenly spread triangles.
 pub fn indicatrices(mesh: &TriMesh, layout: &UvLayout, options: TissotOptions) -> Vec<Indicatrix> {
     let (faces, radius) = sample_faces(mesh, options);
+    indicatrices_of(mesh, layout, &faces, radius)
+}
+
+/// The indicatrices of `faces` with circles of normalized radius `radius` (degenerate faces
+/// left out).
+pub fn indicatrices_of(
+    mesh: &TriMesh,
+    layout: &UvLayout,
+    faces: &[u32],
+    radius: f64,
+) -> Vec<Indicatrix> {
     let scales = chart_scales(mesh, layout);
     faces
-        .into_iter()
-        .filter_map(|f| {
+        .iter()
+        .filter_map(|&f| {
             let scale = scales[layout.face_chart[f as usize] as usize];
             indicatrix(mesh, layout, f, scale, radius)
         })

@@ -91,11 +91,13 @@ impl Headless {
         views: &[(Viewport, View)],
         style: &Style,
     ) -> Result<image::RgbaImage, HeadlessError> {
-        self.render_painted(mesh, width, height, views, style, |_| {})
+        self.render_painted(mesh, width, height, views, style, &[], |_| {})
     }
 
-    /// [`Headless::render`], then `paint` over the views with egui shapes (a legend, labels),
-    /// at one point per pixel, before the frame is read back.
+    /// [`Headless::render`] with `overlays[i]` (when there is one) drawn over view `i`, then
+    /// `paint` over the views with egui shapes (a legend, labels), at one point per pixel,
+    /// before the frame is read back.
+    #[allow(clippy::too_many_arguments)]
     pub fn render_painted(
         &self,
         mesh: &GpuMesh,
@@ -103,6 +105,7 @@ impl Headless {
         height: u32,
         views: &[(Viewport, View)],
         style: &Style,
+        overlays: &[Option<&GpuMesh>],
         paint: impl FnMut(&egui::Painter),
     ) -> Result<image::RgbaImage, HeadlessError> {
         let target = Target::new(&self.device, width, height);
@@ -118,6 +121,16 @@ impl Headless {
                 view,
                 style,
             );
+            if let Some(Some(overlay)) = overlays.get(i) {
+                self.renderer.draw_overlay(
+                    &self.device,
+                    &mut encoder,
+                    &target,
+                    *viewport,
+                    overlay,
+                    view,
+                );
+            }
         }
         self.paint_shapes(&mut encoder, &target, paint);
         self.queue.submit([encoder.finish()]);

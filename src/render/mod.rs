@@ -12,6 +12,7 @@ pub mod headless;
 pub mod heat_scale;
 pub mod legend;
 pub mod scene;
+pub mod tissot_geometry;
 
 use eframe::egui_wgpu::wgpu;
 use glam::Mat4;
@@ -509,6 +510,73 @@ impl Renderer {
         );
     }
 
+    /// Records drawing `overlay` (triangles in their own colours: Tissot's indicatrices) over
+    /// what `viewport` of `target` shows as `view`, depth-tested against it.
+    pub fn draw_overlay(
+        &self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &Target,
+        viewport: Viewport,
+        overlay: &GpuMesh,
+        view: &View,
+    ) {
+        if overlay.vertex_count == 0 {
+            return;
+        }
+        let style = Style {
+            shading: Shading::Heatmap,
+            overlays: Overlays {
+                wireframe: false,
+                seams: false,
+                boundaries: false,
+                flipped: false,
+                overlaps: false,
+            },
+            ..Default::default()
+        };
+        let uniforms = mesh_uniforms(view, viewport.aspect(), &style);
+        let group = self.uniform_group(device, bytemuck::bytes_of(&uniforms));
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("uvlab overlay"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &target.view,
+                resolve_target: None,
+                depth_slice: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &target.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            occlusion_query_set: None,
+            timestamp_writes: None,
+            multiview_mask: None,
+        });
+        pass.set_viewport(
+            viewport.x as f32,
+            viewport.y as f32,
+            viewport.width as f32,
+            viewport.height as f32,
+            0.0,
+            1.0,
+        );
+        pass.set_scissor_rect(viewport.x, viewport.y, viewport.width, viewport.height);
+        pass.set_pipeline(&self.mesh_pipeline);
+        pass.set_bind_group(0, &group, &[]);
+        for (buffer, count) in &overlay.chunks {
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..*count, 0..1);
+        }
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn draw_faces(
         &self,
@@ -523,32 +591,7 @@ impl Renderer {
         style: &Style,
     ) {
         let aspect = viewport.aspect();
-        let (view_proj, uv_view, light) = match view {
-            View::Surface(camera) => {
-                let light = (camera.eye() - camera.target).normalize_or_zero();
-                (camera.view_proj(aspect), 0.0, light)
-            }
-            View::Uv(camera) => (camera.view_proj(aspect), 1.0, glam::Vec3::Z),
-        };
-        let uniforms = MeshUniforms {
-            view_proj: view_proj.to_cols_array_2d(),
-            checker_a: srgb8_to_linear(style.pattern_colors[0]),
-            checker_b: srgb8_to_linear(style.pattern_colors[1]),
-            params: [
-                style.pattern_scale,
-                style.line_width,
-                uv_view,
-                style.highlight.map_or(0.0, |f| f as f32 + 1.0),
-            ],
-            modes: [
-                style.shading.shader_mode(),
-                style.overlays.bits(),
-                style.brush_active as u32,
-                0,
-            ],
-            highlight_edge: style.highlight_edge.unwrap_or([u32::MAX; 4]),
-            light: [light.x, light.y, light.z, 0.0],
-        };
+        let uniforms = mesh_uniforms(view, aspect, style);
         let mesh_group = self.uniform_group(device, bytemuck::bytes_of(&uniforms));
         let backdrop_group = if let (View::Uv(camera), false) = (view, start == PassStart::Continue)
         {
@@ -630,6 +673,36 @@ impl Renderer {
                 chunk_start += count;
             }
         }
+    }
+}
+
+/// The mesh shader's uniforms for drawing as `view` with `style` at `aspect`.
+fn mesh_uniforms(view: &View, aspect: f32, style: &Style) -> MeshUniforms {
+    let (view_proj, uv_view, light) = match view {
+        View::Surface(camera) => {
+            let light = (camera.eye() - camera.target).normalize_or_zero();
+            (camera.view_proj(aspect), 0.0, light)
+        }
+        View::Uv(camera) => (camera.view_proj(aspect), 1.0, glam::Vec3::Z),
+    };
+    MeshUniforms {
+        view_proj: view_proj.to_cols_array_2d(),
+        checker_a: srgb8_to_linear(style.pattern_colors[0]),
+        checker_b: srgb8_to_linear(style.pattern_colors[1]),
+        params: [
+            style.pattern_scale,
+            style.line_width,
+            uv_view,
+            style.highlight.map_or(0.0, |f| f as f32 + 1.0),
+        ],
+        modes: [
+            style.shading.shader_mode(),
+            style.overlays.bits(),
+            style.brush_active as u32,
+            0,
+        ],
+        highlight_edge: style.highlight_edge.unwrap_or([u32::MAX; 4]),
+        light: [light.x, light.y, light.z, 0.0],
     }
 }
 
