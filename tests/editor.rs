@@ -302,3 +302,46 @@ fn tissot_ellipses_over_both_views() {
     harness.run_steps(3);
     assert_eq!(view_pixels(&mut harness, uv), before[1]);
 }
+
+/// SLIM keeps its iterates: the scrub shows the first in both views (its chart's UVs, its own
+/// heatmap), plays on from it, and "Final" gives back the result exactly.
+#[test]
+fn scrubbing_the_iterations_shows_each_and_gives_the_result_back() {
+    let mut harness = harness();
+    harness.state_mut().send(Command::SetMethod(Method::Slim));
+    settle(&mut harness);
+    let kept = harness.state().history.entries.len();
+    assert!(kept >= 5, "SLIM keeps its iterates: {kept}");
+    let result = support::shown_uvs(&harness);
+    let (_, uv, _) = harness.state().view_rects.expect("the views are drawn");
+    let before = view_pixels(&mut harness, uv);
+    harness.state_mut().send(Command::ScrubTo(Some(0), false));
+    harness.run_steps(3);
+    let first = support::shown_uvs(&harness);
+    let moved = first.iter().zip(&result).filter(|(a, b)| a != b).count();
+    assert!(
+        moved > first.len() / 4,
+        "the first iterate differs: {moved} corners"
+    );
+    assert_ne!(
+        view_pixels(&mut harness, uv),
+        before,
+        "the UV panel shows it"
+    );
+    snapshot(&mut harness, "scrub_first_iterate");
+    harness.state_mut().send(Command::ScrubTo(Some(0), true));
+    for _ in 0..6 {
+        std::thread::sleep(std::time::Duration::from_millis(130));
+        harness.run_steps(1);
+    }
+    let index = harness.state().scrub.as_ref().map(|s| s.index);
+    assert!(index.is_some_and(|i| i >= 2), "playing steps on: {index:?}");
+    harness.state_mut().send(Command::ScrubTo(None, false));
+    harness.run_steps(3);
+    assert_eq!(
+        support::shown_uvs(&harness),
+        result,
+        "the result is back, exactly"
+    );
+    assert_eq!(view_pixels(&mut harness, uv), before);
+}

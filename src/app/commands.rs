@@ -52,6 +52,9 @@ pub enum Command {
     SetOverlays(Overlays),
     /// A heatmap range shared by every method, or `None` for automatic.
     SetFixedRange(Option<(f64, f64)>),
+    /// Show kept iterate N of the last run in both views (`None`: the result), playing on
+    /// from it or not.
+    ScrubTo(Option<usize>, bool),
     /// Show Tissot's indicatrices with these options, or hide them.
     SetTissot(Option<crate::distortion::tissot::TissotOptions>),
     /// Brush the histogram's bins, first to last (inclusive); `None` ends the brush.
@@ -146,6 +149,8 @@ impl Command {
             Command::SetFixedRange(None) => "Automatic colour range".into(),
             Command::Brush(Some((a, b))) => format!("Brush histogram bins {a} to {b}"),
             Command::Brush(None) => "Clear the histogram brush".into(),
+            Command::ScrubTo(Some(i), _) => format!("Show iterate {i}"),
+            Command::ScrubTo(None, _) => "Show the result".into(),
             Command::SetTissot(Some(_)) => "Tissot's indicatrices".into(),
             Command::SetTissot(None) => "Hide Tissot's indicatrices".into(),
             Command::ToggleSeam(edge) => format!("Toggle seam on edge {edge}"),

@@ -44,6 +44,7 @@ impl UvlabApp {
         self.islands = Default::default();
         self.hover = Default::default();
         self.brushing = None;
+        self.scrub = None;
         self.settings = Settings::default();
         self.saved_settings = Some(self.settings.clone());
         self.undoer = Default::default();

@@ -206,6 +206,7 @@ impl UvlabApp {
                 | Command::SetSharpAngle(_)
                 | Command::StopIterating
                 | Command::Brush(_)
+                | Command::ScrubTo(..)
         );
         match command {
             Command::StopIterating => self.worker.stop_iterating(),
@@ -234,6 +235,7 @@ impl UvlabApp {
             Command::SetSharpAngle(angle) => self.sharp_angle = angle,
             Command::Brush(range) => self.set_brush(range),
             Command::SetTissot(options) => self.look.tissot = options,
+            Command::ScrubTo(index, playing) => self.show_iterate(index, playing),
             _ => unreachable!("only view commands are sent here"),
         }
         if look_changed {

@@ -207,6 +207,7 @@ fn iterative_options(ui: &mut egui::Ui, app: &mut UvlabApp) {
             app.history.seen
         ));
     }
+    super::scrub_panel::scrub_section(ui, app);
 }
 
 fn display_section(ui: &mut egui::Ui, app: &mut UvlabApp) {

@@ -19,6 +19,7 @@ pub mod keymap;
 mod menus;
 mod method_panel;
 mod pin_markers;
+mod scrub_panel;
 mod sessions;
 mod solving;
 mod state;
@@ -131,6 +132,8 @@ pub struct UvlabApp {
     pub legend: Option<HeatScale>,
     /// The heatmap's histogram and its brush (with the heatmap only).
     pub brushing: Option<histogram_panel::Brushing>,
+    /// A kept iterate shown instead of the result.
+    pub scrub: Option<scrub_panel::Scrub>,
     pub camera: OrbitCamera,
     pub uv_camera: UvCamera,
     /// The UV view follows the layout until the user pans or zooms it.
@@ -208,6 +211,7 @@ impl UvlabApp {
             scene_stale: true,
             legend: None,
             brushing: None,
+            scrub: None,
             uv_camera: UvCamera::default(),
             uv_auto_frame: true,
             autosave: Default::default(),
@@ -282,6 +286,7 @@ impl eframe::App for UvlabApp {
         if let Some(preview) = self.worker.take_preview() {
             self.show_preview(preview);
         }
+        self.advance_scrub(&ctx);
         if self.scene_stale {
             self.rebuild_scene();
         }

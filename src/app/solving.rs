@@ -47,9 +47,10 @@ impl UvlabApp {
         // A new layout replaces the one a transform in progress was showing.
         self.islands.transform = None;
         let before_preview = self.layout_before_preview.take();
-        if !reply.cached {
-            self.history = reply.history;
-        }
+        // A recalled result comes without its iterates (they are not cached): the history is
+        // always the shown result's own, or empty.
+        self.show_iterate(None, false);
+        self.history = reply.history;
         match reply.result {
             Ok(outcome) => {
                 let time = if self.show_timings {
@@ -97,30 +98,7 @@ impl UvlabApp {
         if self.layout_before_preview.is_none() {
             self.layout_before_preview = Some(layout.clone());
         }
-        let bounds = |uvs: &mut dyn Iterator<Item = DVec2>| {
-            uvs.fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p), hi.max(p))
-            })
-        };
-        let (old_lo, old_hi) = bounds(
-            &mut preview
-                .faces
-                .iter()
-                .flat_map(|&f| layout.face_uvs(FaceId(f))),
-        );
-        let (new_lo, new_hi) = bounds(&mut preview.corner_uvs.iter().flatten().copied());
-        let scale = ((old_hi - old_lo) / (new_hi - new_lo).max(DVec2::splat(1e-300))).min_element();
-        let scale = if scale.is_finite() && scale > 0.0 {
-            scale
-        } else {
-            1.0
-        };
-        let offset = 0.5 * (old_lo + old_hi) - 0.5 * (new_lo + new_hi) * scale;
-        for (&f, corners) in preview.faces.iter().zip(&preview.corner_uvs) {
-            layout
-                .face_uvs_mut(FaceId(f))
-                .copy_from_slice(&corners.map(|uv| uv * scale + offset));
-        }
+        place_in_box(layout, &preview.faces, &preview.corner_uvs);
         self.refresh_face_uvs(&preview.faces);
     }
 
@@ -212,6 +190,34 @@ impl UvlabApp {
         // until the scene is rebuilt (a drag ends in a new outcome).
         gpu.coarse = None;
         self.scene_generation += 1;
+    }
+}
+
+/// Writes `corner_uvs` (per face of `faces`) into `layout`, scaled and moved into the box
+/// those faces have in it now: a chart's iterate shown where the chart is on screen.
+pub(super) fn place_in_box(
+    layout: &mut crate::mesh::UvLayout,
+    faces: &[u32],
+    corner_uvs: &[[DVec2; 3]],
+) {
+    let bounds = |uvs: &mut dyn Iterator<Item = DVec2>| {
+        uvs.fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p), hi.max(p))
+        })
+    };
+    let (old_lo, old_hi) = bounds(&mut faces.iter().flat_map(|&f| layout.face_uvs(FaceId(f))));
+    let (new_lo, new_hi) = bounds(&mut corner_uvs.iter().flatten().copied());
+    let scale = ((old_hi - old_lo) / (new_hi - new_lo).max(DVec2::splat(1e-300))).min_element();
+    let scale = if scale.is_finite() && scale > 0.0 {
+        scale
+    } else {
+        1.0
+    };
+    let offset = 0.5 * (old_lo + old_hi) - 0.5 * (new_lo + new_hi) * scale;
+    for (&f, corners) in faces.iter().zip(corner_uvs) {
+        layout
+            .face_uvs_mut(FaceId(f))
+            .copy_from_slice(&corners.map(|uv| uv * scale + offset));
     }
 }
 

@@ -18,7 +18,7 @@ use glam::DVec2;
 
 use crate::mesh::{Topology, TriMesh};
 use crate::unwrap::Settings;
-use crate::unwrap::iterates::{IterateHistory, KeptIterate};
+use crate::unwrap::iterates::{ChartShape, IterateHistory, KeptIterate};
 use crate::unwrap::pipeline::{self, ChartIterate, Outcome, PipelineError, Progress, Stage};
 
 /// The shortest time between two previews sent to the UI (about 30 a second).
@@ -324,6 +324,12 @@ fn run(
     let history = std::cell::RefCell::new(IterateHistory::default());
     let last_preview = std::cell::Cell::new(None::<Instant>);
     let on_iterate = |it: &ChartIterate| {
+        history
+            .borrow_mut()
+            .remember_chart(it.chart, || ChartShape {
+                faces: it.faces.to_vec(),
+                triangles: it.chart_mesh.triangles.clone(),
+            });
         history.borrow_mut().push(KeptIterate {
             chart: it.chart,
             iteration: it.iterate.iteration,

@@ -24,9 +24,29 @@ pub struct KeptIterate {
     pub uvs: Arc<Vec<DVec2>>,
 }
 
+/// What an iterate's per-vertex UVs are laid on: the chart's faces (input face ids) and its
+/// own triangles (chart vertex ids), kept once per chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChartShape {
+    pub faces: Vec<u32>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl ChartShape {
+    /// The corner UVs of the chart's faces under `uvs` (per chart vertex).
+    pub fn corner_uvs(&self, uvs: &[DVec2]) -> Vec<[DVec2; 3]> {
+        self.triangles
+            .iter()
+            .map(|t| t.map(|v| uvs.get(v as usize).copied().unwrap_or(DVec2::ZERO)))
+            .collect()
+    }
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct IterateHistory {
     pub entries: Vec<KeptIterate>,
+    /// The shape of each chart that has iterates, by chart index (in increasing order).
+    pub charts: Vec<(usize, Arc<ChartShape>)>,
     /// Each entry's position among all the iterates seen (0 for the first).
     positions: Vec<usize>,
     bytes: usize,
@@ -39,6 +59,19 @@ pub struct IterateHistory {
 impl IterateHistory {
     pub fn push(&mut self, iterate: KeptIterate) {
         self.push_within(iterate, ITERATE_BUDGET_BYTES);
+    }
+
+    /// Keeps the shape of `chart` (its first iterate brings it; later ones find it kept).
+    pub fn remember_chart(&mut self, chart: usize, shape: impl FnOnce() -> ChartShape) {
+        if let Err(at) = self.charts.binary_search_by_key(&chart, |(c, _)| *c) {
+            self.charts.insert(at, (chart, Arc::new(shape())));
+        }
+    }
+
+    /// The shape of `chart`, if it has iterates.
+    pub fn shape_of(&self, chart: usize) -> Option<&ChartShape> {
+        let at = self.charts.binary_search_by_key(&chart, |(c, _)| *c).ok()?;
+        Some(&self.charts[at].1)
     }
 
     fn push_within(&mut self, iterate: KeptIterate, budget: usize) {
