@@ -103,6 +103,56 @@ pub fn sphere_cap(rings: usize, sectors: usize, polar_degrees: f64) -> TriMesh {
     TriMesh::new(positions, triangles)
 }
 
+/// The unit sphere as latitude rings between two pole vertices (`rings` bands, `sectors`
+/// meridians): a closed genus-0 surface whose meridians are edge paths from pole to pole.
+/// Vertex 0 is the north pole, the last the south pole; ring `r` (1 to `rings − 1`) holds
+/// vertices `1 + (r − 1)·sectors + s`.
+pub fn uv_sphere(rings: usize, sectors: usize) -> TriMesh {
+    let mut positions = vec![DVec3::Z];
+    for r in 1..rings {
+        let theta = std::f64::consts::PI * r as f64 / rings as f64;
+        for s in 0..sectors {
+            let phi = std::f64::consts::TAU * s as f64 / sectors as f64;
+            positions.push(DVec3::new(
+                theta.sin() * phi.cos(),
+                theta.sin() * phi.sin(),
+                theta.cos(),
+            ));
+        }
+    }
+    positions.push(-DVec3::Z);
+    let south = (positions.len() - 1) as u32;
+    let ring = |r: usize, s: usize| (1 + (r - 1) * sectors + s % sectors) as u32;
+    let mut triangles = Vec::new();
+    for s in 0..sectors {
+        triangles.push([0, ring(1, s), ring(1, s + 1)]);
+        triangles.push([south, ring(rings - 1, s + 1), ring(rings - 1, s)]);
+    }
+    for r in 1..rings - 1 {
+        for s in 0..sectors {
+            triangles.extend(grid_cell(
+                ring(r, s),
+                ring(r + 1, s),
+                ring(r + 1, s + 1),
+                ring(r, s + 1),
+                r + s,
+            ));
+        }
+    }
+    TriMesh::new(positions, triangles)
+}
+
+/// A strip of a helicoid, `turns` times round its axis (radius 1 to 2, pitch `pitch` per
+/// turn): flattened conformally it spans more than a full turn of the plane, so a locally
+/// injective map overlaps itself.
+pub fn helicoid_strip(n: usize, turns: f64, pitch: f64) -> TriMesh {
+    grid(n, |s, t| {
+        let angle = std::f64::consts::TAU * turns * s;
+        let r = 1.0 + t;
+        DVec3::new(r * angle.cos(), r * angle.sin(), pitch * turns * s)
+    })
+}
+
 /// A deterministic pseudo-random number in [−0.5, 0.5) (xorshift64).
 pub fn noise(state: &mut u64) -> f64 {
     *state ^= *state << 13;

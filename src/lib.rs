@@ -16,6 +16,7 @@ pub mod cli;
 pub mod distortion;
 pub mod fixtures;
 pub mod io;
+pub mod lessons;
 pub mod linalg;
 pub mod mesh;
 pub mod pack;

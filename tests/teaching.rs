@@ -189,3 +189,43 @@ fn tissot_axes_are_the_singular_values() {
         }
     }
 }
+
+/// The stereographic projection is conformal and Lambert's is equiareal, to the mesh's
+/// resolution: on a cap with four times the rings, the largest conformal ratio of the one and
+/// the largest area ratio of the other come (at least linearly) closer to 1, and each stays far better at its own property than the other projection.
+#[test]
+fn stereographic_is_conformal_and_lambert_equiareal_to_the_resolution() {
+    use uvlab::lessons::projections::Projection;
+    use uvlab::mesh::UvLayout;
+    let measure = |rings: usize, projection: Projection| {
+        let mesh = uvlab::fixtures::sphere_cap(rings, 3 * rings, 70.0);
+        let uvs = projection.project_all(&mesh.positions);
+        let layout = UvLayout::single_chart(&mesh, &uvs);
+        let report = uvlab::distortion::report(&mesh, &layout, Default::default(), false);
+        assert_eq!(report.flipped_triangles, 0);
+        (
+            report.measure(Measure::ConformalRatio).max - 1.0,
+            report.measure(Measure::AreaRatio).max - 1.0,
+        )
+    };
+    let (stereo_coarse, _) = measure(8, Projection::Stereographic);
+    let (stereo_fine, stereo_area) = measure(32, Projection::Stereographic);
+    let (lambert_angle, lambert_coarse) = measure(8, Projection::LambertEqualArea);
+    let (_, lambert_fine) = measure(32, Projection::LambertEqualArea);
+    assert!(
+        stereo_fine < 0.35 * stereo_coarse && stereo_fine < 0.03,
+        "stereographic conformal ratio − 1: {stereo_coarse} → {stereo_fine}"
+    );
+    assert!(
+        lambert_fine < 0.35 * lambert_coarse && lambert_fine < 0.03,
+        "Lambert area ratio − 1: {lambert_coarse} → {lambert_fine}"
+    );
+    assert!(
+        stereo_area > 0.3,
+        "stereographic grows areas: {stereo_area}"
+    );
+    assert!(
+        lambert_angle > 0.3,
+        "Lambert shears shapes: {lambert_angle}"
+    );
+}

@@ -2,6 +2,8 @@
 //! given. Errors from the core reach the user here as one `error: …` line and exit status 2.
 
 mod info;
+mod lesson;
+mod lesson_plot;
 pub mod render;
 pub mod settings_args;
 mod stats;
@@ -37,6 +39,8 @@ pub enum Command {
     Stats(stats::StatsArgs),
     /// Render the 3D view, the UV layout or both to a PNG, headless.
     Render(render::RenderArgs),
+    /// Write a lesson's figures (PNG) and numbers (JSON, Markdown) into a folder, for slides.
+    Lesson(lesson::LessonArgs),
 }
 
 /// Runs the command line; returns the process exit status (2 on any error).
@@ -47,6 +51,7 @@ pub fn main() -> ExitCode {
         Some(Command::Unwrap(args)) => unwrap::run(&args),
         Some(Command::Stats(args)) => stats::run(&args),
         Some(Command::Render(args)) => render::run(&args),
+        Some(Command::Lesson(args)) => lesson::run(&args),
         None => crate::app::run(cli.file),
     };
     match result {

@@ -130,30 +130,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         camera.yaw = view.yaw;
         camera.pitch = view.pitch;
     }
-    let surface_view = View::Surface(camera);
-    let uv_view = |viewport: Viewport| {
-        let (lo, hi) = outcome.layout.uv_bounds();
-        View::Uv(UvCamera::framing(lo, hi, viewport.aspect()))
-    };
-    let views = match args.view {
-        ViewChoice::Surface => vec![(full(width, height), surface_view)],
-        ViewChoice::Uv => vec![(full(width, height), uv_view(full(width, height)))],
-        ViewChoice::Split => {
-            let left = Viewport {
-                x: 0,
-                y: 0,
-                width: width / 2,
-                height,
-            };
-            let right = Viewport {
-                x: width / 2,
-                y: 0,
-                width: width - width / 2,
-                height,
-            };
-            vec![(left, surface_view), (right, uv_view(right))]
-        }
-    };
+    let views = views_of(args.view, width, height, camera, &outcome.layout);
     let style = Style {
         shading,
         pattern_scale: look
@@ -225,6 +202,41 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The views of `choice` in a `width` × `height` image: the 3D view from `camera`, the UV
+/// layout framed whole, or both side by side.
+pub(super) fn views_of(
+    choice: ViewChoice,
+    width: u32,
+    height: u32,
+    camera: OrbitCamera,
+    layout: &UvLayout,
+) -> Vec<(Viewport, View)> {
+    let surface_view = View::Surface(camera);
+    let uv_view = |viewport: Viewport| {
+        let (lo, hi) = layout.uv_bounds();
+        View::Uv(UvCamera::framing(lo, hi, viewport.aspect()))
+    };
+    match choice {
+        ViewChoice::Surface => vec![(full(width, height), surface_view)],
+        ViewChoice::Uv => vec![(full(width, height), uv_view(full(width, height)))],
+        ViewChoice::Split => {
+            let left = Viewport {
+                x: 0,
+                y: 0,
+                width: width / 2,
+                height,
+            };
+            let right = Viewport {
+                x: width / 2,
+                y: 0,
+                width: width - width / 2,
+                height,
+            };
+            vec![(left, surface_view), (right, uv_view(right))]
+        }
+    }
+}
+
 fn full(width: u32, height: u32) -> Viewport {
     Viewport {
         x: 0,
@@ -236,7 +248,7 @@ fn full(width: u32, height: u32) -> Viewport {
 
 /// Writes the PNG atomically (a temporary file beside it, then a rename): a failed write never
 /// leaves half an image where an old one was.
-fn save_png(image: &image::RgbaImage, path: &std::path::Path) -> anyhow::Result<()> {
+pub(super) fn save_png(image: &image::RgbaImage, path: &std::path::Path) -> anyhow::Result<()> {
     let mut bytes = Vec::new();
     image
         .write_to(
