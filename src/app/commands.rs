@@ -52,6 +52,10 @@ pub enum Command {
     SetOverlays(Overlays),
     /// A heatmap range shared by every method, or `None` for automatic.
     SetFixedRange(Option<(f64, f64)>),
+    /// Open a lesson (by name) on its first figure.
+    OpenLesson(&'static str),
+    /// Show figure N of the open lesson.
+    ShowFigure(usize),
     /// Show kept iterate N of the last run in both views (`None`: the result), playing on
     /// from it or not.
     ScrubTo(Option<usize>, bool),
@@ -149,6 +153,8 @@ impl Command {
             Command::SetFixedRange(None) => "Automatic colour range".into(),
             Command::Brush(Some((a, b))) => format!("Brush histogram bins {a} to {b}"),
             Command::Brush(None) => "Clear the histogram brush".into(),
+            Command::OpenLesson(name) => crate::lessons::title(name).into(),
+            Command::ShowFigure(k) => format!("Show figure {}", k + 1),
             Command::ScrubTo(Some(i), _) => format!("Show iterate {i}"),
             Command::ScrubTo(None, _) => "Show the result".into(),
             Command::SetTissot(Some(_)) => "Tissot's indicatrices".into(),

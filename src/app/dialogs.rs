@@ -12,6 +12,7 @@ pub fn dialogs(ctx: &egui::Context, app: &mut UvlabApp) {
     recovery_offer(ctx, app);
     shortcuts_window(ctx, app);
     path_field(ctx, app);
+    super::lessons_window::lesson_window(ctx, app);
 }
 
 /// Where no file dialog could open: say so, and take a typed path.

@@ -26,7 +26,9 @@ impl UvlabApp {
             | Command::OpenSession
             | Command::SaveSession
             | Command::SaveSessionTo(_)
+            | Command::OpenLesson(_)
             | Command::Quit => self.apply_file_command(ctx, command),
+            Command::ShowFigure(index) => self.show_figure(index),
             Command::Undo
             | Command::Redo
             | Command::SetMethod(_)
@@ -64,7 +66,7 @@ impl UvlabApp {
     fn apply_file_command(&mut self, ctx: &egui::Context, command: Command) {
         let asks_first = matches!(
             command,
-            Command::Open | Command::OpenSession | Command::Quit
+            Command::Open | Command::OpenSession | Command::OpenLesson(_) | Command::Quit
         );
         if asks_first && self.is_dirty() && !self.quitting {
             self.confirm = Some(Confirm { then: command });
@@ -80,6 +82,7 @@ impl UvlabApp {
                 self.pick(PathPurpose::Open, || dialog.pick_file());
             }
             Command::OpenPath(path) => self.open(&path),
+            Command::OpenLesson(name) => self.open_lesson(name),
             Command::Save => match self.document.path.clone() {
                 // Saving over the mesh that was opened asks once per document.
                 Some(path)

@@ -72,6 +72,7 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
                 command_button(ui, app, Command::SetShading(shading));
             }
         });
+        ui.menu_button("Lessons", |ui| super::lessons_window::lessons_menu(ui, app));
         ui.menu_button("Help", |ui| {
             if ui.button("Keyboard shortcuts").clicked() {
                 app.show_help = true;

@@ -16,6 +16,7 @@ pub mod histogram_panel;
 mod island_transform;
 mod islands;
 pub mod keymap;
+mod lessons_window;
 mod menus;
 mod method_panel;
 mod pin_markers;
@@ -134,6 +135,8 @@ pub struct UvlabApp {
     pub brushing: Option<histogram_panel::Brushing>,
     /// A kept iterate shown instead of the result.
     pub scrub: Option<scrub_panel::Scrub>,
+    /// The open lesson, if any.
+    pub lesson: Option<lessons_window::LessonState>,
     pub camera: OrbitCamera,
     pub uv_camera: UvCamera,
     /// The UV view follows the layout until the user pans or zooms it.
@@ -212,6 +215,7 @@ impl UvlabApp {
             legend: None,
             brushing: None,
             scrub: None,
+            lesson: None,
             uv_camera: UvCamera::default(),
             uv_auto_frame: true,
             autosave: Default::default(),

@@ -99,6 +99,20 @@ pub const NAMES: [&str; 7] = [
     "overlap",
 ];
 
+/// The title of lesson `name` (without building its scenes).
+pub fn title(name: &str) -> &'static str {
+    match name {
+        "developable" => "Developable vs curved",
+        "projections" => "Map projections on a sphere cap",
+        "boundary" => "Fixed vs free boundary",
+        "negative-weights" => "Negative cotan weights",
+        "resolution" => "Resolution independence",
+        "cuts" => "More cuts, less distortion",
+        "overlap" => "Local vs global injectivity",
+        _ => "",
+    }
+}
+
 /// The lesson called `name`, its scenes built.
 pub fn lesson(name: &str) -> Option<Lesson> {
     Some(match name {
@@ -113,10 +127,10 @@ pub fn lesson(name: &str) -> Option<Lesson> {
     })
 }
 
+/// `method` with the default seams and packing (charts side by side in the unit square).
 fn method(method: Method) -> Settings {
     Settings {
         method,
-        pack: None,
         ..Default::default()
     }
 }
@@ -135,7 +149,7 @@ fn developable() -> Lesson {
     let arap = || Make::Method(method(Method::Arap));
     Lesson {
         name: "developable",
-        title: "Developable vs curved",
+        title: title("developable"),
         text: "A cylinder and a cone can be unrolled: cut open, they flatten with no stretch at \
                all, every measure at its ideal. A sphere cap cannot: its Gaussian curvature is \
                not zero, and Gauss's Theorema Egregium says an isometry keeps it, so any map to \
@@ -168,7 +182,7 @@ fn projections_lesson() -> Lesson {
     let figure = |caption: &str, make, measure| Figure::new(caption, &cap, make, measure);
     Lesson {
         name: "projections",
-        title: "Map projections on a sphere cap",
+        title: title("projections"),
         text: "Cartographers met this problem first. The stereographic projection keeps angles \
                (conformal ratio 1) and lets areas grow towards the rim; Lambert's azimuthal \
                projection keeps areas (area ratio 1) and shears shapes instead; Mercator keeps \
@@ -225,7 +239,7 @@ fn boundary() -> Lesson {
     };
     Lesson {
         name: "boundary",
-        title: "Fixed vs free boundary",
+        title: title("boundary"),
         text: "Tutte and harmonic maps need the boundary fixed first, here on a circle. A long \
                strip forced into a circle is squashed across and stretched along, however good \
                the interior weights. LSCM leaves the boundary free and finds the shape the strip \
@@ -253,7 +267,7 @@ fn negative_weights() -> Lesson {
     };
     Lesson {
         name: "negative-weights",
-        title: "Negative cotan weights",
+        title: title("negative-weights"),
         text: "Cotan weights are negative on edges opposite two obtuse angles, and then Tutte's \
                theorem no longer holds: a harmonic map may fold triangles over (drawn red). \
                Tutte's uniform weights and Floater's mean-value weights are positive, so their \
@@ -282,7 +296,7 @@ fn resolution() -> Lesson {
     let m = Measure::ConformalRatio;
     Lesson {
         name: "resolution",
-        title: "Resolution independence",
+        title: title("resolution"),
         text: "A parametrization of the surface should not depend on how it was tessellated. \
                LSCM discretizes a smooth energy, so two tessellations of one half cylinder give \
                the same map. Tutte's uniform weights see only the connectivity: where the \
@@ -347,7 +361,7 @@ fn cuts() -> Lesson {
         .collect();
     Lesson {
         name: "cuts",
-        title: "More cuts, less distortion",
+        title: title("cuts"),
         text: "A closed surface must be cut before it can be flattened, and each cut buys less \
                distortion with more seam. Cut along one meridian, the sphere opens into one \
                chart stretched badly at the poles; cut along more, it peels into lunes like an \
@@ -360,7 +374,7 @@ fn overlap() -> Lesson {
     let strip = Arc::new(fixtures::helicoid_strip(40, 1.4, 0.3));
     Lesson {
         name: "overlap",
-        title: "Local vs global injectivity",
+        title: title("overlap"),
         text: "No triangle of this LSCM map is flipped: it is locally injective. But the helicoid \
                strip winds more than once around its axis, and flattened conformally it winds \
                more than a full turn of the plane too, so the chart overlaps itself (hatched). \
