@@ -219,6 +219,140 @@ fn frame_large(c: &mut Criterion) {
     group.finish();
 }
 
+/// The teaching views on a 102,080-face sphere cap (LSCM, heatmap, both views 640×800 each):
+/// a histogram brush changed (faces found, flags set, vertices uploaded, both views drawn),
+/// and Tissot's 300 indicatrices remade (geometry built, uploaded, both views drawn with them).
+/// Issue 12 asks for a frame within 33 ms on the software renderer.
+fn teaching_frame(c: &mut Criterion) {
+    use uvlab::distortion::histogram::Histogram;
+    use uvlab::distortion::tissot::TissotOptions;
+    use uvlab::render::tissot_geometry;
+    let Ok(headless) = Headless::new() else {
+        eprintln!("no graphics adapter: teaching frame bench skipped");
+        return;
+    };
+    let mesh = fixtures::sphere_cap(160, 320, 70.0);
+    let topology = Topology::build(&mesh);
+    let settings = Settings {
+        method: Method::Lscm,
+        ..Default::default()
+    };
+    let outcome = pipeline::compute(&mesh, &topology, &settings, &Progress::none()).unwrap();
+    let mut vertices = heatmap_vertices(&mesh, &topology, &outcome);
+    let mut gpu_mesh = GpuMesh::new(&headless.device, &vertices);
+    let target = Target::new(&headless.device, 1280, 800);
+    let (min, max) = mesh.bounding_box().unwrap();
+    let surface = View::Surface(OrbitCamera::framing(min.as_vec3(), max.as_vec3()));
+    let (left, right) = (
+        Viewport {
+            x: 0,
+            y: 0,
+            width: 640,
+            height: 800,
+        },
+        Viewport {
+            x: 640,
+            y: 0,
+            width: 640,
+            height: 800,
+        },
+    );
+    let (lo, hi) = outcome.layout.uv_bounds();
+    let uv = View::Uv(UvCamera::framing(lo, hi, right.aspect()));
+    let views = [(left, surface), (right, uv)];
+    let measure = Measure::ConformalRatio;
+    let values = scene::face_values(&outcome.maps, measure);
+    let areas: Vec<f64> = outcome.maps.iter().map(|m| m.area).collect();
+    let scale = scene::HeatScale::new(measure, &values, &areas, HeatRange::Auto);
+    let histogram = Histogram::new(&values, &areas, scale.low, scale.high, 40, scale.is_log());
+    let options = TissotOptions::default();
+    let [uv_set, surface_set] =
+        tissot_geometry::for_outcome(&mesh, &outcome, measure, HeatRange::Auto, options);
+    let tissot = [
+        GpuMesh::new(&headless.device, &uv_set),
+        GpuMesh::new(&headless.device, &surface_set),
+    ];
+    let draw = |gpu_mesh: &GpuMesh, tissot: &[GpuMesh; 2], style: &Style| {
+        let mut encoder = headless.device.create_command_encoder(&Default::default());
+        for (i, &(viewport, view)) in views.iter().enumerate() {
+            let overlay = if i == 0 { &tissot[1] } else { &tissot[0] };
+            headless.renderer.draw_with_overlay(
+                &headless.device,
+                &mut encoder,
+                &target,
+                viewport,
+                i == 0,
+                gpu_mesh,
+                &view,
+                style,
+                Some(overlay),
+            );
+        }
+        submit_and_wait(&headless, encoder);
+    };
+    let style = Style {
+        shading: Shading::Heatmap,
+        brush_active: true,
+        ..Default::default()
+    };
+    let mut group = c.benchmark_group(format!("teaching views on {}", headless.adapter_info));
+    group.sample_size(20);
+    let mut first = 20;
+    group.bench_function(
+        "brush changed to frame, 102k faces, 3D + UV with Tissot",
+        |b| {
+            b.iter(|| {
+                first = 20 + (first + 3) % 15;
+                let brushed = histogram.faces_in(&values, first, 41);
+                let mut on = vec![false; values.len()];
+                for f in brushed {
+                    on[f as usize] = true;
+                }
+                scene::set_face_flag(&mut vertices, &on, scene::FACE_BRUSHED);
+                gpu_mesh.update(&headless.device, &headless.queue, &vertices);
+                draw(&gpu_mesh, &tissot, &style);
+            })
+        },
+    );
+    group.bench_function("Tissot remade to frame, 300 ellipses, 102k faces", |b| {
+        b.iter(|| {
+            let sets =
+                tissot_geometry::for_outcome(&mesh, &outcome, measure, HeatRange::Auto, options);
+            let remade = sets.map(|v| GpuMesh::new(&headless.device, &v));
+            draw(&gpu_mesh, &remade, &style);
+        })
+    });
+    let plain = Style {
+        shading: Shading::Heatmap,
+        ..Default::default()
+    };
+    group.bench_function(
+        "both views without brush or Tissot, 102k faces (baseline)",
+        |b| b.iter(|| draw_and_wait(&headless, &target, &views, &gpu_mesh, &plain)),
+    );
+    group.bench_function("both views with Tissot, 300 ellipses, 102k faces", |b| {
+        b.iter(|| draw(&gpu_mesh, &tissot, &plain))
+    });
+    group.bench_function(
+        "brush changed: faces found, flags set, uploaded (CPU)",
+        |b| {
+            b.iter(|| {
+                let brushed = histogram.faces_in(&values, 30, 41);
+                let mut on = vec![false; values.len()];
+                for f in brushed {
+                    on[f as usize] = true;
+                }
+                scene::set_face_flag(&mut vertices, &on, scene::FACE_BRUSHED);
+                gpu_mesh.update(&headless.device, &headless.queue, &vertices);
+            })
+        },
+    );
+    group.bench_function("histogram of the measure, 102k faces (CPU)", |b| {
+        b.iter(|| Histogram::new(&values, &areas, scale.low, scale.high, 40, scale.is_log()))
+    });
+    group.finish();
+}
+
 /// Picking on 86k faces: the BVH build (once per mesh or layout) and one ray (per pointer move).
 fn picking(c: &mut Criterion) {
     use uvlab::mesh::bvh::TriangleBvh;
@@ -293,6 +427,7 @@ criterion_group!(
     method_change,
     frame,
     frame_large,
+    teaching_frame,
     picking,
     pin_drag_frame
 );

@@ -19,21 +19,25 @@ pub struct Scene<'a> {
     pub generation: u64,
 }
 
-impl Scene<'_> {
-    /// Records drawing the overlay of `view` (if any) over `target`.
-    fn draw_overlay(&self, encoder: &mut wgpu::CommandEncoder, target: &Target, view: &View) {
-        let Some([uv, surface]) = self.tissot else {
-            return;
-        };
-        let overlay = if matches!(view, View::Surface(_)) {
+impl<'a> Scene<'a> {
+    /// The overlay `view` shows: the UV set of Tissot's indicatrices, or the surface set.
+    fn overlay_for(&self, view: &View) -> Option<&'a GpuMesh> {
+        let [uv, surface] = self.tissot?;
+        Some(if matches!(view, View::Surface(_)) {
             surface
         } else {
             uv
-        };
-        let device = &self.render_state.device;
-        let whole = Viewport::whole(target);
-        self.renderer
-            .draw_overlay(device, encoder, target, whole, overlay, view);
+        })
+    }
+
+    /// Records drawing the overlay of `view` (if any) over `target`, in a pass of its own.
+    fn draw_overlay(&self, encoder: &mut wgpu::CommandEncoder, target: &Target, view: &View) {
+        if let Some(overlay) = self.overlay_for(view) {
+            let device = &self.render_state.device;
+            let whole = Viewport::whole(target);
+            self.renderer
+                .draw_overlay(device, encoder, target, whole, overlay, view);
+        }
     }
 }
 
@@ -128,7 +132,7 @@ impl OffscreenView {
         let mesh = scene.coarse.unwrap_or(scene.mesh);
         let mut encoder = device.create_command_encoder(&Default::default());
         let whole = Viewport::whole(target);
-        scene.renderer.draw(
+        scene.renderer.draw_with_overlay(
             device,
             &mut encoder,
             target,
@@ -137,8 +141,8 @@ impl OffscreenView {
             mesh,
             &view,
             style,
+            scene.overlay_for(&view),
         );
-        scene.draw_overlay(&mut encoder, target, &view);
         scene.render_state.queue.submit([encoder.finish()]);
         self.refining = scene.coarse.is_some().then(|| {
             // A texture of the last refinement is reused when it has the right size.

@@ -111,7 +111,8 @@ impl Headless {
         let target = Target::new(&self.device, width, height);
         let mut encoder = self.device.create_command_encoder(&Default::default());
         for (i, (viewport, view)) in views.iter().enumerate() {
-            self.renderer.draw(
+            let overlay = overlays.get(i).copied().flatten();
+            self.renderer.draw_with_overlay(
                 &self.device,
                 &mut encoder,
                 &target,
@@ -120,17 +121,8 @@ impl Headless {
                 mesh,
                 view,
                 style,
+                overlay,
             );
-            if let Some(Some(overlay)) = overlays.get(i) {
-                self.renderer.draw_overlay(
-                    &self.device,
-                    &mut encoder,
-                    &target,
-                    *viewport,
-                    overlay,
-                    view,
-                );
-            }
         }
         self.paint_shapes(&mut encoder, &target, paint);
         self.queue.submit([encoder.finish()]);

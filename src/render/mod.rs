@@ -480,7 +480,34 @@ impl Renderer {
         };
         let faces = 0..mesh.vertex_count / 3;
         self.draw_faces(
-            device, encoder, target, viewport, start, mesh, faces, view, style,
+            device, encoder, target, viewport, start, mesh, faces, view, style, None,
+        );
+    }
+
+    /// [`Renderer::draw`], then `overlay` (triangles in their own colours: Tissot's
+    /// indicatrices) over it in the same pass, depth-tested against the mesh (a pass of its
+    /// own costs a software rasterizer a load and a store of the whole target).
+    #[allow(clippy::too_many_arguments)]
+    pub fn draw_with_overlay(
+        &self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &Target,
+        viewport: Viewport,
+        clear: bool,
+        mesh: &GpuMesh,
+        view: &View,
+        style: &Style,
+        overlay: Option<&GpuMesh>,
+    ) {
+        let start = if clear {
+            PassStart::Clear
+        } else {
+            PassStart::NewView
+        };
+        let faces = 0..mesh.vertex_count / 3;
+        self.draw_faces(
+            device, encoder, target, viewport, start, mesh, faces, view, style, overlay,
         );
     }
 
@@ -506,7 +533,7 @@ impl Renderer {
         };
         let viewport = Viewport::whole(target);
         self.draw_faces(
-            device, encoder, target, viewport, start, mesh, faces, view, style,
+            device, encoder, target, viewport, start, mesh, faces, view, style, None,
         );
     }
 
@@ -524,19 +551,7 @@ impl Renderer {
         if overlay.vertex_count == 0 {
             return;
         }
-        let style = Style {
-            shading: Shading::Heatmap,
-            overlays: Overlays {
-                wireframe: false,
-                seams: false,
-                boundaries: false,
-                flipped: false,
-                overlaps: false,
-            },
-            ..Default::default()
-        };
-        let uniforms = mesh_uniforms(view, viewport.aspect(), &style);
-        let group = self.uniform_group(device, bytemuck::bytes_of(&uniforms));
+        let group = self.overlay_group(device, view, viewport);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("uvlab overlay"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -577,6 +592,28 @@ impl Renderer {
         }
     }
 
+    /// The uniforms an overlay is drawn with: its own colours, no edges, no marks.
+    fn overlay_group(
+        &self,
+        device: &wgpu::Device,
+        view: &View,
+        viewport: Viewport,
+    ) -> wgpu::BindGroup {
+        let style = Style {
+            shading: Shading::Heatmap,
+            overlays: Overlays {
+                wireframe: false,
+                seams: false,
+                boundaries: false,
+                flipped: false,
+                overlaps: false,
+            },
+            ..Default::default()
+        };
+        let uniforms = mesh_uniforms(view, viewport.aspect(), &style);
+        self.uniform_group(device, bytemuck::bytes_of(&uniforms))
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn draw_faces(
         &self,
@@ -589,10 +626,14 @@ impl Renderer {
         faces: std::ops::Range<u32>,
         view: &View,
         style: &Style,
+        overlay: Option<&GpuMesh>,
     ) {
         let aspect = viewport.aspect();
         let uniforms = mesh_uniforms(view, aspect, style);
         let mesh_group = self.uniform_group(device, bytemuck::bytes_of(&uniforms));
+        let overlay_group = overlay
+            .filter(|o| o.vertex_count > 0)
+            .map(|_| self.overlay_group(device, view, viewport));
         let backdrop_group = if let (View::Uv(camera), false) = (view, start == PassStart::Continue)
         {
             let pixels_per_unit = viewport.height as f32 / (2.0 * camera.half_height);
@@ -671,6 +712,14 @@ impl Renderer {
                     pass.draw(lo - chunk_start..hi - chunk_start, 0..1);
                 }
                 chunk_start += count;
+            }
+        }
+        if let (Some(overlay), Some(group)) = (overlay, &overlay_group) {
+            pass.set_pipeline(&self.mesh_pipeline);
+            pass.set_bind_group(0, group, &[]);
+            for (buffer, count) in &overlay.chunks {
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                pass.draw(0..*count, 0..1);
             }
         }
     }
