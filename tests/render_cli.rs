@@ -428,3 +428,45 @@ fn tissot_ellipses_render_over_both_views() {
         stderr(&refused)
     );
 }
+
+/// `--compare`: a method against itself gives two identical rows (one colour range for both:
+/// the same values, the same colours) and a difference heatmap that is white wherever the
+/// mesh is; against another method, the same bytes on every run.
+#[test]
+fn compare_shares_one_range_and_shows_the_difference() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = shared_mesh("camelhead.obj");
+    let base = [
+        "render",
+        mesh.to_str().unwrap(),
+        "--method",
+        "lscm",
+        "--size",
+        "900x600",
+    ];
+    let mut same = base.to_vec();
+    same.extend(["--compare", "lscm"]);
+    let image = render(&same, &dir.path().join("same.png"));
+    let image = image::load_from_memory(&image).unwrap().to_rgba8();
+    assert_eq!(image.dimensions(), (900, 600));
+    // Below the "A:"/"B:" labels, the rows are the same pixels.
+    let differing = (30..300)
+        .flat_map(|y| (0..600).map(move |x| (x, y)))
+        .filter(|&(x, y)| image.get_pixel(x, y) != image.get_pixel(x, y + 300))
+        .count();
+    assert_eq!(differing, 0, "A and B rows differ in {differing} pixels");
+    // The difference cell (top right, below its label): grey backdrop or white-ish mesh only.
+    let tinted = (50..300)
+        .flat_map(|y| (600..900).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let [r, g, b, _] = image.get_pixel(x, y).0;
+            r.abs_diff(g) > 12 || g.abs_diff(b) > 12
+        })
+        .count();
+    assert_eq!(tinted, 0, "a method against itself differs nowhere");
+    let mut other = base.to_vec();
+    other.extend(["--compare", "slim", "--measure", "symmetric-dirichlet"]);
+    let first = render(&other, &dir.path().join("a.png"));
+    let second = render(&other, &dir.path().join("b.png"));
+    assert!(first == second, "two comparisons of the same input differ");
+}

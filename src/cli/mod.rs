@@ -1,6 +1,7 @@
 //! The command line: `uvlab info|unwrap|stats|render …`, or the editor when no subcommand is
 //! given. Errors from the core reach the user here as one `error: …` line and exit status 2.
 
+mod compare;
 mod info;
 mod lesson;
 mod lesson_plot;

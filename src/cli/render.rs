@@ -61,6 +61,10 @@ pub struct RenderArgs {
     /// the measure: the image of a small circle in UV, the preimage of one on the surface.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=5000))]
     pub tissot: Option<u32>,
+    /// Compare with a second layout made the same way but with this method: both layouts on
+    /// one colour range, the difference heatmap and both summaries (a 3 × 2 grid).
+    #[arg(long, value_name = "METHOD", value_parser = choice::<crate::unwrap::Method>())]
+    pub compare: Option<crate::unwrap::Method>,
     /// The indicatrices' circle radius, as a share of the spacing between them.
     #[arg(long, default_value_t = 0.35, value_name = "SHARE")]
     pub tissot_size: f64,
@@ -94,6 +98,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         .corner_uvs
         .clone()
         .filter(|_| args.settings.method.is_none() && loaded.session.is_none());
+    let name_a = if own_uvs.is_some() {
+        "the file's own UVs".to_string()
+    } else {
+        loaded.settings.method.label().to_string()
+    };
     let outcome = match own_uvs {
         Some(uvs) => pipeline::describe(mesh, UvLayout::from_corner_uvs(mesh, topology, uvs)),
         None => pipeline::compute(mesh, topology, &loaded.settings, &Progress::none())
@@ -101,6 +110,14 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     };
     let session_view = loaded.view.clone();
     let look = session_view.as_ref();
+    if let Some(method) = args.compare {
+        let measure = args
+            .measure
+            .or_else(|| look?.measure)
+            .unwrap_or(Measure::ConformalRatio);
+        let a = (&outcome, name_a);
+        return run_compare(args, &loaded, a, method, measure, (width, height));
+    }
     let shading = args
         .shading
         .or_else(|| look?.shading.as_deref()?.parse().ok())
@@ -198,6 +215,53 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         outcome.report.flipped_triangles,
         outcome.overlapping_pairs.len(),
         headless.adapter_info,
+    );
+    Ok(())
+}
+
+/// `--compare`: B made with `method`, then the comparison written and its table printed.
+fn run_compare(
+    args: &RenderArgs,
+    loaded: &super::LoadedInput,
+    (a, name_a): (&pipeline::Outcome, String),
+    method: crate::unwrap::Method,
+    measure: Measure,
+    (width, height): (u32, u32),
+) -> anyhow::Result<()> {
+    let mesh = &loaded.surface.mesh;
+    let shown = loaded.shown_path();
+    let settings_b = crate::unwrap::Settings {
+        method,
+        ..loaded.settings.clone()
+    };
+    let b = pipeline::compute(mesh, &loaded.topology, &settings_b, &Progress::none())
+        .with_context(|| format!("{}: cannot unwrap with {}", shown.display(), method.label()))?;
+    let names = [name_a, method.label().to_string()];
+    let headless = Headless::new()?;
+    let image = super::compare::picture(
+        &headless,
+        mesh,
+        &loaded.topology,
+        [a, &b],
+        names.clone(),
+        measure,
+        width,
+        height,
+    )?;
+    save_png(&image, &args.output)?;
+    let values = [a, &b].map(|o| scene::face_values(&o.maps, measure));
+    let areas: Vec<f64> = a.maps.iter().map(|m| m.area).collect();
+    let scales = crate::render::heat_scale::HeatScale::shared(
+        measure,
+        &[(&values[0], &areas), (&values[1], &areas)],
+    );
+    println!("{}: A against B", super::shown(&args.output).display());
+    for row in super::compare::summary_table([a, &b], &names, &scales, measure) {
+        println!("{:24} {:>20} {:>20}", row[0], row[1], row[2]);
+    }
+    println!(
+        "{:24} {:>17.0} ms {:>17.0} ms",
+        "time", a.timings.total, b.timings.total
     );
     Ok(())
 }

@@ -112,6 +112,22 @@ impl HeatScale {
         scale
     }
 
+    /// One scale for several layouts of a mesh (a comparison), so that a value has one colour
+    /// in all of them: the automatic range of all their values together, each layout's
+    /// values then counted against it. `sets` holds (values, weights) per layout.
+    pub fn shared(measure: Measure, sets: &[(&[f64], &[f64])]) -> Vec<Self> {
+        let values: Vec<f64> = sets.iter().flat_map(|(v, _)| v.iter().copied()).collect();
+        let weights: Vec<f64> = sets.iter().flat_map(|(_, w)| w.iter().copied()).collect();
+        let joint = Self::new(measure, &values, &weights, HeatRange::Auto);
+        let range = HeatRange::Fixed {
+            low: joint.low,
+            high: joint.high,
+        };
+        sets.iter()
+            .map(|(v, w)| Self::new(measure, v, w, range))
+            .collect()
+    }
+
     /// True when the scale is logarithmic (sequential or diverging).
     pub fn is_log(&self) -> bool {
         self.kind != ScaleKind::Linear
@@ -333,6 +349,33 @@ mod tests {
         let ticks = narrow.ticks();
         assert_eq!(ticks.len(), 5, "{ticks:?}");
         assert!((ticks[2] - 1.1).abs() < 1e-12);
+    }
+
+    /// A shared scale has one range for every layout, so one value has one colour in all of
+    /// them (apart, the two automatic ranges colour 1.05 differently); each layout keeps its
+    /// own statistics.
+    #[test]
+    fn a_shared_scale_colours_a_value_alike_in_every_layout() {
+        let a: Vec<f64> = (0..100).map(|k| 1.0 + 0.001 * k as f64).collect();
+        let b: Vec<f64> = (0..100).map(|k| 1.0 + 0.01 * k as f64).collect();
+        let w = vec![1.0; 100];
+        let alone =
+            [&a, &b].map(|v| HeatScale::new(Measure::ConformalRatio, v, &w, HeatRange::Auto));
+        assert_ne!(
+            alone[0].color(1.05),
+            alone[1].color(1.05),
+            "apart, 1.05 differs"
+        );
+        let shared = HeatScale::shared(Measure::ConformalRatio, &[(&a, &w), (&b, &w)]);
+        assert_eq!(
+            (shared[0].low, shared[0].high),
+            (shared[1].low, shared[1].high)
+        );
+        for value in [1.0, 1.02, 1.05, 1.5, 3.0] {
+            assert_eq!(shared[0].color(value), shared[1].color(value), "{value}");
+        }
+        assert_eq!(shared[0].summary.max, a[99]);
+        assert_eq!(shared[1].summary.max, b[99]);
     }
 
     #[test]

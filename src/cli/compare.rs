@@ -1,0 +1,212 @@
+//! `uvlab render IN -o OUT.png --compare METHOD`: two layouts of one mesh side by side, A made
+//! with the given settings and B with the same settings but METHOD. One row each (3D view and
+//! UV layout) on one shared colour range; beside them the difference heatmap on the surface
+//! (per triangle `ln(B / A)` of the measure, diverging around 0: purple where B is lower,
+//! orange where it is higher) and a table of both summaries. The times go to standard output,
+//! not into the picture, so that the same input gives the same PNG bytes.
+
+use super::render::{ViewChoice, views_of};
+use crate::distortion::Measure;
+use crate::mesh::{Topology, TriMesh};
+use crate::render::colormap;
+use crate::render::headless::Headless;
+use crate::render::heat_scale::{HeatScale, format_value};
+use crate::render::scene::{self, FaceMarks};
+use crate::render::{GpuMesh, OrbitCamera, Shading, Style, View, Viewport};
+use crate::unwrap::pipeline::Outcome;
+
+/// Added to both values of a measure whose ideal is 0 before their ratio is taken.
+const RATIO_FLOOR: f64 = 1e-6;
+
+/// Per face, `ln(b / a)` of the two values (NaN where either is missing).
+pub fn log_ratios(a: &[f64], b: &[f64], measure: Measure) -> Vec<f64> {
+    let floor = if measure.ideal(1.0) > 0.0 {
+        0.0
+    } else {
+        RATIO_FLOOR
+    };
+    a.iter()
+        .zip(b)
+        .map(|(&a, &b)| ((b + floor) / (a + floor)).ln())
+        .collect()
+}
+
+/// The colour of log ratio `d` on a symmetric range ±`spread`, white at 0; beyond, the
+/// out-of-range colours.
+fn difference_color(d: f64, spread: f64) -> [f32; 3] {
+    if d.is_nan() {
+        return [0.2; 3];
+    }
+    let t = 0.5 + 0.5 * d / spread;
+    if t > 1.0 {
+        colormap::over_range()
+    } else if t < 0.0 {
+        colormap::under_range()
+    } else {
+        colormap::diverging(t as f32)
+    }
+}
+
+/// Draws the comparison into a `width` × `height` image; `names` are A's and B's labels.
+#[allow(clippy::too_many_arguments)]
+pub fn picture(
+    headless: &Headless,
+    mesh: &TriMesh,
+    topology: &Topology,
+    [a, b]: [&Outcome; 2],
+    names: [String; 2],
+    measure: Measure,
+    width: u32,
+    height: u32,
+) -> anyhow::Result<image::RgbaImage> {
+    let values = [a, b].map(|o| scene::face_values(&o.maps, measure));
+    let areas: Vec<f64> = a.maps.iter().map(|m| m.area).collect();
+    let scales = HeatScale::shared(measure, &[(&values[0], &areas), (&values[1], &areas)]);
+    let ratios = log_ratios(&values[0], &values[1], measure);
+    let magnitudes: Vec<f64> = ratios.iter().map(|d| d.abs()).collect();
+    let spread = crate::distortion::summarize_values(&magnitudes, &areas)
+        .p95
+        .max(1e-3);
+    let mesh_of = |outcome: &Outcome, colors: &[[f32; 3]]| {
+        let marks = FaceMarks::new(mesh.face_count(), &outcome.maps, &outcome.overlapping_pairs);
+        let vertices = scene::build_vertices(mesh, topology, &outcome.layout, colors, &marks);
+        GpuMesh::new(&headless.device, &vertices)
+    };
+    let colored =
+        |k: usize| -> Vec<[f32; 3]> { values[k].iter().map(|&v| scales[k].color(v)).collect() };
+    let meshes = [mesh_of(a, &colored(0)), mesh_of(b, &colored(1))];
+    let difference_colors: Vec<[f32; 3]> = ratios
+        .iter()
+        .map(|&d| difference_color(d, spread))
+        .collect();
+    let difference = mesh_of(a, &difference_colors);
+    let (column, row) = (width / 3, height / 2);
+    let (min, max) = mesh
+        .bounding_box()
+        .unwrap_or((glam::DVec3::ZERO, glam::DVec3::ONE));
+    let camera = OrbitCamera::framing(min.as_vec3(), max.as_vec3());
+    let style = Style {
+        shading: Shading::Heatmap,
+        ..Default::default()
+    };
+    // Each cell is drawn on its own and pasted into the whole.
+    let mut whole = image::RgbaImage::from_pixel(width, height, image::Rgba([28, 28, 31, 255]));
+    for (k, outcome) in [a, b].into_iter().enumerate() {
+        let views = views_of(ViewChoice::Split, 2 * column, row, camera, &outcome.layout);
+        let scale = scales[k];
+        let label = format!("{}: {}", ["A", "B"][k], names[k]);
+        let cell = headless.render_painted(
+            &meshes[k],
+            2 * column,
+            row,
+            &views,
+            &style,
+            &[],
+            |painter| {
+                paint_label(painter, &label);
+                let canvas = egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(column as f32, row as f32),
+                );
+                crate::render::legend::paint_panel(painter, canvas, &scale);
+            },
+        )?;
+        image::imageops::replace(&mut whole, &cell, 0, (k as u32 * row) as i64);
+    }
+    let whole_cell = Viewport {
+        x: 0,
+        y: 0,
+        width: column,
+        height: row,
+    };
+    let surface = [(whole_cell, View::Surface(camera))];
+    let label = format!(
+        "difference ln(B / A) of {}\npurple: B lower, orange: B higher, range ±{}",
+        measure.name(),
+        format_value(spread)
+    );
+    // The difference alone: no boundary or seam lines, whose blue would read as a value.
+    let plain = Style {
+        overlays: crate::render::Overlays {
+            wireframe: false,
+            seams: false,
+            boundaries: false,
+            flipped: false,
+            overlaps: false,
+        },
+        ..style
+    };
+    let cell = headless.render_painted(&difference, column, row, &surface, &plain, &[], |p| {
+        paint_label(p, &label)
+    })?;
+    image::imageops::replace(&mut whole, &cell, 2 * column as i64, 0);
+    let table = summary_table([a, b], &names, &scales, measure);
+    let empty = GpuMesh::new(&headless.device, &[]);
+    let cell = headless.render_painted(&empty, column, row, &[], &style, &[], |p| {
+        paint_table(p, column as f32, row as f32, &table)
+    })?;
+    image::imageops::replace(&mut whole, &cell, 2 * column as i64, row as i64);
+    Ok(whole)
+}
+
+fn paint_label(painter: &egui::Painter, text: &str) {
+    painter.text(
+        egui::pos2(10.0, 8.0),
+        egui::Align2::LEFT_TOP,
+        text,
+        egui::FontId::proportional(15.0),
+        egui::Color32::from_gray(235),
+    );
+}
+
+/// The rows of the summary table: a label and A's and B's value.
+pub fn summary_table(
+    outcomes: [&Outcome; 2],
+    names: &[String; 2],
+    scales: &[HeatScale],
+    measure: Measure,
+) -> Vec<[String; 3]> {
+    let mut rows = vec![[
+        String::new(),
+        format!("A: {}", names[0]),
+        format!("B: {}", names[1]),
+    ]];
+    let mut row = |label: &str, value: &dyn Fn(usize) -> String| {
+        rows.push([label.to_string(), value(0), value(1)]);
+    };
+    row(&format!("{} mean", measure.name()), &|k| {
+        format_value(scales[k].summary.mean)
+    });
+    row("median", &|k| format_value(scales[k].summary.median));
+    row("95th percentile", &|k| format_value(scales[k].summary.p95));
+    row("max", &|k| format_value(scales[k].summary.max));
+    row("flipped triangles", &|k| {
+        outcomes[k].report.flipped_triangles.to_string()
+    });
+    row("overlapping pairs", &|k| {
+        outcomes[k].overlapping_pairs.len().to_string()
+    });
+    row("charts", &|k| outcomes[k].layout.chart_count.to_string());
+    row("seam length", &|k| format_value(outcomes[k].seam_length));
+    rows
+}
+
+fn paint_table(painter: &egui::Painter, width: f32, height: f32, rows: &[[String; 3]]) {
+    let canvas = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(width, height));
+    painter.rect_filled(canvas, 0.0, egui::Color32::from_rgb(28, 28, 31));
+    let font = egui::FontId::proportional(14.0);
+    let ink = egui::Color32::from_gray(230);
+    let columns = [12.0, 0.45 * width, 0.72 * width];
+    for (i, row) in rows.iter().enumerate() {
+        let y = 14.0 + 22.0 * i as f32;
+        for (text, x) in row.iter().zip(columns) {
+            painter.text(
+                egui::pos2(x, y),
+                egui::Align2::LEFT_TOP,
+                text,
+                font.clone(),
+                ink,
+            );
+        }
+    }
+}
