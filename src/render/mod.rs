@@ -552,38 +552,13 @@ impl Renderer {
             return;
         }
         let group = self.overlay_group(device, view, viewport);
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("uvlab overlay"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &target.view,
-                resolve_target: None,
-                depth_slice: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &target.depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            occlusion_query_set: None,
-            timestamp_writes: None,
-            multiview_mask: None,
-        });
-        pass.set_viewport(
-            viewport.x as f32,
-            viewport.y as f32,
-            viewport.width as f32,
-            viewport.height as f32,
-            0.0,
-            1.0,
+        let mut pass = begin_view_pass(
+            encoder,
+            target,
+            viewport,
+            wgpu::LoadOp::Load,
+            wgpu::LoadOp::Load,
         );
-        pass.set_scissor_rect(viewport.x, viewport.y, viewport.width, viewport.height);
         pass.set_pipeline(&self.mesh_pipeline);
         pass.set_bind_group(0, &group, &[]);
         for (buffer, count) in &overlay.chunks {
@@ -653,47 +628,18 @@ impl Renderer {
             b: 0.12,
             a: 1.0,
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("uvlab view"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &target.view,
-                resolve_target: None,
-                depth_slice: None,
-                ops: wgpu::Operations {
-                    load: if start == PassStart::Clear {
-                        wgpu::LoadOp::Clear(background)
-                    } else {
-                        wgpu::LoadOp::Load
-                    },
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &target.depth_view,
-                // Each view has its own depth: cleared whole (the views do not overlap).
-                depth_ops: Some(wgpu::Operations {
-                    load: if start == PassStart::Continue {
-                        wgpu::LoadOp::Load
-                    } else {
-                        wgpu::LoadOp::Clear(1.0)
-                    },
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            occlusion_query_set: None,
-            timestamp_writes: None,
-            multiview_mask: None,
-        });
-        pass.set_viewport(
-            viewport.x as f32,
-            viewport.y as f32,
-            viewport.width as f32,
-            viewport.height as f32,
-            0.0,
-            1.0,
-        );
-        pass.set_scissor_rect(viewport.x, viewport.y, viewport.width, viewport.height);
+        let color_load = if start == PassStart::Clear {
+            wgpu::LoadOp::Clear(background)
+        } else {
+            wgpu::LoadOp::Load
+        };
+        // Each view has its own depth: cleared whole (the views do not overlap).
+        let depth_load = if start == PassStart::Continue {
+            wgpu::LoadOp::Load
+        } else {
+            wgpu::LoadOp::Clear(1.0)
+        };
+        let mut pass = begin_view_pass(encoder, target, viewport, color_load, depth_load);
         if let Some(group) = &backdrop_group {
             pass.set_pipeline(&self.backdrop_pipeline);
             pass.set_bind_group(0, group, &[]);
@@ -753,6 +699,49 @@ fn mesh_uniforms(view: &View, aspect: f32, style: &Style) -> MeshUniforms {
         highlight_edge: style.highlight_edge.unwrap_or([u32::MAX; 4]),
         light: [light.x, light.y, light.z, 0.0],
     }
+}
+
+/// A pass on `target`'s colour and depth, with `viewport` as its viewport and scissor.
+fn begin_view_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    target: &Target,
+    viewport: Viewport,
+    color_load: wgpu::LoadOp<wgpu::Color>,
+    depth_load: wgpu::LoadOp<f32>,
+) -> wgpu::RenderPass<'e> {
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("uvlab view"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: &target.view,
+            resolve_target: None,
+            depth_slice: None,
+            ops: wgpu::Operations {
+                load: color_load,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: &target.depth_view,
+            depth_ops: Some(wgpu::Operations {
+                load: depth_load,
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        occlusion_query_set: None,
+        timestamp_writes: None,
+        multiview_mask: None,
+    });
+    pass.set_viewport(
+        viewport.x as f32,
+        viewport.y as f32,
+        viewport.width as f32,
+        viewport.height as f32,
+        0.0,
+        1.0,
+    );
+    pass.set_scissor_rect(viewport.x, viewport.y, viewport.width, viewport.height);
+    pass
 }
 
 /// How a pass begins.
