@@ -146,23 +146,28 @@ impl Headless {
             )),
             ..Default::default()
         };
-        let output = context.run_pass(input, |ctx| {
+        let mut output = context.run_pass(input, |ctx| {
             paint(&ctx.layer_painter(egui::LayerId::background()));
         });
+        // The font atlas comes as texture deltas, which must be taken (or cleared) before
+        // the output is dropped.
+        let mut textures = std::mem::take(&mut output.textures_delta);
         if output.shapes.is_empty() {
+            textures.clear();
             return;
         }
-        let primitives = context.tessellate(output.shapes, 1.0);
+        let primitives = context.tessellate(std::mem::take(&mut output.shapes), 1.0);
         let mut egui_renderer = eframe::egui_wgpu::Renderer::new(
             &self.device,
             super::TARGET_FORMAT,
             Default::default(),
         );
-        for (id, deltas) in &output.textures_delta.set {
+        for (id, deltas) in &textures.set {
             for delta in deltas {
                 egui_renderer.update_texture(&self.device, &self.queue, *id, delta);
             }
         }
+        textures.clear();
         let screen = eframe::egui_wgpu::ScreenDescriptor {
             size_in_pixels: [width, height],
             pixels_per_point: 1.0,
