@@ -47,7 +47,8 @@ fn difference_color(d: f64, spread: f64) -> [f32; 3] {
     }
 }
 
-/// Draws the comparison into a `width` × `height` image; `names` are A's and B's labels.
+/// Draws the comparison into a `width` × `height` image, and gives its summary table too;
+/// `names` are A's and B's labels.
 #[allow(clippy::too_many_arguments)]
 pub fn picture(
     headless: &Headless,
@@ -58,7 +59,7 @@ pub fn picture(
     measure: Measure,
     width: u32,
     height: u32,
-) -> anyhow::Result<image::RgbaImage> {
+) -> anyhow::Result<(image::RgbaImage, Vec<[String; 3]>)> {
     let values = [a, b].map(|o| scene::face_values(&o.maps, measure));
     let areas: Vec<f64> = a.maps.iter().map(|m| m.area).collect();
     let scales = HeatScale::shared(measure, &[(&values[0], &areas), (&values[1], &areas)]);
@@ -146,7 +147,7 @@ pub fn picture(
         paint_table(p, column as f32, row as f32, &table)
     })?;
     image::imageops::replace(&mut whole, &cell, 2 * column as i64, row as i64);
-    Ok(whole)
+    Ok((whole, table))
 }
 
 fn paint_label(painter: &egui::Painter, text: &str) {
@@ -160,7 +161,7 @@ fn paint_label(painter: &egui::Painter, text: &str) {
 }
 
 /// The rows of the summary table: a label and A's and B's value.
-pub fn summary_table(
+fn summary_table(
     outcomes: [&Outcome; 2],
     names: &[String; 2],
     scales: &[HeatScale],

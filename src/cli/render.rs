@@ -238,25 +238,19 @@ fn run_compare(
         .with_context(|| format!("{}: cannot unwrap with {}", shown.display(), method.label()))?;
     let names = [name_a, method.label().to_string()];
     let headless = Headless::new()?;
-    let image = super::compare::picture(
+    let (image, table) = super::compare::picture(
         &headless,
         mesh,
         &loaded.topology,
         [a, &b],
-        names.clone(),
+        names,
         measure,
         width,
         height,
     )?;
     save_png(&image, &args.output)?;
-    let values = [a, &b].map(|o| scene::face_values(&o.maps, measure));
-    let areas: Vec<f64> = a.maps.iter().map(|m| m.area).collect();
-    let scales = crate::render::heat_scale::HeatScale::shared(
-        measure,
-        &[(&values[0], &areas), (&values[1], &areas)],
-    );
     println!("{}: A against B", super::shown(&args.output).display());
-    for row in super::compare::summary_table([a, &b], &names, &scales, measure) {
+    for row in table {
         println!("{:24} {:>20} {:>20}", row[0], row[1], row[2]);
     }
     println!(

@@ -223,20 +223,23 @@ fn projections_lesson() -> Lesson {
     }
 }
 
+/// A figure made by `settings`, its heatmap on the conformal ratio.
+fn conformal_figure(caption: &str, mesh: &Arc<TriMesh>, settings: Settings) -> Figure {
+    Figure::new(
+        caption,
+        mesh,
+        Make::Method(settings),
+        Measure::ConformalRatio,
+    )
+}
+
 fn boundary() -> Lesson {
     // A long strip: a circle is the wrong shape for its boundary.
     let strip = Arc::new(fixtures::grid(24, |s, t| {
         let angle = 0.8 * std::f64::consts::PI * s;
         glam::DVec3::new(4.0 * angle.cos(), 4.0 * angle.sin(), t)
     }));
-    let figure = |caption: &str, settings| {
-        Figure::new(
-            caption,
-            &strip,
-            Make::Method(settings),
-            Measure::ConformalRatio,
-        )
-    };
+    let figure = |caption: &str, settings| conformal_figure(caption, &strip, settings);
     Lesson {
         name: "boundary",
         title: title("boundary"),
@@ -257,14 +260,7 @@ fn boundary() -> Lesson {
 
 fn negative_weights() -> Lesson {
     let strip = Arc::new(fixtures::obtuse_strip());
-    let figure = |caption: &str, settings| {
-        Figure::new(
-            caption,
-            &strip,
-            Make::Method(settings),
-            Measure::ConformalRatio,
-        )
-    };
+    let figure = |caption: &str, settings| conformal_figure(caption, &strip, settings);
     Lesson {
         name: "negative-weights",
         title: title("negative-weights"),

@@ -473,14 +473,8 @@ impl Renderer {
         view: &View,
         style: &Style,
     ) {
-        let start = if clear {
-            PassStart::Clear
-        } else {
-            PassStart::NewView
-        };
-        let faces = 0..mesh.vertex_count / 3;
-        self.draw_faces(
-            device, encoder, target, viewport, start, mesh, faces, view, style, None,
+        self.draw_with_overlay(
+            device, encoder, target, viewport, clear, mesh, view, style, None,
         );
     }
 
