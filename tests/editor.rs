@@ -345,3 +345,79 @@ fn scrubbing_the_iterations_shows_each_and_gives_the_result_back() {
     );
     assert_eq!(view_pixels(&mut harness, uv), before);
 }
+
+/// Compare: the layout kept as A beside the current one (B). Against itself, A has B's
+/// colours face for face and a difference of 0 (a grey view); against SLIM, one colour range
+/// for both, each with its own summary, a coloured difference, and both in the table.
+#[test]
+fn compare_view_shares_one_range_and_shows_the_difference() {
+    let mut harness = harness();
+    harness
+        .state_mut()
+        .send(Command::SetMeasure(Measure::ConformalRatio));
+    harness.run_steps(3);
+    harness.state_mut().send(Command::KeepAsA);
+    harness.run_steps(3);
+    let comparison = harness.state().comparison.as_ref().expect("comparing");
+    let compared = comparison.compared.as_ref().expect("compared");
+    assert_eq!(compared.colors[0], compared.colors[1]);
+    assert!(compared.ratios.iter().all(|d| d.is_nan() || *d == 0.0));
+    let rects = comparison.rects.expect("A's row is drawn");
+    // Hue shows as a gap between red and blue; grey shading and the caption have none.
+    let hued = |pixels: &[[u8; 4]]| {
+        let hued = pixels
+            .iter()
+            .filter(|p| (p[0] as i32 - p[2] as i32).abs() > 24)
+            .count();
+        hued as f64 / pixels.len() as f64
+    };
+    let difference = view_pixels(&mut harness, rects[2]);
+    assert_eq!(
+        hued(&difference),
+        0.0,
+        "a layout against itself: no difference"
+    );
+
+    harness.state_mut().send(Command::SetMethod(Method::Slim));
+    settle(&mut harness);
+    let app = harness.state();
+    let comparison = app.comparison.as_ref().expect("still comparing");
+    assert_eq!(comparison.names, ["LSCM".to_string(), "SLIM".to_string()]);
+    let compared = comparison.compared.as_ref().expect("compared");
+    let [a, b] = compared.scales;
+    assert_eq!((a.low, a.high, a.kind), (b.low, b.high, b.kind));
+    for k in 0..=20 {
+        let value = a.low + (a.high - a.low) * 1.1 * k as f64 / 20.0;
+        assert_eq!(a.color(value), b.color(value), "one colour for {value}");
+    }
+    assert_eq!(app.legend.map(|l| (l.low, l.high)), Some((b.low, b.high)));
+    let mean =
+        |o: &uvlab::unwrap::pipeline::Outcome| o.report.measure(Measure::ConformalRatio).mean;
+    let outcome = app.outcome.as_ref().unwrap();
+    assert!((a.summary.mean - mean(&comparison.a)).abs() < 1e-9 * mean(&comparison.a));
+    assert!((b.summary.mean - mean(outcome)).abs() < 1e-9 * mean(outcome));
+    assert!(
+        b.summary.mean > a.summary.mean,
+        "SLIM is less conformal than LSCM"
+    );
+    let changed = compared.ratios.iter().filter(|d| d.abs() > 1e-3).count();
+    assert!(
+        changed > compared.ratios.len() / 2,
+        "{changed} faces differ"
+    );
+    harness.get_by_label("B: SLIM");
+    harness.get_by_label("95th percentile");
+    let difference = view_pixels(&mut harness, rects[2]);
+    assert!(hued(&difference) > 0.05, "the difference is coloured");
+    snapshot(&mut harness, "compare_view");
+
+    harness.state_mut().send(Command::StopComparing);
+    harness.run_steps(3);
+    let app = harness.state();
+    assert!(app.comparison.is_none());
+    let alone = app.legend.expect("a heatmap");
+    assert!(
+        alone.high != b.high || alone.low != b.low,
+        "B alone has its own range again"
+    );
+}

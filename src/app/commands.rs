@@ -61,6 +61,10 @@ pub enum Command {
     ScrubTo(Option<usize>, bool),
     /// Show Tissot's indicatrices with these options, or hide them.
     SetTissot(Option<crate::distortion::tissot::TissotOptions>),
+    /// Keep the layout shown as A, to compare the layouts that follow (B) with it.
+    KeepAsA,
+    /// End the comparison.
+    StopComparing,
     /// Brush the histogram's bins, first to last (inclusive); `None` ends the brush.
     Brush(Option<(usize, usize)>),
     /// The seam brush: toggle one edge.
@@ -159,6 +163,8 @@ impl Command {
             Command::ScrubTo(None, _) => "Show the result".into(),
             Command::SetTissot(Some(_)) => "Tissot's indicatrices".into(),
             Command::SetTissot(None) => "Hide Tissot's indicatrices".into(),
+            Command::KeepAsA => "Compare: keep this layout as A".into(),
+            Command::StopComparing => "Stop comparing".into(),
             Command::ToggleSeam(edge) => format!("Toggle seam on edge {edge}"),
             Command::PaintSeams { erase: false, .. } => "Paint seams".into(),
             Command::PaintSeams { erase: true, .. } => "Erase seams".into(),
@@ -205,6 +211,10 @@ impl Command {
             Command::SeamsFromSharp(_) => "Seams on every edge sharper than the angle".into(),
             Command::ClearPins => "Remove every pin".into(),
             Command::ResetSplit => "The UV panel back to half of the views".into(),
+            Command::KeepAsA => "Keep the layout shown as A, above the views. Change the method, \
+                its options, the seams or the pins: the new layout (B) is compared with A on one \
+                colour range, with their difference ln(B / A) and both summaries in one table."
+                .into(),
             Command::StopIterating => {
                 "End the iterations here and keep the iterate reached (Esc)".into()
             }

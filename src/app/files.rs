@@ -38,6 +38,7 @@ impl UvlabApp {
         self.camera = camera_for(&document.mesh);
         self.uv_auto_frame = true;
         self.document = document;
+        self.drop_comparison_of_other_mesh();
         self.picking = None;
         self.pin_drag = None;
         self.stroke = None;

@@ -238,6 +238,8 @@ impl UvlabApp {
             Command::SetSharpAngle(angle) => self.sharp_angle = angle,
             Command::Brush(range) => self.set_brush(range),
             Command::SetTissot(options) => self.look.tissot = options,
+            Command::KeepAsA => self.keep_as_a(),
+            Command::StopComparing => self.comparison = None,
             Command::ScrubTo(index, playing) => self.show_iterate(index, playing),
             _ => unreachable!("only view commands are sent here"),
         }

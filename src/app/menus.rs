@@ -68,6 +68,11 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
             command_button(ui, app, Command::ToggleWireframe);
             command_button(ui, app, Command::ResetSplit);
             ui.separator();
+            command_button(ui, app, Command::KeepAsA);
+            if app.comparison.is_some() {
+                command_button(ui, app, Command::StopComparing);
+            }
+            ui.separator();
             for shading in Shading::ALL {
                 command_button(ui, app, Command::SetShading(shading));
             }

@@ -22,6 +22,7 @@ pub fn method_panel(ui: &mut egui::Ui, app: &mut UvlabApp) {
     ui.separator();
     display_section(ui, app);
     super::teaching_panel::tissot_controls(ui, app);
+    super::teaching_panel::compare_controls(ui, app);
     if app.legend.is_some() {
         ui.separator();
         ui.heading("Histogram");

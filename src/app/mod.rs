@@ -7,6 +7,7 @@
 //! offscreen by [`crate::render`] and shown as images ([`viewport`]).
 
 mod commands;
+mod compare_view;
 mod dialogs;
 mod document;
 mod face_selection;
@@ -137,6 +138,7 @@ pub struct UvlabApp {
     pub scrub: Option<scrub_panel::Scrub>,
     /// The open lesson, if any.
     pub lesson: Option<lessons_window::LessonState>,
+    pub comparison: Option<compare_view::Comparison>,
     pub camera: OrbitCamera,
     pub uv_camera: UvCamera,
     /// The UV view follows the layout until the user pans or zooms it.
@@ -216,6 +218,7 @@ impl UvlabApp {
             brushing: None,
             scrub: None,
             lesson: None,
+            comparison: None,
             uv_camera: UvCamera::default(),
             uv_auto_frame: true,
             autosave: Default::default(),

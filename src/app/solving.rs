@@ -131,13 +131,24 @@ impl UvlabApp {
             Some((low, high)) => HeatRange::Fixed { low, high },
             None => HeatRange::Auto,
         };
-        let (colors, legend) = scene::face_colors(
-            &outcome.maps,
-            &outcome.layout,
-            self.look.shading,
-            self.look.measure,
-            range,
-        );
+        // When comparing, B's heatmap takes the range it shares with A.
+        let compared = self.comparison.as_mut().and_then(|comparison| {
+            let state = &gpu.render_state;
+            let (device, queue) = (&state.device, &state.queue);
+            let mesh = (&**mesh, &*self.document.topology);
+            let name = self.settings.method.label();
+            comparison.refresh(device, queue, mesh, outcome, name, &self.look, range)
+        });
+        let (colors, legend) = match compared {
+            Some((colors, scale)) => (colors, Some(scale)),
+            None => scene::face_colors(
+                &outcome.maps,
+                &outcome.layout,
+                self.look.shading,
+                self.look.measure,
+                range,
+            ),
+        };
         self.legend = legend;
         self.brushing = legend.map(|scale| {
             let values = scene::face_values(&outcome.maps, scale.measure);

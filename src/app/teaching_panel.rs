@@ -1,4 +1,5 @@
-//! The side panel's teaching controls: Tissot's indicatrices (how many, how large).
+//! The side panel's teaching controls: Tissot's indicatrices (how many, how large) and the
+//! comparison of two layouts (keep A, the table of both summaries, stop).
 
 use super::{Command, UvlabApp};
 use crate::distortion::tissot::{MAX_SAMPLES, TissotOptions};
@@ -30,4 +31,55 @@ pub fn tissot_controls(ui: &mut egui::Ui, app: &mut UvlabApp) {
     if count.changed() || size.changed() {
         app.send(Command::SetTissot(Some(TissotOptions { ..options })));
     }
+}
+
+/// Keep the layout as A; when comparing, the table of A's and B's summaries.
+pub fn compare_controls(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    ui.horizontal_wrapped(|ui| {
+        let keep = Command::KeepAsA;
+        let label = if app.comparison.is_some() {
+            "Keep this layout as A".to_string()
+        } else {
+            keep.label()
+        };
+        let button = ui.add_enabled(app.outcome.is_some(), egui::Button::new(label));
+        if button.on_hover_text(keep.tooltip()).clicked() {
+            app.send(keep);
+        }
+        if app.comparison.is_some() && ui.button(Command::StopComparing.label()).clicked() {
+            app.send(Command::StopComparing);
+        }
+    });
+    let (Some(comparison), Some(b)) = (&app.comparison, &app.outcome) else {
+        return;
+    };
+    let Some(compared) = &comparison.compared else {
+        ui.label("A and B are layouts of different meshes.");
+        return;
+    };
+    let times = app
+        .show_timings
+        .then_some([comparison.a.timings.total, b.timings.total]);
+    let rows = crate::render::comparison::summary_rows(
+        [&comparison.a, b],
+        &comparison.names,
+        &compared.scales,
+        app.look.measure,
+        times,
+    );
+    egui::Grid::new("compare table")
+        .num_columns(3)
+        .striped(true)
+        .show(ui, |ui| {
+            for (i, row) in rows.iter().enumerate() {
+                for cell in row {
+                    if i == 0 {
+                        ui.strong(cell);
+                    } else {
+                        ui.label(cell);
+                    }
+                }
+                ui.end_row();
+            }
+        });
 }

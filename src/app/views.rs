@@ -22,7 +22,6 @@ impl UvlabApp {
             return;
         }
         self.refresh_picking();
-        let (surface, uv) = self.lay_out_views(ui);
         // (Read outside the input lock: the context's own getters take it too.)
         let pixels_per_point = ui.ctx().pixels_per_point();
         let pointer = ui.input(|i| PointerState {
@@ -31,7 +30,12 @@ impl UvlabApp {
             command: i.modifiers.command,
             scroll: i.smooth_scroll_delta.y,
         });
-        self.navigate_surface(&surface, pointer);
+        let compared = self.show_compared_row(ui);
+        let (surface, uv) = self.lay_out_views(ui);
+        self.label_current(ui, &surface);
+        for input in compared.iter().chain([&surface]) {
+            self.navigate_surface(input, pointer);
+        }
         let mut hover = self.hover_on_surface(&surface);
         let mut pointer_uv = self.navigate_uv(&uv, pointer, &mut hover);
         // While a pin is dragged, the pointer may leave the UV panel: keep following it.

@@ -8,44 +8,12 @@
 use super::render::{ViewChoice, views_of};
 use crate::distortion::Measure;
 use crate::mesh::{Topology, TriMesh};
-use crate::render::colormap;
+use crate::render::comparison::{self, Compared};
 use crate::render::headless::Headless;
-use crate::render::heat_scale::{HeatScale, format_value};
+use crate::render::heat_scale::HeatRange;
 use crate::render::scene::{self, FaceMarks};
 use crate::render::{GpuMesh, OrbitCamera, Shading, Style, View, Viewport};
 use crate::unwrap::pipeline::Outcome;
-
-/// Added to both values of a measure whose ideal is 0 before their ratio is taken.
-const RATIO_FLOOR: f64 = 1e-6;
-
-/// Per face, `ln(b / a)` of the two values (NaN where either is missing).
-pub fn log_ratios(a: &[f64], b: &[f64], measure: Measure) -> Vec<f64> {
-    let floor = if measure.ideal(1.0) > 0.0 {
-        0.0
-    } else {
-        RATIO_FLOOR
-    };
-    a.iter()
-        .zip(b)
-        .map(|(&a, &b)| ((b + floor) / (a + floor)).ln())
-        .collect()
-}
-
-/// The colour of log ratio `d` on a symmetric range ±`spread`, white at 0; beyond, the
-/// out-of-range colours.
-fn difference_color(d: f64, spread: f64) -> [f32; 3] {
-    if d.is_nan() {
-        return [0.2; 3];
-    }
-    let t = 0.5 + 0.5 * d / spread;
-    if t > 1.0 {
-        colormap::over_range()
-    } else if t < 0.0 {
-        colormap::under_range()
-    } else {
-        colormap::diverging(t as f32)
-    }
-}
 
 /// Draws the comparison into a `width` × `height` image, and gives its summary table too;
 /// `names` are A's and B's labels.
@@ -60,27 +28,18 @@ pub fn picture(
     width: u32,
     height: u32,
 ) -> anyhow::Result<(image::RgbaImage, Vec<[String; 3]>)> {
-    let values = [a, b].map(|o| scene::face_values(&o.maps, measure));
-    let areas: Vec<f64> = a.maps.iter().map(|m| m.area).collect();
-    let scales = HeatScale::shared(measure, &[(&values[0], &areas), (&values[1], &areas)]);
-    let ratios = log_ratios(&values[0], &values[1], measure);
-    let magnitudes: Vec<f64> = ratios.iter().map(|d| d.abs()).collect();
-    let spread = crate::distortion::summarize_values(&magnitudes, &areas)
-        .p95
-        .max(1e-3);
+    let compared = Compared::new([&a.maps, &b.maps], measure, HeatRange::Auto);
+    let scales = compared.scales;
     let mesh_of = |outcome: &Outcome, colors: &[[f32; 3]]| {
         let marks = FaceMarks::new(mesh.face_count(), &outcome.maps, &outcome.overlapping_pairs);
         let vertices = scene::build_vertices(mesh, topology, &outcome.layout, colors, &marks);
         GpuMesh::new(&headless.device, &vertices)
     };
-    let colored =
-        |k: usize| -> Vec<[f32; 3]> { values[k].iter().map(|&v| scales[k].color(v)).collect() };
-    let meshes = [mesh_of(a, &colored(0)), mesh_of(b, &colored(1))];
-    let difference_colors: Vec<[f32; 3]> = ratios
-        .iter()
-        .map(|&d| difference_color(d, spread))
-        .collect();
-    let difference = mesh_of(a, &difference_colors);
+    let meshes = [
+        mesh_of(a, &compared.colors[0]),
+        mesh_of(b, &compared.colors[1]),
+    ];
+    let difference = mesh_of(a, &compared.difference_colors);
     let (column, row) = (width / 3, height / 2);
     let (min, max) = mesh
         .bounding_box()
@@ -121,11 +80,7 @@ pub fn picture(
         height: row,
     };
     let surface = [(whole_cell, View::Surface(camera))];
-    let label = format!(
-        "difference ln(B / A) of {}\npurple: B lower, orange: B higher, range ±{}",
-        measure.name(),
-        format_value(spread)
-    );
+    let label = compared.difference_caption(measure);
     // The difference alone: no boundary or seam lines, whose blue would read as a value.
     let plain = Style {
         overlays: crate::render::Overlays {
@@ -141,7 +96,7 @@ pub fn picture(
         paint_label(p, &label)
     })?;
     image::imageops::replace(&mut whole, &cell, 2 * column as i64, 0);
-    let table = summary_table([a, b], &names, &scales, measure);
+    let table = comparison::summary_rows([a, b], &names, &scales, measure, None);
     let empty = GpuMesh::new(&headless.device, &[]);
     let cell = headless.render_painted(&empty, column, row, &[], &style, &[], |p| {
         paint_table(p, column as f32, row as f32, &table)
@@ -158,38 +113,6 @@ fn paint_label(painter: &egui::Painter, text: &str) {
         egui::FontId::proportional(15.0),
         egui::Color32::from_gray(235),
     );
-}
-
-/// The rows of the summary table: a label and A's and B's value.
-fn summary_table(
-    outcomes: [&Outcome; 2],
-    names: &[String; 2],
-    scales: &[HeatScale],
-    measure: Measure,
-) -> Vec<[String; 3]> {
-    let mut rows = vec![[
-        String::new(),
-        format!("A: {}", names[0]),
-        format!("B: {}", names[1]),
-    ]];
-    let mut row = |label: &str, value: &dyn Fn(usize) -> String| {
-        rows.push([label.to_string(), value(0), value(1)]);
-    };
-    row(&format!("{} mean", measure.name()), &|k| {
-        format_value(scales[k].summary.mean)
-    });
-    row("median", &|k| format_value(scales[k].summary.median));
-    row("95th percentile", &|k| format_value(scales[k].summary.p95));
-    row("max", &|k| format_value(scales[k].summary.max));
-    row("flipped triangles", &|k| {
-        outcomes[k].report.flipped_triangles.to_string()
-    });
-    row("overlapping pairs", &|k| {
-        outcomes[k].overlapping_pairs.len().to_string()
-    });
-    row("charts", &|k| outcomes[k].layout.chart_count.to_string());
-    row("seam length", &|k| format_value(outcomes[k].seam_length));
-    rows
 }
 
 fn paint_table(painter: &egui::Painter, width: f32, height: f32, rows: &[[String; 3]]) {

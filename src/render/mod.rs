@@ -8,6 +8,7 @@
 pub mod camera;
 pub mod coarse;
 pub mod colormap;
+pub mod comparison;
 pub mod headless;
 pub mod heat_scale;
 pub mod legend;
