@@ -219,18 +219,23 @@ fn frame_large(c: &mut Criterion) {
     group.finish();
 }
 
-/// The teaching views on a 102,080-face sphere cap (LSCM, heatmap, both views 640×800 each):
-/// a histogram brush changed (faces found, flags set, vertices uploaded, both views drawn),
-/// and Tissot's 300 indicatrices remade (geometry built, uploaded, both views drawn with them).
+/// The teaching views on a 102,080-face sphere cap (LSCM, heatmap, both views 640×800 each),
+/// drawn as the editor draws them: the mesh once into each view's base, and the marks (the
+/// histogram brush, the hovered face, Tissot's indicatrices) over the base into the texture
+/// shown (`render::marks`). Timed: a brush changed (faces found, bits uploaded, both views
+/// marked), Tissot's 300 indicatrices remade (built, uploaded, both views marked), a hover
+/// moved to another face, and the mesh drawn again (when the layout or a camera changes).
 /// Issue 12 asks for a frame within 33 ms on the software renderer.
 fn teaching_frame(c: &mut Criterion) {
     use uvlab::distortion::histogram::Histogram;
     use uvlab::distortion::tissot::TissotOptions;
+    use uvlab::render::marks::{FaceBits, Marks};
     use uvlab::render::tissot_geometry;
     let Ok(headless) = Headless::new() else {
         eprintln!("no graphics adapter: teaching frame bench skipped");
         return;
     };
+    let device = &headless.device;
     let mesh = fixtures::sphere_cap(160, 320, 70.0);
     let topology = Topology::build(&mesh);
     let settings = Settings {
@@ -238,63 +243,72 @@ fn teaching_frame(c: &mut Criterion) {
         ..Default::default()
     };
     let outcome = pipeline::compute(&mesh, &topology, &settings, &Progress::none()).unwrap();
-    let mut vertices = heatmap_vertices(&mesh, &topology, &outcome);
-    let mut gpu_mesh = GpuMesh::new(&headless.device, &vertices);
-    let target = Target::new(&headless.device, 1280, 800);
+    let vertices = heatmap_vertices(&mesh, &topology, &outcome);
+    let gpu_mesh = GpuMesh::new(device, &vertices);
     let (min, max) = mesh.bounding_box().unwrap();
     let surface = View::Surface(OrbitCamera::framing(min.as_vec3(), max.as_vec3()));
-    let (left, right) = (
-        Viewport {
-            x: 0,
-            y: 0,
-            width: 640,
-            height: 800,
-        },
-        Viewport {
-            x: 640,
-            y: 0,
-            width: 640,
-            height: 800,
-        },
-    );
     let (lo, hi) = outcome.layout.uv_bounds();
-    let uv = View::Uv(UvCamera::framing(lo, hi, right.aspect()));
-    let views = [(left, surface), (right, uv)];
+    let uv = View::Uv(UvCamera::framing(lo, hi, 640.0 / 800.0));
+    // Per view: its base, the texture shown, and what it shows.
+    let views = [surface, uv].map(|view| {
+        let targets = [0, 1].map(|_| Target::new(device, 640, 800));
+        (targets, view)
+    });
     let measure = Measure::ConformalRatio;
     let values = scene::face_values(&outcome.maps, measure);
     let areas: Vec<f64> = outcome.maps.iter().map(|m| m.area).collect();
     let scale = scene::HeatScale::new(measure, &values, &areas, HeatRange::Auto);
     let histogram = Histogram::new(&values, &areas, scale.low, scale.high, 40, scale.is_log());
     let options = TissotOptions::default();
-    let [uv_set, surface_set] =
-        tissot_geometry::for_outcome(&mesh, &outcome, measure, HeatRange::Auto, options);
-    let tissot = [
-        GpuMesh::new(&headless.device, &uv_set),
-        GpuMesh::new(&headless.device, &surface_set),
-    ];
-    let draw = |gpu_mesh: &GpuMesh, tissot: &[GpuMesh; 2], style: &Style| {
-        let mut encoder = headless.device.create_command_encoder(&Default::default());
-        for (i, &(viewport, view)) in views.iter().enumerate() {
-            let overlay = if i == 0 { &tissot[1] } else { &tissot[0] };
-            headless.renderer.draw_with_overlay(
-                &headless.device,
+    let tissot_meshes = || {
+        tissot_geometry::for_outcome(&mesh, &outcome, measure, HeatRange::Auto, options)
+            .map(|v| GpuMesh::new(device, &v))
+    };
+    let tissot = tissot_meshes();
+    let style = Style {
+        shading: Shading::Heatmap,
+        ..Default::default()
+    };
+    let draw_bases = || {
+        let mut encoder = device.create_command_encoder(&Default::default());
+        for ([base, _], view) in &views {
+            let whole = Viewport::whole(base);
+            headless.renderer.draw(
+                device,
                 &mut encoder,
-                &target,
-                viewport,
-                i == 0,
-                gpu_mesh,
-                &view,
-                style,
-                Some(overlay),
+                base,
+                whole,
+                true,
+                &gpu_mesh,
+                view,
+                &style,
             );
         }
         submit_and_wait(&headless, encoder);
     };
-    let style = Style {
-        shading: Shading::Heatmap,
-        brush_active: true,
-        ..Default::default()
+    let mark = |brushed: Option<&FaceBits>, highlight: Option<u32>, tissot: &[GpuMesh; 2]| {
+        let mut encoder = device.create_command_encoder(&Default::default());
+        for (([base, shown], view), overlay) in views.iter().zip([&tissot[1], &tissot[0]]) {
+            let marks = Marks {
+                brushed,
+                highlight,
+                overlay: Some((overlay, view)),
+            };
+            headless
+                .renderer
+                .composite(device, &mut encoder, base, shown, &marks);
+        }
+        submit_and_wait(&headless, encoder);
     };
+    draw_bases();
+    let brushed_bits = |first: usize| -> Vec<bool> {
+        let mut on = vec![false; values.len()];
+        for f in histogram.faces_in(&values, first, 41) {
+            on[f as usize] = true;
+        }
+        on
+    };
+    let mut bits = FaceBits::new(device, &brushed_bits(30));
     let mut group = c.benchmark_group(format!("teaching views on {}", headless.adapter_info));
     group.sample_size(20);
     let mut first = 20;
@@ -303,50 +317,41 @@ fn teaching_frame(c: &mut Criterion) {
         |b| {
             b.iter(|| {
                 first = 20 + (first + 3) % 15;
-                let brushed = histogram.faces_in(&values, first, 41);
-                let mut on = vec![false; values.len()];
-                for f in brushed {
-                    on[f as usize] = true;
-                }
-                scene::set_face_flag(&mut vertices, &on, scene::FACE_BRUSHED);
-                gpu_mesh.update(&headless.device, &headless.queue, &vertices);
-                draw(&gpu_mesh, &tissot, &style);
+                bits.update(device, &headless.queue, &brushed_bits(first));
+                mark(Some(&bits), None, &tissot);
             })
         },
     );
     group.bench_function("Tissot remade to frame, 300 ellipses, 102k faces", |b| {
+        b.iter(|| mark(Some(&bits), None, &tissot_meshes()))
+    });
+    let mut face = 0;
+    group.bench_function("hovered face changed to frame, 102k faces", |b| {
         b.iter(|| {
-            let sets =
-                tissot_geometry::for_outcome(&mesh, &outcome, measure, HeatRange::Auto, options);
-            let remade = sets.map(|v| GpuMesh::new(&headless.device, &v));
-            draw(&gpu_mesh, &remade, &style);
+            face = (face + 7919) % values.len() as u32;
+            mark(Some(&bits), Some(face), &tissot)
         })
     });
-    let plain = Style {
-        shading: Shading::Heatmap,
-        ..Default::default()
-    };
     group.bench_function(
-        "both views without brush or Tissot, 102k faces (baseline)",
-        |b| b.iter(|| draw_and_wait(&headless, &target, &views, &gpu_mesh, &plain)),
-    );
-    group.bench_function("both views with Tissot, 300 ellipses, 102k faces", |b| {
-        b.iter(|| draw(&gpu_mesh, &tissot, &plain))
-    });
-    group.bench_function(
-        "brush changed: faces found, flags set, uploaded (CPU)",
+        "mesh drawn again, both views with their marks, 102k faces (baseline)",
         |b| {
             b.iter(|| {
-                let brushed = histogram.faces_in(&values, 30, 41);
-                let mut on = vec![false; values.len()];
-                for f in brushed {
-                    on[f as usize] = true;
-                }
-                scene::set_face_flag(&mut vertices, &on, scene::FACE_BRUSHED);
-                gpu_mesh.update(&headless.device, &headless.queue, &vertices);
+                draw_bases();
+                mark(Some(&bits), None, &tissot);
             })
         },
     );
+    group.bench_function(
+        "Tissot's geometry built (CPU): faces sampled, 300 ellipses",
+        |b| {
+            b.iter(|| {
+                tissot_geometry::for_outcome(&mesh, &outcome, measure, HeatRange::Auto, options)
+            })
+        },
+    );
+    group.bench_function("brush changed: faces found, bits uploaded (CPU)", |b| {
+        b.iter(|| bits.update(device, &headless.queue, &brushed_bits(30)))
+    });
     group.bench_function("histogram of the measure, 102k faces (CPU)", |b| {
         b.iter(|| Histogram::new(&values, &areas, scale.low, scale.high, 40, scale.is_log()))
     });

@@ -11,7 +11,7 @@ struct Uniforms {
     checker_a: vec4<f32>,
     checker_b: vec4<f32>,
     // x: pattern scale (cells per UV unit), y: line width in pixels, z: 1 for the UV view,
-    // w: highlighted face + 1 (0 for none).
+    // w: unused.
     params: vec4<f32>,
     // x: shading mode, y: overlay bits.
     modes: vec4<u32>,
@@ -41,7 +41,6 @@ const EDGE_BOUNDARY: u32 = 2u;
 const FACE_FLIPPED: u32 = 64u;
 const FACE_OVERLAPS: u32 = 128u;
 const FACE_SELECTED: u32 = 256u;
-const FACE_BRUSHED: u32 = 512u;
 
 struct VertexIn {
     @builtin(vertex_index) index: u32,
@@ -116,8 +115,15 @@ fn surface_pattern(uv: vec2<f32>, mode: u32) -> vec3<f32> {
     return select(u.checker_a.rgb, u.checker_b.rgb, inside && ring < 0.9);
 }
 
+// The colour, and the face's number plus one (0 is the background) for the marks drawn
+// over the finished view (composite.wgsl).
+struct FragmentOut {
+    @location(0) color: vec4<f32>,
+    @location(1) face: u32,
+};
+
 @fragment
-fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+fn fs_main(in: VertexOut) -> FragmentOut {
     let mode = u.modes.x;
     let overlays = u.modes.y;
     var color: vec3<f32>;
@@ -134,11 +140,6 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         // Hatched magenta, so an overlap reads differently from a flip.
         let stripe = fract((in.clip.x + in.clip.y) / 8.0) < 0.5;
         color = select(color, vec3<f32>(0.85, 0.0, 0.75), stripe);
-    }
-    if (u.modes.z != 0u && (in.flags & FACE_BRUSHED) == 0u) {
-        // A histogram brush is on and this face is outside it: dimmed, so the brushed ones
-        // stand out in both views.
-        color = color * 0.18;
     }
     if ((in.flags & FACE_SELECTED) != 0u) {
         // A selected island: an orange tint, as Blender's selected faces.
@@ -173,8 +174,27 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             color = mix(color, vec3<f32>(0.02, 0.02, 0.02), 0.6);
         }
     }
-    if (u.params.w > 0.5 && in.face + 1u == u32(u.params.w)) {
-        color = mix(color, vec3<f32>(1.0, 0.95, 0.1), 0.6);
+    var out: FragmentOut;
+    out.color = vec4<f32>(linear_to_srgb(clamp(color, vec3<f32>(0.0), vec3<f32>(1.0))), 1.0);
+    out.face = in.face + 1u;
+    return out;
+}
+
+// An overlay (Tissot's indicatrices): triangles in their own colours, lit as the surface in
+// 3D, with an ink rim where the vertex alpha reaches 1 (a line of constant width in pixels).
+// Far cheaper per pixel than fs_main, and an overlay covers many pixels.
+@fragment
+fn fs_overlay(in: VertexOut) -> FragmentOut {
+    var color = in.color.rgb;
+    if (1.0 - in.color.a < 1.5 * fwidth(in.color.a)) {
+        color = vec3<f32>(0.015, 0.015, 0.02);
     }
-    return vec4<f32>(linear_to_srgb(clamp(color, vec3<f32>(0.0), vec3<f32>(1.0))), 1.0);
+    if (u.params.z < 0.5) {
+        let lambert = abs(dot(normalize(in.normal), u.light.xyz));
+        color = color * (0.35 + 0.65 * lambert);
+    }
+    var out: FragmentOut;
+    out.color = vec4<f32>(linear_to_srgb(clamp(color, vec3<f32>(0.0), vec3<f32>(1.0))), 1.0);
+    out.face = 0u;
+    return out;
 }

@@ -126,11 +126,7 @@ impl UvlabApp {
     /// A's row (3D, UV, difference) above the views, when comparing; returns what the pointer
     /// did in its two 3D views (they orbit the one camera both rows share).
     pub(super) fn show_compared_row(&mut self, ui: &mut egui::Ui) -> Vec<ViewInput> {
-        let style = Style {
-            highlight: None,
-            brush_active: false,
-            ..self.style()
-        };
+        let style = self.style();
         let (Some(comparison), Some(gpu)) = (&mut self.comparison, &self.gpu) else {
             return Vec::new();
         };
@@ -144,6 +140,9 @@ impl UvlabApp {
             coarse: None,
             tissot: None,
             generation: comparison.generation,
+            brushed: None,
+            highlight: None,
+            marks_generation: 0,
         };
         // The difference alone: no seam or boundary lines, whose colours would read as values.
         let plain = Style {

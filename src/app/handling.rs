@@ -210,6 +210,7 @@ impl UvlabApp {
                 | Command::StopIterating
                 | Command::Brush(_)
                 | Command::ScrubTo(..)
+                | Command::SetTissot(_)
         );
         match command {
             Command::StopIterating => self.worker.stop_iterating(),
@@ -237,7 +238,10 @@ impl UvlabApp {
             Command::SetTool(tool) => self.tool = tool,
             Command::SetSharpAngle(angle) => self.sharp_angle = angle,
             Command::Brush(range) => self.set_brush(range),
-            Command::SetTissot(options) => self.look.tissot = options,
+            Command::SetTissot(options) => {
+                self.look.tissot = options;
+                self.rebuild_tissot();
+            }
             Command::KeepAsA => self.keep_as_a(),
             Command::StopComparing => self.comparison = None,
             Command::ScrubTo(index, playing) => self.show_iterate(index, playing),

@@ -13,7 +13,7 @@ use super::{Command, UvlabApp};
 use crate::distortion::histogram::Histogram;
 use crate::render::colormap;
 use crate::render::heat_scale::{HeatScale, format_value};
-use crate::render::scene::FACE_BRUSHED;
+use crate::render::marks::FaceBits;
 
 /// Equal bins along the colour bar.
 pub const INNER_BINS: usize = 40;
@@ -273,13 +273,25 @@ impl UvlabApp {
         if range.is_none() {
             brushing.anchor = None;
         }
-        let brushed = brushing.brushed_faces();
-        mark_brushed(&mut self.vertices, &brushed);
-        self.upload_vertices();
+        self.upload_brush();
     }
-}
 
-/// Sets or clears [`FACE_BRUSHED`] on each face's three vertices.
-pub(super) fn mark_brushed(vertices: &mut [crate::render::Vertex], brushed: &[bool]) {
-    crate::render::scene::set_face_flag(vertices, brushed, FACE_BRUSHED);
+    /// Puts the brushed faces' bits on the GPU: the views dim the others over the finished
+    /// mesh (`render::marks`), without drawing it again.
+    pub(super) fn upload_brush(&mut self) {
+        let Some(gpu) = &mut self.gpu else { return };
+        let brushed = self.brushing.as_ref().map(|b| b.brushed_faces());
+        let state = &gpu.render_state;
+        match (&mut gpu.brushed, brushed) {
+            (Some(bits), Some(on)) => bits.update(&state.device, &state.queue, &on),
+            (bits, on) => *bits = on.map(|on| FaceBits::new(&state.device, &on)),
+        }
+        gpu.marks_generation += 1;
+    }
+
+    /// Whether the views show a brush: one is on, and the heatmap shows.
+    pub(super) fn brush_shown(&self) -> bool {
+        self.brushing.as_ref().is_some_and(|b| b.brush.is_some())
+            && self.look.shading == crate::render::Shading::Heatmap
+    }
 }

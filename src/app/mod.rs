@@ -36,8 +36,6 @@ mod worker_tests;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use eframe::egui_wgpu;
-
 pub use commands::Command;
 pub use dialogs::{PathPrompt, PathPurpose};
 pub use document::Document;
@@ -45,7 +43,7 @@ pub use document::Document;
 use crate::distortion::Measure;
 use crate::mesh::TriMesh;
 use crate::render::scene::HeatScale;
-use crate::render::{GpuMesh, OrbitCamera, Overlays, Renderer, Shading, Style, UvCamera};
+use crate::render::{OrbitCamera, Overlays, Shading, Style, UvCamera};
 use crate::unwrap::Settings;
 use crate::unwrap::pipeline::Outcome;
 
@@ -82,19 +80,6 @@ impl Default for Look {
     }
 }
 
-/// GPU resources, created on the first frame from eframe's wgpu state.
-struct Gpu {
-    render_state: egui_wgpu::RenderState,
-    renderer: Renderer,
-    mesh: GpuMesh,
-    /// The coarse stand-in of a large mesh (`render::coarse`), drawn while a view changes.
-    coarse: Option<GpuMesh>,
-    /// Tissot's indicatrices, the UV set and the surface set, when they are shown.
-    tissot: Option<[GpuMesh; 2]>,
-    surface_view: viewport::OffscreenView,
-    uv_view: viewport::OffscreenView,
-}
-
 /// A question waiting for the user: discard unsaved work before `then`?
 struct Confirm {
     then: Command,
@@ -125,7 +110,7 @@ pub struct UvlabApp {
     /// would differ between runs).
     pub show_timings: bool,
     worker: worker::Worker,
-    gpu: Option<Gpu>,
+    gpu: Option<viewport::Gpu>,
     /// Bumped whenever the vertices change; the views redraw when it does.
     scene_generation: u64,
     /// The vertices on the GPU, kept to update a dragged chart's UVs in place.
@@ -274,17 +259,7 @@ impl eframe::App for UvlabApp {
         if self.gpu.is_none()
             && let Some(render_state) = frame.wgpu_render_state()
         {
-            let renderer = Renderer::new(&render_state.device);
-            let mesh = GpuMesh::new(&render_state.device, &[]);
-            self.gpu = Some(Gpu {
-                render_state: render_state.clone(),
-                renderer,
-                mesh,
-                coarse: None,
-                tissot: None,
-                surface_view: Default::default(),
-                uv_view: Default::default(),
-            });
+            self.gpu = Some(viewport::Gpu::new(render_state.clone()));
             self.scene_stale = true;
         }
         if let Some(reply) = self.worker.poll() {

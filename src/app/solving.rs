@@ -164,10 +164,25 @@ impl UvlabApp {
             &marks,
         );
         super::islands::mark_selected(&mut vertices, &self.islands.selected);
-        if let Some(brushing) = &self.brushing {
-            super::histogram_panel::mark_brushed(&mut vertices, &brushing.brushed_faces());
-        }
         gpu.show_vertices(&vertices, mesh, &outcome.layout.face_chart);
+        self.vertices = vertices;
+        self.scene_generation += 1;
+        self.scene_stale = false;
+        self.upload_brush();
+        self.rebuild_tissot();
+    }
+
+    /// Remakes Tissot's indicatrices for the layout and the look (none when they are off):
+    /// drawn over the finished views, so the mesh is not drawn again.
+    pub(super) fn rebuild_tissot(&mut self) {
+        let (Some(gpu), Some(outcome)) = (&mut self.gpu, &self.outcome) else {
+            return;
+        };
+        let range = match self.look.fixed_range {
+            Some((low, high)) => HeatRange::Fixed { low, high },
+            None => HeatRange::Auto,
+        };
+        let mesh = &self.document.mesh;
         gpu.tissot = self.look.tissot.map(|options| {
             let measure = self.look.measure;
             let sets =
@@ -175,9 +190,7 @@ impl UvlabApp {
             let device = &gpu.render_state.device;
             sets.map(|vertices| GpuMesh::new(device, &vertices))
         });
-        self.vertices = vertices;
-        self.scene_generation += 1;
-        self.scene_stale = false;
+        gpu.marks_generation += 1;
     }
 
     /// Rewrites the UVs of `faces` in the vertices on the GPU from the outcome's layout (a
@@ -232,7 +245,7 @@ pub(super) fn place_in_box(
     }
 }
 
-impl super::Gpu {
+impl super::viewport::Gpu {
     /// Puts `vertices` on the GPU, and their coarse stand-in when the mesh is large.
     fn show_vertices(&mut self, vertices: &[scene::Vertex], mesh: &TriMesh, face_chart: &[u32]) {
         let state = &self.render_state;

@@ -62,9 +62,6 @@ impl UvlabApp {
             overlays: self.look.overlays,
             pattern_scale: self.look.pattern_scale,
             pattern_colors: self.look.pattern_colors,
-            highlight: self.hover.face,
-            brush_active: self.brushing.as_ref().is_some_and(|b| b.brush.is_some())
-                && self.look.shading == crate::render::Shading::Heatmap,
             ..Default::default()
         }
     }

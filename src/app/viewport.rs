@@ -1,11 +1,46 @@
 //! A view drawn offscreen by the renderer and shown as an egui image; the app reads the
 //! pointer from the response it returns (navigation and tools live in the app).
 
+use crate::render::marks::{FaceBits, Marks};
 use crate::render::{GpuMesh, Renderer, Style, Target, View, Viewport};
 use eframe::egui_wgpu::{self, wgpu};
 
+/// GPU resources, created on the first frame from eframe's wgpu state.
+pub(super) struct Gpu {
+    pub render_state: egui_wgpu::RenderState,
+    pub renderer: Renderer,
+    pub mesh: GpuMesh,
+    /// The coarse stand-in of a large mesh (`render::coarse`), drawn while a view changes.
+    pub coarse: Option<GpuMesh>,
+    /// Tissot's indicatrices, the UV set and the surface set, when they are shown.
+    pub tissot: Option<[GpuMesh; 2]>,
+    /// The faces in the histogram brush, one bit each.
+    pub brushed: Option<FaceBits>,
+    /// Changes when the brush or Tissot's indicatrices do (the marks over the views).
+    pub marks_generation: u64,
+    pub surface_view: OffscreenView,
+    pub uv_view: OffscreenView,
+}
+
+impl Gpu {
+    pub fn new(render_state: egui_wgpu::RenderState) -> Self {
+        let device = &render_state.device;
+        Self {
+            renderer: Renderer::new(device),
+            mesh: GpuMesh::new(device, &[]),
+            coarse: None,
+            tissot: None,
+            brushed: None,
+            marks_generation: 0,
+            surface_view: Default::default(),
+            uv_view: Default::default(),
+            render_state,
+        }
+    }
+}
+
 /// What both views draw from: the device, the pipelines and the mesh's vertices, with the
-/// generation that says when they changed.
+/// generation that says when they changed; and the marks drawn over the finished views.
 #[derive(Clone, Copy)]
 pub struct Scene<'a> {
     pub render_state: &'a egui_wgpu::RenderState,
@@ -14,9 +49,15 @@ pub struct Scene<'a> {
     /// A coarse stand-in for a large mesh ([`crate::render::coarse`]), drawn while the view
     /// changes.
     pub coarse: Option<&'a GpuMesh>,
+    pub generation: u64,
     /// Tissot's indicatrices drawn over the views: the UV set, then the surface set.
     pub tissot: Option<&'a [GpuMesh; 2]>,
-    pub generation: u64,
+    /// The faces in the histogram brush, when one is on.
+    pub brushed: Option<&'a FaceBits>,
+    /// The hovered face, lit in both views.
+    pub highlight: Option<u32>,
+    /// Changes when the brush or Tissot's indicatrices do.
+    pub marks_generation: u64,
 }
 
 impl<'a> Scene<'a> {
@@ -29,39 +70,40 @@ impl<'a> Scene<'a> {
             uv
         })
     }
-
-    /// Records drawing the overlay of `view` (if any) over `target`, in a pass of its own.
-    fn draw_overlay(&self, encoder: &mut wgpu::CommandEncoder, target: &Target, view: &View) {
-        if let Some(overlay) = self.overlay_for(view) {
-            let device = &self.render_state.device;
-            let whole = Viewport::whole(target);
-            self.renderer
-                .draw_overlay(device, encoder, target, whole, overlay, view);
-        }
-    }
 }
 
 /// Faces of the full mesh drawn per frame while a coarse view is refined: 60–80 ms on a
 /// software rasterizer (`cargo bench --bench editor`).
 pub const REFINE_FACES_PER_FRAME: u32 = 150_000;
 
-/// What a view's texture shows: view, style, scene generation, size.
+/// What a view's base texture shows: view, style, scene generation, size.
 type Shown = (View, Style, u64, [u32; 2]);
 
-/// One view's texture, redrawn only when what it shows changed.
+/// What the shown texture adds to the base: the base's version, the lit face and the marks'
+/// generation.
+type Marked = (u64, Option<u32>, u64);
+
+/// One view's textures, redrawn only when what they show changed: the base (the mesh, drawn
+/// when the view, the style or the mesh change) and the texture shown, which is the base
+/// with the marks over it (`render::marks`: the brush, the hovered face, Tissot's
+/// indicatrices), made again from the base when only the marks change.
 ///
 /// A large mesh is drawn coarse at first, each time the view changes, and the full mesh is
-/// then drawn into a second texture a part per frame while the view stays as it is; when it
-/// is whole, the two textures swap. So no frame draws more than a part of a large mesh, and a
+/// then drawn into a second base a part per frame while the view stays as it is; when it is
+/// whole, the two bases swap. So no frame draws more than a part of a large mesh, and a
 /// camera that moves sees the coarse mesh at once.
 #[derive(Default)]
 pub struct OffscreenView {
-    target: Option<Target>,
+    base: Option<Target>,
+    shown: Option<Target>,
     texture: Option<egui::TextureId>,
     drawn: Option<Shown>,
+    /// Counts the bases made (drawn, or refined whole).
+    base_version: u64,
+    marked: Option<Marked>,
     /// The full mesh being drawn, and the faces drawn so far.
     refining: Option<(Target, u32)>,
-    /// The texture shown before the last refinement, to draw the next one in.
+    /// The base shown before the last refinement, to draw the next one in.
     spare: Option<Target>,
 }
 
@@ -74,7 +116,7 @@ pub struct ViewInput {
 }
 
 impl OffscreenView {
-    /// Allocates the rest of `ui`, redraws the texture if needed and shows it.
+    /// Allocates the rest of `ui`, redraws the textures if needed and shows them.
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
@@ -83,11 +125,6 @@ impl OffscreenView {
         style: &Style,
         label: &str,
     ) -> ViewInput {
-        let Scene {
-            render_state,
-            generation: scene_generation,
-            ..
-        } = *scene;
         let (rect, response) =
             ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         // Named for screen readers and tests, but no tooltip: one that pops up on every pause
@@ -98,13 +135,18 @@ impl OffscreenView {
             (rect.width() * pixels_per_point).round().max(1.0) as u32,
             (rect.height() * pixels_per_point).round().max(1.0) as u32,
         ];
-        self.ensure_target(render_state, size);
-        let state = (view, *style, scene_generation, size);
+        self.ensure_targets(scene.render_state, size);
+        let state = (view, *style, scene.generation, size);
         if self.drawn.as_ref() != Some(&state) {
             self.draw_changed(scene, view, style);
             self.drawn = Some(state);
         } else if self.refining.is_some() {
-            self.refine(render_state, scene, view, style);
+            self.refine(scene, view, style);
+        }
+        let marked = (self.base_version, scene.highlight, scene.marks_generation);
+        if self.marked != Some(marked) {
+            self.draw_marks(scene, &view);
+            self.marked = Some(marked);
         }
         if self.refining.is_some() {
             ui.ctx().request_repaint();
@@ -125,49 +167,36 @@ impl OffscreenView {
         }
     }
 
-    /// Draws a view that changed: whole, or coarse with the full mesh to follow.
+    /// Draws the base of a view that changed: whole, or coarse with the full mesh to follow.
     fn draw_changed(&mut self, scene: &Scene<'_>, view: View, style: &Style) {
         let device = &scene.render_state.device;
-        let target = self.target.as_ref().expect("made by ensure_target");
+        let base = self.base.as_ref().expect("made by ensure_targets");
         let mesh = scene.coarse.unwrap_or(scene.mesh);
         let mut encoder = device.create_command_encoder(&Default::default());
-        let whole = Viewport::whole(target);
-        scene.renderer.draw_with_overlay(
-            device,
-            &mut encoder,
-            target,
-            whole,
-            true,
-            mesh,
-            &view,
-            style,
-            scene.overlay_for(&view),
-        );
+        let whole = Viewport::whole(base);
+        scene
+            .renderer
+            .draw(device, &mut encoder, base, whole, true, mesh, &view, style);
         scene.render_state.queue.submit([encoder.finish()]);
+        self.base_version += 1;
         self.refining = scene.coarse.is_some().then(|| {
             // A texture of the last refinement is reused when it has the right size.
             let spare = self.refining.take().map(|(t, _)| t).or(self.spare.take());
-            let spare = spare.filter(|t| [t.width, t.height] == [target.width, target.height]);
+            let spare = spare.filter(|t| [t.width, t.height] == [base.width, base.height]);
             (
-                spare.unwrap_or_else(|| Target::new(device, target.width, target.height)),
+                spare.unwrap_or_else(|| Target::new(device, base.width, base.height)),
                 0,
             )
         });
     }
 
-    /// Draws the next part of the full mesh into the refining texture, and shows it when it
-    /// is whole.
-    fn refine(
-        &mut self,
-        render_state: &egui_wgpu::RenderState,
-        scene: &Scene<'_>,
-        view: View,
-        style: &Style,
-    ) {
+    /// Draws the next part of the full mesh into the refining base, and makes it the base
+    /// when it is whole.
+    fn refine(&mut self, scene: &Scene<'_>, view: View, style: &Style) {
         let Some((target, drawn)) = self.refining.take() else {
             return;
         };
-        let device = &render_state.device;
+        let device = &scene.render_state.device;
         let end = (drawn + REFINE_FACES_PER_FRAME).min(scene.mesh.face_count());
         let mut encoder = device.create_command_encoder(&Default::default());
         scene.renderer.draw_part(
@@ -180,58 +209,66 @@ impl OffscreenView {
             &view,
             style,
         );
-        if end == scene.mesh.face_count() {
-            scene.draw_overlay(&mut encoder, &target, &view);
-        }
-        render_state.queue.submit([encoder.finish()]);
+        scene.render_state.queue.submit([encoder.finish()]);
         if end < scene.mesh.face_count() {
             self.refining = Some((target, end));
             return;
         }
-        // Whole: it becomes the shown texture, and the coarse one the spare.
-        let shown = std::mem::replace(self.target.as_mut().expect("shown"), target);
-        if let Some(id) = self.texture {
-            render_state
-                .renderer
-                .write()
-                .update_egui_texture_from_wgpu_texture(
-                    device,
-                    &self.target.as_ref().expect("just set").view,
-                    wgpu::FilterMode::Nearest,
-                    id,
-                );
-        }
-        self.spare = Some(shown);
+        // Whole: it becomes the base, and the coarse one the spare.
+        self.spare = self.base.replace(target);
+        self.base_version += 1;
     }
 
-    /// A texture of `size` pixels registered with egui, made anew when the size changes.
-    fn ensure_target(&mut self, render_state: &egui_wgpu::RenderState, size: [u32; 2]) {
+    /// Makes the shown texture: the base with the marks and the overlay over it.
+    fn draw_marks(&mut self, scene: &Scene<'_>, view: &View) {
+        let (Some(base), Some(shown)) = (&self.base, &self.shown) else {
+            return;
+        };
+        let device = &scene.render_state.device;
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let marks = Marks {
+            brushed: scene.brushed,
+            highlight: scene.highlight,
+            overlay: scene.overlay_for(view).map(|overlay| (overlay, view)),
+        };
+        scene
+            .renderer
+            .composite(device, &mut encoder, base, shown, &marks);
+        scene.render_state.queue.submit([encoder.finish()]);
+    }
+
+    /// The base and the shown texture (registered with egui) of `size` pixels, made anew when
+    /// the size changes.
+    fn ensure_targets(&mut self, render_state: &egui_wgpu::RenderState, size: [u32; 2]) {
         let device = &render_state.device;
         if self
-            .target
+            .shown
             .as_ref()
-            .is_none_or(|t| [t.width, t.height] != size)
+            .is_some_and(|t| [t.width, t.height] == size)
         {
-            let target = Target::new(device, size[0], size[1]);
-            let mut egui_renderer = render_state.renderer.write();
-            match self.texture {
-                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
-                    device,
-                    &target.view,
-                    wgpu::FilterMode::Nearest,
-                    id,
-                ),
-                None => {
-                    self.texture = Some(egui_renderer.register_native_texture(
-                        device,
-                        &target.view,
-                        wgpu::FilterMode::Nearest,
-                    ))
-                }
-            }
-            self.target = Some(target);
-            self.drawn = None;
+            return;
         }
+        let shown = Target::new(device, size[0], size[1]);
+        let mut egui_renderer = render_state.renderer.write();
+        match self.texture {
+            Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
+                device,
+                &shown.view,
+                wgpu::FilterMode::Nearest,
+                id,
+            ),
+            None => {
+                self.texture = Some(egui_renderer.register_native_texture(
+                    device,
+                    &shown.view,
+                    wgpu::FilterMode::Nearest,
+                ))
+            }
+        }
+        self.shown = Some(shown);
+        self.base = Some(Target::new(device, size[0], size[1]));
+        self.drawn = None;
+        self.marked = None;
     }
 }
 

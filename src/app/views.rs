@@ -126,6 +126,7 @@ impl UvlabApp {
             self.uv_auto_frame && self.pin_drag.is_none() && self.islands.transform.is_none();
         let mut uv_camera = self.uv_camera;
         let (generation, camera) = (self.scene_generation, self.camera);
+        let (brush_shown, highlight) = (self.brush_shown(), self.hover.face);
         let gpu = self.gpu.as_mut().expect("checked by show_views");
         let scene = viewport::Scene {
             render_state: &gpu.render_state,
@@ -134,6 +135,9 @@ impl UvlabApp {
             coarse: gpu.coarse.as_ref(),
             tissot: gpu.tissot.as_ref(),
             generation,
+            brushed: gpu.brushed.as_ref().filter(|_| brush_shown),
+            highlight,
+            marks_generation: gpu.marks_generation,
         };
         let (uv_view, surface_view) = (&mut gpu.uv_view, &mut gpu.surface_view);
         let mut uv_panel = egui::Panel::right("uv panel")

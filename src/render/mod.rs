@@ -12,6 +12,7 @@ pub mod comparison;
 pub mod headless;
 pub mod heat_scale;
 pub mod legend;
+pub mod marks;
 pub mod scene;
 pub mod tissot_geometry;
 
@@ -24,6 +25,8 @@ pub use scene::Vertex;
 
 pub const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Each pixel's face number plus one (0: background), for the marks drawn over a view.
+const FACE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 
 /// How faces are coloured.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -139,13 +142,9 @@ pub struct Style {
     pub pattern_colors: [[u8; 3]; 2],
     /// Line width in pixels.
     pub line_width: f32,
-    /// A face to highlight (hovered in the other view).
-    pub highlight: Option<u32>,
     /// An edge to highlight, as (face, corner opposite the edge) for each of its sides
     /// (`u32::MAX` where there is no second side).
     pub highlight_edge: Option<[u32; 4]>,
-    /// A histogram brush is on: faces without [`scene::FACE_BRUSHED`] are dimmed.
-    pub brush_active: bool,
 }
 
 impl Default for Style {
@@ -156,9 +155,7 @@ impl Default for Style {
             pattern_scale: 16.0,
             pattern_colors: [[235, 235, 235], [60, 60, 70]],
             line_width: 1.5,
-            highlight: None,
             highlight_edge: None,
-            brush_active: false,
         }
     }
 }
@@ -230,11 +227,13 @@ impl GpuMesh {
     }
 }
 
-/// An offscreen colour texture with its depth buffer.
+/// An offscreen colour texture with its depth buffer and the face number of each pixel.
 pub struct Target {
     pub color: wgpu::Texture,
     pub view: wgpu::TextureView,
+    depth: wgpu::Texture,
     depth_view: wgpu::TextureView,
+    face_view: wgpu::TextureView,
     pub width: u32,
     pub height: u32,
 }
@@ -259,19 +258,30 @@ impl Target {
                 | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
-        let depth = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("uvlab view depth"),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        });
+        let attachment = |label, format| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                // Read by the composite pass (`marks`): the face numbers bound, the depth
+                // copied.
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::COPY_SRC
+                    | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            })
+        };
+        let depth = attachment("uvlab view depth", DEPTH_FORMAT);
+        let faces = attachment("uvlab view faces", FACE_FORMAT);
         Self {
             view: color.create_view(&Default::default()),
             depth_view: depth.create_view(&Default::default()),
+            face_view: faces.create_view(&Default::default()),
+            depth,
             color,
             width,
             height,
@@ -332,8 +342,10 @@ struct BackdropUniforms {
 /// Pipelines and their layouts; one per device.
 pub struct Renderer {
     mesh_pipeline: wgpu::RenderPipeline,
+    overlay_pipeline: wgpu::RenderPipeline,
     backdrop_pipeline: wgpu::RenderPipeline,
     uniform_layout: wgpu::BindGroupLayout,
+    composite: marks::CompositePipeline,
 }
 
 fn srgb8_to_linear(c: [u8; 3]) -> [f32; 4] {
@@ -378,44 +390,62 @@ impl Renderer {
                 bias: Default::default(),
             })
         };
-        let target = [Some(wgpu::ColorTargetState {
-            format: TARGET_FORMAT,
-            blend: None,
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
-        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("uvlab mesh"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &mesh_shader,
-                entry_point: Some("vs_main"),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![
-                        0 => Float32x3, 1 => Float32x2, 2 => Float32x3,
-                        3 => Float32x4, 4 => Uint32, 5 => Uint32, 6 => Uint32x3
-                    ],
-                })],
-                compilation_options: Default::default(),
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                // Both sides are drawn: open meshes show their inside, charts may flip.
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: depth(true, wgpu::CompareFunction::LessEqual),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &mesh_shader,
-                entry_point: Some("fs_main"),
-                targets: &target,
-                compilation_options: Default::default(),
+        let target = [
+            Some(wgpu::ColorTargetState {
+                format: TARGET_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
             }),
-            multiview_mask: None,
-            cache: None,
+            Some(wgpu::ColorTargetState {
+                format: FACE_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            }),
+        ];
+        // The backdrop writes no face number: its pixels keep the cleared 0.
+        let mut backdrop_target = target.clone();
+        backdrop_target[1] = Some(wgpu::ColorTargetState {
+            write_mask: wgpu::ColorWrites::empty(),
+            ..target[1].clone().expect("set above")
         });
+        let mesh_pipeline_with = |label, fragment_entry| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &mesh_shader,
+                    entry_point: Some("vs_main"),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &wgpu::vertex_attr_array![
+                            0 => Float32x3, 1 => Float32x2, 2 => Float32x3,
+                            3 => Float32x4, 4 => Uint32, 5 => Uint32, 6 => Uint32x3
+                        ],
+                    })],
+                    compilation_options: Default::default(),
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    // Both sides are drawn: open meshes show their inside, charts may flip.
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: depth(true, wgpu::CompareFunction::LessEqual),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &mesh_shader,
+                    entry_point: Some(fragment_entry),
+                    targets: &target,
+                    compilation_options: Default::default(),
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let mesh_pipeline = mesh_pipeline_with("uvlab mesh", "fs_main");
+        // Overlays are drawn with a light fragment shader of their own.
+        let overlay_pipeline = mesh_pipeline_with("uvlab overlay", "fs_overlay");
         let backdrop_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("uvlab backdrop"),
             layout: Some(&layout),
@@ -431,7 +461,7 @@ impl Renderer {
             fragment: Some(wgpu::FragmentState {
                 module: &backdrop_shader,
                 entry_point: Some("fs_main"),
-                targets: &target,
+                targets: &backdrop_target,
                 compilation_options: Default::default(),
             }),
             multiview_mask: None,
@@ -439,8 +469,14 @@ impl Renderer {
         });
         Self {
             mesh_pipeline,
+            overlay_pipeline,
             backdrop_pipeline,
             uniform_layout,
+            composite: marks::CompositePipeline::new(
+                device,
+                &target,
+                depth(false, wgpu::CompareFunction::Always),
+            ),
         }
     }
 
@@ -532,30 +568,15 @@ impl Renderer {
         );
     }
 
-    /// Records drawing `overlay` (triangles in their own colours: Tissot's indicatrices) over
-    /// what `viewport` of `target` shows as `view`, depth-tested against it.
-    pub fn draw_overlay(
+    /// Draws `overlay` in `pass` with its uniforms `group`.
+    fn draw_overlay_in(
         &self,
-        device: &wgpu::Device,
-        encoder: &mut wgpu::CommandEncoder,
-        target: &Target,
-        viewport: Viewport,
+        pass: &mut wgpu::RenderPass,
         overlay: &GpuMesh,
-        view: &View,
+        group: &wgpu::BindGroup,
     ) {
-        if overlay.vertex_count == 0 {
-            return;
-        }
-        let group = self.overlay_group(device, view, viewport);
-        let mut pass = begin_view_pass(
-            encoder,
-            target,
-            viewport,
-            wgpu::LoadOp::Load,
-            wgpu::LoadOp::Load,
-        );
-        pass.set_pipeline(&self.mesh_pipeline);
-        pass.set_bind_group(0, &group, &[]);
+        pass.set_pipeline(&self.overlay_pipeline);
+        pass.set_bind_group(0, group, &[]);
         for (buffer, count) in &overlay.chunks {
             pass.set_vertex_buffer(0, buffer.slice(..));
             pass.draw(0..*count, 0..1);
@@ -634,7 +655,7 @@ impl Renderer {
         } else {
             wgpu::LoadOp::Clear(1.0)
         };
-        let mut pass = begin_view_pass(encoder, target, viewport, color_load, depth_load);
+        let mut pass = begin_view_pass(encoder, target, viewport, color_load, depth_load, true);
         if let Some(group) = &backdrop_group {
             pass.set_pipeline(&self.backdrop_pipeline);
             pass.set_bind_group(0, group, &[]);
@@ -656,12 +677,7 @@ impl Renderer {
             }
         }
         if let (Some(overlay), Some(group)) = (overlay, &overlay_group) {
-            pass.set_pipeline(&self.mesh_pipeline);
-            pass.set_bind_group(0, group, &[]);
-            for (buffer, count) in &overlay.chunks {
-                pass.set_vertex_buffer(0, buffer.slice(..));
-                pass.draw(0..*count, 0..1);
-            }
+            self.draw_overlay_in(&mut pass, overlay, group);
         }
     }
 }
@@ -679,47 +695,62 @@ fn mesh_uniforms(view: &View, aspect: f32, style: &Style) -> MeshUniforms {
         view_proj: view_proj.to_cols_array_2d(),
         checker_a: srgb8_to_linear(style.pattern_colors[0]),
         checker_b: srgb8_to_linear(style.pattern_colors[1]),
-        params: [
-            style.pattern_scale,
-            style.line_width,
-            uv_view,
-            style.highlight.map_or(0.0, |f| f as f32 + 1.0),
-        ],
-        modes: [
-            style.shading.shader_mode(),
-            style.overlays.bits(),
-            style.brush_active as u32,
-            0,
-        ],
+        params: [style.pattern_scale, style.line_width, uv_view, 0.0],
+        modes: [style.shading.shader_mode(), style.overlays.bits(), 0, 0],
         highlight_edge: style.highlight_edge.unwrap_or([u32::MAX; 4]),
         light: [light.x, light.y, light.z, 0.0],
     }
 }
 
-/// A pass on `target`'s colour and depth, with `viewport` as its viewport and scissor.
+/// A pass on `target`'s colour, face numbers and depth, with `viewport` as its viewport and
+/// scissor. Without `keep_faces_and_depth`, only the colour is stored at the end: the pass
+/// makes a texture to be shown, whose face numbers and depth nobody reads (a store a pixel
+/// spared on a software rasterizer).
 fn begin_view_pass<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
     target: &Target,
     viewport: Viewport,
     color_load: wgpu::LoadOp<wgpu::Color>,
     depth_load: wgpu::LoadOp<f32>,
+    keep_faces_and_depth: bool,
 ) -> wgpu::RenderPass<'e> {
+    let store = if keep_faces_and_depth {
+        wgpu::StoreOp::Store
+    } else {
+        wgpu::StoreOp::Discard
+    };
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("uvlab view"),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: &target.view,
-            resolve_target: None,
-            depth_slice: None,
-            ops: wgpu::Operations {
-                load: color_load,
-                store: wgpu::StoreOp::Store,
-            },
-        })],
+        color_attachments: &[
+            Some(wgpu::RenderPassColorAttachment {
+                view: &target.view,
+                resolve_target: None,
+                depth_slice: None,
+                ops: wgpu::Operations {
+                    load: color_load,
+                    store: wgpu::StoreOp::Store,
+                },
+            }),
+            Some(wgpu::RenderPassColorAttachment {
+                view: &target.face_view,
+                resolve_target: None,
+                depth_slice: None,
+                ops: wgpu::Operations {
+                    // The face numbers follow the colour: cleared (to the background, 0)
+                    // with it, kept with it.
+                    load: match color_load {
+                        wgpu::LoadOp::Clear(_) => wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        _ => wgpu::LoadOp::Load,
+                    },
+                    store,
+                },
+            }),
+        ],
         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
             view: &target.depth_view,
             depth_ops: Some(wgpu::Operations {
                 load: depth_load,
-                store: wgpu::StoreOp::Store,
+                store,
             }),
             stencil_ops: None,
         }),

@@ -20,7 +20,8 @@ pub struct Vertex {
     pub color: [f32; 4],
     pub face: u32,
     /// Two bits per corner `k` for the edge opposite it ([`EDGE_SEAM`], [`EDGE_BOUNDARY`]),
-    /// then [`FACE_FLIPPED`], [`FACE_OVERLAPS`], [`FACE_SELECTED`] and [`FACE_BRUSHED`].
+    /// then [`FACE_FLIPPED`], [`FACE_OVERLAPS`] and [`FACE_SELECTED`]. (A histogram brush is
+    /// drawn over the finished view instead: `render::marks`.)
     pub flags: u32,
     /// Per corner `k`, the colour of the seam opposite it in the UV view (RGBA8, linear).
     pub edge_colors: [u32; 3],
@@ -32,8 +33,6 @@ pub const FACE_FLIPPED: u32 = 64;
 pub const FACE_OVERLAPS: u32 = 128;
 /// The face's island is selected (set by the editor on the built vertices).
 pub const FACE_SELECTED: u32 = 256;
-/// The face's value is in the histogram's brushed range (set by the editor).
-pub const FACE_BRUSHED: u32 = 512;
 
 /// Sets `flag` on the three vertices of each face that `on` marks, and clears it on the rest.
 pub fn set_face_flag(vertices: &mut [Vertex], on: &[bool], flag: u32) {

@@ -27,7 +27,7 @@ pub fn tissot_vertices(
     color: impl Fn(u32) -> [f32; 3],
     radius: f64,
 ) -> [Vec<Vertex>; 2] {
-    let mut uv = Vec::with_capacity(indicatrices.len() * (SEGMENTS * 9 + 12));
+    let mut uv = Vec::with_capacity(indicatrices.len() * (SEGMENTS * 3 + 12));
     let mut surface = Vec::with_capacity(uv.capacity());
     for t in indicatrices {
         let fill = color(t.face);
@@ -95,7 +95,7 @@ fn clamp_length3(v: DVec3, max: f64) -> DVec3 {
 }
 
 /// Appends an ellipse with semi-axes `a` and `b` about `center` (2D coordinates that `place`
-/// turns into a vertex's position and UV): fill, outline, axes.
+/// turns into a vertex's position and UV): fill with its outline, axes.
 fn ellipse(
     out: &mut Vec<Vertex>,
     center: DVec2,
@@ -105,13 +105,15 @@ fn ellipse(
     normal: DVec3,
     place: impl Fn(DVec2) -> (DVec3, DVec2),
 ) {
-    let mut push = |p: DVec2, color: [f32; 3]| {
+    // Alpha is 1 on the rim and 0 inside: the mesh shader inks the rim from it (a line of
+    // constant width in pixels), so an ellipse is one triangle a segment.
+    let mut push = |p: DVec2, color: [f32; 3], rim: f32| {
         let (position, uv) = place(p);
         out.push(Vertex {
             position: position.as_vec3().to_array(),
             uv: uv.as_vec2().to_array(),
             normal: normal.as_vec3().to_array(),
-            color: [color[0], color[1], color[2], 1.0],
+            color: [color[0], color[1], color[2], rim],
             face: u32::MAX,
             flags: 0,
             edge_colors: [0; 3],
@@ -122,16 +124,9 @@ fn ellipse(
         center + (a * angle.cos() + b * angle.sin()) * scale
     };
     for k in 0..SEGMENTS {
-        push(center, fill);
-        push(at(k, 0.9), fill);
-        push(at(k + 1, 0.9), fill);
-        // The outline: a band from 0.9 to 1 of the ellipse.
-        for p in [at(k, 0.9), at(k, 1.0), at(k + 1, 1.0)] {
-            push(p, INK);
-        }
-        for p in [at(k, 0.9), at(k + 1, 1.0), at(k + 1, 0.9)] {
-            push(p, INK);
-        }
+        push(center, fill, 0.0);
+        push(at(k, 1.0), fill, 1.0);
+        push(at(k + 1, 1.0), fill, 1.0);
     }
     // The semi-axes as bars through the centre, a twentieth of the short axis wide.
     let width = 0.05 * a.length().min(b.length());
@@ -144,7 +139,7 @@ fn ellipse(
             center - axis + side,
         ];
         for k in [0, 1, 2, 0, 2, 3] {
-            push(corners[k], INK);
+            push(corners[k], INK, 0.0);
         }
     }
 }
