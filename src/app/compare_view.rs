@@ -106,10 +106,18 @@ impl UvlabApp {
             self.status = "Nothing to compare yet: the unwrap has not finished.".into();
             return;
         };
-        let name = self.settings.method.label().to_string();
+        let name = self.layout_name();
         let mesh = self.document.mesh.clone();
         self.comparison = Some(Comparison::new(outcome.clone(), mesh, name));
         self.status = "Kept as A: change the method, options, seams or pins to compare.".into();
+    }
+
+    /// What made the layout shown: a lesson's map projection, or the method.
+    pub(super) fn layout_name(&self) -> String {
+        match self.lesson.as_ref().and_then(|l| l.projection_shown) {
+            Some(projection) => format!("{projection} projection"),
+            None => self.settings.method.label().to_string(),
+        }
     }
 
     /// Ends the comparison when the mesh it was made on is no longer the document's.

@@ -16,6 +16,8 @@ pub struct LessonState {
     pub figure: usize,
     /// For the cuts lesson: (seam length, mean symmetric Dirichlet) of every figure.
     pub curve: Vec<[f64; 2]>,
+    /// The map projection whose layout is shown, until a method's layout replaces it.
+    pub projection_shown: Option<&'static str>,
 }
 
 impl UvlabApp {
@@ -43,6 +45,7 @@ impl UvlabApp {
             lesson,
             figure: 0,
             curve,
+            projection_shown: None,
         });
         self.show_figure(0);
     }
@@ -57,6 +60,7 @@ impl UvlabApp {
             return;
         };
         state.figure = index;
+        state.projection_shown = None;
         let name = format!("{}: {}", state.lesson.title, figure.caption);
         let surface = SurfaceWithAttributes {
             mesh: (*figure.mesh).clone(),
@@ -76,6 +80,9 @@ impl UvlabApp {
                 // No method computes a projection: its layout is shown as it is, and a method
                 // chosen next unwraps the cap anew.
                 self.outcome = figure.compute().ok();
+                if let Some(state) = &mut self.lesson {
+                    state.projection_shown = Some(projection.name());
+                }
                 self.requested = Some(self.settings.clone());
                 self.status = format!("{} projection (pick a method to unwrap)", projection.name());
             }

@@ -86,52 +86,59 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
     });
 }
 
+/// The status bar: the document on the right, drawn first so that a long status on the left is
+/// cut short instead of running under it.
 pub fn status_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
-    ui.horizontal(|ui| {
-        if app.is_solving() {
-            ui.add(egui::Spinner::new());
-            let stage = app.worker.stage;
-            let counting = stage.is_none_or(|s| s.solves_charts());
-            match (&app.iterating, app.worker.charts_solved) {
-                (Some(progress), _) => {
-                    ui.label(format!(
-                        "{}: {}",
-                        app.settings.method.label(),
-                        progress.describe()
-                    ));
-                    command_button(ui, app, Command::StopIterating);
-                }
-                (None, Some(count)) if count.total > 1 && counting => {
-                    let fraction = count.done as f32 / count.total as f32;
-                    let round = match stage {
-                        Some(Stage::Segmenting { round }) => format!("round {round}: "),
-                        _ => String::new(),
-                    };
-                    let text = format!("{round}{} of {} charts solved", count.done, count.total);
-                    ui.add(
-                        egui::ProgressBar::new(fraction)
-                            .desired_width(240.0)
-                            .text(text),
-                    );
-                }
-                (None, _) => {
-                    ui.label(stage.map_or("Solving…".to_string(), Stage::describe));
-                }
-            }
-            command_button(ui, app, Command::CancelSolve);
-        }
-        ui.label(&app.status);
-        if app.iterating.is_none() {
-            ui.weak(app.tool.hint());
-        }
-        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-            let dirty = if app.is_dirty() { " (unsaved)" } else { "" };
-            ui.label(format!(
-                "{}{dirty}: {} vertices, {} faces",
-                app.document.name,
-                app.document.mesh.vertex_count(),
-                app.document.mesh.face_count()
-            ));
+    ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+        let dirty = if app.is_dirty() { " (unsaved)" } else { "" };
+        ui.label(format!(
+            "{}{dirty}: {} vertices, {} faces",
+            app.document.name,
+            app.document.mesh.vertex_count(),
+            app.document.mesh.face_count()
+        ));
+        ui.with_layout(egui::Layout::left_to_right(egui::Align::Center), |ui| {
+            status_left(ui, app)
         });
     });
+}
+
+/// The solve's progress, the last message and the tool's hint.
+fn status_left(ui: &mut egui::Ui, app: &mut UvlabApp) {
+    if app.is_solving() {
+        ui.add(egui::Spinner::new());
+        let stage = app.worker.stage;
+        let counting = stage.is_none_or(|s| s.solves_charts());
+        match (&app.iterating, app.worker.charts_solved) {
+            (Some(progress), _) => {
+                ui.label(format!(
+                    "{}: {}",
+                    app.settings.method.label(),
+                    progress.describe()
+                ));
+                command_button(ui, app, Command::StopIterating);
+            }
+            (None, Some(count)) if count.total > 1 && counting => {
+                let fraction = count.done as f32 / count.total as f32;
+                let round = match stage {
+                    Some(Stage::Segmenting { round }) => format!("round {round}: "),
+                    _ => String::new(),
+                };
+                let text = format!("{round}{} of {} charts solved", count.done, count.total);
+                ui.add(
+                    egui::ProgressBar::new(fraction)
+                        .desired_width(240.0)
+                        .text(text),
+                );
+            }
+            (None, _) => {
+                ui.label(stage.map_or("Solving…".to_string(), Stage::describe));
+            }
+        }
+        command_button(ui, app, Command::CancelSolve);
+    }
+    ui.add(egui::Label::new(&app.status).truncate());
+    if app.iterating.is_none() {
+        ui.add(egui::Label::new(egui::RichText::new(app.tool.hint()).weak()).truncate());
+    }
 }

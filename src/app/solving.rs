@@ -51,6 +51,9 @@ impl UvlabApp {
         // always the shown result's own, or empty.
         self.show_iterate(None, false);
         self.history = reply.history;
+        if let Some(lesson) = &mut self.lesson {
+            lesson.projection_shown = None;
+        }
         match reply.result {
             Ok(outcome) => {
                 let time = if self.show_timings {
@@ -104,6 +107,7 @@ impl UvlabApp {
 
     /// Rebuilds the vertices from the outcome and the look.
     pub(super) fn rebuild_scene(&mut self) {
+        let name = self.layout_name();
         let Some(gpu) = &mut self.gpu else { return };
         let mesh = &self.document.mesh;
         let Some(outcome) = &self.outcome else {
@@ -136,8 +140,7 @@ impl UvlabApp {
             let state = &gpu.render_state;
             let (device, queue) = (&state.device, &state.queue);
             let mesh = (&**mesh, &*self.document.topology);
-            let name = self.settings.method.label();
-            comparison.refresh(device, queue, mesh, outcome, name, &self.look, range)
+            comparison.refresh(device, queue, mesh, outcome, &name, &self.look, range)
         });
         let (colors, legend) = match compared {
             Some((colors, scale)) => (colors, Some(scale)),
