@@ -51,7 +51,8 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> Out {
     }
     // Face numbers are stored plus one: 0 is the background.
     let id = textureLoad(base_faces, pixel, 0).x;
-    if (id == 0u) {
+    // The background, and with no brush every face but the hovered one, stay as they are.
+    if (id == 0u || (c.marks.x == 0u && id != c.marks.y)) {
         return out;
     }
     let face = id - 1u;

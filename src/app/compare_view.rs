@@ -155,13 +155,7 @@ impl UvlabApp {
         // The difference alone: no seam or boundary lines, whose colours would read as values.
         let plain = Style {
             shading: Shading::Heatmap,
-            overlays: Overlays {
-                wireframe: false,
-                seams: false,
-                boundaries: false,
-                flipped: false,
-                overlaps: false,
-            },
+            overlays: Overlays::NONE,
             ..style
         };
         let (lo, hi) = comparison.a.layout.uv_bounds();

@@ -83,13 +83,7 @@ pub fn picture(
     let label = compared.difference_caption(measure);
     // The difference alone: no boundary or seam lines, whose blue would read as a value.
     let plain = Style {
-        overlays: crate::render::Overlays {
-            wireframe: false,
-            seams: false,
-            boundaries: false,
-            flipped: false,
-            overlaps: false,
-        },
+        overlays: crate::render::Overlays::NONE,
         ..style
     };
     let cell = headless.render_painted(&difference, column, row, &surface, &plain, &[], |p| {

@@ -109,6 +109,17 @@ pub struct Overlays {
     pub overlaps: bool,
 }
 
+impl Overlays {
+    /// No lines and no marks: a picture of the colours alone.
+    pub const NONE: Self = Self {
+        wireframe: false,
+        seams: false,
+        boundaries: false,
+        flipped: false,
+        overlaps: false,
+    };
+}
+
 impl Default for Overlays {
     fn default() -> Self {
         Self {
@@ -592,13 +603,7 @@ impl Renderer {
     ) -> wgpu::BindGroup {
         let style = Style {
             shading: Shading::Heatmap,
-            overlays: Overlays {
-                wireframe: false,
-                seams: false,
-                boundaries: false,
-                flipped: false,
-                overlaps: false,
-            },
+            overlays: Overlays::NONE,
             ..Default::default()
         };
         let uniforms = mesh_uniforms(view, viewport.aspect(), &style);
