@@ -220,11 +220,12 @@ fn frame_large(c: &mut Criterion) {
 }
 
 /// The teaching views on a 102,080-face sphere cap (LSCM, heatmap, both views 640×800 each),
-/// drawn as the editor draws them: the mesh once into each view's base, and the marks (the
-/// histogram brush, the hovered face, Tissot's indicatrices) over the base into the texture
-/// shown (`render::marks`). Timed: a brush changed (faces found, bits uploaded, both views
-/// marked), Tissot's 300 indicatrices remade (built, uploaded, both views marked), a hover
-/// moved to another face, and the mesh drawn again (when the layout or a camera changes).
+/// drawn as the editor draws them (`render::marks`): the mesh once into each view's base,
+/// Tissot's indicatrices over a copy of it, and the marks (the histogram brush, the hovered
+/// face) over that into the texture shown. Timed: a brush changed (faces found, bits
+/// uploaded, both views marked), Tissot's 300 indicatrices remade (built, uploaded, drawn over
+/// the bases, both views marked), a hover moved to another face, and the mesh drawn again
+/// (when the layout or a camera changes).
 /// Issue 12 asks for a frame within 33 ms on the software renderer.
 fn teaching_frame(c: &mut Criterion) {
     use uvlab::distortion::histogram::Histogram;
@@ -249,9 +250,9 @@ fn teaching_frame(c: &mut Criterion) {
     let surface = View::Surface(OrbitCamera::framing(min.as_vec3(), max.as_vec3()));
     let (lo, hi) = outcome.layout.uv_bounds();
     let uv = View::Uv(UvCamera::framing(lo, hi, 640.0 / 800.0));
-    // Per view: its base, the texture shown, and what it shows.
+    // Per view: its base, the base with the overlay, the texture shown, and what it shows.
     let views = [surface, uv].map(|view| {
-        let targets = [0, 1].map(|_| Target::new(device, 640, 800));
+        let targets = [0, 1, 2].map(|_| Target::new(device, 640, 800));
         (targets, view)
     });
     let measure = Measure::ConformalRatio;
@@ -271,7 +272,7 @@ fn teaching_frame(c: &mut Criterion) {
     };
     let draw_bases = || {
         let mut encoder = device.create_command_encoder(&Default::default());
-        for ([base, _], view) in &views {
+        for ([base, _, _], view) in &views {
             let whole = Viewport::whole(base);
             headless.renderer.draw(
                 device,
@@ -286,21 +287,27 @@ fn teaching_frame(c: &mut Criterion) {
         }
         submit_and_wait(&headless, encoder);
     };
-    let mark = |brushed: Option<&FaceBits>, highlight: Option<u32>, tissot: &[GpuMesh; 2]| {
+    let overlay = |tissot: &[GpuMesh; 2]| {
         let mut encoder = device.create_command_encoder(&Default::default());
-        for (([base, shown], view), overlay) in views.iter().zip([&tissot[1], &tissot[0]]) {
-            let marks = Marks {
-                brushed,
-                highlight,
-                overlay: Some((overlay, view)),
-            };
+        for (([base, over, _], view), overlay) in views.iter().zip([&tissot[1], &tissot[0]]) {
             headless
                 .renderer
-                .composite(device, &mut encoder, base, shown, &marks);
+                .overlay_onto(device, &mut encoder, base, over, overlay, view);
+        }
+        submit_and_wait(&headless, encoder);
+    };
+    let mark = |brushed: Option<&FaceBits>, highlight: Option<u32>| {
+        let mut encoder = device.create_command_encoder(&Default::default());
+        for ([_, over, shown], _) in &views {
+            let marks = Marks { brushed, highlight };
+            headless
+                .renderer
+                .composite(device, &mut encoder, over, shown, &marks);
         }
         submit_and_wait(&headless, encoder);
     };
     draw_bases();
+    overlay(&tissot);
     let brushed_bits = |first: usize| -> Vec<bool> {
         let mut on = vec![false; values.len()];
         for f in histogram.faces_in(&values, first, 41) {
@@ -318,18 +325,21 @@ fn teaching_frame(c: &mut Criterion) {
             b.iter(|| {
                 first = 20 + (first + 3) % 15;
                 bits.update(device, &headless.queue, &brushed_bits(first));
-                mark(Some(&bits), None, &tissot);
+                mark(Some(&bits), None);
             })
         },
     );
     group.bench_function("Tissot remade to frame, 300 ellipses, 102k faces", |b| {
-        b.iter(|| mark(Some(&bits), None, &tissot_meshes()))
+        b.iter(|| {
+            overlay(&tissot_meshes());
+            mark(Some(&bits), None);
+        })
     });
     let mut face = 0;
     group.bench_function("hovered face changed to frame, 102k faces", |b| {
         b.iter(|| {
             face = (face + 7919) % values.len() as u32;
-            mark(Some(&bits), Some(face), &tissot)
+            mark(Some(&bits), Some(face))
         })
     });
     group.bench_function(
@@ -337,7 +347,8 @@ fn teaching_frame(c: &mut Criterion) {
         |b| {
             b.iter(|| {
                 draw_bases();
-                mark(Some(&bits), None, &tissot);
+                overlay(&tissot);
+                mark(Some(&bits), None);
             })
         },
     );

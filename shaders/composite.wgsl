@@ -1,9 +1,8 @@
 // A finished view with the marks that change often drawn over it: the faces outside a
 // histogram brush dimmed, and the hovered face lit. One full-screen triangle reads the view's
 // colour and face numbers (drawn once by mesh.wgsl), so a brush or a hover costs one pass
-// over the pixels instead of drawing the mesh again. The base's depth is copied into the
-// pass beforehand, so that overlays drawn after it (Tissot's indicatrices) are hidden by the
-// surface as before.
+// over the pixels instead of drawing the mesh again. An overlay (Tissot's indicatrices) is
+// drawn into the view before (render::marks), with no face numbers: its pixels stay as they are.
 
 struct Composite {
     // x: 1 when a brush is on, y: the highlighted face + 1 (0 for none).

@@ -151,6 +151,7 @@ impl UvlabApp {
             brushed: None,
             highlight: None,
             marks_generation: 0,
+            overlay_generation: 0,
         };
         // The difference alone: no seam or boundary lines, whose colours would read as values.
         let plain = Style {

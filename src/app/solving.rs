@@ -193,7 +193,7 @@ impl UvlabApp {
             let device = &gpu.render_state.device;
             sets.map(|vertices| GpuMesh::new(device, &vertices))
         });
-        gpu.marks_generation += 1;
+        gpu.overlay_generation += 1;
     }
 
     /// Rewrites the UVs of `faces` in the vertices on the GPU from the outcome's layout (a

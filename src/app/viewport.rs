@@ -16,8 +16,10 @@ pub(super) struct Gpu {
     pub tissot: Option<[GpuMesh; 2]>,
     /// The faces in the histogram brush, one bit each.
     pub brushed: Option<FaceBits>,
-    /// Changes when the brush or Tissot's indicatrices do (the marks over the views).
+    /// Changes when the brush does.
     pub marks_generation: u64,
+    /// Changes when Tissot's indicatrices do.
+    pub overlay_generation: u64,
     pub surface_view: OffscreenView,
     pub uv_view: OffscreenView,
 }
@@ -32,6 +34,7 @@ impl Gpu {
             tissot: None,
             brushed: None,
             marks_generation: 0,
+            overlay_generation: 0,
             surface_view: Default::default(),
             uv_view: Default::default(),
             render_state,
@@ -56,8 +59,10 @@ pub struct Scene<'a> {
     pub brushed: Option<&'a FaceBits>,
     /// The hovered face, lit in both views.
     pub highlight: Option<u32>,
-    /// Changes when the brush or Tissot's indicatrices do.
+    /// Changes when the brush does.
     pub marks_generation: u64,
+    /// Changes when Tissot's indicatrices do.
+    pub overlay_generation: u64,
 }
 
 impl<'a> Scene<'a> {
@@ -79,14 +84,18 @@ pub const REFINE_FACES_PER_FRAME: u32 = 150_000;
 /// What a view's base texture shows: view, style, scene generation, size.
 type Shown = (View, Style, u64, [u32; 2]);
 
-/// What the shown texture adds to the base: the base's version, the lit face and the marks'
+/// What the shown texture adds to the overlaid one: its version, the lit face and the marks'
 /// generation.
 type Marked = (u64, Option<u32>, u64);
 
-/// One view's textures, redrawn only when what they show changed: the base (the mesh, drawn
-/// when the view, the style or the mesh change) and the texture shown, which is the base
-/// with the marks over it (`render::marks`: the brush, the hovered face, Tissot's
-/// indicatrices), made again from the base when only the marks change.
+/// What the overlaid texture adds to the base: the base's version and the overlay's
+/// generation.
+type Overlaid = (u64, u64);
+
+/// One view's textures, redrawn only when what they show changed (`render::marks`): the base
+/// (the mesh, drawn when the view, the style or the mesh change), the base with Tissot's
+/// indicatrices over it (made again when they change), and the texture shown, which adds the
+/// brush and the hovered face (made again when only those change).
 ///
 /// A large mesh is drawn coarse at first, each time the view changes, and the full mesh is
 /// then drawn into a second base a part per frame while the view stays as it is; when it is
@@ -95,11 +104,16 @@ type Marked = (u64, Option<u32>, u64);
 #[derive(Default)]
 pub struct OffscreenView {
     base: Option<Target>,
+    /// The base with the overlay: used when there is one.
+    over: Option<Target>,
     shown: Option<Target>,
     texture: Option<egui::TextureId>,
     drawn: Option<Shown>,
     /// Counts the bases made (drawn, or refined whole).
     base_version: u64,
+    overlaid: Option<Overlaid>,
+    /// Counts the overlaid textures made.
+    over_version: u64,
     marked: Option<Marked>,
     /// The full mesh being drawn, and the faces drawn so far.
     refining: Option<(Target, u32)>,
@@ -143,7 +157,13 @@ impl OffscreenView {
         } else if self.refining.is_some() {
             self.refine(scene, view, style);
         }
-        let marked = (self.base_version, scene.highlight, scene.marks_generation);
+        let overlaid = (self.base_version, scene.overlay_generation);
+        if self.overlaid != Some(overlaid) {
+            self.draw_overlay(scene, &view);
+            self.overlaid = Some(overlaid);
+            self.over_version += 1;
+        }
+        let marked = (self.over_version, scene.highlight, scene.marks_generation);
         if self.marked != Some(marked) {
             self.draw_marks(scene, &view);
             self.marked = Some(marked);
@@ -219,9 +239,29 @@ impl OffscreenView {
         self.base_version += 1;
     }
 
-    /// Makes the shown texture: the base with the marks and the overlay over it.
+    /// Makes the overlaid texture, when the scene has an overlay for `view`.
+    fn draw_overlay(&mut self, scene: &Scene<'_>, view: &View) {
+        let (Some(base), Some(over), Some(overlay)) =
+            (&self.base, &self.over, scene.overlay_for(view))
+        else {
+            return;
+        };
+        let device = &scene.render_state.device;
+        let mut encoder = device.create_command_encoder(&Default::default());
+        scene
+            .renderer
+            .overlay_onto(device, &mut encoder, base, over, overlay, view);
+        scene.render_state.queue.submit([encoder.finish()]);
+    }
+
+    /// Makes the shown texture: the overlaid one (or the base) with the marks over it.
     fn draw_marks(&mut self, scene: &Scene<'_>, view: &View) {
-        let (Some(base), Some(shown)) = (&self.base, &self.shown) else {
+        let source = if scene.overlay_for(view).is_some() {
+            &self.over
+        } else {
+            &self.base
+        };
+        let (Some(source), Some(shown)) = (source, &self.shown) else {
             return;
         };
         let device = &scene.render_state.device;
@@ -229,11 +269,10 @@ impl OffscreenView {
         let marks = Marks {
             brushed: scene.brushed,
             highlight: scene.highlight,
-            overlay: scene.overlay_for(view).map(|overlay| (overlay, view)),
         };
         scene
             .renderer
-            .composite(device, &mut encoder, base, shown, &marks);
+            .composite(device, &mut encoder, source, shown, &marks);
         scene.render_state.queue.submit([encoder.finish()]);
     }
 
@@ -267,7 +306,9 @@ impl OffscreenView {
         }
         self.shown = Some(shown);
         self.base = Some(Target::new(device, size[0], size[1]));
+        self.over = Some(Target::new(device, size[0], size[1]));
         self.drawn = None;
+        self.overlaid = None;
         self.marked = None;
     }
 }

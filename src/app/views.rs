@@ -138,6 +138,7 @@ impl UvlabApp {
             brushed: gpu.brushed.as_ref().filter(|_| brush_shown),
             highlight,
             marks_generation: gpu.marks_generation,
+            overlay_generation: gpu.overlay_generation,
         };
         let (uv_view, surface_view) = (&mut gpu.uv_view, &mut gpu.surface_view);
         let mut uv_panel = egui::Panel::right("uv panel")

@@ -1,14 +1,16 @@
-//! Marks drawn over a finished view: the faces outside a histogram brush dimmed and the
-//! hovered face lit, then the overlay (Tissot's indicatrices).
+//! Marks drawn over a finished view: the overlay (Tissot's indicatrices), then the faces
+//! outside a histogram brush dimmed and the hovered face lit.
 //!
 //! Drawing the mesh is the expensive part of a frame on a software rasterizer (about 40 ms
 //! for 100k faces in one view on llvmpipe, nearly all of it per triangle: a view a hundredth
 //! the size costs two thirds as much). These marks change far more often than the mesh: a
 //! brush with every pointer move over the histogram, the hovered face with every move over a
 //! view. So the mesh is drawn once into a base target, which keeps each pixel's face number
-//! and depth beside its colour, and the marks are a pass over its pixels into the target
-//! shown (`shaders/composite.wgsl`), which reads the face's bit in a buffer of one bit per
-//! face. The overlay is drawn in that pass, depth-tested against the base's depth.
+//! and depth beside its colour. The overlay is drawn over a copy of the base, depth-tested
+//! against its depth, when the overlay or the base change; and the marks are a pass over the
+//! pixels of that (or of the base, with no overlay) into the target shown
+//! (`shaders/composite.wgsl`), reading the face's bit in a buffer of one bit per face. The
+//! overlay's pixels have no face, so the marks leave them as they are.
 
 use eframe::egui_wgpu::wgpu;
 use wgpu::util::DeviceExt as _;
@@ -63,8 +65,6 @@ pub struct Marks<'a> {
     pub brushed: Option<&'a FaceBits>,
     /// A face to light (hovered in either view).
     pub highlight: Option<u32>,
-    /// Triangles in their own colours (Tissot's indicatrices), drawn as `view` shows them.
-    pub overlay: Option<(&'a GpuMesh, &'a View)>,
 }
 
 #[repr(C)]
@@ -166,8 +166,34 @@ impl CompositePipeline {
 }
 
 impl Renderer {
+    /// Records drawing `over` (a copy of `base`, a finished view of the same size) with
+    /// `overlay` (triangles in their own colours: Tissot's indicatrices, as `view` shows them)
+    /// over it, depth-tested against the base's depth.
+    pub fn overlay_onto(
+        &self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        base: &Target,
+        over: &Target,
+        overlay: &GpuMesh,
+        view: &View,
+    ) {
+        for (from, to) in [
+            (&base.color, &over.color),
+            (&base.faces, &over.faces),
+            (&base.depth, &over.depth),
+        ] {
+            encoder.copy_texture_to_texture(from.as_image_copy(), to.as_image_copy(), from.size());
+        }
+        let whole = Viewport::whole(over);
+        let group = self.overlay_group(device, view, whole);
+        let (color, depth) = (wgpu::LoadOp::Load, wgpu::LoadOp::Load);
+        let mut pass = super::begin_view_pass(encoder, over, whole, color, depth, true);
+        self.draw_overlay_in(&mut pass, overlay, &group);
+    }
+
     /// Records drawing `base` (a finished view, of the same size) with `marks` over it into
-    /// `shown`: colour, face numbers and depth, then the overlay.
+    /// `shown`.
     pub fn composite(
         &self,
         device: &wgpu::Device,
@@ -214,25 +240,17 @@ impl Renderer {
             ],
         });
         let whole = Viewport::whole(shown);
-        let overlay = marks
-            .overlay
-            .filter(|(mesh, _)| mesh.vertex_count > 0)
-            .map(|(mesh, view)| (mesh, self.overlay_group(device, view, whole)));
-        // The base's depth, for the overlay's depth test: a copy, which a software rasterizer
-        // does far faster than a shader writing each pixel's depth.
-        encoder.copy_texture_to_texture(
-            base.depth.as_image_copy(),
-            shown.depth.as_image_copy(),
-            base.depth.size(),
-        );
         let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
-        let mut pass =
-            super::begin_view_pass(encoder, shown, whole, clear, wgpu::LoadOp::Load, false);
+        let mut pass = super::begin_view_pass(
+            encoder,
+            shown,
+            whole,
+            clear,
+            wgpu::LoadOp::Clear(1.0),
+            false,
+        );
         pass.set_pipeline(&composite.pipeline);
         pass.set_bind_group(0, &group, &[]);
         pass.draw(0..3, 0..1);
-        if let Some((mesh, group)) = &overlay {
-            self.draw_overlay_in(&mut pass, mesh, group);
-        }
     }
 }

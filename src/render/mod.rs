@@ -244,6 +244,7 @@ pub struct Target {
     pub view: wgpu::TextureView,
     depth: wgpu::Texture,
     depth_view: wgpu::TextureView,
+    faces: wgpu::Texture,
     face_view: wgpu::TextureView,
     pub width: u32,
     pub height: u32,
@@ -266,7 +267,8 @@ impl Target {
             format: TARGET_FORMAT,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC,
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         });
         let attachment = |label, format| {
@@ -293,6 +295,7 @@ impl Target {
             depth_view: depth.create_view(&Default::default()),
             face_view: faces.create_view(&Default::default()),
             depth,
+            faces,
             color,
             width,
             height,
