@@ -254,3 +254,20 @@ impl Renderer {
         pass.draw(0..3, 0..1);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::pack;
+
+    #[test]
+    fn each_face_has_its_own_bit() {
+        let on: Vec<bool> = (0..70).map(|f| f % 3 == 0 || f == 69).collect();
+        let words = pack(&on);
+        assert_eq!(words.len(), 3);
+        for (f, &expected) in on.iter().enumerate() {
+            assert_eq!((words[f / 32] >> (f % 32)) & 1 == 1, expected, "face {f}");
+        }
+        // No faces still make one word: a storage buffer may not be empty.
+        assert_eq!(pack(&[]), vec![0]);
+    }
+}
