@@ -9,7 +9,7 @@ use super::UvlabApp;
 use super::histogram_panel::Brushing;
 use super::worker;
 use crate::mesh::{FaceId, TriMesh};
-use crate::render::scene::{self, FaceMarks, HeatRange};
+use crate::render::scene::{self, FaceMarks};
 use crate::render::{GpuMesh, coarse};
 
 impl UvlabApp {
@@ -131,10 +131,7 @@ impl UvlabApp {
             self.scene_stale = false;
             return;
         };
-        let range = match self.look.fixed_range {
-            Some((low, high)) => HeatRange::Fixed { low, high },
-            None => HeatRange::Auto,
-        };
+        let range = self.look.heat_range();
         // When comparing, B's heatmap takes the range it shares with A.
         let compared = self.comparison.as_mut().and_then(|comparison| {
             let state = &gpu.render_state;
@@ -181,10 +178,7 @@ impl UvlabApp {
         let (Some(gpu), Some(outcome)) = (&mut self.gpu, &self.outcome) else {
             return;
         };
-        let range = match self.look.fixed_range {
-            Some((low, high)) => HeatRange::Fixed { low, high },
-            None => HeatRange::Auto,
-        };
+        let range = self.look.heat_range();
         let mesh = &self.document.mesh;
         gpu.tissot = self.look.tissot.map(|options| {
             let measure = self.look.measure;

@@ -70,3 +70,14 @@ impl UvlabApp {
         self.saved_settings.as_ref() != Some(&self.settings)
     }
 }
+
+impl super::Look {
+    /// The heatmap's colour range: the fixed one the user set, or automatic.
+    pub(super) fn heat_range(&self) -> crate::render::heat_scale::HeatRange {
+        use crate::render::heat_scale::HeatRange;
+        match self.fixed_range {
+            Some((low, high)) => HeatRange::Fixed { low, high },
+            None => HeatRange::Auto,
+        }
+    }
+}

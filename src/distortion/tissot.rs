@@ -176,10 +176,9 @@ pub fn sample_faces(mesh: &TriMesh, options: TissotOptions) -> (Vec<u32>, f64) {
         let [a, b, c] = mesh.triangles[f].map(|v| mesh.positions[v as usize]);
         (a + b + c) / 3.0
     };
-    // (cube, squared distance to its centre, face), sorted: the first of each cube wins. The
-    // cube is packed into one integer (21 bits an axis, from the lowest cube), so the sort
-    // compares integers; distances are non-negative, so their bits sort as they do.
-    let cubes: Vec<([i64; 3], f64, u32)> = (0..mesh.face_count())
+    // (cube, squared distance to its centre, face), sorted: the first of each cube wins.
+    // Distances are non-negative, so their bits sort as they do: the sort compares integers.
+    let mut cubes: Vec<([i64; 3], u64, u32)> = (0..mesh.face_count())
         .filter_map(|f| {
             let p = centroid(f) / spacing;
             let cell = p.floor();
@@ -188,33 +187,12 @@ pub fn sample_faces(mesh: &TriMesh, options: TissotOptions) -> (Vec<u32>, f64) {
             }
             let offset = p - (cell + DVec3::splat(0.5));
             let key = [cell.x as i64, cell.y as i64, cell.z as i64];
-            Some((key, offset.length_squared(), f as u32))
+            Some((key, offset.length_squared().to_bits(), f as u32))
         })
         .collect();
-    let low = cubes.iter().fold([i64::MAX; 3], |low, (key, _, _)| {
-        [0, 1, 2].map(|k| low[k].min(key[k]))
-    });
-    let fits = cubes
-        .iter()
-        .all(|(key, _, _)| (0..3).all(|k| key[k].abs_diff(low[k]) < 1 << 21));
-    let mut faces: Vec<u32> = if fits {
-        let mut packed: Vec<(u64, u64, u32)> = cubes
-            .iter()
-            .map(|&(key, distance, face)| {
-                let [x, y, z] = [0, 1, 2].map(|k| key[k].abs_diff(low[k]));
-                (x | y << 21 | z << 42, distance.to_bits(), face)
-            })
-            .collect();
-        packed.sort_unstable();
-        packed.dedup_by(|later, first| later.0 == first.0);
-        packed.into_iter().map(|(_, _, f)| f).collect()
-    } else {
-        // A mesh spanning two million cubes or more: the same order, on the keys themselves.
-        let mut cubes = cubes;
-        cubes.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
-        cubes.dedup_by(|later, first| later.0 == first.0);
-        cubes.into_iter().map(|(_, _, f)| f).collect()
-    };
+    cubes.sort_unstable();
+    cubes.dedup_by(|later, first| later.0 == first.0);
+    let mut faces: Vec<u32> = cubes.into_iter().map(|(_, _, f)| f).collect();
     faces.sort_unstable();
     (faces, options.size * spacing)
 }
