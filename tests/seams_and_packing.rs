@@ -91,7 +91,8 @@ fn holes_are_joined_to_one_boundary() {
     // Three loops, genus 0: two paths join them, and the cut is a forest of two trees or one.
     let (v, e, c) = cut_graph(&topology, &cut);
     assert_eq!(e + c, v, "no cycle in the joining paths");
-    let chart_set = unwrap::charts::cut_into_charts(&mesh, &topology, &SeamChoice::Auto).unwrap();
+    let chart_set =
+        unwrap::charts::cut_into_charts(&mesh, &topology, &SeamChoice::Auto, &[]).unwrap();
     assert_eq!(chart_set.charts.len(), 1);
     assert!(chart_set.charts[0].topology.components[0].is_disk());
 }

@@ -130,6 +130,7 @@ impl SettingsArgs {
             seams,
             pins,
             moves: Vec::new(),
+            kept: Default::default(),
             iterative: Iterative {
                 iterations: self.iterations.map(|n| n as usize),
                 energy: self.energy,

@@ -195,7 +195,7 @@ mod tests {
             })
             .collect();
         let whole =
-            cut_into_charts(mesh, &topology, &SeamChoice::Edges { edges: borders }).unwrap();
+            cut_into_charts(mesh, &topology, &SeamChoice::Edges { edges: borders }, &[]).unwrap();
         let mut faces_of = std::collections::BTreeMap::<u32, Vec<u32>>::new();
         for (f, &l) in labels.iter().enumerate() {
             faces_of.entry(l).or_default().push(f as u32);

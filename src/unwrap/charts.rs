@@ -2,13 +2,15 @@
 //! method.
 //!
 //! Charts are solved one after the other in chart order, so the output does not depend on
-//! thread scheduling. Solved charts are kept by their face list in a [`ChartCache`], so that a
-//! segmentation round (or a later request) solves only the charts that changed.
+//! thread scheduling. Solved charts are kept in a [`ChartCache`], so that a segmentation round
+//! (or a later request) solves only the charts that changed. Charts of kept faces
+//! (`super::kept_uvs`) are not solved: they take their kept UVs.
 
 use std::time::Instant;
 
 use glam::DVec2;
 
+use super::chart_cache::{CachedChart, ChartCache, ChartKey};
 use super::methods::solve_chart;
 use super::pipeline::{ChartIterate, Progress};
 use super::{SeamChoice, Settings};
@@ -159,13 +161,15 @@ impl ChartSet {
     }
 }
 
-/// Cuts `mesh` along the seams of `seams`, then (except for [`SeamChoice::None`]) cuts every
-/// piece that is still not a disk, and extracts the charts. A [`SeamChoice::Charts`] choice
-/// is taken here as no given seams: its segmentation lives in [`super::segmentation`].
+/// Cuts `mesh` along the seams of `seams` and the edges `extra` (the border of kept faces),
+/// then (except for [`SeamChoice::None`]) cuts every piece that is still not a disk, and
+/// extracts the charts. A [`SeamChoice::Charts`] choice is taken here as no given seams: its
+/// segmentation lives in [`super::segmentation`].
 pub fn cut_into_charts(
     mesh: &TriMesh,
     topology: &Topology,
     seams: &SeamChoice,
+    extra: &[u32],
 ) -> Result<ChartSet, UnwrapError> {
     use crate::seams::{cut::cut_along_seams, sharp::sharp_edges};
     let mut notes = Vec::new();
@@ -175,7 +179,7 @@ pub fn cut_into_charts(
         SeamChoice::Sharp { angle } => sharp_edges(mesh, topology, *angle),
         SeamChoice::Edges { edges } => edges.clone(),
     };
-    for &e in &given {
+    for &e in given.iter().chain(extra) {
         is_seam[e as usize] = true;
     }
     for e in non_manifold_edges(topology, &mut notes) {
@@ -316,12 +320,6 @@ pub struct SolvedCharts {
     pub solve_ms: f64,
 }
 
-/// A solved chart: its per-corner UVs (before charts are laid side by side) and diagnostics.
-pub type CachedChart = (Vec<DVec2>, Diagnostics);
-
-/// Solved charts by their face list. Charts whose faces did not change are not solved again.
-pub type ChartCache = std::collections::BTreeMap<Vec<u32>, CachedChart>;
-
 /// The user's pins that fall on `chart`, in its own numbering.
 fn pins_in_chart(settings: &Settings, chart: &Chart) -> Vec<Pin> {
     let copy_in_chart = |p: &Pin<VertexId>| {
@@ -341,7 +339,7 @@ fn solve_fresh_chart(
     settings: &Settings,
     local_pins: &[Pin],
     progress: &Progress,
-) -> Result<CachedChart, UnwrapError> {
+) -> Result<(CachedChart, bool), UnwrapError> {
     let chart = &charts[index];
     let iterations = settings.iterative.iterations_for(settings.method);
     let mut stopped = false;
@@ -385,7 +383,7 @@ fn solve_fresh_chart(
         .flatten()
         .map(|&v| result.uvs[v as usize])
         .collect();
-    Ok((corners, result.diagnostics))
+    Ok(((corners, result.diagnostics), stopped))
 }
 
 /// Parametrizes every chart with `settings.method` and assembles the per-corner layout,
@@ -413,11 +411,24 @@ pub fn solve_charts(
     }
     let start = Instant::now();
     let local_pins: Vec<Vec<Pin>> = charts.iter().map(|c| pins_in_chart(settings, c)).collect();
-    let fresh: Vec<bool> = charts
+    let kept = &settings.kept;
+    let is_kept: Vec<bool> = charts
         .iter()
-        .map(|c| !cache.contains_key(&c.faces))
+        .map(|c| !kept.is_empty() && c.faces.iter().all(|&f| kept.get(f).is_some()))
+        .collect();
+    let keys: Vec<Option<ChartKey>> = charts
+        .iter()
+        .zip(&local_pins)
+        .zip(&is_kept)
+        .map(|((c, pins), &k)| (!k).then(|| ChartKey::new(c, pins)))
+        .collect();
+    let fresh: Vec<bool> = keys
+        .iter()
+        .map(|k| k.as_ref().is_some_and(|k| !cache.contains(k)))
         .collect();
     let to_solve: Vec<usize> = (0..charts.len()).filter(|&c| fresh[c]).collect();
+    cache.solved += to_solve.len();
+    cache.reused += keys.iter().flatten().count() - to_solve.len();
     let solve = |index: usize, progress: &Progress| {
         solve_fresh_chart(charts, index, settings, &local_pins[index], progress)
     };
@@ -427,7 +438,7 @@ pub fn solve_charts(
         }
     };
     report(0);
-    let mut solved: Vec<Result<CachedChart, UnwrapError>> = Vec::with_capacity(to_solve.len());
+    let mut solved = Vec::with_capacity(to_solve.len());
     if progress.on_iterate.is_some() && settings.method.is_iterative() {
         // Iterates are reported chart by chart, in order, so these charts are solved in turn.
         for &index in &to_solve {
@@ -461,7 +472,11 @@ pub fn solve_charts(
         }
     }
     for (&index, result) in to_solve.iter().zip(solved) {
-        cache.insert(charts[index].faces.clone(), result?);
+        let (chart, stopped) = result?;
+        let key = keys[index]
+            .clone()
+            .expect("only charts with a key are solved");
+        cache.insert(key, chart, stopped);
     }
 
     let mut corner_uvs = vec![DVec2::ZERO; 3 * mesh.face_count()];
@@ -470,11 +485,19 @@ pub fn solve_charts(
     let mut offset_x = 0.0;
     for (index, chart) in charts.iter().enumerate() {
         let local_pins = &local_pins[index];
-        let (corners, diagnostics) = &cache[&chart.faces];
+        let kept_chart;
+        let (corners, diagnostics) = match &keys[index] {
+            Some(key) => cache.get(key).expect("every chart was solved or found"),
+            None => {
+                let corners = chart.faces.iter().flat_map(|&f| kept.get(f).unwrap());
+                kept_chart = (corners.copied().collect(), Default::default());
+                &kept_chart
+            }
+        };
         let mut uvs = corners.clone();
         // Until packing places charts, lay charts that carry no user pin side by side so they
-        // do not overlap each other.
-        if charts.len() > 1 && local_pins.is_empty() {
+        // do not overlap each other (kept charts stay where their UVs are).
+        if charts.len() > 1 && local_pins.is_empty() && !is_kept[index] {
             let lo = uvs.iter().fold(DVec2::INFINITY, |m, uv| m.min(*uv));
             let hi = uvs.iter().fold(DVec2::NEG_INFINITY, |m, uv| m.max(*uv));
             let shift = DVec2::new(offset_x - lo.x, -lo.y);

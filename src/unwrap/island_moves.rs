@@ -86,7 +86,8 @@ pub fn apply(layout: &mut UvLayout, moves: &[IslandMove]) -> Vec<bool> {
         }
     }
     for (face, &chart) in layout.face_chart.iter().enumerate() {
-        if let Some(t) = transform[chart as usize] {
+        // A chart held where it is keeps its bytes (0 + −0 would be 0).
+        if let Some(t) = transform[chart as usize].filter(|t| *t != Affine2::IDENTITY) {
             for uv in &mut layout.corner_uvs[3 * face..3 * face + 3] {
                 *uv = t.apply(*uv);
             }

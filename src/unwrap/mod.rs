@@ -7,11 +7,13 @@
 //! - [`report`]: the one JSON report schema, built from an outcome;
 //! - [`session`]: session files (`.uvlab`).
 
+pub mod chart_cache;
 mod chart_pieces;
 pub mod charts;
 mod flaps;
 pub mod island_moves;
 pub mod iterates;
+pub mod kept_uvs;
 mod methods;
 pub mod pipeline;
 pub mod report;
@@ -37,6 +39,8 @@ pub enum UnwrapError {
     PinOnUnusedVertex(crate::mesh::VertexId),
     #[error("island move on face {face}, but the mesh has {count} faces")]
     MoveOutOfRange { face: u32, count: usize },
+    #[error("kept UVs on face {face}, but the mesh has {count} faces")]
+    KeptOutOfRange { face: u32, count: usize },
     #[error("chart {chart} ({faces} faces): {cause}")]
     Chart {
         chart: usize,

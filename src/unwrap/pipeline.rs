@@ -12,7 +12,8 @@ use std::time::Instant;
 
 use glam::DVec2;
 
-use super::charts::{ChartCache, ChartReport, ChartSet, cut_into_charts, solve_charts};
+use super::chart_cache::ChartCache;
+use super::charts::{ChartReport, ChartSet, cut_into_charts, solve_charts};
 use super::island_moves::{self, Affine2, IslandMove};
 use super::segmentation::segment_and_solve;
 use super::{Method, SeamChoice, Settings, UnwrapError};
@@ -235,6 +236,20 @@ pub fn compute(
     settings: &Settings,
     progress: &Progress,
 ) -> Result<Outcome, PipelineError> {
+    compute_reusing(mesh, topology, settings, progress, &mut ChartCache::new())
+}
+
+/// [`compute`], taking the charts an earlier solve of the same mesh left in `cache` instead of
+/// solving them again (the same bytes: `super::chart_cache`), and leaving this solve's charts
+/// there. The editor keeps one cache per mesh, so an edit re-solves only the charts it
+/// touched.
+pub fn compute_reusing(
+    mesh: &TriMesh,
+    topology: &Topology,
+    settings: &Settings,
+    progress: &Progress,
+    cache: &mut ChartCache,
+) -> Result<Outcome, PipelineError> {
     let start = Instant::now();
     settings.validate().map_err(UnwrapError::from)?;
     if let Some(m) = settings
@@ -247,25 +262,39 @@ pub fn compute(
             count: mesh.face_count(),
         }));
     }
+    if let Some(k) = settings
+        .kept
+        .faces()
+        .last()
+        .filter(|k| k.face as usize >= mesh.face_count())
+    {
+        return Err(PipelineError::Unwrap(UnwrapError::KeptOutOfRange {
+            face: k.face,
+            count: mesh.face_count(),
+        }));
+    }
+    cache.begin(settings);
     let (chart_set, mut solved) = match &settings.seams {
         SeamChoice::Charts(segmentation) => {
-            segment_and_solve(mesh, topology, segmentation, settings, progress)?
+            segment_and_solve(mesh, topology, segmentation, settings, progress, cache)?
         }
         seams => {
             progress.stage(Stage::Cutting);
-            let chart_set = cut_into_charts(mesh, topology, seams)?;
+            let kept_seams = settings.kept.seams(mesh, topology);
+            let chart_set = cut_into_charts(mesh, topology, seams, &kept_seams)?;
             progress.check()?;
             progress.stage(Stage::Solving);
             let (solved, _) = solve_charts(
                 &chart_set.cut_mesh,
                 &chart_set.charts,
                 settings,
-                &mut ChartCache::new(),
+                cache,
                 progress,
             )?;
             (chart_set, solved)
         }
     };
+    cache.end();
     let seams_ms = elapsed_ms(start) - solved.solve_ms;
     progress.check()?;
 

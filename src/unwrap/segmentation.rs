@@ -9,8 +9,9 @@
 
 use std::collections::BTreeSet;
 
+use super::chart_cache::ChartCache;
 use super::chart_pieces::{PieceChart, assemble, cut_piece, with_seams};
-use super::charts::{Chart, ChartCache, ChartSet, SolvedCharts, non_manifold_edges, solve_charts};
+use super::charts::{Chart, ChartSet, SolvedCharts, non_manifold_edges, solve_charts};
 use super::pipeline::Progress;
 use super::{Segmentation, Settings, UnwrapError};
 use crate::distortion::{Measure, MeasureOptions, overlapping_pairs_among, triangle_maps_among};
@@ -24,6 +25,7 @@ pub fn segment_and_solve(
     segmentation: &Segmentation,
     settings: &Settings,
     progress: &Progress,
+    cache: &mut ChartCache,
 ) -> Result<(ChartSet, SolvedCharts), UnwrapError> {
     let all: Vec<u32> = (0..mesh.face_count() as u32).collect();
     let mut labels = grow_charts(mesh, topology, &all, segmentation.max_angle_degrees, 0);
@@ -38,7 +40,8 @@ pub fn segment_and_solve(
     let mut notes = Vec::new();
     non_manifold_edges(topology, &mut notes);
     let mut round = 0;
-    let mut cache = ChartCache::new();
+    // The charts of earlier rounds, by their faces.
+    let mut seen: BTreeSet<Vec<u32>> = BTreeSet::new();
     let mut solve_ms = 0.0;
     // The charts of each label, cut on their own; a label whose faces changed is cut again.
     // Indexed by label (labels stay few: two more per split).
@@ -69,13 +72,20 @@ pub fn segment_and_solve(
             .flatten()
             .collect();
         let (chart_set, input_vertices) = assemble(mesh, topology, all, notes.clone());
-        let (mut result, fresh) = solve_charts(
+        let (mut result, _) = solve_charts(
             &chart_set.cut_mesh,
             &chart_set.charts,
             settings,
-            &mut cache,
+            cache,
             progress,
         )?;
+        // The charts this round made are checked; one found in the cache from an earlier
+        // solve is checked all the same, so a layout does not depend on what came before.
+        let fresh: Vec<bool> = chart_set
+            .charts
+            .iter()
+            .map(|c| seen.insert(c.faces.clone()))
+            .collect();
         // Each round solves only the new charts; the time that counts is the sum.
         solve_ms += result.solve_ms;
         result.solve_ms = solve_ms;

@@ -23,6 +23,7 @@ use crate::mesh::{SurfaceWithAttributes, Topology, TriMesh};
 use crate::pack::PackOptions;
 use crate::param::{BoundaryShape, BoundarySpacing, Pin};
 use crate::unwrap::island_moves::{Affine2, IslandMove};
+use crate::unwrap::kept_uvs::{KeptFace, KeptUvs};
 
 /// The version this uvlab writes. Version 1 (method at the top level, flat options) is still
 /// read.
@@ -72,6 +73,10 @@ pub struct SessionFile {
     /// as solved to the chart as shown.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub moves: Vec<SessionMove>,
+    /// Faces whose UVs are kept as given (what "unwrap selected" left): a face (its three
+    /// vertices) and the UVs of those vertices on it, in the same order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub kept: Vec<SessionKept>,
     /// Everything else that determines the layout: the serde form of [`Settings`].
     #[serde(default)]
     pub options: Settings,
@@ -87,6 +92,15 @@ pub struct SessionMove {
     pub face: [u32; 3],
     /// `[[a, b, c], [d, e, f]]`: `(u, v) ↦ (a u + b v + c, d u + e v + f)`.
     pub transform: [[f64; 3]; 2],
+}
+
+/// A face whose UVs are kept, as a session stores it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SessionKept {
+    /// The face's vertices (in the mesh file's order), in the face's order.
+    pub face: [u32; 3],
+    /// The UV of each of those vertices on this face.
+    pub uvs: [[f64; 2]; 3],
 }
 
 /// Version 1's options, read and turned into [`Settings`].
@@ -163,6 +177,7 @@ impl SessionFileV1 {
             seams: self.seams,
             pins: self.pins,
             moves: Vec::new(),
+            kept: Vec::new(),
             options: Settings {
                 method: self.method,
                 boundary: o.boundary,
@@ -176,6 +191,7 @@ impl SessionFileV1 {
                 pins: Vec::new(),
                 iterative: Default::default(),
                 moves: Vec::new(),
+                kept: Default::default(),
             },
             view: self.view,
         }
@@ -272,6 +288,17 @@ pub enum SessionError {
         path.display()
     )]
     MoveNotAFace {
+        path: PathBuf,
+        index: usize,
+        a: u32,
+        b: u32,
+        c: u32,
+    },
+    #[error(
+        "{}: kept face {index} names the face ({a}, {b}, {c}), which the mesh does not have",
+        path.display()
+    )]
+    KeptNotAFace {
         path: PathBuf,
         index: usize,
         a: u32,
@@ -444,6 +471,25 @@ pub fn settings_of(
         });
     }
     settings.moves.sort_by_key(|m| m.face);
+    let mut kept = Vec::with_capacity(file.kept.len());
+    for (index, k) in file.kept.iter().enumerate() {
+        let [a, b, c] = k.face;
+        let face = find_face(mesh, topology, k.face).ok_or(SessionError::KeptNotAFace {
+            path: path.to_path_buf(),
+            index,
+            a,
+            b,
+            c,
+        })?;
+        // The face may be stored from another of its corners: UVs go with their vertices.
+        let corners = mesh.triangles[face as usize];
+        let uvs = corners.map(|v| {
+            let i = k.face.iter().position(|&x| x == v).unwrap_or(0);
+            glam::DVec2::from_array(k.uvs[i])
+        });
+        kept.push(KeptFace { face, uvs });
+    }
+    settings.kept = KeptUvs::new(kept);
     settings
         .validate()
         .map_err(|cause| SessionError::Settings {
@@ -507,6 +553,15 @@ pub fn describe(
             .map(|m| SessionMove {
                 face: surface.triangles[m.face as usize],
                 transform: m.transform.0,
+            })
+            .collect(),
+        kept: settings
+            .kept
+            .faces()
+            .iter()
+            .map(|k| SessionKept {
+                face: surface.triangles[k.face as usize],
+                uvs: k.uvs.map(|uv| uv.to_array()),
             })
             .collect(),
         options: settings.clone(),

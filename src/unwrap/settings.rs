@@ -14,6 +14,7 @@ use crate::pack::PackOptions;
 use crate::param::slim::SlimEnergy;
 use crate::param::{BoundaryShape, BoundarySpacing, Pin};
 use crate::unwrap::island_moves::IslandMove;
+use crate::unwrap::kept_uvs::KeptUvs;
 
 /// The parametrization method of every chart.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -233,6 +234,10 @@ pub struct Settings {
     /// level.
     #[serde(skip)]
     pub moves: Vec<IslandMove>,
+    /// Faces whose UVs are kept as given, not solved (what "unwrap selected" leaves of the
+    /// rest). A session lists them at its top level.
+    #[serde(skip)]
+    pub kept: KeptUvs,
 }
 
 impl Default for Settings {
@@ -246,6 +251,7 @@ impl Default for Settings {
             iterative: Iterative::default(),
             pack: Some(PackOptions::default()),
             moves: Vec::new(),
+            kept: KeptUvs::default(),
         }
     }
 }
@@ -276,6 +282,13 @@ pub enum SettingsError {
          ±1e6"
     )]
     MoveNotValid { index: usize, face: u32 },
+    #[error("the kept UVs of face {face} are not finite numbers within ±1e6")]
+    KeptNotFinite { face: u32 },
+    #[error(
+        "kept UVs need seams by edges: a segmentation would cut the kept islands anew (set the \
+         seams by edges, or unwrap every face)"
+    )]
+    KeptWithSegmentation,
 }
 
 /// Largest texture size the packer takes, in texels.
@@ -366,6 +379,12 @@ impl Settings {
                     face: m.face,
                 });
             }
+        }
+        if let Some(k) = self.kept.first_out_of_bounds(MAX_PIN_COORDINATE) {
+            return Err(SettingsError::KeptNotFinite { face: k.face });
+        }
+        if !self.kept.is_empty() && matches!(self.seams, SeamChoice::Charts(_)) {
+            return Err(SettingsError::KeptWithSegmentation);
         }
         Ok(())
     }

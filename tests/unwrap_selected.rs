@@ -1,0 +1,187 @@
+//! Unwrap selected and live re-solves in the pipeline: faces not selected keep their UVs byte
+//! for byte while the selected ones are unwrapped again with another method and packed around
+//! them; a solve that reuses an earlier one's charts solves only the charts an edit touched and
+//! gives the bytes a fresh solve gives; kept UVs go through a session unchanged.
+
+mod common;
+
+use common::shared_mesh;
+use uvlab::mesh::{Topology, TriMesh};
+use uvlab::unwrap::chart_cache::ChartCache;
+use uvlab::unwrap::kept_uvs::unwrap_selected;
+use uvlab::unwrap::pipeline::{self, Outcome, Progress};
+use uvlab::unwrap::{Method, SeamChoice, Settings};
+
+fn solve(mesh: &TriMesh, topology: &Topology, settings: &Settings) -> Outcome {
+    pipeline::compute(mesh, topology, settings, &Progress::default()).unwrap()
+}
+
+/// Halftunnel cut along its segmentation's seams, packed.
+fn halftunnel_in_charts() -> (TriMesh, Topology, Settings, Outcome) {
+    let mesh = uvlab::io::load(&shared_mesh("halftunnel.obj"))
+        .unwrap()
+        .mesh;
+    let topology = Topology::build(&mesh);
+    let segmented = Settings {
+        seams: SeamChoice::Charts(Default::default()),
+        ..Default::default()
+    };
+    let settings = Settings {
+        seams: SeamChoice::Edges {
+            edges: solve(&mesh, &topology, &segmented).seam_edges,
+        },
+        ..Default::default()
+    };
+    let outcome = solve(&mesh, &topology, &settings);
+    (mesh, topology, settings, outcome)
+}
+
+fn bits(outcome: &Outcome, face: usize) -> [u64; 6] {
+    let c = &outcome.layout.corner_uvs[3 * face..3 * face + 3];
+    [c[0].x, c[0].y, c[1].x, c[1].y, c[2].x, c[2].y].map(f64::to_bits)
+}
+
+#[test]
+fn unwrap_selected_leaves_every_unselected_corner_byte_for_byte() {
+    let (mesh, topology, settings, before) = halftunnel_in_charts();
+    // Select the largest chart and a patch of a second one: part of an island is unwrapped
+    // too, and the rest of that island stays.
+    let layout = &before.layout;
+    let size = |c: u32| layout.face_chart.iter().filter(|&&x| x == c).count();
+    let mut charts: Vec<u32> = (0..layout.chart_count as u32).collect();
+    charts.sort_by_key(|&c| std::cmp::Reverse(size(c)));
+    let second: Vec<usize> = (0..mesh.face_count())
+        .filter(|&f| layout.face_chart[f] == charts[1])
+        .collect();
+    let selected: Vec<bool> = (0..mesh.face_count())
+        .map(|f| layout.face_chart[f] == charts[0] || second[..second.len() / 2].contains(&f))
+        .collect();
+    let asked = unwrap_selected(
+        &mesh,
+        &topology,
+        &Settings {
+            method: Method::Slim,
+            ..settings.clone()
+        },
+        layout,
+        &before.seam_edges,
+        &selected,
+    );
+    let after = solve(&mesh, &topology, &asked);
+    let mut changed = 0;
+    for f in 0..mesh.face_count() {
+        if selected[f] {
+            changed += usize::from(bits(&before, f) != bits(&after, f));
+        } else {
+            assert_eq!(
+                bits(&before, f),
+                bits(&after, f),
+                "unselected face {f} moved"
+            );
+        }
+    }
+    let selected_count = selected.iter().filter(|&&s| s).count();
+    assert!(
+        changed > selected_count / 2,
+        "{changed} of {selected_count}"
+    );
+    // The unwrapped faces went through SLIM, unflipped, and were packed clear of the rest.
+    assert_eq!(after.report.flipped_triangles, 0);
+    assert_eq!(
+        after.overlapping_pairs.len(),
+        0,
+        "{:?}",
+        after.overlapping_pairs
+    );
+    // Unwrapping everything again gives the first layout back.
+    let all = unwrap_selected(
+        &mesh,
+        &topology,
+        &settings,
+        &after.layout,
+        &after.seam_edges,
+        &vec![true; mesh.face_count()],
+    );
+    assert!(all.kept.is_empty() && all.moves.is_empty());
+}
+
+#[test]
+fn a_reused_solve_solves_only_the_touched_charts_and_gives_the_fresh_bytes() {
+    let (mesh, topology, settings, before) = halftunnel_in_charts();
+    let mut cache = ChartCache::new();
+    let progress = Progress::default();
+    let first =
+        pipeline::compute_reusing(&mesh, &topology, &settings, &progress, &mut cache).unwrap();
+    assert_eq!(cache.solved, before.layout.chart_count);
+    assert_eq!(first.layout.corner_uvs, before.layout.corner_uvs);
+    // One more seam edge, inside the largest chart, from its border in: it touches one chart.
+    let layout = &before.layout;
+    let mut edges = settings.seams.edges().to_vec();
+    let added = (0..topology.edges.len() as u32)
+        .find(|&e| {
+            let faces = topology.edge_faces(e);
+            faces.len() == 2
+                && layout.face_chart[faces[0] as usize] == layout.face_chart[faces[1] as usize]
+                && topology.edges[e as usize].iter().any(|&v| {
+                    before
+                        .seam_edges
+                        .iter()
+                        .any(|&s| topology.edges[s as usize].contains(&v))
+                })
+        })
+        .unwrap();
+    edges.push(added);
+    edges.sort_unstable();
+    let edited = Settings {
+        seams: SeamChoice::Edges { edges },
+        ..settings.clone()
+    };
+    let reused =
+        pipeline::compute_reusing(&mesh, &topology, &edited, &progress, &mut cache).unwrap();
+    assert_eq!(cache.solved, 1, "only the cut chart is solved again");
+    assert_eq!(cache.reused, before.layout.chart_count - 1);
+    let fresh = solve(&mesh, &topology, &edited);
+    assert_eq!(reused.layout.corner_uvs, fresh.layout.corner_uvs);
+    // Another method empties the cache: every chart is solved under it.
+    let harmonic = Settings {
+        method: Method::Harmonic,
+        ..edited
+    };
+    pipeline::compute_reusing(&mesh, &topology, &harmonic, &progress, &mut cache).unwrap();
+    assert_eq!(cache.solved, reused.layout.chart_count);
+}
+
+#[test]
+fn kept_uvs_go_through_a_session_unchanged() {
+    let (mesh, topology, settings, before) = halftunnel_in_charts();
+    let selected: Vec<bool> = (0..mesh.face_count()).map(|f| f % 3 == 0).collect();
+    let asked = unwrap_selected(
+        &mesh,
+        &topology,
+        &settings,
+        &before.layout,
+        &before.seam_edges,
+        &selected,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let session_path = dir.path().join("kept.uvlab");
+    let mesh_path = shared_mesh("halftunnel.obj");
+    let file = uvlab::unwrap::session::describe(
+        &session_path,
+        Some(&mesh_path),
+        &asked,
+        &mesh,
+        &topology,
+        None,
+    );
+    uvlab::unwrap::session::save(&session_path, &file).unwrap();
+    let text = std::fs::read_to_string(&session_path).unwrap();
+    let read: uvlab::unwrap::session::SessionFile = serde_json::from_str(&text).unwrap();
+    let back = uvlab::unwrap::session::settings_of(&session_path, &read, &mesh, &topology).unwrap();
+    assert_eq!(back.kept, asked.kept);
+    assert_eq!(back.moves, asked.moves);
+    assert_eq!(
+        solve(&mesh, &topology, &back).layout.corner_uvs,
+        solve(&mesh, &topology, &asked).layout.corner_uvs
+    );
+}
