@@ -69,8 +69,8 @@ fn unwrap_selected_leaves_every_unselected_corner_byte_for_byte() {
     );
     let after = solve(&mesh, &topology, &asked);
     let mut changed = 0;
-    for f in 0..mesh.face_count() {
-        if selected[f] {
+    for (f, &chosen) in selected.iter().enumerate() {
+        if chosen {
             changed += usize::from(bits(&before, f) != bits(&after, f));
         } else {
             assert_eq!(
