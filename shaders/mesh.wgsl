@@ -41,6 +41,7 @@ const EDGE_BOUNDARY: u32 = 2u;
 const FACE_FLIPPED: u32 = 64u;
 const FACE_OVERLAPS: u32 = 128u;
 const FACE_SELECTED: u32 = 256u;
+const EDGE_SELECTED: u32 = 512u; // shifted by the edge's corner
 
 struct VertexIn {
     @builtin(vertex_index) index: u32,
@@ -158,8 +159,13 @@ fn fs_main(in: VertexOut) -> FragmentOut {
         let kind = (in.flags >> (2u * k)) & 3u;
         let hovered = (in.face == u.highlight_edge.x && k == u.highlight_edge.y)
             || (in.face == u.highlight_edge.z && k == u.highlight_edge.w);
+        let selected = ((in.flags >> (9u + k)) & 1u) != 0u;
         if (hovered && pixels[k] < 2.5 * width) {
             color = vec3<f32>(1.0, 1.0, 0.2);
+        } else if (selected && pixels[k] < 2.2 * width) {
+            // A selected edge: orange as Blender's, a selected seam red with an orange rim.
+            let core = kind == EDGE_SEAM && pixels[k] < 1.1 * width;
+            color = select(vec3<f32>(1.0, 0.6, 0.05), vec3<f32>(0.9, 0.05, 0.05), core);
         } else if (kind == EDGE_SEAM && (overlays & SHOW_SEAMS) != 0u && pixels[k] < 1.6 * width) {
             // In 3D one clear colour; in UV each seam edge has its own, shared by its two
             // sides, so the artist sees which edges meet.

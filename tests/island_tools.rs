@@ -399,7 +399,12 @@ fn stitch_joins_two_islands_along_their_seam_without_flips_and_undoes() {
             assert_eq!(uv(faces[0]), uv(faces[1]), "edge {e}, vertex {v}");
         }
     }
-    assert_eq!(outcome.report.flipped_triangles, 0, "no flip introduced");
+    assert_eq!(
+        outcome.report.flipped_triangles,
+        0,
+        "no flip introduced: {}",
+        harness.state().status
+    );
 
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     settle(&mut harness);

@@ -114,6 +114,17 @@ pub enum Command {
     ShrinkSelection,
     /// Seams along the border of the selected faces: they become an island of their own.
     SplitSelection,
+    /// U: the menu of methods to unwrap the selection with, at the pointer.
+    UnwrapMenu,
+    /// Unwrap the selected faces (all, with none selected) with this method; the rest keep
+    /// their UVs.
+    Unwrap(Method),
+    /// Ctrl+E: the seam menu at the pointer.
+    SeamMenu,
+    /// Mark or clear seams on the selected edges, or mark the islands' borders.
+    EditSeams(super::edge_selection::SeamEdit),
+    /// Seam and pin edits solved at once, or waiting for U.
+    SetLiveUnwrap(bool),
 }
 
 impl Command {
@@ -190,6 +201,12 @@ impl Command {
             Command::GrowSelection => "Grow the selection".into(),
             Command::ShrinkSelection => "Shrink the selection".into(),
             Command::SplitSelection => "Split the selected faces into an island".into(),
+            Command::UnwrapMenu => "Unwrap selected…".into(),
+            Command::Unwrap(method) => format!("Unwrap selected: {}", method.label()),
+            Command::SeamMenu => "Seams…".into(),
+            Command::EditSeams(edit) => edit.label().into(),
+            Command::SetLiveUnwrap(true) => "Live unwrap".into(),
+            Command::SetLiveUnwrap(false) => "Live unwrap off".into(),
         }
     }
 
@@ -251,11 +268,14 @@ impl Command {
             Command::PackIslands => key(Modifiers::COMMAND, Key::P),
             Command::StitchIslands => key(Modifiers::NONE, Key::V),
             Command::AverageIslandScale => key(Modifiers::COMMAND, Key::A),
+            Command::SetSelectMode(SelectMode::Edges) => key(Modifiers::NONE, Key::Num2),
             Command::SetSelectMode(SelectMode::Faces) => key(Modifiers::NONE, Key::Num3),
             Command::SetSelectMode(SelectMode::Islands) => key(Modifiers::NONE, Key::Num4),
             Command::GrowSelection => key(Modifiers::COMMAND, Key::Equals),
             Command::ShrinkSelection => key(Modifiers::COMMAND, Key::Minus),
             Command::SplitSelection => key(Modifiers::NONE, Key::Y),
+            Command::UnwrapMenu => key(Modifiers::NONE, Key::U),
+            Command::SeamMenu => key(Modifiers::COMMAND, Key::E),
             _ => None,
         }
     }
@@ -287,11 +307,14 @@ impl Command {
             Command::PackIslands => "pack",
             Command::StitchIslands => "stitch",
             Command::AverageIslandScale => "average-scale",
+            Command::SetSelectMode(SelectMode::Edges) => "edge-mode",
             Command::SetSelectMode(SelectMode::Faces) => "face-mode",
             Command::SetSelectMode(SelectMode::Islands) => "island-mode",
             Command::GrowSelection => "grow",
             Command::ShrinkSelection => "shrink",
             Command::SplitSelection => "split",
+            Command::UnwrapMenu => "unwrap",
+            Command::SeamMenu => "seam-menu",
             _ => return None,
         })
     }
@@ -337,11 +360,14 @@ impl Command {
             Command::PackIslands,
             Command::StitchIslands,
             Command::AverageIslandScale,
+            Command::SetSelectMode(SelectMode::Edges),
             Command::SetSelectMode(SelectMode::Faces),
             Command::SetSelectMode(SelectMode::Islands),
             Command::GrowSelection,
             Command::ShrinkSelection,
             Command::SplitSelection,
+            Command::UnwrapMenu,
+            Command::SeamMenu,
         ]
     }
 }

@@ -29,6 +29,12 @@ impl UvlabApp {
             | Command::OpenLesson(_)
             | Command::Quit => self.apply_file_command(ctx, command),
             Command::ShowFigure(index) => self.show_figure(index),
+            Command::UnwrapMenu => {
+                self.open_pointer_menu(ctx, super::unwrap_menu::PointerMenu::Unwrap)
+            }
+            Command::SeamMenu => {
+                self.open_pointer_menu(ctx, super::unwrap_menu::PointerMenu::Seams)
+            }
             Command::Undo
             | Command::Redo
             | Command::SetMethod(_)
@@ -48,7 +54,9 @@ impl UvlabApp {
             | Command::PackIslands
             | Command::StitchIslands
             | Command::AverageIslandScale
-            | Command::SplitSelection => self.apply_edit(command),
+            | Command::SplitSelection
+            | Command::Unwrap(_)
+            | Command::EditSeams(_) => self.apply_edit(command),
             Command::SelectAll
             | Command::SelectNone
             | Command::SelectInvert
@@ -183,7 +191,11 @@ impl UvlabApp {
             }
             Command::ClearSeams => self.settings.seams = SeamChoice::Edges { edges: Vec::new() },
             Command::CutToDisk => self.settings.seams = SeamChoice::Auto,
-            Command::SegmentCharts => self.settings.seams = SeamChoice::Charts(Default::default()),
+            Command::SegmentCharts => {
+                // A segmentation cuts the whole mesh anew: no face keeps its UVs.
+                self.settings.seams = SeamChoice::Charts(Default::default());
+                self.settings.kept = Default::default();
+            }
             Command::ClearPins => self.settings.pins.clear(),
             Command::ToggleSeam(edge) => self.toggle_seam(edge),
             Command::PaintSeams { from, to, erase } => self.paint_seams(from, to, erase),
@@ -193,6 +205,8 @@ impl UvlabApp {
             Command::StitchIslands => self.stitch_islands(),
             Command::AverageIslandScale => self.average_island_scale(),
             Command::SplitSelection => self.split_selection(),
+            Command::Unwrap(method) => self.unwrap_with(method),
+            Command::EditSeams(edit) => self.edit_seams(edit),
             _ => unreachable!("only edits are sent here"),
         }
     }
@@ -236,6 +250,7 @@ impl UvlabApp {
             }
             Command::ResetSplit => self.reset_split = true,
             Command::SetTool(tool) => self.tool = tool,
+            Command::SetLiveUnwrap(live) => self.unwrapping.live = live,
             Command::SetSharpAngle(angle) => self.sharp_angle = angle,
             Command::Brush(range) => self.set_brush(range),
             Command::SetTissot(options) => {

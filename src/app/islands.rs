@@ -20,6 +20,8 @@ use crate::unwrap::island_moves::{Affine2, IslandMove};
 pub struct IslandEditing {
     /// Per face of the document: selected.
     pub selected: Vec<bool>,
+    /// Per edge of the document's topology: selected (edge mode).
+    pub edges: Vec<bool>,
     /// Whether a click or a box takes faces or whole islands.
     pub mode: super::face_selection::SelectMode,
     /// B was pressed: the next drag in the UV panel boxes islands.
@@ -119,7 +121,13 @@ impl UvlabApp {
             return;
         }
         if response.clicked() {
+            let alt = response.ctx.input(|i| i.modifiers.alt);
             match self.islands.mode {
+                _ if alt => {
+                    self.islands.mode = SelectMode::Edges;
+                    self.click_edge(hover.edge, shift, true);
+                }
+                SelectMode::Edges => self.click_edge(hover.edge, shift, false),
                 SelectMode::Faces => self.click_face(hover.face, shift),
                 SelectMode::Islands => self.click_island(hover.face, shift),
             }
@@ -155,6 +163,7 @@ impl UvlabApp {
             }
         }
         match self.islands.mode {
+            SelectMode::Edges => self.box_select_edges(lo, hi),
             SelectMode::Faces => {
                 self.islands.selected = faces;
                 self.refresh_selection();
@@ -165,7 +174,11 @@ impl UvlabApp {
 
     pub(super) fn apply_selection_command(&mut self, command: Command) {
         let charts = self.selected_charts();
+        let edge_mode = self.islands.mode == SelectMode::Edges;
         match command {
+            Command::SelectAll if edge_mode => self.select_all_edges(Some(true)),
+            Command::SelectNone if edge_mode => self.select_all_edges(Some(false)),
+            Command::SelectInvert if edge_mode => self.select_all_edges(None),
             Command::SelectAll => self.select_charts(&vec![true; charts.len()]),
             Command::SelectNone => self.select_charts(&vec![false; charts.len()]),
             Command::SelectInvert if self.islands.mode == SelectMode::Faces => {
@@ -299,48 +312,6 @@ impl UvlabApp {
             })
         });
         self.status = "Islands scaled to one texel density.".into();
-    }
-
-    /// V: the selected islands stitched along the seams they share. The seam edges between
-    /// two selected islands are removed, so the islands are solved as one: the corners on
-    /// both sides of each stitched edge get one UV. The largest island keeps its place (its
-    /// move, if it was moved), and the others' moves are dropped: they join it.
-    pub(super) fn stitch_islands(&mut self) {
-        let Some(outcome) = &self.outcome else { return };
-        let layout = &outcome.layout;
-        let charts = self.selected_charts();
-        let topology = &self.document.topology;
-        let in_selected = |f: u32| charts[layout.face_chart[f as usize] as usize];
-        let stitched: Vec<u32> = outcome
-            .seam_edges
-            .iter()
-            .copied()
-            .filter(|&e| {
-                let faces = topology.edge_faces(e);
-                faces.len() == 2 && in_selected(faces[0]) && in_selected(faces[1])
-            })
-            .collect();
-        if stitched.is_empty() {
-            self.status =
-                "Stitch: select islands that share a seam (Shift-click the second).".into();
-            return;
-        }
-        let mut sizes = vec![0usize; layout.chart_count];
-        for &c in &layout.face_chart {
-            sizes[c as usize] += 1;
-        }
-        let largest = (0..layout.chart_count)
-            .filter(|&c| charts[c])
-            .max_by_key(|&c| (sizes[c], std::cmp::Reverse(c)));
-        let face_chart = layout.face_chart.clone();
-        self.settings.moves.retain(|m| {
-            let c = face_chart[m.face as usize] as usize;
-            !charts[c] || Some(c) == largest
-        });
-        let count = stitched.len();
-        let edges = self.editable_seams();
-        edges.retain(|e| stitched.binary_search(e).is_err());
-        self.status = format!("Stitched {count} seam edges.");
     }
 
     /// Ctrl+P: the selected islands (all, with none selected) packed again with the rest.

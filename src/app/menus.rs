@@ -43,6 +43,7 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
             command_button(ui, app, Command::Redo);
             ui.separator();
             for command in [
+                Command::SetSelectMode(SelectMode::Edges),
                 Command::SetSelectMode(SelectMode::Faces),
                 Command::SetSelectMode(SelectMode::Islands),
                 Command::SelectAll,
@@ -62,6 +63,8 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
             command_button(ui, app, Command::SplitSelection);
             command_button(ui, app, Command::AverageIslandScale);
             command_button(ui, app, Command::PackIslands);
+            ui.separator();
+            super::unwrap_menu::unwrap_entries(ui, app);
         });
         ui.menu_button("View", |ui| {
             command_button(ui, app, Command::FrameAll);

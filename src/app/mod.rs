@@ -10,6 +10,7 @@ mod commands;
 mod compare_view;
 mod dialogs;
 mod document;
+mod edge_selection;
 mod face_selection;
 mod files;
 mod handling;
@@ -25,8 +26,10 @@ mod scrub_panel;
 mod sessions;
 mod solving;
 mod state;
+mod stitching;
 mod teaching_panel;
 pub mod tools;
+mod unwrap_menu;
 mod viewport;
 mod views;
 mod worker;
@@ -144,6 +147,8 @@ pub struct UvlabApp {
     pin_drag: Option<tools::PinDrag>,
     /// The selected islands and the island transform in progress.
     pub islands: islands::IslandEditing,
+    /// Live unwrap, and the menus U and Ctrl+E open at the pointer.
+    pub unwrapping: unwrap_menu::Unwrapping,
     /// The shortcut of every command (Blender's defaults, rebindable in a file).
     pub keymap: keymap::Keymap,
     pub status: String,
@@ -217,6 +222,7 @@ impl UvlabApp {
             stroke: None,
             pin_drag: None,
             islands: Default::default(),
+            unwrapping: Default::default(),
             keymap: Default::default(),
             status: String::new(),
             error: None,
@@ -281,6 +287,7 @@ impl eframe::App for UvlabApp {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.show_views(ui));
         dialogs::dialogs(&ctx, self);
+        self.pointer_menu(&ctx);
 
         for command in std::mem::take(&mut self.pending) {
             self.apply(&ctx, command);

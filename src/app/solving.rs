@@ -14,7 +14,7 @@ use crate::render::{GpuMesh, coarse};
 
 impl UvlabApp {
     pub(super) fn request_solve_if_changed(&mut self) {
-        if self.requested.as_ref() == Some(&self.settings) {
+        if self.requested.as_ref() == Some(&self.settings) || self.held_back() {
             return;
         }
         self.requested = Some(self.settings.clone());
@@ -108,6 +108,7 @@ impl UvlabApp {
     /// Rebuilds the vertices from the outcome and the look.
     pub(super) fn rebuild_scene(&mut self) {
         let name = self.layout_name();
+        let marked_seams = self.marked_seams();
         let Some(gpu) = &mut self.gpu else { return };
         let mesh = &self.document.mesh;
         let Some(outcome) = &self.outcome else {
@@ -164,6 +165,8 @@ impl UvlabApp {
             &marks,
         );
         super::islands::mark_selected(&mut vertices, &self.islands.selected);
+        let topology = &self.document.topology;
+        scene::mark_edges(&mut vertices, topology, &self.islands.edges, &marked_seams);
         gpu.show_vertices(&vertices, mesh, &outcome.layout.face_chart);
         self.vertices = vertices;
         self.scene_generation += 1;

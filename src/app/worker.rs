@@ -18,6 +18,7 @@ use glam::DVec2;
 
 use crate::mesh::{Topology, TriMesh};
 use crate::unwrap::Settings;
+use crate::unwrap::chart_cache::ChartCache;
 use crate::unwrap::iterates::{ChartShape, IterateHistory, KeptIterate};
 use crate::unwrap::pipeline::{self, ChartIterate, Outcome, PipelineError, Progress, Stage};
 
@@ -231,6 +232,9 @@ impl Worker {
 /// The thread's loop: newest request first, from the cache when it can.
 fn serve(inbox: Receiver<Request>, outbox: Sender<Message>, wake: impl Fn() + Send + Sync) {
     let mut cache: Vec<(Arc<TriMesh>, Settings, Outcome)> = Vec::new();
+    // The charts of the newest solve of one mesh: an edit re-solves only those it touched.
+    let mut charts = ChartCache::new();
+    let mut charts_mesh: Option<Arc<TriMesh>> = None;
     while let Ok(mut request) = inbox.recv() {
         // Newest wins: skip everything that queued up behind it.
         loop {
@@ -250,7 +254,14 @@ fn serve(inbox: Receiver<Request>, outbox: Sender<Message>, wake: impl Fn() + Se
                 (Ok(outcome), Arc::default(), true)
             }
             None => {
-                let (result, history) = run(&request, &outbox, &wake);
+                if !charts_mesh
+                    .as_ref()
+                    .is_some_and(|m| Arc::ptr_eq(m, &request.mesh))
+                {
+                    charts = ChartCache::new();
+                    charts_mesh = Some(request.mesh.clone());
+                }
+                let (result, history) = run(&request, &mut charts, &outbox, &wake);
                 let result = match result {
                     Ok(outcome) => Ok(outcome),
                     Err(PipelineError::Cancelled) => continue,
@@ -312,6 +323,7 @@ fn preview_of(generation: u64, it: &ChartIterate) -> Preview {
 /// One request through the pipeline, keeping its iterates and sending previews.
 fn run(
     request: &Request,
+    charts: &mut ChartCache,
     outbox: &Sender<Message>,
     wake: &(impl Fn() + Send + Sync),
 ) -> (Result<Outcome, PipelineError>, IterateHistory) {
@@ -367,11 +379,12 @@ fn run(
         on_charts_solved: Some(&on_charts_solved),
         on_stage: Some(&on_stage),
     };
-    let result = pipeline::compute(
+    let result = pipeline::compute_reusing(
         &request.mesh,
         &request.topology,
         &request.settings,
         &progress,
+        charts,
     );
     (result, history.into_inner())
 }

@@ -20,7 +20,8 @@ pub struct Vertex {
     pub color: [f32; 4],
     pub face: u32,
     /// Two bits per corner `k` for the edge opposite it ([`EDGE_SEAM`], [`EDGE_BOUNDARY`]),
-    /// then [`FACE_FLIPPED`], [`FACE_OVERLAPS`] and [`FACE_SELECTED`]. (A histogram brush is
+    /// then [`FACE_FLIPPED`], [`FACE_OVERLAPS`], [`FACE_SELECTED`] and one bit per edge from
+    /// [`EDGE_SELECTED`]. (A histogram brush is
     /// drawn over the finished view instead: `render::marks`.)
     pub flags: u32,
     /// Per corner `k`, the colour of the seam opposite it in the UV view (RGBA8, linear).
@@ -33,6 +34,39 @@ pub const FACE_FLIPPED: u32 = 64;
 pub const FACE_OVERLAPS: u32 = 128;
 /// The face's island is selected (set by the editor on the built vertices).
 pub const FACE_SELECTED: u32 = 256;
+
+/// Edge `k` of a face (the side opposite corner `k`) is selected: bit `EDGE_SELECTED << k`.
+pub const EDGE_SELECTED: u32 = 512;
+
+/// Marks the edges `selected` (per edge of `topology`) as selected on every face that has
+/// them, and the edges `marked` (per edge) as seams: seams marked but not yet unwrapped.
+pub fn mark_edges(
+    vertices: &mut [Vertex],
+    topology: &Topology,
+    selected: &[bool],
+    marked: &[bool],
+) {
+    let all_bits = EDGE_SELECTED * 7;
+    for (f, face) in vertices.chunks_mut(3).enumerate() {
+        let mut flags = face[0].flags & !all_bits;
+        for corner in 0..3 {
+            let edge = topology.face_edges[f][(corner + 1) % 3];
+            if edge == NO_EDGE {
+                continue;
+            }
+            if selected.get(edge as usize).copied().unwrap_or(false) {
+                flags |= EDGE_SELECTED << corner;
+            }
+            let kind = (flags >> (2 * corner)) & 3;
+            if kind != EDGE_SEAM && marked.get(edge as usize).copied().unwrap_or(false) {
+                flags = (flags & !(3 << (2 * corner))) | (EDGE_SEAM << (2 * corner));
+            }
+        }
+        for v in face {
+            v.flags = flags;
+        }
+    }
+}
 
 /// Sets `flag` on the three vertices of each face that `on` marks, and clears it on the rest.
 pub fn set_face_flag(vertices: &mut [Vertex], on: &[bool], flag: u32) {

@@ -3,6 +3,7 @@
 
 pub mod cut;
 pub mod cut_to_disk;
+pub mod loops;
 pub mod paths;
 pub mod segment;
 pub mod sharp;

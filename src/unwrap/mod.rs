@@ -20,6 +20,7 @@ pub mod report;
 pub mod segmentation;
 pub mod session;
 pub mod settings;
+pub mod stitch;
 
 pub use charts::{Chart, ChartReport, ChartSet};
 pub use settings::{Iterative, Method, SeamChoice, Segmentation, Settings, SettingsError};

@@ -57,6 +57,8 @@ pub struct Picking {
     /// The scene generation the UV tree was built for.
     pub uv_generation: u64,
     pub graph: EdgeGraph,
+    /// Each edge's crease angle, for loops and straight strokes (`seams::loops`).
+    pub creases: Vec<f64>,
 }
 
 impl Picking {
@@ -66,6 +68,7 @@ impl Picking {
             uv: TriangleBvh::default(),
             uv_generation: u64::MAX,
             graph: EdgeGraph::new(mesh, topology),
+            creases: crate::seams::loops::crease_angles(mesh, topology),
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use super::super::{Command, UvlabApp};
 use super::{Hover, Stroke};
+use crate::seams::loops::LoopWalker;
 use crate::seams::paths::shortest_path_nearby;
 use crate::unwrap::SeamChoice;
 
@@ -71,14 +72,20 @@ impl UvlabApp {
         }
     }
 
-    /// Adds (or with `erase`, removes) the seams along the shortest edge path between two
-    /// vertices.
+    /// Adds (or with `erase`, removes) the seams along the edges between two vertices: the
+    /// straight walk along creases and loops when there is one, else the shortest path.
     pub fn paint_seams(&mut self, from: u32, to: u32, erase: bool) {
         let Some(picking) = &self.picking else { return };
-        let Some(path) = shortest_path_nearby(&picking.graph, &self.document.topology, from, to)
-        else {
+        let (mesh, topology) = (&self.document.mesh, &self.document.topology);
+        let Some(shortest) = shortest_path_nearby(&picking.graph, topology, from, to) else {
             return;
         };
+        let length: f64 = shortest
+            .iter()
+            .map(|&e| picking.graph.lengths[e as usize])
+            .sum();
+        let walker = LoopWalker::new(mesh, topology, &picking.graph, &picking.creases);
+        let path = walker.straight_path(from, to, length).unwrap_or(shortest);
         let edges = self.editable_seams();
         for e in path {
             match (edges.binary_search(&e), erase) {

@@ -1,0 +1,77 @@
+//! Stitch in the pipeline: two neighbouring islands of the segmented mug joined so that the
+//! corners on both sides of their shared seam have one UV, the larger not moved by a bit, no
+//! triangle folded, and the result kept through a solve.
+
+use uvlab::mesh::{FaceId, Topology};
+use uvlab::unwrap::kept_uvs::unwrap_selected;
+use uvlab::unwrap::pipeline::{self, Progress};
+use uvlab::unwrap::{SeamChoice, Settings};
+
+#[test]
+fn stitch_closes_the_seam_moves_only_the_smaller_island_and_folds_nothing() {
+    let mesh = uvlab::io::obj_from_bytes(uvlab::io::BUILTIN_MUG_OBJ)
+        .unwrap()
+        .mesh;
+    let topology = Topology::build(&mesh);
+    let settings = Settings {
+        seams: SeamChoice::Charts(Default::default()),
+        ..Default::default()
+    };
+    let before = pipeline::compute(&mesh, &topology, &settings, &Progress::default()).unwrap();
+    let layout = &before.layout;
+    let chart_of = |f: u32| layout.face_chart[f as usize];
+    let e = *before
+        .seam_edges
+        .iter()
+        .find(|&&e| {
+            let faces = topology.edge_faces(e);
+            faces.len() == 2 && chart_of(faces[0]) != chart_of(faces[1])
+        })
+        .unwrap();
+    let faces = topology.edge_faces(e);
+    let size = |c: u32| layout.face_chart.iter().filter(|&&x| x == c).count();
+    let (mut fixed, mut moving) = (chart_of(faces[0]), chart_of(faces[1]));
+    if size(moving) > size(fixed) {
+        std::mem::swap(&mut fixed, &mut moving);
+    }
+    let stitched =
+        uvlab::unwrap::stitch::stitch(&mesh, &topology, layout, &before.seam_edges, fixed, moving)
+            .unwrap();
+    assert_eq!(stitched.folded, 0);
+    let mut after = layout.clone();
+    for (f, uvs) in &stitched.faces {
+        after.face_uvs_mut(FaceId(*f)).copy_from_slice(uvs);
+    }
+    let mut seams = before.seam_edges.clone();
+    seams.retain(|e| stitched.edges.binary_search(e).is_err());
+    let held = unwrap_selected(
+        &mesh,
+        &topology,
+        &settings,
+        &after,
+        &seams,
+        &vec![false; mesh.face_count()],
+    );
+    let outcome = pipeline::compute(&mesh, &topology, &held, &Progress::default()).unwrap();
+    assert_eq!(outcome.report.flipped_triangles, 0);
+    assert_eq!(outcome.layout.chart_count, layout.chart_count - 1);
+    // The larger island (and every other) has its bytes; the smaller its stitched UVs.
+    for f in 0..mesh.face_count() {
+        let face = FaceId::from_index(f);
+        let moved = chart_of(f as u32) == moving;
+        let want = if moved {
+            after.face_uvs(face)
+        } else {
+            layout.face_uvs(face)
+        };
+        assert_eq!(outcome.layout.face_uvs(face), want, "face {f}");
+    }
+    // One UV at each end of every stitched edge.
+    for &e in &stitched.edges {
+        let faces = topology.edge_faces(e);
+        for v in topology.edges[e as usize] {
+            let uv = |f: u32| outcome.layout.uv(mesh.corner_of(FaceId(f), v).unwrap());
+            assert_eq!(uv(faces[0]), uv(faces[1]), "edge {e}, vertex {v}");
+        }
+    }
+}
