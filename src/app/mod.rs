@@ -42,6 +42,7 @@ use std::time::Instant;
 pub use commands::Command;
 pub use dialogs::{PathPrompt, PathPurpose};
 pub use document::Document;
+pub use edge_selection::SeamEdit;
 
 use crate::distortion::Measure;
 use crate::mesh::TriMesh;

@@ -1,0 +1,260 @@
+//! The artist's tools of the second wave in the window, driven with keys and clicks as a user
+//! would: unwrap selected from U's menu (the rest kept byte for byte), live unwrap off (seam
+//! edits drawn and waiting for U), edge selection with loops and Ctrl+E's seam edits, each
+//! undone and redone.
+
+mod support;
+
+use egui::{Key, Modifiers};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use support::{harness, let_undo_keep, settle, shown_uvs, snapshot};
+use uvlab::app::{Command, UvlabApp};
+use uvlab::mesh::FaceId;
+
+/// The mug's charts, largest first (the body, then the handle).
+fn charts_by_size(harness: &Harness<'static, UvlabApp>) -> Vec<u32> {
+    let layout = &harness.state().outcome.as_ref().unwrap().layout;
+    let mut sizes = vec![0usize; layout.chart_count];
+    for &c in &layout.face_chart {
+        sizes[c as usize] += 1;
+    }
+    let mut charts: Vec<u32> = (0..layout.chart_count as u32).collect();
+    charts.sort_by_key(|&c| std::cmp::Reverse(sizes[c as usize]));
+    charts
+}
+
+/// The UV panel's point at the centre of face `face`.
+fn face_point(harness: &Harness<'static, UvlabApp>, face: usize) -> egui::Pos2 {
+    let state = harness.state();
+    let [a, b, c] = state
+        .outcome
+        .as_ref()
+        .unwrap()
+        .layout
+        .face_uvs(FaceId::from_index(face));
+    state.uv_to_screen((a + b + c) / 3.0).unwrap()
+}
+
+fn click(harness: &mut Harness<'static, UvlabApp>, at: egui::Pos2, modifiers: Modifiers) {
+    harness.hover_at(at);
+    harness.run_steps(1);
+    harness.event(egui::Event::ModifiersChanged(modifiers));
+    for pressed in [true, false] {
+        harness.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers,
+        });
+        harness.run_steps(1);
+    }
+    harness.event(egui::Event::ModifiersChanged(Modifiers::NONE));
+    harness.run_steps(1);
+}
+
+/// The bits of every corner UV of the faces `faces`.
+fn corner_bits(uvs: &[glam::DVec2], faces: &[usize]) -> Vec<[u64; 2]> {
+    faces
+        .iter()
+        .flat_map(|&f| &uvs[3 * f..3 * f + 3])
+        .map(|uv| [uv.x.to_bits(), uv.y.to_bits()])
+        .collect()
+}
+
+#[test]
+fn unwrap_selected_from_the_u_menu_keeps_every_other_corner_and_undoes() {
+    let mut harness = harness();
+    let charts = charts_by_size(&harness);
+    let layout = harness.state().outcome.as_ref().unwrap().layout.clone();
+    let handle: Vec<usize> = (0..layout.face_chart.len())
+        .filter(|&f| layout.face_chart[f] == charts[1])
+        .collect();
+    let rest: Vec<usize> = (0..layout.face_chart.len())
+        .filter(|&f| layout.face_chart[f] != charts[1])
+        .collect();
+    let at = face_point(&harness, handle[handle.len() / 2]);
+    click(&mut harness, at, Modifiers::NONE);
+    let before = shown_uvs(&harness);
+    let_undo_keep(&mut harness);
+    harness.key_press(Key::U);
+    harness.run_steps(2);
+    assert!(
+        harness.state().unwrapping.menu.is_some(),
+        "U opens its menu"
+    );
+    snapshot(&mut harness, "unwrap_menu");
+    // The method panel names the methods too: the menu's entry is the last one drawn.
+    harness
+        .query_all_by_label("Harmonic (cotan)")
+        .last()
+        .expect("the menu lists the methods")
+        .click();
+    harness.run_steps(1);
+    settle(&mut harness);
+    assert!(
+        harness.state().unwrapping.menu.is_none(),
+        "a choice closes the menu"
+    );
+    let after = shown_uvs(&harness);
+    assert_eq!(
+        corner_bits(&after, &rest),
+        corner_bits(&before, &rest),
+        "every unselected corner keeps its UV, byte for byte"
+    );
+    assert_ne!(corner_bits(&after, &handle), corner_bits(&before, &handle));
+    let outcome = harness.state().outcome.as_ref().unwrap();
+    assert_eq!(outcome.report.flipped_triangles, 0);
+    assert_eq!(
+        outcome.overlapping_pairs.len(),
+        0,
+        "packed clear of the rest"
+    );
+    let_undo_keep(&mut harness);
+
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    settle(&mut harness);
+    assert_eq!(shown_uvs(&harness), before, "undo");
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    settle(&mut harness);
+    assert_eq!(shown_uvs(&harness), after, "redo");
+}
+
+#[test]
+fn with_live_unwrap_off_seam_edits_are_drawn_and_wait_for_u() {
+    let mut harness = harness();
+    let before = shown_uvs(&harness);
+    let seams_before = harness.state().outcome.as_ref().unwrap().seam_edges.clone();
+    harness.state_mut().send(Command::SetLiveUnwrap(false));
+    harness.run_steps(1);
+    // A seam across the body: the loop through one of its edges, marked from the edge mode.
+    let topology = harness.state().document.topology.clone();
+    let layout = harness.state().outcome.as_ref().unwrap().layout.clone();
+    let charts = charts_by_size(&harness);
+    let inner = (0..topology.edges.len() as u32)
+        .find(|&e| {
+            let faces = topology.edge_faces(e);
+            faces.len() == 2
+                && faces
+                    .iter()
+                    .all(|&f| layout.face_chart[f as usize] == charts[0])
+                && seams_before.binary_search(&e).is_err()
+        })
+        .unwrap();
+    harness.state_mut().send(Command::ToggleSeam(inner));
+    settle(&mut harness);
+    assert_eq!(shown_uvs(&harness), before, "the layout waits");
+    assert!(harness.state().settings.seams.edges().contains(&inner));
+    assert!(
+        harness.state().status.contains("wait for U"),
+        "{}",
+        harness.state().status
+    );
+    let method = harness.state().settings.method;
+    harness.state_mut().send(Command::Unwrap(method));
+    settle(&mut harness);
+    let outcome = harness.state().outcome.as_ref().unwrap();
+    assert!(
+        outcome.seam_edges.contains(&inner),
+        "U cuts the waiting seam"
+    );
+    assert_ne!(shown_uvs(&harness), before);
+}
+
+#[test]
+fn edges_are_selected_by_click_and_loop_and_marked_or_cleared_with_ctrl_e() {
+    let mut harness = harness();
+    let seams_before = harness.state().outcome.as_ref().unwrap().seam_edges.clone();
+    let charts = charts_by_size(&harness);
+    harness.key_press(Key::Num2);
+    harness.run_steps(1);
+    // Click the body's middle face in the UV panel: the edge nearest the pointer.
+    let layout = harness.state().outcome.as_ref().unwrap().layout.clone();
+    let body: Vec<usize> = (0..layout.face_chart.len())
+        .filter(|&f| layout.face_chart[f] == charts[0])
+        .collect();
+    let at = face_point(&harness, body[body.len() / 2]);
+    click(&mut harness, at, Modifiers::NONE);
+    let one: Vec<u32> = selected_edges(&harness);
+    assert_eq!(one.len(), 1, "a click takes one edge");
+    // Alt+click: the loop through that edge, along the mug's rings.
+    click(&mut harness, at, Modifiers::ALT);
+    let loop_edges = selected_edges(&harness);
+    assert!(loop_edges.len() > 4, "a loop of {} edges", loop_edges.len());
+    assert!(loop_edges.contains(&one[0]));
+    snapshot(&mut harness, "edge_loop_selected");
+    let_undo_keep(&mut harness);
+
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::E);
+    harness.run_steps(2);
+    assert!(
+        harness.state().unwrapping.menu.is_some(),
+        "Ctrl+E opens the seam menu"
+    );
+    harness.get_by_label("Mark seam").click();
+    harness.run_steps(1);
+    settle(&mut harness);
+    let marked = harness.state().outcome.as_ref().unwrap().seam_edges.clone();
+    for e in &loop_edges {
+        assert!(marked.binary_search(e).is_ok(), "edge {e} is a seam");
+    }
+    snapshot(&mut harness, "edge_loop_marked");
+    let_undo_keep(&mut harness);
+
+    // Clear seam on the same selection gives the seams of before.
+    harness.state_mut().send(Command::SeamMenu);
+    harness.run_steps(2);
+    harness.get_by_label("Clear seam").click();
+    harness.run_steps(1);
+    settle(&mut harness);
+    let cleared = harness.state().outcome.as_ref().unwrap().seam_edges.clone();
+    for e in &loop_edges {
+        assert!(cleared.binary_search(e).is_err(), "edge {e} is no seam");
+    }
+    let_undo_keep(&mut harness);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    settle(&mut harness);
+    assert_eq!(
+        harness.state().outcome.as_ref().unwrap().seam_edges,
+        marked,
+        "undo"
+    );
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    settle(&mut harness);
+    assert_eq!(
+        harness.state().outcome.as_ref().unwrap().seam_edges,
+        seams_before,
+        "undo again"
+    );
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    settle(&mut harness);
+    assert_eq!(
+        harness.state().outcome.as_ref().unwrap().seam_edges,
+        marked,
+        "redo"
+    );
+}
+
+#[test]
+fn seams_from_islands_make_the_layout_seams_the_users() {
+    let mut harness = harness();
+    let before = shown_uvs(&harness);
+    let layout_seams = harness.state().outcome.as_ref().unwrap().seam_edges.clone();
+    assert!(
+        harness.state().settings.seams.edges().is_empty(),
+        "automatic cuts at first"
+    );
+    harness
+        .state_mut()
+        .send(Command::EditSeams(uvlab::app::SeamEdit::FromIslands));
+    settle(&mut harness);
+    assert_eq!(harness.state().settings.seams.edges(), &layout_seams[..]);
+    assert_eq!(shown_uvs(&harness), before, "the same cut, the same layout");
+}
+
+fn selected_edges(harness: &Harness<'static, UvlabApp>) -> Vec<u32> {
+    let edges = &harness.state().islands.edges;
+    (0..edges.len() as u32)
+        .filter(|&e| edges[e as usize])
+        .collect()
+}
