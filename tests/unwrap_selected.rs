@@ -185,3 +185,52 @@ fn kept_uvs_go_through_a_session_unchanged() {
         solve(&mesh, &topology, &asked).layout.corner_uvs
     );
 }
+
+#[test]
+fn a_held_island_stays_put_when_a_chart_before_it_changes_width() {
+    let (mesh, topology, settings, before) = halftunnel_in_charts();
+    let layout = &before.layout;
+    let last = layout.chart_count as u32 - 1;
+    let face = layout.face_chart.iter().position(|&c| c == last).unwrap() as u32;
+    let placement = before.chart_placements[last as usize];
+    let moved = Settings {
+        moves: vec![uvlab::unwrap::island_moves::IslandMove {
+            face,
+            transform: uvlab::unwrap::island_moves::Affine2::translation(glam::DVec2::new(
+                1.5, 0.0,
+            ))
+            .after(&placement),
+        }],
+        ..settings.clone()
+    };
+    let first = solve(&mesh, &topology, &moved);
+    // Charts 0 and 1 joined (the seams between them removed): the charts before the held
+    // one take another width.
+    let between = |e: &u32| {
+        let mut charts: Vec<u32> = topology
+            .edge_faces(*e)
+            .iter()
+            .map(|&f| layout.face_chart[f as usize])
+            .collect();
+        charts.sort_unstable();
+        charts == [0, 1]
+    };
+    let mut edges = settings.seams.edges().to_vec();
+    let count = edges.len();
+    edges.retain(|e| !between(e));
+    assert!(edges.len() < count, "charts 0 and 1 share a seam");
+    let edited = Settings {
+        seams: SeamChoice::Edges { edges },
+        ..moved
+    };
+    let second = solve(&mesh, &topology, &edited);
+    assert_ne!(
+        first.layout.corner_uvs, second.layout.corner_uvs,
+        "the edit changed the layout"
+    );
+    for f in 0..mesh.face_count() {
+        if layout.face_chart[f] == last {
+            assert_eq!(bits(&first, f), bits(&second, f), "held face {f}");
+        }
+    }
+}

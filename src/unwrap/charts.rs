@@ -315,6 +315,10 @@ pub(super) fn seams_of_cut(
 #[derive(Clone, Debug)]
 pub struct SolvedCharts {
     pub layout: UvLayout,
+    /// Each corner's UV as its chart was solved, before charts were laid side by side: what
+    /// island moves and placements are relative to, so that a chart held by a move stays put
+    /// when another chart's width changes.
+    pub solved_uvs: Vec<DVec2>,
     pub charts: Vec<ChartReport>,
     /// Wall time of all charts' solves (assembly, factorization, back-substitution).
     pub solve_ms: f64,
@@ -480,6 +484,7 @@ pub fn solve_charts(
     }
 
     let mut corner_uvs = vec![DVec2::ZERO; 3 * mesh.face_count()];
+    let mut solved_uvs = vec![DVec2::ZERO; 3 * mesh.face_count()];
     let mut face_chart = vec![0u32; mesh.face_count()];
     let mut reports = Vec::with_capacity(charts.len());
     let mut offset_x = 0.0;
@@ -507,8 +512,12 @@ pub fn solve_charts(
         for (k, &f) in chart.faces.iter().enumerate() {
             face_chart[f as usize] = index as u32;
             for corner in 0..3 {
-                corner_uvs[FaceId(f).corner(corner).index()] =
-                    uvs[FaceId::from_index(k).corner(corner).index()];
+                let (at, from) = (
+                    FaceId(f).corner(corner).index(),
+                    FaceId::from_index(k).corner(corner).index(),
+                );
+                corner_uvs[at] = uvs[from];
+                solved_uvs[at] = corners[from];
             }
         }
         reports.push(ChartReport {
@@ -528,6 +537,7 @@ pub fn solve_charts(
             face_chart,
             chart_count: charts.len(),
         },
+        solved_uvs,
         charts: reports,
         solve_ms: start.elapsed().as_secs_f64() * 1e3,
     };

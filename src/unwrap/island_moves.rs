@@ -76,9 +76,10 @@ pub struct IslandMove {
     pub transform: Affine2,
 }
 
-/// Moves the charts of `layout` that `moves` name, and returns which charts were moved. When
-/// two moves name one chart, the later one holds.
-pub fn apply(layout: &mut UvLayout, moves: &[IslandMove]) -> Vec<bool> {
+/// Moves the charts of `layout` that `moves` name, each from its UVs as solved (`solved`, per
+/// corner), and returns which charts were moved. When two moves name one chart, the later one
+/// holds.
+pub fn apply(layout: &mut UvLayout, solved: &[DVec2], moves: &[IslandMove]) -> Vec<bool> {
     let mut transform: Vec<Option<Affine2>> = vec![None; layout.chart_count];
     for m in moves {
         if let Some(&chart) = layout.face_chart.get(m.face as usize) {
@@ -86,10 +87,18 @@ pub fn apply(layout: &mut UvLayout, moves: &[IslandMove]) -> Vec<bool> {
         }
     }
     for (face, &chart) in layout.face_chart.iter().enumerate() {
-        // A chart held where it is keeps its bytes (0 + −0 would be 0).
-        if let Some(t) = transform[chart as usize].filter(|t| *t != Affine2::IDENTITY) {
-            for uv in &mut layout.corner_uvs[3 * face..3 * face + 3] {
-                *uv = t.apply(*uv);
+        if let Some(t) = transform[chart as usize] {
+            let corners = 3 * face..3 * face + 3;
+            for (uv, &from) in layout.corner_uvs[corners.clone()]
+                .iter_mut()
+                .zip(&solved[corners])
+            {
+                // A chart held where it was solved keeps its bytes (0 + −0 would be 0).
+                *uv = if t == Affine2::IDENTITY {
+                    from
+                } else {
+                    t.apply(from)
+                };
             }
         }
     }
@@ -197,8 +206,10 @@ mod tests {
     fn a_move_carries_its_chart_only() {
         let mut layout = two_charts();
         let t = Affine2::rotation_about(DVec2::ZERO, 1.0).after(&Affine2::translation(DVec2::X));
+        let solved = layout.corner_uvs.clone();
         let moved = apply(
             &mut layout,
+            &solved,
             &[IslandMove {
                 face: 1,
                 transform: t,
@@ -225,6 +236,7 @@ mod tests {
         let mut after = before.clone();
         apply(
             &mut after,
+            &before.corner_uvs,
             &[
                 IslandMove {
                     face: 0,

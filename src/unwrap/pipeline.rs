@@ -304,8 +304,8 @@ pub fn compute_reusing(
     }
     // Charts moved by hand take their placement, and packing leaves them (and pinned charts)
     // where they are.
-    let solved_uvs = solved.layout.corner_uvs.clone();
-    let moved = island_moves::apply(&mut solved.layout, &settings.moves);
+    let solved_uvs = std::mem::take(&mut solved.solved_uvs);
+    let moved = island_moves::apply(&mut solved.layout, &solved_uvs, &settings.moves);
     let keep: Vec<bool> = pinned_charts(settings.method, &solved.charts)
         .iter()
         .zip(&moved)
