@@ -258,3 +258,136 @@ fn selected_edges(harness: &Harness<'static, UvlabApp>) -> Vec<u32> {
         .filter(|&e| edges[e as usize])
         .collect()
 }
+
+/// Each chart's UV box.
+fn boxes(harness: &Harness<'static, UvlabApp>) -> Vec<(glam::DVec2, glam::DVec2)> {
+    let layout = &harness.state().outcome.as_ref().unwrap().layout;
+    let mut boxes = vec![(glam::DVec2::MAX, glam::DVec2::MIN); layout.chart_count];
+    for (f, &c) in layout.face_chart.iter().enumerate() {
+        for p in layout.face_uvs(FaceId::from_index(f)) {
+            let b = &mut boxes[c as usize];
+            *b = (b.0.min(p), b.1.max(p));
+        }
+    }
+    boxes
+}
+
+#[test]
+fn shift_w_aligns_the_selected_islands_and_undoes() {
+    let mut harness = harness();
+    let before = shown_uvs(&harness);
+    harness.key_press(Key::A);
+    harness.run_steps(1);
+    let_undo_keep(&mut harness);
+    let centre = harness
+        .state()
+        .uv_to_screen(glam::DVec2::splat(0.5))
+        .unwrap();
+    harness.hover_at(centre);
+    harness.run_steps(1);
+    harness.key_press_modifiers(Modifiers::SHIFT, Key::W);
+    harness.run_steps(2);
+    assert!(
+        harness.state().unwrapping.menu.is_some(),
+        "Shift+W opens the align menu"
+    );
+    harness
+        .query_all_by_label("Align right")
+        .last()
+        .expect("the menu lists the alignments")
+        .click();
+    harness.run_steps(1);
+    settle(&mut harness);
+    let lefts: Vec<f64> = boxes(&harness).iter().map(|b| b.1.x).collect();
+    assert!(lefts.len() >= 2);
+    for x in &lefts {
+        assert!((x - lefts[0]).abs() < 1e-9, "right sides {lefts:?}");
+    }
+    snapshot(&mut harness, "islands_aligned_right");
+    let_undo_keep(&mut harness);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    settle(&mut harness);
+    assert_eq!(shown_uvs(&harness), before, "undo");
+}
+
+#[test]
+fn straighten_lays_a_chain_of_edges_on_a_line_without_folds_and_undoes() {
+    let mut harness = harness();
+    let before = shown_uvs(&harness);
+    let charts = charts_by_size(&harness);
+    let (mesh, topology) = {
+        let d = &harness.state().document;
+        (d.mesh.clone(), d.topology.clone())
+    };
+    // Six edges in a row along the body's border.
+    let outcome = harness.state().outcome.as_ref().unwrap();
+    let layout = outcome.layout.clone();
+    let border: Vec<u32> = outcome
+        .seam_edges
+        .iter()
+        .copied()
+        .filter(|&e| {
+            topology
+                .edge_faces(e)
+                .iter()
+                .any(|&f| layout.face_chart[f as usize] == charts[0])
+        })
+        .collect();
+    let mut chain = vec![border[border.len() / 2]];
+    let mut end = topology.edges[chain[0] as usize][1];
+    while chain.len() < 6 {
+        let next = border
+            .iter()
+            .copied()
+            .find(|e| !chain.contains(e) && topology.edges[*e as usize].contains(&end))
+            .expect("the border goes on");
+        let [a, b] = topology.edges[next as usize];
+        end = if a == end { b } else { a };
+        chain.push(next);
+    }
+    harness.key_press(Key::Num2);
+    harness.run_steps(1);
+    let mut selected = vec![false; topology.edges.len()];
+    for &e in &chain {
+        selected[e as usize] = true;
+    }
+    harness.state_mut().islands.edges = selected;
+    let_undo_keep(&mut harness);
+    harness
+        .state_mut()
+        .send(Command::Align(uvlab::app::AlignKind::Straighten));
+    settle(&mut harness);
+    let outcome = harness.state().outcome.as_ref().unwrap();
+    assert_eq!(
+        outcome.report.flipped_triangles,
+        0,
+        "{}",
+        harness.state().status
+    );
+    // The chain's vertices, on the body's side, lie on one line.
+    let uv_on_body = |v: u32| {
+        let f = *topology
+            .vertex_faces(v)
+            .iter()
+            .find(|&&f| layout.face_chart[f as usize] == charts[0])
+            .unwrap();
+        outcome.layout.uv(mesh.corner_of(FaceId(f), v).unwrap())
+    };
+    let points: Vec<glam::DVec2> = chain
+        .iter()
+        .flat_map(|&e| topology.edges[e as usize])
+        .map(uv_on_body)
+        .collect();
+    let (p, q) = (points[0], points[points.len() - 1]);
+    let length = points.iter().map(|x| x.distance(p)).fold(0.0, f64::max);
+    for x in &points {
+        let off = (q - p).perp_dot(*x - p).abs() / (q - p).length().max(length);
+        assert!(off < 1e-9, "{x} is {off} off the line");
+    }
+    assert_ne!(shown_uvs(&harness), before);
+    snapshot(&mut harness, "edges_straightened");
+    let_undo_keep(&mut harness);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    settle(&mut harness);
+    assert_eq!(shown_uvs(&harness), before, "undo");
+}

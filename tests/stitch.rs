@@ -75,3 +75,35 @@ fn stitch_closes_the_seam_moves_only_the_smaller_island_and_folds_nothing() {
         }
     }
 }
+
+#[test]
+fn straighten_keeps_the_island_its_size() {
+    let mesh = uvlab::io::obj_from_bytes(uvlab::io::BUILTIN_MUG_OBJ)
+        .unwrap()
+        .mesh;
+    let topology = Topology::build(&mesh);
+    let before =
+        pipeline::compute(&mesh, &topology, &Settings::default(), &Progress::default()).unwrap();
+    let layout = &before.layout;
+    let border: Vec<u32> = before.seam_edges.clone();
+    let mut chain = vec![border[border.len() / 2]];
+    let mut end = topology.edges[chain[0] as usize][1];
+    while chain.len() < 6 {
+        let next = border
+            .iter()
+            .copied()
+            .find(|e| !chain.contains(e) && topology.edges[*e as usize].contains(&end))
+            .unwrap();
+        let [a, b] = topology.edges[next as usize];
+        end = if a == end { b } else { a };
+        chain.push(next);
+    }
+    let done = uvlab::unwrap::straighten::straighten(&mesh, &topology, layout, &chain).unwrap();
+    let area = |uvs: &mut dyn Iterator<Item = [glam::DVec2; 3]>| -> f64 {
+        uvs.map(|[a, b, c]| 0.5 * (b - a).perp_dot(c - a)).sum()
+    };
+    let old = area(&mut done.faces.iter().map(|(f, _)| layout.face_uvs(FaceId(*f))));
+    let new = area(&mut done.faces.iter().map(|(_, uvs)| *uvs));
+    eprintln!("area {old} -> {new}, folded {}", done.folded);
+    assert!((new / old - 1.0).abs() < 0.2, "area {old} -> {new}");
+}

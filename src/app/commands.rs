@@ -125,6 +125,10 @@ pub enum Command {
     EditSeams(super::edge_selection::SeamEdit),
     /// Seam and pin edits solved at once, or waiting for U.
     SetLiveUnwrap(bool),
+    /// Shift+W: the align menu at the pointer.
+    AlignMenu,
+    /// Align the selected islands, or straighten the selected edges.
+    Align(super::align::AlignKind),
 }
 
 impl Command {
@@ -207,6 +211,8 @@ impl Command {
             Command::EditSeams(edit) => edit.label().into(),
             Command::SetLiveUnwrap(true) => "Live unwrap".into(),
             Command::SetLiveUnwrap(false) => "Live unwrap off".into(),
+            Command::AlignMenu => "Align…".into(),
+            Command::Align(kind) => kind.label().into(),
         }
     }
 
@@ -276,6 +282,7 @@ impl Command {
             Command::SplitSelection => key(Modifiers::NONE, Key::Y),
             Command::UnwrapMenu => key(Modifiers::NONE, Key::U),
             Command::SeamMenu => key(Modifiers::COMMAND, Key::E),
+            Command::AlignMenu => key(Modifiers::SHIFT, Key::W),
             _ => None,
         }
     }
@@ -315,6 +322,7 @@ impl Command {
             Command::SplitSelection => "split",
             Command::UnwrapMenu => "unwrap",
             Command::SeamMenu => "seam-menu",
+            Command::AlignMenu => "align-menu",
             _ => return None,
         })
     }
@@ -368,6 +376,7 @@ impl Command {
             Command::SplitSelection,
             Command::UnwrapMenu,
             Command::SeamMenu,
+            Command::AlignMenu,
         ]
     }
 }

@@ -35,6 +35,9 @@ impl UvlabApp {
             Command::SeamMenu => {
                 self.open_pointer_menu(ctx, super::unwrap_menu::PointerMenu::Seams)
             }
+            Command::AlignMenu => {
+                self.open_pointer_menu(ctx, super::unwrap_menu::PointerMenu::Align)
+            }
             Command::Undo
             | Command::Redo
             | Command::SetMethod(_)
@@ -56,7 +59,8 @@ impl UvlabApp {
             | Command::AverageIslandScale
             | Command::SplitSelection
             | Command::Unwrap(_)
-            | Command::EditSeams(_) => self.apply_edit(command),
+            | Command::EditSeams(_)
+            | Command::Align(_) => self.apply_edit(command),
             Command::SelectAll
             | Command::SelectNone
             | Command::SelectInvert
@@ -207,6 +211,7 @@ impl UvlabApp {
             Command::SplitSelection => self.split_selection(),
             Command::Unwrap(method) => self.unwrap_with(method),
             Command::EditSeams(edit) => self.edit_seams(edit),
+            Command::Align(kind) => self.align(kind),
             _ => unreachable!("only edits are sent here"),
         }
     }

@@ -219,7 +219,7 @@ impl UvlabApp {
 
     /// [`UvlabApp::transform_islands`] with a map of each island's own (`None`: held where it
     /// is).
-    fn transform_each_island(&mut self, map_of: impl Fn(usize) -> Option<Affine2>) {
+    pub(super) fn transform_each_island(&mut self, map_of: impl Fn(usize) -> Option<Affine2>) {
         let Some(outcome) = &self.outcome else { return };
         let layout = &outcome.layout;
         let pinned = crate::unwrap::pipeline::pinned_charts(self.settings.method, &outcome.charts);

@@ -143,6 +143,13 @@ fn method_section(ui: &mut egui::Ui, app: &mut UvlabApp) {
             format!("Seams: {} edges by hand, then what is needed", edges.len())
         }
     });
+    if !app.settings.kept.is_empty() {
+        ui.label(format!(
+            "{} faces kept as edited (unwrap, stitch, straighten); the method solves the rest. \
+             Select them and press U to unwrap them again.",
+            app.settings.kept.len()
+        ));
+    }
     let mut packed = app.settings.pack.is_some();
     if ui
         .checkbox(&mut packed, "Pack into the unit square")

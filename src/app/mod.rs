@@ -6,6 +6,7 @@
 //! newest reply becomes the [`Outcome`] the views and statistics show. The views are drawn
 //! offscreen by [`crate::render`] and shown as images ([`viewport`]).
 
+mod align;
 mod commands;
 mod compare_view;
 mod dialogs;
@@ -39,6 +40,7 @@ mod worker_tests;
 use std::path::PathBuf;
 use std::time::Instant;
 
+pub use align::AlignKind;
 pub use commands::Command;
 pub use dialogs::{PathPrompt, PathPurpose};
 pub use document::Document;

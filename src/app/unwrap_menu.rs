@@ -1,5 +1,5 @@
-//! Unwrap selected (U) and live unwrap, with the two menus that open at the pointer: U's
-//! methods and Ctrl+E's seam edits.
+//! Unwrap selected (U) and live unwrap, with the menus that open at the pointer: U's methods,
+//! Ctrl+E's seam edits and Shift+W's alignments.
 //!
 //! - **Unwrap selected**: the selected faces are unwrapped with the method picked, and every
 //!   other face keeps its UVs byte for byte, its islands held where they are
@@ -19,6 +19,7 @@ use crate::unwrap::{Method, Settings};
 pub enum PointerMenu {
     Unwrap,
     Seams,
+    Align,
 }
 
 /// Live unwrap, and a menu open at the pointer.
@@ -122,6 +123,14 @@ impl UvlabApp {
                             }
                         }
                     }
+                    PointerMenu::Align => {
+                        ui.strong("Align");
+                        for kind in super::align::AlignKind::ALL {
+                            if ui.button(kind.label()).clicked() {
+                                chosen = Some(Command::Align(kind));
+                            }
+                        }
+                    }
                     PointerMenu::Seams => {
                         ui.strong("Seams");
                         for edit in SeamEdit::ALL {
@@ -181,6 +190,12 @@ pub(super) fn unwrap_entries(ui: &mut egui::Ui, app: &mut UvlabApp) {
     {
         app.send(Command::SetLiveUnwrap(live));
     }
+    let align_key = shortcut(app, &Command::AlignMenu);
+    ui.menu_button(format!("Align  {align_key}"), |ui| {
+        for kind in super::align::AlignKind::ALL {
+            super::menus::command_button(ui, app, Command::Align(kind));
+        }
+    });
     let seam_key = shortcut(app, &Command::SeamMenu);
     ui.menu_button(format!("Seams  {seam_key}"), |ui| {
         for edit in SeamEdit::ALL {

@@ -21,6 +21,7 @@ pub mod segmentation;
 pub mod session;
 pub mod settings;
 pub mod stitch;
+pub mod straighten;
 
 pub use charts::{Chart, ChartReport, ChartSet};
 pub use settings::{Iterative, Method, SeamChoice, Segmentation, Settings, SettingsError};

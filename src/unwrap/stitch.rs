@@ -3,14 +3,16 @@
 //! not move at all.
 //!
 //! 1. The shared seam's vertices give pairs of UVs, one on each island.
-//! 2. The moving island is solved again by LSCM with its side of the seam pinned to the other
-//!    side's UVs: the seam closes bit for bit, and the island takes the conformal shape that
-//!    fits it there (a rigid move alone leaves the two sides apart wherever their shapes
-//!    differ, and snapping them together folds the triangles along the seam).
-//! 3. Should that fold a triangle (or fail), the island is carried by the similarity (turn,
-//!    uniform scale, shift; never a mirror) that best maps its side onto the other, and the
-//!    snap's displacement is spread over rings of the island around the seam, fading with the
-//!    ring: the fewest rings that fold nothing.
+//! 2. The moving island is carried by the similarity (turn, uniform scale, shift; never a
+//!    mirror) that best maps its side onto the other, in least squares (Procrustes).
+//! 3. The island is then bent onto the other side ([`bent_onto`]): the few rings of
+//!    triangles along the seam are solved again by LSCM with the seam pinned to the other
+//!    side's UVs and the rest of the island pinned where the similarity put it. The seam
+//!    closes bit for bit, without folding the triangles along it (snapping the seam's corners
+//!    alone folds them wherever the two sides' shapes differ).
+//! 4. Should every bend fold a triangle (or fail), the snap's displacement is spread over
+//!    rings of the island around the seam instead, fading with the ring: the fewest rings that
+//!    fold nothing.
 //!
 //! The result is the moving island's new corner UVs; the caller keeps them (`super::kept_uvs`)
 //! and removes the shared edges from the seams, so the two islands are one from then on.
@@ -91,13 +93,19 @@ pub fn stitch(
         let p = &pairs[nearest];
         Some((p.2 - similarity(p.1), r))
     };
-    if let Some(moved) = solved_onto_seam(mesh, layout, &faces, &pairs)
-        && count_folded(&moved, orientation) <= folded_before
-    {
+    if let Some((moved, rings)) = bent_onto(
+        mesh,
+        layout,
+        &faces,
+        &pairs,
+        &similarity,
+        &ring,
+        folded_before,
+    ) {
         return Some(Stitched {
             faces: faces.into_iter().zip(moved).collect(),
             edges,
-            rings: 0,
+            rings,
             folded: folded_before,
         });
     }
@@ -134,11 +142,67 @@ pub fn stitch(
     })
 }
 
-/// The moving island solved again by LSCM with its seam corners pinned to the other side's
-/// UVs: the conformal shape that closes the seam, `None` when the solve fails. The island's
-/// own seams (a vertex with two UVs in it) are kept: its vertices are its distinct
+/// Rings around the chain an island is bent over, tried in turn.
+const BEND_RINGS: [usize; 6] = [1, 2, 3, 4, 6, 8];
+
+/// The island of `faces` bent so that the chain's vertices reach their targets (each pair: a
+/// vertex, its UV in the island, its target): the island is first carried by `carry`, then
+/// the vertices within a few rings of the chain are solved again by LSCM with the chain pinned
+/// to its targets and every vertex beyond those rings pinned where `carry` put it. The fewest
+/// rings (of [`BEND_RINGS`]) that fold no more triangles than `folded_before`, and how many;
+/// `None` when none does. Pinning the far part keeps the island's size and shape: a conformal
+/// solve through a short pinned chain alone swings the far side of the island about it.
+pub(crate) fn bent_onto(
+    mesh: &TriMesh,
+    layout: &UvLayout,
+    faces: &[u32],
+    pairs: &[(u32, DVec2, DVec2)],
+    carry: &dyn Fn(DVec2) -> DVec2,
+    ring: &std::collections::BTreeMap<u32, (usize, usize)>,
+    folded_before: usize,
+) -> Option<(Vec<[DVec2; 3]>, usize)> {
+    let carried: Vec<[DVec2; 3]> = faces
+        .iter()
+        .map(|&f| layout.face_uvs(FaceId(f)).map(carry))
+        .collect();
+    let orientation = signed_area(&carried).signum();
+    let mut corners: Vec<(u32, DVec2)> = faces
+        .iter()
+        .flat_map(|&f| {
+            let uvs = layout.face_uvs(FaceId(f));
+            let tri = mesh.triangles[f as usize];
+            [0, 1, 2].map(|k| (tri[k], uvs[k]))
+        })
+        .collect();
+    corners.sort_by(|a, b| {
+        (a.0, a.1.x, a.1.y)
+            .partial_cmp(&(b.0, b.1.x, b.1.y))
+            .unwrap()
+    });
+    corners.dedup();
+    for rings in BEND_RINGS {
+        let mut pins = pairs.to_vec();
+        pins.extend(
+            corners
+                .iter()
+                .filter(|(v, _)| ring.get(v).is_none_or(|r| r.1 > rings))
+                .map(|&(v, uv)| (v, uv, carry(uv))),
+        );
+        if let Some(moved) = solved_onto_seam(mesh, layout, faces, &pins)
+            && count_folded(&moved, orientation) <= folded_before
+        {
+            return Some((moved, rings));
+        }
+    }
+    None
+}
+
+/// The island of `faces` solved again by LSCM with some of its corners pinned: each pair is a
+/// vertex, its UV in the island now and the UV it is pinned to. The conformal shape through
+/// those pins (for a stitch, the other side of the seam), `None` when the solve fails. The
+/// island's own seams (a vertex with two UVs in it) are kept: its vertices are its distinct
 /// (vertex, UV) pairs.
-fn solved_onto_seam(
+pub(crate) fn solved_onto_seam(
     mesh: &TriMesh,
     layout: &UvLayout,
     faces: &[u32],
@@ -212,13 +276,13 @@ fn fit_similarity(pairs: &[(u32, DVec2, DVec2)]) -> impl Fn(DVec2) -> DVec2 {
 
 /// Triangles turned against the island's own orientation (the sign of its total UV area), or
 /// with no UV area.
-fn count_folded(uvs: &[[DVec2; 3]], orientation: f64) -> usize {
+pub(crate) fn count_folded(uvs: &[[DVec2; 3]], orientation: f64) -> usize {
     uvs.iter()
         .filter(|[a, b, c]| orientation * (*b - *a).perp_dot(*c - *a) <= 0.0)
         .count()
 }
 
-fn signed_area(uvs: &[[DVec2; 3]]) -> f64 {
+pub(crate) fn signed_area(uvs: &[[DVec2; 3]]) -> f64 {
     uvs.iter()
         .map(|[a, b, c]| (*b - *a).perp_dot(*c - *a))
         .sum()
@@ -226,7 +290,7 @@ fn signed_area(uvs: &[[DVec2; 3]]) -> f64 {
 
 /// For each vertex of `faces`, the nearest seam vertex (an index into `pairs`) and how many
 /// edge rings away it is (0 on the seam), by breadth-first search over `faces`' edges.
-fn rings_from_seam(
+pub(crate) fn rings_from_seam(
     mesh: &TriMesh,
     faces: &[u32],
     pairs: &[(u32, DVec2, DVec2)],
