@@ -391,3 +391,52 @@ fn straighten_lays_a_chain_of_edges_on_a_line_without_folds_and_undoes() {
     settle(&mut harness);
     assert_eq!(shown_uvs(&harness), before, "undo");
 }
+
+#[test]
+fn a_lasso_drawn_with_ctrl_right_drag_selects_the_island_inside_it() {
+    let mut harness = harness();
+    let charts = charts_by_size(&harness);
+    let (lo, hi) = boxes(&harness)[charts[1] as usize];
+    // Within the handle's box (clear of the body beside it), point by point as a hand draws.
+    let (centre, half) = (0.5 * (lo + hi), 0.3 * (hi - lo));
+    let points: Vec<egui::Pos2> = (0..=24)
+        .map(|k| {
+            let t = k as f64 / 24.0 * std::f64::consts::TAU;
+            let (c, s) = (t.cos(), t.sin());
+            // A rounded square.
+            let d = glam::DVec2::new(c.signum() * c.abs().sqrt(), s.signum() * s.abs().sqrt());
+            harness.state().uv_to_screen(centre + half * d).unwrap()
+        })
+        .collect();
+    let ctrl = Modifiers::COMMAND;
+    harness.hover_at(points[0]);
+    harness.run_steps(1);
+    harness.event(egui::Event::ModifiersChanged(ctrl));
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Secondary,
+        pressed,
+        modifiers: ctrl,
+    };
+    harness.event(button(points[0], true));
+    harness.run_steps(1);
+    for &p in &points[1..] {
+        harness.event(egui::Event::PointerMoved(p));
+        harness.run_steps(1);
+        assert!(
+            harness.state().islands.lasso.is_some(),
+            "the lasso is drawn"
+        );
+    }
+    harness.event(button(*points.last().unwrap(), false));
+    harness.run_steps(1);
+
+    harness.event(egui::Event::ModifiersChanged(Modifiers::NONE));
+    harness.run_steps(1);
+    let selected = harness.state().selected_charts();
+    assert!(
+        selected[charts[1] as usize],
+        "the handle is inside the lasso"
+    );
+    assert!(!selected[charts[0] as usize], "the body is not");
+}

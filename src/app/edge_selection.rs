@@ -61,13 +61,12 @@ impl UvlabApp {
         self.refresh_edges();
     }
 
-    /// Adds the edges whose two ends both lie in the UV box `lo`–`hi` (on some face).
-    pub(super) fn box_select_edges(&mut self, lo: glam::DVec2, hi: glam::DVec2) {
+    /// Adds the edges whose two ends both lie `inside` (on some face).
+    pub(super) fn select_edges_within(&mut self, inside: &dyn Fn(glam::DVec2) -> bool) {
         let Some(outcome) = &self.outcome else { return };
         let topology = &self.document.topology;
         let mut selected = self.islands.edges.clone();
         selected.resize(topology.edges.len(), false);
-        let inside = |p: glam::DVec2| p.cmpge(lo).all() && p.cmple(hi).all();
         for f in 0..outcome.layout.face_chart.len() {
             let uvs = outcome.layout.face_uvs(crate::mesh::FaceId::from_index(f));
             for corner in 0..3 {

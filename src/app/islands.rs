@@ -29,6 +29,8 @@ pub struct IslandEditing {
     pub transform: Option<super::island_transform::IslandTransform>,
     /// Where the box drag began, in points.
     pub box_from: Option<egui::Pos2>,
+    /// The lasso being drawn (Ctrl+right-drag in the UV panel), in points.
+    pub lasso: Option<Vec<egui::Pos2>>,
     /// Whether the pointer is over the UV panel this frame.
     pub pointer_over_uv: bool,
     /// The UV under the pointer this frame (followed outside the UV panel while a transform
@@ -104,6 +106,9 @@ impl UvlabApp {
         if transforming || !response.hovered() && !response.dragged() {
             return;
         }
+        if in_uv && self.lasso_tool(response) {
+            return;
+        }
         if in_uv && self.islands.box_armed {
             if response.drag_started_by(egui::PointerButton::Primary) {
                 self.islands.box_from = response.ctx.input(|i| i.pointer.press_origin());
@@ -149,6 +154,12 @@ impl UvlabApp {
     /// Adds the faces (in island mode, the islands of the faces) whose centre lies inside the
     /// UV box `lo`–`hi`.
     pub(super) fn box_select(&mut self, lo: DVec2, hi: DVec2) {
+        self.select_within(&|p: DVec2| p.cmpge(lo).all() && p.cmple(hi).all());
+    }
+
+    /// Adds the faces (islands, edges, by the mode) that lie `inside` a region of the UV
+    /// panel: a face by its centre, an edge by both ends.
+    pub(super) fn select_within(&mut self, inside: &dyn Fn(DVec2) -> bool) {
         let Some(outcome) = &self.outcome else { return };
         let layout = &outcome.layout;
         let mut charts = self.selected_charts();
@@ -157,13 +168,13 @@ impl UvlabApp {
         for (f, &chart) in layout.face_chart.iter().enumerate() {
             let [a, b, c] = layout.face_uvs(crate::mesh::FaceId::from_index(f));
             let centre = (a + b + c) / 3.0;
-            if centre.cmpge(lo).all() && centre.cmple(hi).all() {
+            if inside(centre) {
                 charts[chart as usize] = true;
                 faces[f] = true;
             }
         }
         match self.islands.mode {
-            SelectMode::Edges => self.box_select_edges(lo, hi),
+            SelectMode::Edges => self.select_edges_within(inside),
             SelectMode::Faces => {
                 self.islands.selected = faces;
                 self.refresh_selection();

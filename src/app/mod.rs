@@ -19,6 +19,7 @@ pub mod histogram_panel;
 mod island_transform;
 mod islands;
 pub mod keymap;
+mod lasso;
 mod lessons_window;
 mod menus;
 mod method_panel;

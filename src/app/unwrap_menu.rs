@@ -114,31 +114,9 @@ impl UvlabApp {
             .order(egui::Order::Foreground)
             .fixed_pos(at)
             .show(ctx, |ui| {
-                egui::Frame::menu(ui.style()).show(ui, |ui| match menu {
-                    PointerMenu::Unwrap => {
-                        ui.strong("Unwrap selected with");
-                        for method in Method::ALL {
-                            if ui.button(method.label()).clicked() {
-                                chosen = Some(Command::Unwrap(method));
-                            }
-                        }
-                    }
-                    PointerMenu::Align => {
-                        ui.strong("Align");
-                        for kind in super::align::AlignKind::ALL {
-                            if ui.button(kind.label()).clicked() {
-                                chosen = Some(Command::Align(kind));
-                            }
-                        }
-                    }
-                    PointerMenu::Seams => {
-                        ui.strong("Seams");
-                        for edit in SeamEdit::ALL {
-                            if ui.button(edit.label()).clicked() {
-                                chosen = Some(Command::EditSeams(edit));
-                            }
-                        }
-                    }
+                egui::Frame::menu(ui.style()).show(ui, |ui| {
+                    ui.set_min_width(MENU_WIDTH);
+                    menu_entries(ui, menu, &mut chosen)
                 })
             });
         let clicked_outside = ctx.input(|i| i.pointer.any_pressed())
@@ -160,6 +138,39 @@ impl UvlabApp {
             .input(|i| i.pointer.hover_pos())
             .unwrap_or_else(|| ctx.content_rect().center());
         self.unwrapping.menu = Some((menu, at));
+    }
+}
+
+/// Wide enough that no entry wraps.
+const MENU_WIDTH: f32 = 230.0;
+
+/// The entries of the menu at the pointer; the one clicked goes to `chosen`.
+fn menu_entries(ui: &mut egui::Ui, menu: PointerMenu, chosen: &mut Option<Command>) {
+    match menu {
+        PointerMenu::Unwrap => {
+            ui.strong("Unwrap selected with");
+            for method in Method::ALL {
+                if ui.button(method.label()).clicked() {
+                    *chosen = Some(Command::Unwrap(method));
+                }
+            }
+        }
+        PointerMenu::Align => {
+            ui.strong("Align");
+            for kind in super::align::AlignKind::ALL {
+                if ui.button(kind.label()).clicked() {
+                    *chosen = Some(Command::Align(kind));
+                }
+            }
+        }
+        PointerMenu::Seams => {
+            ui.strong("Seams");
+            for edit in SeamEdit::ALL {
+                if ui.button(edit.label()).clicked() {
+                    *chosen = Some(Command::EditSeams(edit));
+                }
+            }
+        }
     }
 }
 

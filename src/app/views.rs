@@ -70,6 +70,7 @@ impl UvlabApp {
         self.view_rects = Some((surface.response.rect, uv.response.rect, uv.size_pixels));
         self.draw_pins(ui, &surface, &uv);
         self.draw_box(ui);
+        self.draw_lasso(ui);
     }
 
     /// Picking structures follow the document and the layout on screen (not during a pin
@@ -215,8 +216,9 @@ impl UvlabApp {
         let drag = response.drag_delta() * pointer.pixels_per_point;
         let primary = response.dragged_by(egui::PointerButton::Primary);
         let selecting = self.islands.box_armed || self.islands.transform.is_some();
+        let lasso = self.islands.lasso.is_some();
         if (primary && self.tool == tools::Tool::Navigate && !selecting)
-            || response.dragged_by(egui::PointerButton::Secondary)
+            || (response.dragged_by(egui::PointerButton::Secondary) && !lasso)
             || response.dragged_by(egui::PointerButton::Middle)
         {
             self.uv_camera.pan(drag.x, drag.y, h);
