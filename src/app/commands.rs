@@ -191,6 +191,13 @@ impl Command {
             Command::SaveSessionTo(path) => format!("Save the session as {}", path.display()),
             Command::SaveOverSource => "Overwrite the opened mesh".into(),
             Command::ResetSplit => "Reset the split between the views".into(),
+            other => other.editing_label(),
+        }
+    }
+
+    /// The labels of the selection, island, seam and unwrap commands.
+    fn editing_label(&self) -> String {
+        match self {
             Command::SelectAll => "Select all islands".into(),
             Command::SelectNone => "Select none".into(),
             Command::SelectInvert => "Invert the selection".into(),
@@ -213,6 +220,8 @@ impl Command {
             Command::SetLiveUnwrap(false) => "Live unwrap off".into(),
             Command::AlignMenu => "Align…".into(),
             Command::Align(kind) => kind.label().into(),
+            // label() names every other command.
+            other => format!("{other:?}"),
         }
     }
 
