@@ -8,21 +8,9 @@ mod support;
 use egui::{Key, Modifiers};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use support::{harness, let_undo_keep, settle, shown_uvs, snapshot};
+use support::{charts_by_size, click, harness, let_undo_keep, settle, shown_uvs, snapshot};
 use uvlab::app::{Command, UvlabApp};
 use uvlab::mesh::FaceId;
-
-/// The mug's charts, largest first (the body, then the handle).
-fn charts_by_size(harness: &Harness<'static, UvlabApp>) -> Vec<u32> {
-    let layout = &harness.state().outcome.as_ref().unwrap().layout;
-    let mut sizes = vec![0usize; layout.chart_count];
-    for &c in &layout.face_chart {
-        sizes[c as usize] += 1;
-    }
-    let mut charts: Vec<u32> = (0..layout.chart_count as u32).collect();
-    charts.sort_by_key(|&c| std::cmp::Reverse(sizes[c as usize]));
-    charts
-}
 
 /// The UV panel's point at the centre of face `face`.
 fn face_point(harness: &Harness<'static, UvlabApp>, face: usize) -> egui::Pos2 {
@@ -34,23 +22,6 @@ fn face_point(harness: &Harness<'static, UvlabApp>, face: usize) -> egui::Pos2 {
         .layout
         .face_uvs(FaceId::from_index(face));
     state.uv_to_screen((a + b + c) / 3.0).unwrap()
-}
-
-fn click(harness: &mut Harness<'static, UvlabApp>, at: egui::Pos2, modifiers: Modifiers) {
-    harness.hover_at(at);
-    harness.run_steps(1);
-    harness.event(egui::Event::ModifiersChanged(modifiers));
-    for pressed in [true, false] {
-        harness.event(egui::Event::PointerButton {
-            pos: at,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers,
-        });
-        harness.run_steps(1);
-    }
-    harness.event(egui::Event::ModifiersChanged(Modifiers::NONE));
-    harness.run_steps(1);
 }
 
 /// The bits of every corner UV of the faces `faces`.

@@ -82,3 +82,33 @@ pub fn let_undo_keep(harness: &mut Harness<'static, UvlabApp>) {
     harness.run_steps(6);
     settle(harness);
 }
+
+/// The mug's charts, largest first (the body, then the handle).
+pub fn charts_by_size(harness: &Harness<'static, UvlabApp>) -> Vec<u32> {
+    let layout = &harness.state().outcome.as_ref().unwrap().layout;
+    let mut sizes = vec![0usize; layout.chart_count];
+    for &c in &layout.face_chart {
+        sizes[c as usize] += 1;
+    }
+    let mut charts: Vec<u32> = (0..layout.chart_count as u32).collect();
+    charts.sort_by_key(|&c| std::cmp::Reverse(sizes[c as usize]));
+    charts
+}
+
+/// A click at `at` (in points) with `modifiers` held, a frame per step.
+pub fn click(harness: &mut Harness<'static, UvlabApp>, at: egui::Pos2, modifiers: egui::Modifiers) {
+    harness.hover_at(at);
+    harness.run_steps(1);
+    harness.event(egui::Event::ModifiersChanged(modifiers));
+    for pressed in [true, false] {
+        harness.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers,
+        });
+        harness.run_steps(1);
+    }
+    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    harness.run_steps(1);
+}
