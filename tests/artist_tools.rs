@@ -411,3 +411,57 @@ fn a_lasso_drawn_with_ctrl_right_drag_selects_the_island_inside_it() {
     );
     assert!(!selected[charts[0] as usize], "the body is not");
 }
+
+#[test]
+fn pack_selected_packs_only_the_selected_island_and_undoes() {
+    let mut harness = harness();
+    let charts = charts_by_size(&harness);
+    let layout = harness.state().outcome.as_ref().unwrap().layout.clone();
+    let faces_of = |chart: u32| -> Vec<usize> {
+        (0..layout.face_chart.len())
+            .filter(|&f| layout.face_chart[f] == chart)
+            .collect()
+    };
+    let (body, handle) = (faces_of(charts[0]), faces_of(charts[1]));
+    // Unpacked, the islands lie side by side out of the square: packing the handle alone
+    // must leave the body there.
+    harness.state_mut().send(Command::SetPacking(false));
+    settle(&mut harness);
+    let at = face_point(&harness, handle[handle.len() / 2]);
+    click(&mut harness, at, Modifiers::NONE);
+    let moved = shown_uvs(&harness);
+    let_undo_keep(&mut harness);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::P);
+    settle(&mut harness);
+    let packed = shown_uvs(&harness);
+    // Held by its placement (a fitted map, so to rounding, not bit for bit).
+    for &f in &body {
+        for k in 3 * f..3 * f + 3 {
+            assert!(
+                (packed[k] - moved[k]).length() < 1e-12,
+                "the unselected body stays: corner {k} {} -> {}",
+                moved[k],
+                packed[k]
+            );
+        }
+    }
+    for &f in &handle {
+        for uv in &packed[3 * f..3 * f + 3] {
+            assert!(uv.cmpge(glam::DVec2::ZERO).all() && uv.cmple(glam::DVec2::ONE).all());
+        }
+    }
+    assert_eq!(
+        harness
+            .state()
+            .outcome
+            .as_ref()
+            .unwrap()
+            .overlapping_pairs
+            .len(),
+        0
+    );
+    let_undo_keep(&mut harness);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    settle(&mut harness);
+    assert_eq!(shown_uvs(&harness), moved, "undo");
+}

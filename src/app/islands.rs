@@ -325,10 +325,15 @@ impl UvlabApp {
         self.status = "Islands scaled to one texel density.".into();
     }
 
-    /// Ctrl+P: the selected islands (all, with none selected) packed again with the rest.
+    /// Ctrl+P: the selected islands packed again around the others, which stay where they are
+    /// shown (every island packed anew, with none selected).
     pub(super) fn pack_islands(&mut self) {
         let charts = self.selected_charts();
         let any = charts.iter().any(|&s| s);
+        // Only the selected islands are packed: every other one is held where it is shown.
+        if any {
+            self.transform_each_island(|_| None);
+        }
         if let Some(outcome) = &self.outcome {
             let face_chart = &outcome.layout.face_chart;
             self.settings
