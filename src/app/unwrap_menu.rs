@@ -29,8 +29,8 @@ pub struct Unwrapping {
     pub live: bool,
     /// U was chosen: the next request goes out even if only seams or pins changed.
     pub now: bool,
-    /// Seam or pin edits wait for U.
-    pub waiting: bool,
+    /// The settings whose seam or pin edits wait for U, as last drawn.
+    waiting_for: Option<Settings>,
     pub menu: Option<(PointerMenu, egui::Pos2)>,
 }
 
@@ -39,7 +39,7 @@ impl Default for Unwrapping {
         Self {
             live: true,
             now: false,
-            waiting: false,
+            waiting_for: None,
             menu: None,
         }
     }
@@ -50,7 +50,7 @@ impl UvlabApp {
     /// seams or pins changed since the last request.
     pub(super) fn held_back(&mut self) -> bool {
         if self.unwrapping.live || std::mem::take(&mut self.unwrapping.now) {
-            self.unwrapping.waiting = false;
+            self.unwrapping.waiting_for = None;
             return false;
         }
         let Some(requested) = &self.requested else {
@@ -61,12 +61,12 @@ impl UvlabApp {
             pins: requested.pins.clone(),
             ..self.settings.clone()
         } == *requested;
-        if same_but_seams_and_pins && !self.unwrapping.waiting {
-            self.unwrapping.waiting = true;
+        if same_but_seams_and_pins && self.unwrapping.waiting_for.as_ref() != Some(&self.settings) {
             self.status = "Live unwrap is off: the seams and pins wait for U (Unwrap).".into();
-            // The marked seams are drawn from the settings.
+            // The marked seams are drawn from the settings: each edit draws them anew.
             self.scene_stale = true;
         }
+        self.unwrapping.waiting_for = same_but_seams_and_pins.then(|| self.settings.clone());
         same_but_seams_and_pins
     }
 
