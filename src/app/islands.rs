@@ -1,5 +1,6 @@
 //! Islands in the UV panel, as Blender's UV editor has them: selection (click, shift-click,
-//! box, linked, all, none, invert, synchronized between the views) and the island tools: grab
+//! box, lasso (`super::lasso`), linked, all, none, invert, synchronized between the views) and
+//! the island tools: grab
 //! (G), rotate (R), scale (S) and mirror (Ctrl+M, then X or Y), with the pointer or a typed
 //! value, X or Y to constrain, Ctrl to snap; Enter or a click confirms, Esc or a right click
 //! cancels. A confirmed transform is an edit: the islands keep their place through later

@@ -1,5 +1,6 @@
 //! The seam brush: a click toggles an edge, a stroke paints (or, with Ctrl, erases) seams along
-//! the shortest edge path between the vertices the pointer passes.
+//! the edges between the vertices the pointer passes: straight along a crease or an edge loop
+//! where the stroke follows one (`seams::loops`), else the shortest edge path.
 
 use super::super::{Command, UvlabApp};
 use super::{Hover, Stroke};
