@@ -275,10 +275,14 @@ fn shift_w_aligns_the_selected_islands_and_undoes() {
         assert!((x - lefts[0]).abs() < 1e-9, "right sides {lefts:?}");
     }
     snapshot(&mut harness, "islands_aligned_right");
+    let aligned = shown_uvs(&harness);
     let_undo_keep(&mut harness);
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     settle(&mut harness);
     assert_eq!(shown_uvs(&harness), before, "undo");
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    settle(&mut harness);
+    assert_eq!(shown_uvs(&harness), aligned, "redo");
 }
 
 #[test]
@@ -357,10 +361,14 @@ fn straighten_lays_a_chain_of_edges_on_a_line_without_folds_and_undoes() {
     }
     assert_ne!(shown_uvs(&harness), before);
     snapshot(&mut harness, "edges_straightened");
+    let straightened = shown_uvs(&harness);
     let_undo_keep(&mut harness);
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     settle(&mut harness);
     assert_eq!(shown_uvs(&harness), before, "undo");
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    settle(&mut harness);
+    assert_eq!(shown_uvs(&harness), straightened, "redo");
 }
 
 #[test]
@@ -464,4 +472,7 @@ fn pack_selected_packs_only_the_selected_island_and_undoes() {
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     settle(&mut harness);
     assert_eq!(shown_uvs(&harness), moved, "undo");
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    settle(&mut harness);
+    assert_eq!(shown_uvs(&harness), packed, "redo");
 }

@@ -382,6 +382,13 @@ fn stitch_joins_two_islands_along_their_seam_without_flips_and_undoes() {
     let outcome = harness.state().outcome.as_ref().unwrap();
     assert_eq!(outcome.seam_edges, seam_before, "undo gives the seams back");
     assert_eq!(outcome.layout.chart_count, charts_before);
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    settle(&mut harness);
+    assert_eq!(
+        harness.state().outcome.as_ref().unwrap().layout.chart_count,
+        charts_before - 1,
+        "redo stitches again"
+    );
 }
 
 /// Each chart's texel density, √(UV area / surface area).
