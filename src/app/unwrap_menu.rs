@@ -53,6 +53,10 @@ impl UvlabApp {
             self.unwrapping.waiting_for = None;
             return false;
         }
+        // Still waiting for the same edits: nothing to compare or draw again.
+        if self.unwrapping.waiting_for.as_ref() == Some(&self.settings) {
+            return true;
+        }
         let Some(requested) = &self.requested else {
             return false;
         };
@@ -61,7 +65,7 @@ impl UvlabApp {
             pins: requested.pins.clone(),
             ..self.settings.clone()
         } == *requested;
-        if same_but_seams_and_pins && self.unwrapping.waiting_for.as_ref() != Some(&self.settings) {
+        if same_but_seams_and_pins {
             self.status = "Live unwrap is off: the seams and pins wait for U (Unwrap).".into();
             // The marked seams are drawn from the settings: each edit draws them anew.
             self.scene_stale = true;

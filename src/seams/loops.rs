@@ -126,28 +126,24 @@ impl<'a> LoopWalker<'a> {
                 return along.copied();
             }
         }
-        if candidates.len() == 3 {
-            // Four loop edges: the one opposite the way in is the one not beside it (the
-            // straightest, on any reasonable quad), accepted at a looser turn.
-            return candidates
+        // The straightest candidate that turns less than `at_least` allows (ties: lower edge).
+        let straightest = |at_least: f64| {
+            candidates
                 .iter()
                 .copied()
-                .filter(|c| straightness(c) > 0.3)
+                .filter(|c| straightness(c) > at_least)
                 .max_by(|a, b| {
                     straightness(a)
                         .total_cmp(&straightness(b))
                         .then(b.1.cmp(&a.1))
-                });
+                })
+        };
+        if candidates.len() == 3 {
+            // Four loop edges: the one opposite the way in is the one not beside it (the
+            // straightest, on any reasonable quad), accepted at a looser turn.
+            return straightest(0.3);
         }
-        candidates
-            .iter()
-            .copied()
-            .filter(|c| straightness(c) > min_cos)
-            .max_by(|a, b| {
-                straightness(a)
-                    .total_cmp(&straightness(b))
-                    .then(b.1.cmp(&a.1))
-            })
+        straightest(min_cos)
     }
 
     /// The edge loop through `edge`: walked from both of its ends until it closes, reaches a
@@ -218,23 +214,10 @@ impl<'a> LoopWalker<'a> {
 mod tests {
     use super::*;
 
-    /// An `n × n` grid of quads, each split by the diagonal from its lower left corner.
+    /// An `n × n` grid of unit quads, split into triangles by alternating diagonals.
     fn grid(n: u32) -> TriMesh {
-        let mut positions = Vec::new();
-        for y in 0..=n {
-            for x in 0..=n {
-                positions.push(DVec3::new(x as f64, y as f64, 0.0));
-            }
-        }
-        let id = |x: u32, y: u32| y * (n + 1) + x;
-        let mut triangles = Vec::new();
-        for y in 0..n {
-            for x in 0..n {
-                triangles.push([id(x, y), id(x + 1, y), id(x + 1, y + 1)]);
-                triangles.push([id(x, y), id(x + 1, y + 1), id(x, y + 1)]);
-            }
-        }
-        TriMesh::new(positions, triangles)
+        let size = n as f64;
+        crate::fixtures::grid(n as usize, |s, t| DVec3::new(size * s, size * t, 0.0))
     }
 
     #[test]

@@ -188,7 +188,7 @@ pub(crate) fn bent_onto(
                 .filter(|(v, _)| ring.get(v).is_none_or(|r| r.1 > rings))
                 .map(|&(v, uv)| (v, uv, carry(uv))),
         );
-        if let Some(moved) = solved_onto_seam(mesh, layout, faces, &pins)
+        if let Some(moved) = solved_through_pins(mesh, layout, faces, &pins)
             && count_folded(&moved, orientation) <= folded_before
         {
             return Some((moved, rings));
@@ -202,7 +202,7 @@ pub(crate) fn bent_onto(
 /// those pins (for a stitch, the other side of the seam), `None` when the solve fails. The
 /// island's own seams (a vertex with two UVs in it) are kept: its vertices are its distinct
 /// (vertex, UV) pairs.
-pub(crate) fn solved_onto_seam(
+pub(crate) fn solved_through_pins(
     mesh: &TriMesh,
     layout: &UvLayout,
     faces: &[u32],
