@@ -12,6 +12,7 @@
 //! otherwise a uniform scale, which a texture's resolution absorbs, would read as distortion.
 
 pub mod histogram;
+pub mod chart_overlaps;
 mod measures;
 mod overlap;
 mod overlap_regions;

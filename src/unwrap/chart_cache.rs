@@ -82,6 +82,10 @@ pub struct ChartCache {
     /// Charts solved in this generation, and taken from the cache.
     pub solved: usize,
     pub reused: usize,
+    /// The cut of each region of the last seams (`super::region_cut`), whatever the method.
+    pub regions: super::region_cut::RegionCuts,
+    /// Each chart's own overlaps, under its solved UVs.
+    pub overlaps: crate::distortion::chart_overlaps::ChartOverlaps,
 }
 
 impl ChartCache {

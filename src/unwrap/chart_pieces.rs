@@ -1,6 +1,8 @@
-//! Cutting a segmentation into charts label by label, for the rounds of `super::segmentation`.
+//! Cutting into charts piece by piece: a segmentation label by label (for the rounds of
+//! `super::segmentation`), and a seam set region by region ([`cut_regions`]).
 //!
-//! A round of segmentation changes the labels of a few charts. Cutting the whole mesh again
+//! A round of segmentation changes the labels of a few charts, and a seam edit the regions of
+//! one or two. Cutting the whole mesh again
 //! each round made every round cost the whole mesh (on a 1.4M-face mesh, 14 rounds took 80 s).
 //! Here the faces of each label are cut on their own: extracted as a small mesh, split at the
 //! edges that are non-manifold in the whole mesh (and, as `seams::cut` does, at bow-tie
@@ -19,6 +21,7 @@ use crate::mesh::{CutVertexId, Topology, TriMesh, VertexId};
 use crate::seams::cut::cut_along_seams;
 
 /// One chart of a label's faces, cut on its own.
+#[derive(Clone)]
 pub struct PieceChart {
     /// Faces in the whole mesh, vertices numbered within the chart; its cut-mesh vertices are
     /// set when a chart set is assembled.
@@ -28,11 +31,13 @@ pub struct PieceChart {
 }
 
 /// Cuts the faces `faces` (sorted) of `mesh` into disk charts, as a cut of the whole mesh along
-/// the borders of `faces` would.
+/// the borders of `faces` and the edges `slits` (sorted edges of the whole mesh inside
+/// `faces`: seams that do not separate it) would.
 pub fn cut_piece(
     mesh: &TriMesh,
     topology: &Topology,
     faces: &[u32],
+    slits: &[u32],
 ) -> Result<Vec<PieceChart>, UnwrapError> {
     // The label's faces as a mesh of their own, vertices numbered in input order.
     let Chart {
@@ -48,7 +53,9 @@ pub fn cut_piece(
         .iter()
         .map(|&[a, b]| {
             let edge = topology.find_edge(vertices[a as usize], vertices[b as usize]);
-            edge.is_some_and(|e| topology.edge_faces(e).len() > 2)
+            edge.is_some_and(|e| {
+                topology.edge_faces(e).len() > 2 || slits.binary_search(&e).is_ok()
+            })
         })
         .collect();
     let first = cut_along_seams(&piece, &piece_topology, &split);
@@ -166,11 +173,11 @@ pub fn with_seams(mesh: &TriMesh, topology: &Topology, mut chart_set: ChartSet) 
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::fixtures;
     use crate::unwrap::SeamChoice;
-    use crate::unwrap::charts::cut_into_charts;
+    use crate::unwrap::charts::{cut_into_charts, cut_whole, non_manifold_edges};
 
     /// `mesh` with every vertex moved a little at random, so that no two paths tie.
     fn jiggled(mut mesh: TriMesh, amount: f64) -> TriMesh {
@@ -194,25 +201,39 @@ mod tests {
                 faces.len() == 2 && labels[faces[0] as usize] != labels[faces[1] as usize]
             })
             .collect();
-        let whole =
-            cut_into_charts(mesh, &topology, &SeamChoice::Edges { edges: borders }, &[]).unwrap();
+        let mut is_seam = vec![false; topology.edges.len()];
+        for &e in &borders {
+            is_seam[e as usize] = true;
+        }
+        for e in non_manifold_edges(&topology, &mut Vec::new()) {
+            is_seam[e as usize] = true;
+        }
+        let whole = cut_whole(mesh, &topology, &is_seam);
         let mut faces_of = std::collections::BTreeMap::<u32, Vec<u32>>::new();
         for (f, &l) in labels.iter().enumerate() {
             faces_of.entry(l).or_default().push(f as u32);
         }
         let pieces: Vec<PieceChart> = faces_of
             .values()
-            .flat_map(|faces| cut_piece(mesh, &topology, faces).unwrap())
+            .flat_map(|faces| cut_piece(mesh, &topology, faces, &[]).unwrap())
             .collect();
         let (assembled, _) = assemble(mesh, &topology, pieces, Vec::new());
         let assembled = with_seams(mesh, &topology, assembled);
+        assert_same_chart_sets(mesh, &assembled, &whole);
+        // The same seams cut region by region, as `cut_into_charts` does.
+        let regions = cut_into_charts(mesh, &topology, &SeamChoice::Edges { edges: borders }, &[]);
+        assert_same_chart_sets(mesh, &regions.unwrap(), &whole);
+    }
 
+    /// Two cuts of `mesh` agree: the same charts, seams and copies of each vertex, and the
+    /// same copy keeps the vertex's number.
+    pub(crate) fn assert_same_chart_sets(mesh: &TriMesh, assembled: &ChartSet, whole: &ChartSet) {
         let chart_faces = |set: &ChartSet| {
             let mut faces: Vec<Vec<u32>> = set.charts.iter().map(|c| c.faces.clone()).collect();
             faces.sort();
             faces
         };
-        assert_eq!(chart_faces(&assembled), chart_faces(&whole));
+        assert_eq!(chart_faces(assembled), chart_faces(whole));
         assert_eq!(assembled.seam_edges, whole.seam_edges);
         assert_eq!(assembled.seam_length, whole.seam_length);
         assert_eq!(

@@ -11,6 +11,7 @@ use std::time::Instant;
 use glam::DVec2;
 
 use super::chart_cache::{CachedChart, ChartCache, ChartKey};
+use super::region_cut::RegionCuts;
 use super::methods::solve_chart;
 use super::pipeline::{ChartIterate, Progress};
 use super::{SeamChoice, Settings};
@@ -32,7 +33,7 @@ pub struct ChartReport {
 }
 
 /// A chart as its own small mesh, with the map back to the whole mesh.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Chart {
     /// The chart's faces in the whole mesh, in increasing order.
     pub faces: Vec<u32>,
@@ -171,6 +172,18 @@ pub fn cut_into_charts(
     seams: &SeamChoice,
     extra: &[u32],
 ) -> Result<ChartSet, UnwrapError> {
+    cut_into_charts_reusing(mesh, topology, seams, extra, &mut RegionCuts::new())
+}
+
+/// [`cut_into_charts`], taking the regions an earlier cut of the same mesh left in `regions`
+/// instead of cutting them again (the same chart set: `super::region_cut`).
+pub fn cut_into_charts_reusing(
+    mesh: &TriMesh,
+    topology: &Topology,
+    seams: &SeamChoice,
+    extra: &[u32],
+    regions: &mut RegionCuts,
+) -> Result<ChartSet, UnwrapError> {
     use crate::seams::{cut::cut_along_seams, sharp::sharp_edges};
     let mut notes = Vec::new();
     let mut is_seam = vec![false; topology.edges.len()];
@@ -185,26 +198,45 @@ pub fn cut_into_charts(
     for e in non_manifold_edges(topology, &mut notes) {
         is_seam[e as usize] = true;
     }
-    let first = cut_along_seams(mesh, topology, &is_seam);
-    let mut cut = CutPieces {
-        topology: Topology::build(&first.mesh),
-        mesh: first.mesh,
-        original_vertex: first.original_vertex,
-    };
     if *seams != SeamChoice::None {
-        cut = cut.cut_to_disks();
+        // Cut region by region, each then cut to disks: what a cut of the whole mesh gives.
+        return regions.cut(mesh, topology, &is_seam, notes);
     }
-    let charts = components_as_charts(&cut.mesh, &cut.topology)?;
-    let (cut_mesh, original_vertex) = (cut.mesh, cut.original_vertex);
+    let first = cut_along_seams(mesh, topology, &is_seam);
+    let charts = components_as_charts(&first.mesh, &Topology::build(&first.mesh))?;
+    let cut_mesh = first.mesh;
     let (seam_edges, seam_length) = seams_of_cut(mesh, topology, &cut_mesh, &charts);
     Ok(ChartSet {
         cut_mesh,
-        original_vertex: original_vertex.into_iter().map(VertexId).collect(),
+        original_vertex: first.original_vertex.into_iter().map(VertexId).collect(),
         charts,
         seam_edges,
         seam_length,
         notes,
     })
+}
+
+/// The cut of the whole mesh at once along `is_seam`, then to disks: the reference the cut
+/// region by region is tested against.
+#[cfg(test)]
+pub(super) fn cut_whole(mesh: &TriMesh, topology: &Topology, is_seam: &[bool]) -> ChartSet {
+    let first = crate::seams::cut::cut_along_seams(mesh, topology, is_seam);
+    let cut = CutPieces {
+        topology: Topology::build(&first.mesh),
+        mesh: first.mesh,
+        original_vertex: first.original_vertex,
+    }
+    .cut_to_disks();
+    let charts = components_as_charts(&cut.mesh, &cut.topology).unwrap();
+    let (seam_edges, seam_length) = seams_of_cut(mesh, topology, &cut.mesh, &charts);
+    ChartSet {
+        cut_mesh: cut.mesh,
+        original_vertex: cut.original_vertex.into_iter().map(VertexId).collect(),
+        charts,
+        seam_edges,
+        seam_length,
+        notes: Vec::new(),
+    }
 }
 
 /// The edges with more than two faces, which every cut splits; a note names the first ones.

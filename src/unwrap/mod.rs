@@ -17,6 +17,7 @@ pub mod kept_uvs;
 mod methods;
 pub mod pipeline;
 pub mod report;
+pub mod region_cut;
 pub mod segmentation;
 pub mod session;
 pub mod settings;

@@ -13,10 +13,11 @@ use std::time::Instant;
 use glam::DVec2;
 
 use super::chart_cache::ChartCache;
-use super::charts::{ChartReport, ChartSet, cut_into_charts, solve_charts};
+use super::charts::{ChartReport, ChartSet, cut_into_charts_reusing, solve_charts};
 use super::island_moves::{self, Affine2, IslandMove};
 use super::segmentation::segment_and_solve;
 use super::{Method, SeamChoice, Settings, UnwrapError};
+use crate::distortion::chart_overlaps::ChartOverlaps;
 use crate::distortion::{self, DistortionReport, MeasureOptions, TriangleMap};
 use crate::mesh::{CutVertexId, SurfaceWithAttributes, Topology, TriMesh, UvLayout, VertexId};
 use crate::pack::{self, PackReport};
@@ -281,7 +282,8 @@ pub fn compute_reusing(
         seams => {
             progress.stage(Stage::Cutting);
             let kept_seams = settings.kept.seams(mesh, topology);
-            let chart_set = cut_into_charts(mesh, topology, seams, &kept_seams)?;
+            let chart_set =
+                cut_into_charts_reusing(mesh, topology, seams, &kept_seams, &mut cache.regions)?;
             progress.check()?;
             progress.stage(Stage::Solving);
             let (solved, _) = solve_charts(
@@ -320,7 +322,7 @@ pub fn compute_reusing(
 
     let distortion_start = Instant::now();
     progress.stage(Stage::Measuring);
-    let mut outcome = describe(mesh, solved.layout);
+    let mut outcome = describe_charts(mesh, solved.layout, &solved_uvs, &mut cache.overlaps);
     let distortion_ms = elapsed_ms(distortion_start);
     outcome.seam_edges = chart_set.seam_edges.clone();
     outcome.seam_length = chart_set.seam_length;
@@ -405,9 +407,33 @@ pub fn pinned_charts(method: Method, charts: &[ChartReport]) -> Vec<bool> {
 
 /// The distortion data of an existing layout (a file's own UVs).
 pub fn describe(mesh: &TriMesh, layout: UvLayout) -> Outcome {
+    let overlapping_pairs = distortion::overlapping_pairs(mesh, &layout);
+    describe_with_overlaps(mesh, layout, overlapping_pairs)
+}
+
+/// [`describe`] for a layout of charts solved as `solved` (per corner), its overlaps found chart
+/// by chart, those of charts found before taken from `overlaps`.
+fn describe_charts(
+    mesh: &TriMesh,
+    layout: UvLayout,
+    solved: &[DVec2],
+    overlaps: &mut ChartOverlaps,
+) -> Outcome {
+    let start = Instant::now();
+    let overlapping_pairs = overlaps.pairs(mesh, &layout, solved);
+    let mut outcome = describe_with_overlaps(mesh, layout, overlapping_pairs);
+    outcome.timings.distortion = elapsed_ms(start);
+    outcome.timings.total = outcome.timings.distortion;
+    outcome
+}
+
+fn describe_with_overlaps(
+    mesh: &TriMesh,
+    layout: UvLayout,
+    overlapping_pairs: Vec<(u32, u32)>,
+) -> Outcome {
     let start = Instant::now();
     let maps = distortion::triangle_maps(mesh, &layout);
-    let overlapping_pairs = distortion::overlapping_pairs(mesh, &layout);
     let mut report = distortion::report_from_maps(mesh, &layout, &maps, MeasureOptions::default());
     report.overlapping_pairs = Some(overlapping_pairs.len());
     let distortion_ms = elapsed_ms(start);

@@ -62,7 +62,7 @@ pub fn segment_and_solve(
             .filter(|(_, faces)| !faces.is_empty())
             .collect();
         let cut =
-            crate::parallel::map_items(&to_cut, |(_, faces)| cut_piece(mesh, topology, faces));
+            crate::parallel::map_items(&to_cut, |(_, faces)| cut_piece(mesh, topology, faces, &[]));
         for ((label, _), charts) in to_cut.iter().zip(cut) {
             pieces[*label] = Some(charts?);
         }

@@ -1,0 +1,140 @@
+//! Overlaps of a layout of charts, found chart by chart, so that after an edit only the charts
+//! it changed are searched again.
+//!
+//! A pair of overlapping triangles lies either in one chart or in two. Within one chart, an
+//! overlap does not depend on where the chart was placed (placement is an affine bijection), so
+//! each chart is searched in its UVs as solved, and what was found is kept under exactly those
+//! UVs ([`ChartOverlaps`]). Between two charts, a pair can overlap only where their boxes
+//! meet, and packing keeps charts apart: only the triangles whose box meets another chart's box
+//! are searched together, and of what that finds, the pairs across charts are kept.
+
+use std::collections::BTreeMap;
+
+use glam::DVec2;
+
+use super::overlapping_pairs_among;
+use crate::mesh::{TriMesh, UvLayout};
+
+/// Each chart's own overlapping pairs, under its faces and its solved corner UVs (bit for bit),
+/// kept from one layout to the next. Charts not in the last layout are dropped.
+#[derive(Default)]
+pub struct ChartOverlaps {
+    entries: BTreeMap<Vec<u32>, (Vec<[u64; 2]>, Vec<(u32, u32)>)>,
+    /// Charts searched in the last layout, and taken from what was kept.
+    pub searched: usize,
+    pub reused: usize,
+}
+
+/// One box per item, `(lo, hi)`.
+type Box2 = (DVec2, DVec2);
+
+impl ChartOverlaps {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The overlapping pairs `(a, b)`, `a < b`, sorted, of `layout`, whose charts were solved as
+    /// `solved` (per corner, the same faces and charts): the pairs
+    /// [`super::overlapping_pairs`] finds, searched chart by chart.
+    pub fn pairs(
+        &mut self,
+        mesh: &TriMesh,
+        layout: &UvLayout,
+        solved: &[DVec2],
+    ) -> Vec<(u32, u32)> {
+        let mut faces_of: Vec<Vec<u32>> = vec![Vec::new(); layout.chart_count];
+        for (f, &c) in layout.face_chart.iter().enumerate() {
+            faces_of[c as usize].push(f as u32);
+        }
+        let bits = |faces: &[u32]| -> Vec<[u64; 2]> {
+            faces
+                .iter()
+                .flat_map(|&f| &solved[3 * f as usize..3 * f as usize + 3])
+                .map(|p| [p.x.to_bits(), p.y.to_bits()])
+                .collect()
+        };
+        let mut entries = BTreeMap::new();
+        let mut missing = Vec::new();
+        for faces in faces_of.iter() {
+            let uvs = bits(faces);
+            match self.entries.remove_entry(faces) {
+                Some((key, (kept_uvs, pairs))) if kept_uvs == uvs => {
+                    entries.insert(key, (kept_uvs, pairs));
+                }
+                _ => missing.push((faces.clone(), uvs)),
+            }
+        }
+        self.reused = entries.len();
+        self.searched = missing.len();
+        let solved_layout = UvLayout {
+            corner_uvs: solved.to_vec(),
+            face_chart: layout.face_chart.clone(),
+            chart_count: layout.chart_count,
+        };
+        let found = crate::parallel::map_items(&missing, |(faces, _)| {
+            overlapping_pairs_among(mesh, &solved_layout, faces)
+        });
+        for ((faces, uvs), pairs) in missing.into_iter().zip(found) {
+            entries.insert(faces, (uvs, pairs));
+        }
+        let mut pairs: Vec<(u32, u32)> = entries
+            .values()
+            .flat_map(|(_, pairs)| pairs.iter().copied())
+            .collect();
+        self.entries = entries;
+        pairs.extend(cross_chart_pairs(mesh, layout, &faces_of));
+        pairs.sort_unstable();
+        pairs
+    }
+}
+
+/// The overlapping pairs of `layout` whose triangles lie in two different charts.
+fn cross_chart_pairs(mesh: &TriMesh, layout: &UvLayout, faces_of: &[Vec<u32>]) -> Vec<(u32, u32)> {
+    let face_box = |f: u32| -> Box2 {
+        let [a, b, c] = layout.face_uvs(crate::mesh::FaceId::from_index(f as usize));
+        (a.min(b).min(c), a.max(b).max(c))
+    };
+    let chart_boxes: Vec<Box2> = faces_of
+        .iter()
+        .map(|faces| {
+            faces.iter().map(|&f| face_box(f)).fold(
+                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
+            )
+        })
+        .collect();
+    let meet = |(alo, ahi): Box2, (blo, bhi): Box2| {
+        alo.x <= bhi.x && blo.x <= ahi.x && alo.y <= bhi.y && blo.y <= ahi.y
+    };
+    // Pairs of charts whose boxes meet, by a sweep along u.
+    let mut order: Vec<usize> = (0..faces_of.len())
+        .filter(|&c| chart_boxes[c].0.x <= chart_boxes[c].1.x)
+        .collect();
+    order.sort_by(|&a, &b| chart_boxes[a].0.x.total_cmp(&chart_boxes[b].0.x).then(a.cmp(&b)));
+    let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); faces_of.len()];
+    for (k, &a) in order.iter().enumerate() {
+        for &b in &order[k + 1..] {
+            if chart_boxes[b].0.x > chart_boxes[a].1.x {
+                break;
+            }
+            if meet(chart_boxes[a], chart_boxes[b]) {
+                neighbours[a].push(b);
+                neighbours[b].push(a);
+            }
+        }
+    }
+    // The triangles that meet a neighbouring chart's box: only those can overlap across.
+    let candidates: Vec<u32> = (0..layout.face_chart.len() as u32)
+        .filter(|&f| {
+            let chart = layout.face_chart[f as usize] as usize;
+            !neighbours[chart].is_empty() && {
+                let own = face_box(f);
+                neighbours[chart].iter().any(|&n| meet(own, chart_boxes[n]))
+            }
+        })
+        .collect();
+    overlapping_pairs_among(mesh, layout, &candidates)
+        .into_iter()
+        .filter(|&(a, b)| layout.face_chart[a as usize] != layout.face_chart[b as usize])
+        .collect()
+}
