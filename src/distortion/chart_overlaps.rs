@@ -110,7 +110,13 @@ fn cross_chart_pairs(mesh: &TriMesh, layout: &UvLayout, faces_of: &[Vec<u32>]) -
     let mut order: Vec<usize> = (0..faces_of.len())
         .filter(|&c| chart_boxes[c].0.x <= chart_boxes[c].1.x)
         .collect();
-    order.sort_by(|&a, &b| chart_boxes[a].0.x.total_cmp(&chart_boxes[b].0.x).then(a.cmp(&b)));
+    order.sort_by(|&a, &b| {
+        chart_boxes[a]
+            .0
+            .x
+            .total_cmp(&chart_boxes[b].0.x)
+            .then(a.cmp(&b))
+    });
     let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); faces_of.len()];
     for (k, &a) in order.iter().enumerate() {
         for &b in &order[k + 1..] {
@@ -137,4 +143,82 @@ fn cross_chart_pairs(mesh: &TriMesh, layout: &UvLayout, faces_of: &[Vec<u32>]) -
         .into_iter()
         .filter(|&(a, b)| layout.face_chart[a as usize] != layout.face_chart[b as usize])
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::distortion::overlapping_pairs_testing_all;
+    use crate::fixtures;
+    use crate::mesh::FaceId;
+
+    /// Three charts, UVs their x and y: two squares half on top of each other and a helicoid
+    /// strip that covers itself (1.5 turns), away from them.
+    fn three_charts() -> (TriMesh, Vec<DVec2>, UvLayout) {
+        let parts = [
+            fixtures::flat_square(6),
+            fixtures::flat_square(5),
+            fixtures::helicoid_strip(12, 1.5, 0.3),
+        ];
+        let shifts = [DVec2::ZERO, DVec2::splat(0.5), DVec2::new(5.0, 0.0)];
+        let (mut positions, mut triangles) = (Vec::new(), Vec::new());
+        let (mut placed, mut face_chart) = (Vec::new(), Vec::new());
+        for (c, (part, shift)) in parts.iter().zip(shifts).enumerate() {
+            let offset = positions.len() as u32;
+            positions.extend(&part.positions);
+            for t in &part.triangles {
+                triangles.push(t.map(|v| v + offset));
+                placed.extend(t.map(|v| part.positions[v as usize].truncate() + shift));
+                face_chart.push(c as u32);
+            }
+        }
+        let mesh = TriMesh::new(positions, triangles);
+        // As solved: each chart elsewhere and at another scale than placed.
+        let solved = placed
+            .iter()
+            .enumerate()
+            .map(|(corner, &p)| (p - 7.0) * (1.0 + face_chart[corner / 3] as f64))
+            .collect();
+        let layout = UvLayout {
+            corner_uvs: placed,
+            face_chart,
+            chart_count: 3,
+        };
+        (mesh, solved, layout)
+    }
+
+    #[test]
+    fn pairs_chart_by_chart_are_every_pair_testing_all_finds() {
+        let (mesh, solved, layout) = three_charts();
+        let reference = overlapping_pairs_testing_all(&mesh, &layout);
+        let across = |pairs: &[(u32, u32)]| {
+            pairs
+                .iter()
+                .filter(|&&(a, b)| layout.face_chart[a as usize] != layout.face_chart[b as usize])
+                .count()
+        };
+        assert!(across(&reference) > 0 && across(&reference) < reference.len());
+        let mut kept = ChartOverlaps::new();
+        assert_eq!(kept.pairs(&mesh, &layout, &solved), reference);
+        assert_eq!((kept.searched, kept.reused), (3, 0));
+
+        // The second square moved off the first: its pairs across go, the strip's stay, and
+        // only the moved chart is searched again when its solved UVs change.
+        let mut moved = layout.clone();
+        let mut solved_again = solved.clone();
+        for f in 0..mesh.face_count() {
+            if layout.face_chart[f] == 1 {
+                for uv in moved.face_uvs_mut(FaceId::from_index(f)) {
+                    *uv += DVec2::new(0.0, 3.0);
+                }
+                for uv in &mut solved_again[3 * f..3 * f + 3] {
+                    *uv *= 2.0;
+                }
+            }
+        }
+        let reference = overlapping_pairs_testing_all(&mesh, &moved);
+        assert_eq!(across(&reference), 0);
+        assert_eq!(kept.pairs(&mesh, &moved, &solved_again), reference);
+        assert_eq!((kept.searched, kept.reused), (1, 2));
+    }
 }

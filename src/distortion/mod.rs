@@ -11,8 +11,8 @@
 //! Before measuring, each chart's UVs are scaled so that its UV area equals its 3D area:
 //! otherwise a uniform scale, which a texture's resolution absorbs, would read as distortion.
 
-pub mod histogram;
 pub mod chart_overlaps;
+pub mod histogram;
 mod measures;
 mod overlap;
 mod overlap_regions;

@@ -11,9 +11,9 @@ use std::time::Instant;
 use glam::DVec2;
 
 use super::chart_cache::{CachedChart, ChartCache, ChartKey};
-use super::region_cut::RegionCuts;
 use super::methods::solve_chart;
 use super::pipeline::{ChartIterate, Progress};
+use super::region_cut::RegionCuts;
 use super::{SeamChoice, Settings};
 use crate::mesh::{ChartVertexId, CutVertexId, FaceId, Topology, TriMesh, UvLayout, VertexId};
 use crate::param::{Diagnostics, Iterate, Pin};

@@ -7,7 +7,10 @@
 //! faces and slits only, so a [`RegionCuts`] keeps it under exactly those. The regions missing
 //! are cut on all cores, and the chart set is assembled from the pieces in time linear in the
 //! mesh. A cut with nothing kept and one with everything kept give the same chart set, so the
-//! editor's live edits and a headless replay agree.
+//! editor's live edits and a headless replay agree. It is the chart set one cut of the whole
+//! mesh gives (tested), but for where cutting to a disk meets a tie between equally short
+//! cuts: the extra copies of split vertices are numbered region by region, and ties go by
+//! that numbering.
 
 use std::collections::BTreeMap;
 
@@ -180,7 +183,12 @@ mod tests {
         let edited = (0..after.len()).find(|&e| !after[e]).unwrap();
         after[edited] = true;
         let reused = kept.cut(&mesh, &topology, &after, Vec::new()).unwrap();
-        assert!(kept.reused > 0 && kept.cut > 0, "{} {}", kept.reused, kept.cut);
+        assert!(
+            kept.reused > 0 && kept.cut > 0,
+            "{} {}",
+            kept.reused,
+            kept.cut
+        );
         let fresh = RegionCuts::new()
             .cut(&mesh, &topology, &after, Vec::new())
             .unwrap();
