@@ -19,11 +19,14 @@ use crate::mesh::{TriMesh, UvLayout};
 /// kept from one layout to the next. Charts not in the last layout are dropped.
 #[derive(Default)]
 pub struct ChartOverlaps {
-    entries: BTreeMap<Vec<u32>, (Vec<[u64; 2]>, Vec<(u32, u32)>)>,
+    entries: BTreeMap<Vec<u32>, KeptPairs>,
     /// Charts searched in the last layout, and taken from what was kept.
     pub searched: usize,
     pub reused: usize,
 }
+
+/// A chart's solved corner UVs (their bits) and the overlapping pairs found among them.
+type KeptPairs = (Vec<[u64; 2]>, Vec<(u32, u32)>);
 
 /// One box per item, `(lo, hi)`.
 type Box2 = (DVec2, DVec2);

@@ -129,7 +129,7 @@ mod tests {
     /// Every `step`-th edge from `first` as a seam, non-manifold edges too.
     fn scattered_seams(topology: &Topology, first: usize, step: usize) -> Vec<bool> {
         let mut is_seam: Vec<bool> = (0..topology.edges.len())
-            .map(|e| e >= first && (e - first) % step == 0)
+            .map(|e| e >= first && (e - first).is_multiple_of(step))
             .collect();
         for e in non_manifold_edges(topology, &mut Vec::new()) {
             is_seam[e as usize] = true;
