@@ -180,6 +180,30 @@ fn fs_main(in: VertexOut) -> FragmentOut {
             color = mix(color, vec3<f32>(0.02, 0.02, 0.02), 0.6);
         }
     }
+    // Selected vertices: a round dot of a few pixels about each, drawn by the faces around it
+    // (each its corner's part), orange with a dark rim as Blender's. The offset from corner k
+    // in pixels solves b_i = g_i · d, b_j = g_j · d with the screen gradients of the other two
+    // barycentric coordinates (both 0 at the corner).
+    let bx = dpdx(in.barycentric);
+    let by = dpdy(in.barycentric);
+    for (var k = 0u; k < 3u; k = k + 1u) {
+        if (((in.flags >> (12u + k)) & 1u) != 0u) {
+            let i = (k + 1u) % 3u;
+            let j = (k + 2u) % 3u;
+            let gi = vec2<f32>(bx[i], by[i]);
+            let gj = vec2<f32>(bx[j], by[j]);
+            let det = gi.x * gj.y - gi.y * gj.x;
+            let bi = in.barycentric[i];
+            let bj = in.barycentric[j];
+            let d = vec2<f32>(gj.y * bi - gi.y * bj, gi.x * bj - gj.x * bi) / select(det, 1e-12, abs(det) < 1e-12);
+            let from_corner = length(d);
+            if (from_corner < 1.5 * width + 1.0) {
+                color = vec3<f32>(1.0, 0.6, 0.05);
+            } else if (from_corner < 1.5 * width + 2.0) {
+                color = vec3<f32>(0.05, 0.03, 0.0);
+            }
+        }
+    }
     var out: FragmentOut;
     out.color = vec4<f32>(linear_to_srgb(clamp(color, vec3<f32>(0.0), vec3<f32>(1.0))), 1.0);
     out.face = in.face + 1u;

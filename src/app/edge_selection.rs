@@ -1,6 +1,7 @@
 //! Edge selection (Blender's select mode 2) and seams from the selection: a click takes an
 //! edge (Shift adds or takes away), Alt+click its edge loop (`seams::loops`: along creases and
-//! quad-like loops), a box the edges inside it; Ctrl+E marks the selected edges as seams,
+//! quad-like loops), a box the edges inside it; Ctrl+E marks the selected edges (in vertex
+//! mode, those between selected vertices) as seams,
 //! clears them, or marks the borders of the selected islands (all, with none selected). The
 //! selected edges are drawn orange in both views, a selected seam red within orange.
 
@@ -96,7 +97,11 @@ impl UvlabApp {
     /// Ctrl+E: the seams edited from the selection (one undo step).
     pub(super) fn edit_seams(&mut self, edit: SeamEdit) {
         let topology = self.document.topology.clone();
+        let vertex_mode = self.islands.mode == super::face_selection::SelectMode::Vertices;
         let picked: Vec<u32> = match edit {
+            SeamEdit::Mark | SeamEdit::Clear if vertex_mode => {
+                self.edges_between_selected_vertices()
+            }
             SeamEdit::Mark | SeamEdit::Clear => (0..topology.edges.len() as u32)
                 .filter(|&e| self.islands.edges.get(e as usize).copied().unwrap_or(false))
                 .collect(),

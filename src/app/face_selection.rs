@@ -1,5 +1,5 @@
-//! Face selection, beside island selection (Blender's UV select modes: 2 edges, 3 faces, 4
-//! islands):
+//! Face selection, beside island selection (Blender's UV select modes: 1 vertices, 2 edges,
+//! 3 faces, 4 islands):
 //! a click or a box takes single faces, Ctrl+= grows the selection by the faces around its
 //! vertices and Ctrl+− shrinks it by the faces on its border, and Y splits the selected faces
 //! off into an island of their own (seams along the selection's border). The island tools
@@ -10,6 +10,8 @@ use super::UvlabApp;
 /// What a click or a box selects.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SelectMode {
+    /// Vertices (`super::vertex_selection`).
+    Vertices,
     /// Edges, for seams (`super::edge_selection`).
     Edges,
     Faces,
@@ -20,6 +22,7 @@ pub enum SelectMode {
 impl SelectMode {
     pub fn label(self) -> &'static str {
         match self {
+            SelectMode::Vertices => "Select vertices",
             SelectMode::Edges => "Select edges",
             SelectMode::Faces => "Select faces",
             SelectMode::Islands => "Select islands",

@@ -60,6 +60,7 @@ impl UvlabApp {
             | Command::SplitSelection
             | Command::Unwrap(_)
             | Command::EditSeams(_)
+            | Command::PinSelected(_)
             | Command::Align(_) => self.apply_edit(command),
             Command::SelectAll
             | Command::SelectNone
@@ -211,6 +212,7 @@ impl UvlabApp {
             Command::SplitSelection => self.split_selection(),
             Command::Unwrap(method) => self.unwrap_with(method),
             Command::EditSeams(edit) => self.edit_seams(edit),
+            Command::PinSelected(pin) => self.pin_selected_vertices(pin),
             Command::Align(kind) => self.align(kind),
             _ => unreachable!("only edits are sent here"),
         }

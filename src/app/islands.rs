@@ -23,6 +23,8 @@ pub struct IslandEditing {
     pub selected: Vec<bool>,
     /// Per edge of the document's topology: selected (edge mode).
     pub edges: Vec<bool>,
+    /// Per vertex of the document: selected (vertex mode; empty in the other modes).
+    pub vertices: Vec<bool>,
     /// Whether a click or a box takes faces or whole islands.
     pub mode: super::face_selection::SelectMode,
     /// B was pressed: the next drag in the UV panel boxes islands.
@@ -133,6 +135,7 @@ impl UvlabApp {
                     self.islands.mode = SelectMode::Edges;
                     self.click_edge(hover.edge, shift, true);
                 }
+                SelectMode::Vertices => self.click_vertex(hover.vertex, shift),
                 SelectMode::Edges => self.click_edge(hover.edge, shift, false),
                 SelectMode::Faces => self.click_face(hover.face, shift),
                 SelectMode::Islands => self.click_island(hover.face, shift),
@@ -175,6 +178,7 @@ impl UvlabApp {
             }
         }
         match self.islands.mode {
+            SelectMode::Vertices => self.select_vertices_within(inside),
             SelectMode::Edges => self.select_edges_within(inside),
             SelectMode::Faces => {
                 self.islands.selected = faces;
@@ -185,6 +189,9 @@ impl UvlabApp {
     }
 
     pub(super) fn apply_selection_command(&mut self, command: Command) {
+        if self.islands.mode == SelectMode::Vertices && self.apply_vertex_command(&command) {
+            return;
+        }
         let charts = self.selected_charts();
         let edge_mode = self.islands.mode == SelectMode::Edges;
         match command {
@@ -203,7 +210,7 @@ impl UvlabApp {
                 let inverted: Vec<bool> = charts.iter().map(|&s| !s).collect();
                 self.select_charts(&inverted);
             }
-            Command::SetSelectMode(mode) => self.islands.mode = mode,
+            Command::SetSelectMode(mode) => self.set_select_mode(mode),
             Command::GrowSelection => self.grow_selection(true),
             Command::ShrinkSelection => self.grow_selection(false),
             Command::SelectLinked => {
@@ -349,6 +356,9 @@ impl UvlabApp {
     /// The selection's flag on the vertices on the GPU.
     pub(super) fn refresh_selection(&mut self) {
         mark_selected(&mut self.vertices, &self.islands.selected);
+        let mut vertices = std::mem::take(&mut self.vertices);
+        self.mark_vertex_selection(&mut vertices);
+        self.vertices = vertices;
         self.upload_vertices();
     }
 

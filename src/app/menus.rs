@@ -43,6 +43,7 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
             command_button(ui, app, Command::Redo);
             ui.separator();
             for command in [
+                Command::SetSelectMode(SelectMode::Vertices),
                 Command::SetSelectMode(SelectMode::Edges),
                 Command::SetSelectMode(SelectMode::Faces),
                 Command::SetSelectMode(SelectMode::Islands),

@@ -32,6 +32,7 @@ mod stitching;
 mod teaching_panel;
 pub mod tools;
 mod unwrap_menu;
+mod vertex_selection;
 mod viewport;
 mod views;
 mod worker;

@@ -167,6 +167,7 @@ impl UvlabApp {
         super::islands::mark_selected(&mut vertices, &self.islands.selected);
         let topology = &self.document.topology;
         scene::mark_edges(&mut vertices, topology, &self.islands.edges, &marked_seams);
+        scene::mark_vertices(&mut vertices, mesh, &self.islands.vertices);
         gpu.show_vertices(&vertices, mesh, &outcome.layout.face_chart);
         self.vertices = vertices;
         self.scene_generation += 1;

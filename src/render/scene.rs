@@ -21,7 +21,7 @@ pub struct Vertex {
     pub face: u32,
     /// Two bits per corner `k` for the edge opposite it ([`EDGE_SEAM`], [`EDGE_BOUNDARY`]),
     /// then [`FACE_FLIPPED`], [`FACE_OVERLAPS`], [`FACE_SELECTED`] and one bit per edge from
-    /// [`EDGE_SELECTED`]. (A histogram brush is
+    /// [`EDGE_SELECTED`], then one bit per corner from [`VERTEX_SELECTED`]. (A histogram brush is
     /// drawn over the finished view instead: `render::marks`.)
     pub flags: u32,
     /// Per corner `k`, the colour of the seam opposite it in the UV view (RGBA8, linear).
@@ -37,6 +37,25 @@ pub const FACE_SELECTED: u32 = 256;
 
 /// Edge `k` of a face (the side opposite corner `k`) is selected: bit `EDGE_SELECTED << k`.
 pub const EDGE_SELECTED: u32 = 512;
+
+/// Corner `k` of a face is a selected vertex: bit `VERTEX_SELECTED << k`.
+pub const VERTEX_SELECTED: u32 = 4096;
+
+/// Marks the corners whose vertex `selected` (per vertex of `mesh`) flags as selected.
+pub fn mark_vertices(vertices: &mut [Vertex], mesh: &TriMesh, selected: &[bool]) {
+    let all_bits = VERTEX_SELECTED * 7;
+    for (face, triangle) in vertices.chunks_mut(3).zip(&mesh.triangles) {
+        let mut flags = face[0].flags & !all_bits;
+        for (corner, &v) in triangle.iter().enumerate() {
+            if selected.get(v as usize).copied().unwrap_or(false) {
+                flags |= VERTEX_SELECTED << corner;
+            }
+        }
+        for v in face {
+            v.flags = flags;
+        }
+    }
+}
 
 /// Marks the edges `selected` (per edge of `topology`) as selected on every face that has
 /// them, and the edges `marked` (per edge) as seams: seams marked but not yet unwrapped.
