@@ -2,11 +2,14 @@
 //! charts, the time from the edit to the new layout when the solve reuses the charts the edit
 //! did not touch, against the full re-solve of every chart beside it. Both run the whole
 //! pipeline the editor's worker runs (cutting, solving, packing, distortion and overlaps).
+//! Packed, three ways: every island packed anew, and (as the editor's live unwrap does) every
+//! island the edit did not touch held where it was, the new pieces placed around them.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use uvlab::fixtures;
 use uvlab::mesh::Topology;
 use uvlab::unwrap::chart_cache::ChartCache;
+use uvlab::unwrap::island_moves::IslandMove;
 use uvlab::unwrap::pipeline::{self, Progress};
 use uvlab::unwrap::{SeamChoice, Settings};
 
@@ -23,7 +26,7 @@ fn live_unwrap(c: &mut Criterion) {
         .seam_edges;
     let mut group = c.benchmark_group("live unwrap, armadillo in charts");
     group.sample_size(10);
-    for packed in [false, true] {
+    for (packed, held) in [(false, false), (true, false), (true, true)] {
         let settings = Settings {
             seams: SeamChoice::Edges {
                 edges: seams.clone(),
@@ -57,11 +60,31 @@ fn live_unwrap(c: &mut Criterion) {
         let mut with_edge = seams.clone();
         with_edge.push(edge);
         with_edge.sort_unstable();
+        // Held: every island but the one the edge cuts, where it is (what the editor's live
+        // unwrap sends).
+        let touched = layout.face_chart[topology.edge_faces(edge)[0] as usize];
+        let mut first_face = vec![u32::MAX; layout.chart_count];
+        for (f, &c) in layout.face_chart.iter().enumerate().rev() {
+            first_face[c as usize] = f as u32;
+        }
+        let moves: Vec<IslandMove> = (0..layout.chart_count)
+            .filter(|&c| held && c as u32 != touched)
+            .map(|c| IslandMove {
+                face: first_face[c],
+                transform: before.chart_placements[c],
+                held: true,
+            })
+            .collect();
         let edited = [with_edge, seams.clone()].map(|edges| Settings {
             seams: SeamChoice::Edges { edges },
+            moves: moves.clone(),
             ..settings.clone()
         });
-        let packing = if packed { "packed" } else { "not packed" };
+        let packing = match (packed, held) {
+            (false, _) => "not packed",
+            (true, false) => "packed anew",
+            (true, true) => "packed around the held islands",
+        };
         let mut turn = 0;
         group.bench_function(
             format!("one seam edit, touched charts only, {packing}"),

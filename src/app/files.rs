@@ -50,6 +50,7 @@ impl UvlabApp {
         self.saved_settings = Some(self.settings.clone());
         self.undoer = Default::default();
         self.outcome = None;
+        self.shown_settings = None;
         self.requested = None;
         self.scene_stale = true;
     }

@@ -170,6 +170,27 @@ impl UvlabApp {
 
     /// Edits of the state undo restores: method, options, seams, pins.
     fn apply_edit(&mut self, command: Command) {
+        let local = matches!(
+            command,
+            Command::ToggleSeam(_)
+                | Command::PaintSeams { .. }
+                | Command::EditSeams(_)
+                | Command::SplitSelection
+                | Command::TogglePin(_)
+                | Command::PinSelected(_)
+        );
+        let reshapes_all = matches!(
+            command,
+            Command::SetMethod(_)
+                | Command::SetIterative(_)
+                | Command::SetBoundary(_)
+                | Command::SetSpacing(_)
+                | Command::SetPacking(_)
+                | Command::SeamsFromSharp(_)
+                | Command::ClearSeams
+                | Command::CutToDisk
+                | Command::SegmentCharts
+        );
         match command {
             Command::Undo => {
                 if let Some(state) = self.undoer.undo(&self.settings) {
@@ -215,6 +236,11 @@ impl UvlabApp {
             Command::PinSelected(pin) => self.pin_selected_vertices(pin),
             Command::Align(kind) => self.align(kind),
             _ => unreachable!("only edits are sent here"),
+        }
+        if local {
+            self.hold_untouched_islands();
+        } else if reshapes_all {
+            self.drop_held_islands();
         }
     }
 

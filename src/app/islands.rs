@@ -283,12 +283,14 @@ impl UvlabApp {
             .map(|(c, &face)| {
                 let placement = outcome.chart_placements.get(c).copied();
                 let placement = placement.unwrap_or(Affine2::IDENTITY);
+                let (transform, held) = match map_of(c) {
+                    Some(t) => (t.after(&placement), false),
+                    None => (placement, true),
+                };
                 IslandMove {
                     face,
-                    transform: match map_of(c) {
-                        Some(t) => t.after(&placement),
-                        None => placement,
-                    },
+                    transform,
+                    held,
                 }
             })
             .collect();

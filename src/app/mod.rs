@@ -21,6 +21,7 @@ mod islands;
 pub mod keymap;
 mod lasso;
 mod lessons_window;
+mod live_holds;
 mod menus;
 mod method_panel;
 mod pin_markers;
@@ -101,6 +102,8 @@ pub struct UvlabApp {
     pub look: Look,
     /// The newest solve's result, and its error if it failed.
     pub outcome: Option<Outcome>,
+    /// The settings `outcome` was solved under.
+    shown_settings: Option<Settings>,
     pub solve_error: Option<String>,
     /// Where the running iterative method is, while it runs.
     pub iterating: Option<worker::IterationProgress>,
@@ -196,6 +199,7 @@ impl UvlabApp {
             undoer: Default::default(),
             look: Look::default(),
             outcome: None,
+            shown_settings: None,
             solve_error: None,
             iterating: None,
             history: Default::default(),

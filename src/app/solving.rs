@@ -68,6 +68,7 @@ impl UvlabApp {
                     outcome.layout.chart_count,
                 );
                 self.outcome = Some(outcome);
+                self.shown_settings = Some(reply.settings);
                 self.solve_error = None;
             }
             Err(error) => {

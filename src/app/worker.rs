@@ -43,6 +43,8 @@ pub struct Reply {
     pub history: Arc<IterateHistory>,
     /// Whether the result came from the cache.
     pub cached: bool,
+    /// The settings the result was computed under.
+    pub settings: Settings,
 }
 
 /// Where a running iterative method is, for the progress line.
@@ -289,6 +291,7 @@ fn serve(inbox: Receiver<Request>, outbox: Sender<Message>, wake: impl Fn() + Se
             result,
             history,
             cached,
+            settings: request.settings.clone(),
         };
         if outbox.send(Message::Reply(Box::new(reply))).is_err() {
             return;

@@ -65,15 +65,17 @@ pub struct PackReport {
 /// Packs all charts of `layout` into [0, 1]² and returns the report. `mesh` supplies the 3D
 /// areas; faces and corners are those of the layout.
 pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> PackReport {
-    pack_around(mesh, layout, options, &[])
+    pack_around(mesh, layout, options, &[], None)
 }
 
-/// [`pack`], keeping clear of `obstacles` (UV triangles that stay where they are).
+/// [`pack`], keeping clear of `obstacles` (UV triangles that stay where they are), at the scale
+/// `first_try` if everything fits at it (otherwise at the largest that fits).
 fn pack_around(
     mesh: &TriMesh,
     layout: &mut UvLayout,
     options: PackOptions,
     obstacles: &[[DVec2; 3]],
+    first_try: Option<f64>,
 ) -> PackReport {
     let charts = prepare(mesh, layout);
     if charts.is_empty() {
@@ -108,6 +110,17 @@ fn pack_around(
     let total_area: f64 = charts.iter().map(chart_area).sum();
     let coarse_columns = (columns / 4).max(64);
     let fine_grid = obstacle_grid(obstacles, columns, 0.5 * margin);
+    if let Some(scale) = first_try
+        && let Some(placements) =
+            place_all(&charts, scale, margin, &fine_grid, options.allow_rotation)
+    {
+        apply(layout, &charts, &placements, scale, 0.5 * margin);
+        return PackReport {
+            utilization: total_area * scale * scale,
+            scale,
+            grid_columns: columns,
+        };
+    }
     let coarse_grid = obstacle_grid(obstacles, coarse_columns, 0.5 * margin);
     let place = |scale: f64, columns: usize| {
         let grid = if columns == coarse_columns {
@@ -163,9 +176,11 @@ fn pack_around(
     }
 }
 
-/// [`pack`] for the charts with `keep[chart]` false; charts kept (those the user pinned) stay
-/// exactly where they are, and the others are packed into the rest of the unit square, around
-/// them. Returns `None` for the report when every chart is kept.
+/// [`pack`] for the charts with `keep[chart]` false; charts kept (pinned, moved or held by the
+/// user) stay exactly where they are, and the others are packed into the rest of the unit
+/// square, around them: at the kept charts' texel density (their UV area over their surface
+/// area) where they all fit so, as large as fits otherwise. Returns `None` for the report when
+/// every chart is kept.
 pub fn pack_keeping(
     mesh: &TriMesh,
     layout: &mut UvLayout,
@@ -216,7 +231,24 @@ pub fn pack_keeping(
         })
         .map(|f| layout.face_uvs(FaceId::from_index(f)))
         .collect();
-    let report = pack_around(&sub_mesh, &mut sub_layout, options, &obstacles);
+    // The kept charts' density, as a scale of the packer's (each chart normalized to its
+    // surface area, then scaled): √(UV area / surface area).
+    let (kept_uv_area, kept_area) = (0..layout.face_chart.len())
+        .filter(|&f| {
+            keep.get(layout.face_chart[f] as usize)
+                .copied()
+                .unwrap_or(false)
+        })
+        .fold((0.0, 0.0), |(uv, area), f| {
+            let [a, b, c] = layout.face_uvs(FaceId::from_index(f));
+            (
+                uv + 0.5 * (b - a).perp_dot(c - a).abs(),
+                area + mesh.triangle_area(f),
+            )
+        });
+    let density = (kept_uv_area / kept_area).sqrt();
+    let density = (density.is_finite() && density > 0.0).then_some(density);
+    let report = pack_around(&sub_mesh, &mut sub_layout, options, &obstacles, density);
     for (k, &f) in moving.iter().enumerate() {
         let packed = sub_layout.face_uvs(FaceId::from_index(k));
         layout

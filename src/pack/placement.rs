@@ -14,7 +14,10 @@ pub(super) struct Placement {
 
 /// The grid's columns with the cells `obstacles` cover (dilated by `pad`) marked occupied.
 pub(super) fn obstacle_grid(obstacles: &[[DVec2; 3]], columns: usize, pad: f64) -> Vec<Column> {
-    let mut grid = vec![Column::default(); columns];
+    // Every triangle's interval per column first, then each column sorted and merged once:
+    // inserting them one by one costs a pass over the column each (quadratic on 86k kept
+    // triangles), for the same intervals.
+    let mut covered: Vec<Vec<(i64, i64)>> = vec![Vec::new(); columns];
     let cell = 1.0 / columns as f64;
     let rows = columns as i64;
     for t in obstacles {
@@ -31,12 +34,12 @@ pub(super) fn obstacle_grid(obstacles: &[[DVec2; 3]], columns: usize, pad: f64) 
                 let start = (((y0 - pad) / cell).floor() as i64).clamp(0, rows);
                 let end = (((y1 + pad) / cell).ceil() as i64).clamp(0, rows);
                 if start < end {
-                    grid[column].insert(start, end);
+                    covered[column].push((start, end));
                 }
             }
         }
     }
-    grid
+    covered.into_iter().map(Column::merged).collect()
 }
 
 /// Gaps in a column shorter than this many cells are counted as occupied: few charts fit them,
@@ -76,15 +79,21 @@ impl Column {
     pub(super) fn insert(&mut self, start: i64, end: i64) {
         let at = self.intervals.partition_point(|&(s, _)| s < start);
         self.intervals.insert(at, (start, end));
-        // Merge touching neighbours so the lists stay short.
-        let mut merged: Vec<(i64, i64)> = Vec::with_capacity(self.intervals.len());
-        for &(s, e) in &self.intervals {
+        *self = Self::merged(std::mem::take(&mut self.intervals));
+    }
+
+    /// The column covering `intervals` (in any order), touching neighbours merged so the
+    /// lists stay short: the same column as inserting them one by one.
+    fn merged(mut intervals: Vec<(i64, i64)>) -> Self {
+        intervals.sort_unstable();
+        let mut merged: Vec<(i64, i64)> = Vec::with_capacity(intervals.len());
+        for (s, e) in intervals {
             match merged.last_mut() {
                 Some(last) if s <= last.1 + SMALLEST_GAP => last.1 = last.1.max(e),
                 _ => merged.push((s, e)),
             }
         }
-        self.intervals = merged;
+        Self { intervals: merged }
     }
 }
 
@@ -232,6 +241,24 @@ mod tests {
         // A gap under SMALLEST_GAP rows closes.
         column.insert(13, 20);
         assert_eq!(column.intervals, vec![(0, 4), (10, 20)]);
+    }
+
+    #[test]
+    fn a_column_merged_at_once_is_the_column_inserted_one_by_one() {
+        let mut state = 11;
+        let intervals: Vec<(i64, i64)> = (0..300)
+            .map(|_| {
+                let start = ((crate::fixtures::noise(&mut state) + 0.5) * 2000.0) as i64;
+                let length = ((crate::fixtures::noise(&mut state) + 0.5) * 12.0) as i64 + 1;
+                (start, start + length)
+            })
+            .collect();
+        let mut one_by_one = Column::default();
+        for &(s, e) in &intervals {
+            one_by_one.insert(s, e);
+        }
+        assert!(one_by_one.intervals.len() > 20);
+        assert_eq!(Column::merged(intervals).intervals, one_by_one.intervals);
     }
 
     #[test]

@@ -74,6 +74,10 @@ pub struct IslandMove {
     pub face: u32,
     /// From the chart as solved to the chart as shown.
     pub transform: Affine2,
+    /// Held where it was shown while other islands changed (by a live edit, or while others
+    /// were moved), not placed by the user: edits that reshape every island (another method,
+    /// automatic seams) drop these, and the island is packed anew.
+    pub held: bool,
 }
 
 /// Moves the charts of `layout` that `moves` name, each from its UVs as solved (`solved`, per
@@ -213,6 +217,7 @@ mod tests {
             &[IslandMove {
                 face: 1,
                 transform: t,
+                held: false,
             }],
         );
         assert_eq!(moved, vec![false, true]);
@@ -241,10 +246,12 @@ mod tests {
                 IslandMove {
                     face: 0,
                     transform: first,
+                    held: false,
                 },
                 IslandMove {
                     face: 1,
                     transform: second,
+                    held: false,
                 },
             ],
         );

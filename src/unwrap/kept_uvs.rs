@@ -136,6 +136,7 @@ pub fn unwrap_selected(
         .map(|face| IslandMove {
             face,
             transform: Affine2::IDENTITY,
+            held: false,
         })
         .collect();
     Settings {

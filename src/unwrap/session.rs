@@ -92,6 +92,9 @@ pub struct SessionMove {
     pub face: [u32; 3],
     /// `[[a, b, c], [d, e, f]]`: `(u, v) ↦ (a u + b v + c, d u + e v + f)`.
     pub transform: [[f64; 3]; 2],
+    /// Held where it was shown, not placed by the user (`IslandMove::held`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub held: bool,
 }
 
 /// A face whose UVs are kept, as a session stores it.
@@ -468,6 +471,7 @@ pub fn settings_of(
         settings.moves.push(IslandMove {
             face,
             transform: Affine2(m.transform),
+            held: m.held,
         });
     }
     settings.moves.sort_by_key(|m| m.face);
@@ -553,6 +557,7 @@ pub fn describe(
             .map(|m| SessionMove {
                 face: surface.triangles[m.face as usize],
                 transform: m.transform.0,
+                held: m.held,
             })
             .collect(),
         kept: settings
