@@ -67,6 +67,7 @@ fn moved_halftunnel() -> (
         moves: vec![IslandMove {
             face,
             transform: user.after(&before.chart_placements[chart as usize]),
+            held: false,
         }],
         ..settings
     };
@@ -136,6 +137,7 @@ fn bad_moves_are_refused_with_their_reason() {
         moves: vec![IslandMove {
             face: 0,
             transform: Affine2([[1.0, 2.0, 0.0], [0.5, 1.0, 0.0]]),
+            held: false,
         }],
         ..Default::default()
     };
@@ -148,6 +150,7 @@ fn bad_moves_are_refused_with_their_reason() {
         moves: vec![IslandMove {
             face: mesh.face_count() as u32,
             transform: Affine2::IDENTITY,
+            held: false,
         }],
         ..Default::default()
     };

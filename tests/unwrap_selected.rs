@@ -200,6 +200,7 @@ fn a_held_island_stays_put_when_a_chart_before_it_changes_width() {
                 1.5, 0.0,
             ))
             .after(&placement),
+            held: false,
         }],
         ..settings.clone()
     };

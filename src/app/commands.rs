@@ -346,20 +346,6 @@ impl Command {
         })
     }
 
-    /// Whether `modifiers` are exactly this shortcut's (Ctrl+Shift+Z is not Ctrl+Z): egui's own
-    /// matching ignores an extra Shift or Alt.
-    pub fn consume_exact(input: &mut egui::InputState, shortcut: &egui::KeyboardShortcut) -> bool {
-        let before = input.events.len();
-        input.events.retain(|event| {
-            !matches!(
-                event,
-                egui::Event::Key { key, modifiers, pressed: true, .. }
-                    if *key == shortcut.logical_key && modifiers.matches_exact(shortcut.modifiers)
-            )
-        });
-        input.events.len() != before
-    }
-
     /// The commands with a shortcut, for the key handler and the help window.
     pub fn with_shortcuts() -> Vec<Command> {
         vec![

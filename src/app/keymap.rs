@@ -136,6 +136,22 @@ impl Keymap {
     }
 }
 
+impl Command {
+    /// Whether `modifiers` are exactly this shortcut's (Ctrl+Shift+Z is not Ctrl+Z): egui's own
+    /// matching ignores an extra Shift or Alt.
+    pub fn consume_exact(input: &mut egui::InputState, shortcut: &egui::KeyboardShortcut) -> bool {
+        let before = input.events.len();
+        input.events.retain(|event| {
+            !matches!(
+                event,
+                egui::Event::Key { key, modifiers, pressed: true, .. }
+                    if *key == shortcut.logical_key && modifiers.matches_exact(shortcut.modifiers)
+            )
+        });
+        input.events.len() != before
+    }
+}
+
 /// The file the editor reads its keymap from: `$UVLAB_KEYMAP`, else
 /// `$XDG_CONFIG_HOME/uvlab/keymap.json` (or `~/.config/uvlab/keymap.json`).
 pub fn default_keymap_path() -> Option<PathBuf> {

@@ -69,6 +69,10 @@ impl UvlabApp {
                 touched[layout.face_chart[f as usize] as usize] = true;
             }
         }
+        // Nothing touched: the same charts pack to the same layout without holds.
+        if !touched.contains(&true) {
+            return;
+        }
         let named = |m: &IslandMove| layout.face_chart.get(m.face as usize).map(|&c| c as usize);
         let mut moved = vec![false; layout.chart_count];
         let mut moves: Vec<IslandMove> = Vec::with_capacity(layout.chart_count);
