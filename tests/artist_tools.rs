@@ -407,6 +407,7 @@ fn a_lasso_drawn_with_ctrl_right_drag_selects_the_island_inside_it() {
             "the lasso is drawn"
         );
     }
+    snapshot(&mut harness, "lasso_drawn");
     harness.event(button(*points.last().unwrap(), false));
     harness.run_steps(1);
 

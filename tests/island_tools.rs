@@ -350,6 +350,7 @@ fn stitch_joins_two_islands_along_their_seam_without_flips_and_undoes() {
     harness.run_steps(1);
     settle(&mut harness);
 
+    snapshot(&mut harness, "islands_stitched");
     let outcome = harness.state().outcome.as_ref().unwrap();
     let layout = &outcome.layout;
     assert_eq!(
