@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use super::document::{keep_original, suggested_name};
+use super::live_holds::EditReach;
 use super::{Command, Confirm, PathPrompt, PathPurpose, UvlabApp, camera_for};
 use crate::render::Shading;
 use crate::unwrap::SeamChoice;
@@ -170,27 +171,7 @@ impl UvlabApp {
 
     /// Edits of the state undo restores: method, options, seams, pins.
     fn apply_edit(&mut self, command: Command) {
-        let local = matches!(
-            command,
-            Command::ToggleSeam(_)
-                | Command::PaintSeams { .. }
-                | Command::EditSeams(_)
-                | Command::SplitSelection
-                | Command::TogglePin(_)
-                | Command::PinSelected(_)
-        );
-        let reshapes_all = matches!(
-            command,
-            Command::SetMethod(_)
-                | Command::SetIterative(_)
-                | Command::SetBoundary(_)
-                | Command::SetSpacing(_)
-                | Command::SetPacking(_)
-                | Command::SeamsFromSharp(_)
-                | Command::ClearSeams
-                | Command::CutToDisk
-                | Command::SegmentCharts
-        );
+        let reach = EditReach::of(&command);
         match command {
             Command::Undo => {
                 if let Some(state) = self.undoer.undo(&self.settings) {
@@ -237,10 +218,10 @@ impl UvlabApp {
             Command::Align(kind) => self.align(kind),
             _ => unreachable!("only edits are sent here"),
         }
-        if local {
-            self.hold_untouched_islands();
-        } else if reshapes_all {
-            self.drop_held_islands();
+        match reach {
+            EditReach::SomeIslands => self.hold_untouched_islands(),
+            EditReach::EveryIsland => self.drop_held_islands(),
+            EditReach::Placement => {}
         }
     }
 

@@ -13,9 +13,43 @@
 //! not the settings before the edit: during a stroke the layout lags a frame or two behind,
 //! and an island the stroke cut a frame ago is not held with its old placement.
 
-use super::UvlabApp;
+use super::{Command, UvlabApp};
 use crate::unwrap::island_moves::IslandMove;
 use crate::unwrap::{SeamChoice, Settings};
+
+/// Which islands an edit reshapes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum EditReach {
+    /// Those its seams or pins touch: the others are held.
+    SomeIslands,
+    /// Every island (another method or its options, automatic seams, packing): holds go.
+    EveryIsland,
+    /// None: it places islands, or undoes.
+    Placement,
+}
+
+impl EditReach {
+    pub(super) fn of(command: &Command) -> Self {
+        match command {
+            Command::ToggleSeam(_)
+            | Command::PaintSeams { .. }
+            | Command::EditSeams(_)
+            | Command::SplitSelection
+            | Command::TogglePin(_)
+            | Command::PinSelected(_) => EditReach::SomeIslands,
+            Command::SetMethod(_)
+            | Command::SetIterative(_)
+            | Command::SetBoundary(_)
+            | Command::SetSpacing(_)
+            | Command::SetPacking(_)
+            | Command::SeamsFromSharp(_)
+            | Command::ClearSeams
+            | Command::CutToDisk
+            | Command::SegmentCharts => EditReach::EveryIsland,
+            _ => EditReach::Placement,
+        }
+    }
+}
 
 impl UvlabApp {
     /// After a seam or pin edit, with live unwrap and packing on: every island of the layout

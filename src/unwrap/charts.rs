@@ -312,27 +312,36 @@ pub(super) fn seams_of_cut(
             face_chart[f as usize] = c as u32;
         }
     }
-    let seam_edges: Vec<u32> = (0..topology.edges.len() as u32)
-        .filter(|&e| {
-            let faces = topology.edge_faces(e);
-            if faces.len() < 2 {
-                return false;
-            }
-            let [a, b] = topology.edges[e as usize];
-            let copy = |f: u32, v: u32| {
-                let k = mesh.triangles[f as usize]
-                    .iter()
-                    .position(|&x| x == v)
-                    .unwrap();
-                cut_mesh.triangles[f as usize][k]
-            };
-            faces.windows(2).any(|w| {
-                face_chart[w[0] as usize] != face_chart[w[1] as usize]
-                    || copy(w[0], a) != copy(w[1], a)
-                    || copy(w[0], b) != copy(w[1], b)
-            })
+    let is_seam = |e: u32| {
+        let faces = topology.edge_faces(e);
+        if faces.len() < 2 {
+            return false;
+        }
+        let [a, b] = topology.edges[e as usize];
+        let copy = |f: u32, v: u32| {
+            let k = mesh.triangles[f as usize]
+                .iter()
+                .position(|&x| x == v)
+                .unwrap();
+            cut_mesh.triangles[f as usize][k]
+        };
+        faces.windows(2).any(|w| {
+            face_chart[w[0] as usize] != face_chart[w[1] as usize]
+                || copy(w[0], a) != copy(w[1], a)
+                || copy(w[0], b) != copy(w[1], b)
         })
-        .collect();
+    };
+    // In runs of edges on all cores (a live edit waits for this pass over every edge),
+    // concatenated in order.
+    let edge_count = topology.edges.len() as u32;
+    let run = edge_count.div_ceil(16).max(1);
+    let runs: Vec<u32> = (0..edge_count).step_by(run as usize).collect();
+    let seam_edges: Vec<u32> = crate::parallel::map_items(&runs, |&start| {
+        (start..(start + run).min(edge_count))
+            .filter(|&e| is_seam(e))
+            .collect::<Vec<u32>>()
+    })
+    .concat();
     let seam_length = seam_edges
         .iter()
         .map(|&e| {

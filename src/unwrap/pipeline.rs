@@ -412,7 +412,8 @@ pub fn describe(mesh: &TriMesh, layout: UvLayout) -> Outcome {
 }
 
 /// [`describe`] for a layout of charts solved as `solved` (per corner), its overlaps found chart
-/// by chart, those of charts found before taken from `overlaps`.
+/// by chart, those of charts found before taken from `overlaps`. The overlaps are searched on
+/// one thread while the triangles are measured on another: neither depends on the other.
 fn describe_charts(
     mesh: &TriMesh,
     layout: UvLayout,
@@ -420,11 +421,12 @@ fn describe_charts(
     overlaps: &mut ChartOverlaps,
 ) -> Outcome {
     let start = Instant::now();
-    let overlapping_pairs = overlaps.pairs(mesh, &layout, solved);
-    let mut outcome = describe_with_overlaps(mesh, layout, overlapping_pairs);
-    outcome.timings.distortion = elapsed_ms(start);
-    outcome.timings.total = outcome.timings.distortion;
-    outcome
+    let (overlapping_pairs, (maps, report)) = std::thread::scope(|scope| {
+        let measuring = scope.spawn(|| measured(mesh, &layout));
+        let pairs = overlaps.pairs(mesh, &layout, solved);
+        (pairs, measuring.join().expect("measuring does not panic"))
+    });
+    describe_measured(layout, maps, report, overlapping_pairs, start)
 }
 
 fn describe_with_overlaps(
@@ -433,8 +435,24 @@ fn describe_with_overlaps(
     overlapping_pairs: Vec<(u32, u32)>,
 ) -> Outcome {
     let start = Instant::now();
-    let maps = distortion::triangle_maps(mesh, &layout);
-    let mut report = distortion::report_from_maps(mesh, &layout, &maps, MeasureOptions::default());
+    let (maps, report) = measured(mesh, &layout);
+    describe_measured(layout, maps, report, overlapping_pairs, start)
+}
+
+/// The triangle maps of `layout` and every measure's summary.
+fn measured(mesh: &TriMesh, layout: &UvLayout) -> (Vec<TriangleMap>, DistortionReport) {
+    let maps = distortion::triangle_maps(mesh, layout);
+    let report = distortion::report_from_maps(mesh, layout, &maps, MeasureOptions::default());
+    (maps, report)
+}
+
+fn describe_measured(
+    layout: UvLayout,
+    maps: Vec<TriangleMap>,
+    mut report: DistortionReport,
+    overlapping_pairs: Vec<(u32, u32)>,
+    start: Instant,
+) -> Outcome {
     report.overlapping_pairs = Some(overlapping_pairs.len());
     let distortion_ms = elapsed_ms(start);
     Outcome {
