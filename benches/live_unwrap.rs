@@ -9,7 +9,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use uvlab::fixtures;
 use uvlab::mesh::Topology;
 use uvlab::unwrap::chart_cache::ChartCache;
-use uvlab::unwrap::island_moves::IslandMove;
+use uvlab::unwrap::island_moves::{self, IslandMove};
 use uvlab::unwrap::pipeline::{self, Progress};
 use uvlab::unwrap::{SeamChoice, Settings};
 
@@ -63,10 +63,7 @@ fn live_unwrap(c: &mut Criterion) {
         // Held: every island but the one the edge cuts, where it is (what the editor's live
         // unwrap sends).
         let touched = layout.face_chart[topology.edge_faces(edge)[0] as usize];
-        let mut first_face = vec![u32::MAX; layout.chart_count];
-        for (f, &c) in layout.face_chart.iter().enumerate().rev() {
-            first_face[c as usize] = f as u32;
-        }
+        let first_face = island_moves::naming_faces(layout);
         let moves: Vec<IslandMove> = (0..layout.chart_count)
             .filter(|&c| held && c as u32 != touched)
             .map(|c| IslandMove {

@@ -8,7 +8,9 @@ mod support;
 use egui::{Key, Modifiers};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use support::{charts_by_size, click, harness, let_undo_keep, settle, shown_uvs, snapshot};
+use support::{
+    assert_undo_redo, charts_by_size, click, harness, let_undo_keep, settle, shown_uvs, snapshot,
+};
 use uvlab::app::{Command, UvlabApp};
 use uvlab::mesh::FaceId;
 
@@ -81,14 +83,7 @@ fn unwrap_selected_from_the_u_menu_keeps_every_other_corner_and_undoes() {
         0,
         "packed clear of the rest"
     );
-    let_undo_keep(&mut harness);
-
-    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
-    settle(&mut harness);
-    assert_eq!(shown_uvs(&harness), before, "undo");
-    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
-    settle(&mut harness);
-    assert_eq!(shown_uvs(&harness), after, "redo");
+    assert_undo_redo(&mut harness, &before, &after);
 }
 
 #[test]
@@ -276,13 +271,7 @@ fn shift_w_aligns_the_selected_islands_and_undoes() {
     }
     snapshot(&mut harness, "islands_aligned_right");
     let aligned = shown_uvs(&harness);
-    let_undo_keep(&mut harness);
-    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
-    settle(&mut harness);
-    assert_eq!(shown_uvs(&harness), before, "undo");
-    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
-    settle(&mut harness);
-    assert_eq!(shown_uvs(&harness), aligned, "redo");
+    assert_undo_redo(&mut harness, &before, &aligned);
 }
 
 #[test]
@@ -362,13 +351,7 @@ fn straighten_lays_a_chain_of_edges_on_a_line_without_folds_and_undoes() {
     assert_ne!(shown_uvs(&harness), before);
     snapshot(&mut harness, "edges_straightened");
     let straightened = shown_uvs(&harness);
-    let_undo_keep(&mut harness);
-    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
-    settle(&mut harness);
-    assert_eq!(shown_uvs(&harness), before, "undo");
-    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
-    settle(&mut harness);
-    assert_eq!(shown_uvs(&harness), straightened, "redo");
+    assert_undo_redo(&mut harness, &before, &straightened);
 }
 
 #[test]
@@ -469,11 +452,5 @@ fn pack_selected_packs_only_the_selected_island_and_undoes() {
             .len(),
         0
     );
-    let_undo_keep(&mut harness);
-    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
-    settle(&mut harness);
-    assert_eq!(shown_uvs(&harness), moved, "undo");
-    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
-    settle(&mut harness);
-    assert_eq!(shown_uvs(&harness), packed, "redo");
+    assert_undo_redo(&mut harness, &moved, &packed);
 }

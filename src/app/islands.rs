@@ -272,11 +272,7 @@ impl UvlabApp {
                            unpin them first."
                 .into();
         }
-        let mut first_face = vec![u32::MAX; layout.chart_count];
-        for (f, &c) in layout.face_chart.iter().enumerate().rev() {
-            first_face[c as usize] = f as u32;
-        }
-        self.settings.moves = first_face
+        self.settings.moves = crate::unwrap::island_moves::naming_faces(layout)
             .iter()
             .enumerate()
             .filter(|&(c, &face)| !is_pinned(c) && face != u32::MAX)
@@ -358,9 +354,8 @@ impl UvlabApp {
     /// The selection's flag on the vertices on the GPU.
     pub(super) fn refresh_selection(&mut self) {
         mark_selected(&mut self.vertices, &self.islands.selected);
-        let mut vertices = std::mem::take(&mut self.vertices);
-        self.mark_vertex_selection(&mut vertices);
-        self.vertices = vertices;
+        let (mesh, selected) = (&self.document.mesh, &self.islands.vertices);
+        crate::render::scene::mark_vertices(&mut self.vertices, mesh, selected);
         self.upload_vertices();
     }
 

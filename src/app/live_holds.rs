@@ -14,7 +14,7 @@
 //! and an island the stroke cut a frame ago is not held with its old placement.
 
 use super::{Command, UvlabApp};
-use crate::unwrap::island_moves::IslandMove;
+use crate::unwrap::island_moves::{IslandMove, naming_faces};
 use crate::unwrap::{SeamChoice, Settings};
 
 /// Which islands an edit reshapes.
@@ -118,11 +118,7 @@ impl UvlabApp {
             }
         }
         let pinned = crate::unwrap::pipeline::pinned_charts(self.settings.method, &outcome.charts);
-        let mut first_face = vec![u32::MAX; layout.chart_count];
-        for (f, &c) in layout.face_chart.iter().enumerate().rev() {
-            first_face[c as usize] = f as u32;
-        }
-        for (c, &face) in first_face.iter().enumerate() {
+        for (c, face) in naming_faces(layout).into_iter().enumerate() {
             let free = !touched[c] && !moved[c] && !pinned.get(c).copied().unwrap_or(false);
             if let (true, Some(&transform)) = (free, outcome.chart_placements.get(c)) {
                 moves.push(IslandMove {

@@ -12,7 +12,6 @@
 
 use super::UvlabApp;
 use crate::mesh::VertexId;
-use crate::render::scene;
 
 impl UvlabApp {
     /// The selected vertices, one flag per vertex of the mesh.
@@ -187,10 +186,5 @@ impl UvlabApp {
             _ => return false,
         }
         true
-    }
-
-    /// The vertex selection's dots on the vertices (before they go to the GPU).
-    pub(super) fn mark_vertex_selection(&self, vertices: &mut [scene::Vertex]) {
-        scene::mark_vertices(vertices, &self.document.mesh, &self.islands.vertices);
     }
 }

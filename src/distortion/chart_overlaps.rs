@@ -69,13 +69,17 @@ impl ChartOverlaps {
         }
         self.reused = entries.len();
         self.searched = missing.len();
-        let solved_layout = UvLayout {
+        // The layout as solved, to search in; not copied when every chart is kept.
+        let solved_layout = (!missing.is_empty()).then(|| UvLayout {
             corner_uvs: solved.to_vec(),
             face_chart: layout.face_chart.clone(),
             chart_count: layout.chart_count,
-        };
+        });
         let found = crate::parallel::map_items(&missing, |(faces, _)| {
-            overlapping_pairs_among(mesh, &solved_layout, faces)
+            let solved_layout = solved_layout
+                .as_ref()
+                .expect("copied when charts are searched");
+            overlapping_pairs_among(mesh, solved_layout, faces)
         });
         for ((faces, uvs), pairs) in missing.into_iter().zip(found) {
             entries.insert(faces, (uvs, pairs));

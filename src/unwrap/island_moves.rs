@@ -80,6 +80,16 @@ pub struct IslandMove {
     pub held: bool,
 }
 
+/// Each chart's smallest face, the face a move names it by (`u32::MAX` for a chart without
+/// faces).
+pub fn naming_faces(layout: &UvLayout) -> Vec<u32> {
+    let mut first = vec![u32::MAX; layout.chart_count];
+    for (f, &c) in layout.face_chart.iter().enumerate().rev() {
+        first[c as usize] = f as u32;
+    }
+    first
+}
+
 /// Moves the charts of `layout` that `moves` name, each from its UVs as solved (`solved`, per
 /// corner), and returns which charts were moved. When two moves name one chart, the later one
 /// holds.

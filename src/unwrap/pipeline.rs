@@ -407,8 +407,10 @@ pub fn pinned_charts(method: Method, charts: &[ChartReport]) -> Vec<bool> {
 
 /// The distortion data of an existing layout (a file's own UVs).
 pub fn describe(mesh: &TriMesh, layout: UvLayout) -> Outcome {
+    let start = Instant::now();
     let overlapping_pairs = distortion::overlapping_pairs(mesh, &layout);
-    describe_with_overlaps(mesh, layout, overlapping_pairs)
+    let (maps, report) = measured(mesh, &layout);
+    describe_measured(layout, maps, report, overlapping_pairs, start)
 }
 
 /// [`describe`] for a layout of charts solved as `solved` (per corner), its overlaps found chart
@@ -429,16 +431,6 @@ fn describe_charts(
     describe_measured(layout, maps, report, overlapping_pairs, start)
 }
 
-fn describe_with_overlaps(
-    mesh: &TriMesh,
-    layout: UvLayout,
-    overlapping_pairs: Vec<(u32, u32)>,
-) -> Outcome {
-    let start = Instant::now();
-    let (maps, report) = measured(mesh, &layout);
-    describe_measured(layout, maps, report, overlapping_pairs, start)
-}
-
 /// The triangle maps of `layout` and every measure's summary.
 fn measured(mesh: &TriMesh, layout: &UvLayout) -> (Vec<TriangleMap>, DistortionReport) {
     let maps = distortion::triangle_maps(mesh, layout);
@@ -446,6 +438,7 @@ fn measured(mesh: &TriMesh, layout: &UvLayout) -> (Vec<TriangleMap>, DistortionR
     (maps, report)
 }
 
+/// The outcome of a layout measured since `start`, with no seams, charts or packing of its own.
 fn describe_measured(
     layout: UvLayout,
     maps: Vec<TriangleMap>,

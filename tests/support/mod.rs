@@ -83,6 +83,23 @@ pub fn let_undo_keep(harness: &mut Harness<'static, UvlabApp>) {
     settle(harness);
 }
 
+/// Ctrl+Z shows `before` again and Ctrl+Shift+Z `after` (the layout shown now), each solve
+/// waited for.
+pub fn assert_undo_redo(
+    harness: &mut Harness<'static, UvlabApp>,
+    before: &[glam::DVec2],
+    after: &[glam::DVec2],
+) {
+    let_undo_keep(harness);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(harness);
+    assert_eq!(shown_uvs(harness), before, "undo");
+    let redo = egui::Modifiers::COMMAND | egui::Modifiers::SHIFT;
+    harness.key_press_modifiers(redo, egui::Key::Z);
+    settle(harness);
+    assert_eq!(shown_uvs(harness), after, "redo");
+}
+
 /// The mug's charts, largest first (the body, then the handle).
 pub fn charts_by_size(harness: &Harness<'static, UvlabApp>) -> Vec<u32> {
     let layout = &harness.state().outcome.as_ref().unwrap().layout;
