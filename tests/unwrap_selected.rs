@@ -105,6 +105,24 @@ fn unwrap_selected_leaves_every_unselected_corner_byte_for_byte() {
     assert!(all.kept.is_empty() && all.moves.is_empty());
 }
 
+/// An edge inside one of `outcome`'s charts that touches a seam (as a brush stroke begins).
+fn edge_into_a_chart(topology: &Topology, outcome: &Outcome) -> u32 {
+    let layout = &outcome.layout;
+    (0..topology.edges.len() as u32)
+        .find(|&e| {
+            let faces = topology.edge_faces(e);
+            faces.len() == 2
+                && layout.face_chart[faces[0] as usize] == layout.face_chart[faces[1] as usize]
+                && topology.edges[e as usize].iter().any(|&v| {
+                    outcome
+                        .seam_edges
+                        .iter()
+                        .any(|&s| topology.edges[s as usize].contains(&v))
+                })
+        })
+        .expect("a chart edge touching a seam")
+}
+
 #[test]
 fn a_reused_solve_solves_only_the_touched_charts_and_gives_the_fresh_bytes() {
     let (mesh, topology, settings, before) = halftunnel_in_charts();
@@ -114,23 +132,9 @@ fn a_reused_solve_solves_only_the_touched_charts_and_gives_the_fresh_bytes() {
         pipeline::compute_reusing(&mesh, &topology, &settings, &progress, &mut cache).unwrap();
     assert_eq!(cache.solved, before.layout.chart_count);
     assert_eq!(first.layout.corner_uvs, before.layout.corner_uvs);
-    // One more seam edge, inside the largest chart, from its border in: it touches one chart.
-    let layout = &before.layout;
+    // One more seam edge, inside a chart, from its border in: it touches one chart.
     let mut edges = settings.seams.edges().to_vec();
-    let added = (0..topology.edges.len() as u32)
-        .find(|&e| {
-            let faces = topology.edge_faces(e);
-            faces.len() == 2
-                && layout.face_chart[faces[0] as usize] == layout.face_chart[faces[1] as usize]
-                && topology.edges[e as usize].iter().any(|&v| {
-                    before
-                        .seam_edges
-                        .iter()
-                        .any(|&s| topology.edges[s as usize].contains(&v))
-                })
-        })
-        .unwrap();
-    edges.push(added);
+    edges.push(edge_into_a_chart(&topology, &before));
     edges.sort_unstable();
     let edited = Settings {
         seams: SeamChoice::Edges { edges },
@@ -149,6 +153,55 @@ fn a_reused_solve_solves_only_the_touched_charts_and_gives_the_fresh_bytes() {
     };
     pipeline::compute_reusing(&mesh, &topology, &harmonic, &progress, &mut cache).unwrap();
     assert_eq!(cache.solved, reused.layout.chart_count);
+}
+
+#[test]
+fn packing_around_held_islands_again_gives_the_fresh_bytes() {
+    // As the editor's live unwrap: packing on, every island but the edited one held where it
+    // is, edits toggled on and off. The kept islands' cells come from the cache after the
+    // first pack; the layout must be the one a fresh solve gives.
+    let (mesh, topology, settings, _) = halftunnel_in_charts();
+    let packed = Settings {
+        pack: Some(Default::default()),
+        ..settings
+    };
+    let before = solve(&mesh, &topology, &packed);
+    let edge = edge_into_a_chart(&topology, &before);
+    let touched = before.layout.face_chart[topology.edge_faces(edge)[0] as usize];
+    let naming = uvlab::unwrap::island_moves::naming_faces(&before.layout);
+    let moves: Vec<_> = (0..before.layout.chart_count)
+        .filter(|&c| c as u32 != touched)
+        .map(|c| uvlab::unwrap::island_moves::IslandMove {
+            face: naming[c],
+            transform: before.chart_placements[c],
+            held: true,
+        })
+        .collect();
+    let mut with_edge = packed.seams.edges().to_vec();
+    with_edge.push(edge);
+    with_edge.sort_unstable();
+    let edits = [with_edge, packed.seams.edges().to_vec()].map(|edges| Settings {
+        seams: SeamChoice::Edges { edges },
+        moves: moves.clone(),
+        ..packed.clone()
+    });
+    let mut cache = ChartCache::new();
+    let progress = Progress::default();
+    for turn in 0..4 {
+        let edit = &edits[turn % 2];
+        let reused =
+            pipeline::compute_reusing(&mesh, &topology, edit, &progress, &mut cache).unwrap();
+        let fresh = solve(&mesh, &topology, edit);
+        assert_eq!(reused.layout.corner_uvs, fresh.layout.corner_uvs, "turn {turn}");
+        assert_eq!(reused.packing, fresh.packing);
+        assert_eq!(reused.overlapping_pairs.len(), 0);
+    }
+    assert!(
+        cache.obstacles.reused >= 3 * moves.len(),
+        "held islands' cells reused: {} of {} charts",
+        cache.obstacles.reused,
+        moves.len()
+    );
 }
 
 #[test]

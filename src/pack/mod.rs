@@ -22,6 +22,7 @@
 
 mod footprint;
 mod hull;
+mod obstacles;
 mod placement;
 mod scale_search;
 
@@ -29,7 +30,9 @@ use glam::DVec2;
 
 use crate::mesh::{FaceId, TriMesh, UvLayout};
 use footprint::{PreparedChart, chart_area, prepare};
-use placement::{Column, Placement, obstacle_grid, place_all};
+use obstacles::KeptChart;
+pub use obstacles::ObstacleCache;
+use placement::{Column, Placement, place_all};
 use scale_search::largest_fitting_scale;
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -65,16 +68,25 @@ pub struct PackReport {
 /// Packs all charts of `layout` into [0, 1]² and returns the report. `mesh` supplies the 3D
 /// areas; faces and corners are those of the layout.
 pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> PackReport {
-    pack_around(mesh, layout, options, &[], None)
+    pack_around(
+        mesh,
+        layout,
+        options,
+        &[],
+        &mut ObstacleCache::default(),
+        None,
+    )
 }
 
-/// [`pack`], keeping clear of `obstacles` (UV triangles that stay where they are), at the scale
-/// `first_try` if everything fits at it (otherwise at the largest that fits).
+/// [`pack`], keeping clear of the `kept` charts (their cells from `obstacles` where it has
+/// them), at the scale `first_try` if everything fits at it (otherwise at the largest that
+/// fits).
 fn pack_around(
     mesh: &TriMesh,
     layout: &mut UvLayout,
     options: PackOptions,
-    obstacles: &[[DVec2; 3]],
+    kept: &[KeptChart],
+    obstacles: &mut ObstacleCache,
     first_try: Option<f64>,
 ) -> PackReport {
     let charts = prepare(mesh, layout);
@@ -90,7 +102,7 @@ fn pack_around(
         0.0
     };
     let columns = (options.texture_size as usize / 2).clamp(128, 1024);
-    if charts.len() == 1 && obstacles.is_empty() {
+    if charts.len() == 1 && kept.is_empty() {
         // One chart: its smallest box, scaled to fill the square inside the margin (in a
         // square, turning it changes nothing).
         let size = charts[0].size;
@@ -109,7 +121,7 @@ fn pack_around(
     }
     let total_area: f64 = charts.iter().map(chart_area).sum();
     let coarse_columns = (columns / 4).max(64);
-    let fine_grid = obstacle_grid(obstacles, columns, 0.5 * margin);
+    let fine_grid = obstacles.grid(kept, columns, 0.5 * margin);
     if let Some(scale) = first_try
         && let Some(placements) =
             place_all(&charts, scale, margin, &fine_grid, options.allow_rotation)
@@ -121,7 +133,7 @@ fn pack_around(
             grid_columns: columns,
         };
     }
-    let coarse_grid = obstacle_grid(obstacles, coarse_columns, 0.5 * margin);
+    let coarse_grid = obstacles.grid(kept, coarse_columns, 0.5 * margin);
     let place = |scale: f64, columns: usize| {
         let grid = if columns == coarse_columns {
             &coarse_grid
@@ -180,12 +192,14 @@ fn pack_around(
 /// user) stay exactly where they are, and the others are packed into the rest of the unit
 /// square, around them: at the kept charts' texel density (their UV area over their surface
 /// area) where they all fit so, as large as fits otherwise. Returns `None` for the report when
-/// every chart is kept.
+/// every chart is kept. `obstacles` keeps the kept charts' cells on the grid for the next
+/// call (a fresh one is fine; the layout is the same with or without it).
 pub fn pack_keeping(
     mesh: &TriMesh,
     layout: &mut UvLayout,
     options: PackOptions,
     keep: &[bool],
+    obstacles: &mut ObstacleCache,
 ) -> Option<PackReport> {
     if !keep.iter().any(|&k| k) {
         return Some(pack(mesh, layout, options));
@@ -223,14 +237,25 @@ pub fn pack_keeping(
         face_chart,
         chart_count: next as usize,
     };
-    let obstacles: Vec<[DVec2; 3]> = (0..layout.face_chart.len())
-        .filter(|&f| {
-            keep.get(layout.face_chart[f] as usize)
-                .copied()
-                .unwrap_or(false)
-        })
-        .map(|f| layout.face_uvs(FaceId::from_index(f)))
-        .collect();
+    // The kept charts' triangles, chart by chart in order of their first faces.
+    let mut kept_index = vec![usize::MAX; layout.chart_count];
+    let mut kept: Vec<KeptChart> = Vec::new();
+    for f in 0..layout.face_chart.len() {
+        let chart = layout.face_chart[f] as usize;
+        if !keep.get(chart).copied().unwrap_or(false) {
+            continue;
+        }
+        if kept_index[chart] == usize::MAX {
+            kept_index[chart] = kept.len();
+            kept.push(KeptChart {
+                first_face: f as u32,
+                triangles: Vec::new(),
+            });
+        }
+        kept[kept_index[chart]]
+            .triangles
+            .push(layout.face_uvs(FaceId::from_index(f)));
+    }
     // The kept charts' density, as a scale of the packer's (each chart normalized to its
     // surface area, then scaled): √(UV area / surface area).
     let (kept_uv_area, kept_area) = (0..layout.face_chart.len())
@@ -248,7 +273,15 @@ pub fn pack_keeping(
         });
     let density = (kept_uv_area / kept_area).sqrt();
     let density = (density.is_finite() && density > 0.0).then_some(density);
-    let report = pack_around(&sub_mesh, &mut sub_layout, options, &obstacles, density);
+    let report = pack_around(
+        &sub_mesh,
+        &mut sub_layout,
+        options,
+        &kept,
+        obstacles,
+        density,
+    );
+    obstacles.finish();
     for (k, &f) in moving.iter().enumerate() {
         let packed = sub_layout.face_uvs(FaceId::from_index(k));
         layout
@@ -366,7 +399,13 @@ mod tests {
     fn kept_charts_stay_and_the_others_avoid_them() {
         let (mesh, mut layout) = two_charts();
         let kept = layout.corner_uvs[..3].to_vec();
-        let report = pack_keeping(&mesh, &mut layout, PackOptions::default(), &[true, false]);
+        let report = pack_keeping(
+            &mesh,
+            &mut layout,
+            PackOptions::default(),
+            &[true, false],
+            &mut ObstacleCache::default(),
+        );
         assert!(report.is_some());
         assert_eq!(&layout.corner_uvs[..3], kept.as_slice());
     }

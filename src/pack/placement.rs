@@ -1,45 +1,16 @@
-//! The packing grid and bottom-left placement: occupied row intervals per column, obstacles
-//! (kept charts) marked on it, and each chart dropped to the lowest top it can reach.
+//! The packing grid and bottom-left placement: occupied row intervals per column (kept charts
+//! are marked on it by [`super::obstacles`]), and each chart dropped to the lowest top it can
+//! reach.
 
 use glam::DVec2;
 
-use super::footprint::{Footprint, PreparedChart, chart_area, clip_to_strip, footprint};
+use super::footprint::{Footprint, PreparedChart, chart_area, footprint};
 
 /// A chart's place: its orientation and its lower-left corner in UV.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Placement {
     pub(super) turned: bool,
     pub(super) offset: DVec2,
-}
-
-/// The grid's columns with the cells `obstacles` cover (dilated by `pad`) marked occupied.
-pub(super) fn obstacle_grid(obstacles: &[[DVec2; 3]], columns: usize, pad: f64) -> Vec<Column> {
-    // Every triangle's interval per column first, then each column sorted and merged once:
-    // inserting them one by one costs a pass over the column each (quadratic on 86k kept
-    // triangles), for the same intervals.
-    let mut covered: Vec<Vec<(i64, i64)>> = vec![Vec::new(); columns];
-    let cell = 1.0 / columns as f64;
-    let rows = columns as i64;
-    for t in obstacles {
-        let lo_x = t[0].x.min(t[1].x).min(t[2].x) - pad;
-        let hi_x = t[0].x.max(t[1].x).max(t[2].x) + pad;
-        if hi_x < 0.0 || lo_x > 1.0 {
-            continue;
-        }
-        let first = (lo_x / cell).floor().clamp(0.0, (columns - 1) as f64) as usize;
-        let last = (hi_x / cell).floor().clamp(0.0, (columns - 1) as f64) as usize;
-        for column in first..=last {
-            let (x0, x1) = (column as f64 * cell - pad, (column + 1) as f64 * cell + pad);
-            if let Some((y0, y1)) = clip_to_strip(t, x0, x1) {
-                let start = (((y0 - pad) / cell).floor() as i64).clamp(0, rows);
-                let end = (((y1 + pad) / cell).ceil() as i64).clamp(0, rows);
-                if start < end {
-                    covered[column].push((start, end));
-                }
-            }
-        }
-    }
-    covered.into_iter().map(Column::merged).collect()
 }
 
 /// Gaps in a column shorter than this many cells are counted as occupied: few charts fit them,
@@ -84,7 +55,7 @@ impl Column {
 
     /// The column covering `intervals` (in any order), touching neighbours merged so the
     /// lists stay short: the same column as inserting them one by one.
-    fn merged(mut intervals: Vec<(i64, i64)>) -> Self {
+    pub(super) fn merged(mut intervals: Vec<(i64, i64)>) -> Self {
         intervals.sort_unstable();
         let mut merged: Vec<(i64, i64)> = Vec::with_capacity(intervals.len());
         for (s, e) in intervals {
@@ -262,18 +233,6 @@ mod tests {
     }
 
     #[test]
-    fn obstacles_mark_the_cells_they_cover() {
-        let triangle = [
-            DVec2::new(0.0, 0.0),
-            DVec2::new(0.5, 0.0),
-            DVec2::new(0.0, 0.5),
-        ];
-        let grid = obstacle_grid(&[triangle], 8, 0.0);
-        assert_eq!(grid[0].intervals, vec![(0, 4)]);
-        assert!(grid[7].intervals.is_empty());
-    }
-
-    #[test]
     fn four_squares_fill_the_square_without_overlap() {
         let charts = vec![square(0.5), square(0.5), square(0.5), square(0.5)];
         let placements = place_all(&charts, 0.99, 0.0, &vec![Column::default(); 200], true)
@@ -295,7 +254,7 @@ mod tests {
             DVec2::new(1.0, 0.0),
             DVec2::new(1.0, 0.5),
         ];
-        let grid = obstacle_grid(
+        let grid = super::super::obstacles::obstacle_grid(
             &[obstacle, [obstacle[0], obstacle[2], DVec2::new(0.0, 0.5)]],
             100,
             0.0,

@@ -86,6 +86,8 @@ pub struct ChartCache {
     pub regions: super::region_cut::RegionCuts,
     /// Each chart's own overlaps, under its solved UVs.
     pub overlaps: crate::distortion::chart_overlaps::ChartOverlaps,
+    /// The cells of the charts the last pack kept where they were.
+    pub obstacles: crate::pack::ObstacleCache,
 }
 
 impl ChartCache {

@@ -313,9 +313,15 @@ pub fn compute_reusing(
         .zip(&moved)
         .map(|(&pinned, &moved)| pinned || moved)
         .collect();
-    let packing = settings
-        .pack
-        .and_then(|options| pack::pack_keeping(mesh, &mut solved.layout, options, &keep));
+    let packing = settings.pack.and_then(|options| {
+        pack::pack_keeping(
+            mesh,
+            &mut solved.layout,
+            options,
+            &keep,
+            &mut cache.obstacles,
+        )
+    });
     let chart_placements = placements(&solved.layout, &solved_uvs, &moved, &settings.moves);
     let pack_ms = elapsed_ms(pack_start);
     progress.check()?;
