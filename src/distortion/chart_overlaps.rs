@@ -6,7 +6,11 @@
 //! each chart is searched in its UVs as solved, and what was found is kept under exactly those
 //! UVs ([`ChartOverlaps`]). Between two charts, a pair can overlap only where their boxes
 //! meet, and packing keeps charts apart: only the triangles whose box meets another chart's box
-//! are searched together, and of what that finds, the pairs across charts are kept.
+//! are searched together, and of what that finds, the pairs across charts are kept. A pair
+//! across two charts that are both where they were (the same faces, the same placed UVs, bit
+//! for bit) is the pair it was, so after an edit only triangles near a chart that changed are
+//! searched: with every island but one held where it is, a few hundred triangles, not the
+//! thousands a packed layout puts near another chart's box.
 
 use std::collections::BTreeMap;
 
@@ -16,17 +20,27 @@ use super::overlapping_pairs_among;
 use crate::mesh::{TriMesh, UvLayout};
 
 /// Each chart's own overlapping pairs, under its faces and its solved corner UVs (bit for bit),
-/// kept from one layout to the next. Charts not in the last layout are dropped.
+/// and the pairs across charts, kept from one layout to the next. Charts not in the last
+/// layout are dropped.
 #[derive(Default)]
 pub struct ChartOverlaps {
-    entries: BTreeMap<Vec<u32>, KeptPairs>,
+    entries: BTreeMap<Vec<u32>, KeptChart>,
+    /// The last layout's pairs across two charts.
+    across: Vec<(u32, u32)>,
     /// Charts searched in the last layout, and taken from what was kept.
     pub searched: usize,
     pub reused: usize,
+    /// Charts of the last layout placed where they were in the one before.
+    pub in_place: usize,
 }
 
-/// A chart's solved corner UVs (their bits) and the overlapping pairs found among them.
-type KeptPairs = (Vec<[u64; 2]>, Vec<(u32, u32)>);
+/// A chart's solved and placed corner UVs (their bits) and the overlapping pairs found among
+/// its triangles.
+struct KeptChart {
+    solved: Vec<[u64; 2]>,
+    placed: Vec<[u64; 2]>,
+    pairs: Vec<(u32, u32)>,
+}
 
 /// One box per item, `(lo, hi)`.
 type Box2 = (DVec2, DVec2);
@@ -49,54 +63,81 @@ impl ChartOverlaps {
         for (f, &c) in layout.face_chart.iter().enumerate() {
             faces_of[c as usize].push(f as u32);
         }
-        let bits = |faces: &[u32]| -> Vec<[u64; 2]> {
+        let bits = |uvs: &[DVec2], faces: &[u32]| -> Vec<[u64; 2]> {
             faces
                 .iter()
-                .flat_map(|&f| &solved[3 * f as usize..3 * f as usize + 3])
+                .flat_map(|&f| &uvs[3 * f as usize..3 * f as usize + 3])
                 .map(|p| [p.x.to_bits(), p.y.to_bits()])
                 .collect()
         };
         let mut entries = BTreeMap::new();
         let mut missing = Vec::new();
-        for faces in faces_of.iter() {
-            let uvs = bits(faces);
+        let mut in_place = vec![false; layout.chart_count];
+        for (c, faces) in faces_of.iter().enumerate() {
+            let (solved_bits, placed) = (bits(solved, faces), bits(&layout.corner_uvs, faces));
             match self.entries.remove_entry(faces) {
-                Some((key, (kept_uvs, pairs))) if kept_uvs == uvs => {
-                    entries.insert(key, (kept_uvs, pairs));
+                Some((key, kept)) if kept.solved == solved_bits => {
+                    in_place[c] = kept.placed == placed;
+                    entries.insert(key, KeptChart { placed, ..kept });
                 }
-                _ => missing.push((faces.clone(), uvs)),
+                _ => missing.push((faces.clone(), solved_bits, placed)),
             }
         }
         self.reused = entries.len();
         self.searched = missing.len();
+        self.in_place = in_place.iter().filter(|&&p| p).count();
         // The layout as solved, to search in; not copied when every chart is kept.
         let solved_layout = (!missing.is_empty()).then(|| UvLayout {
             corner_uvs: solved.to_vec(),
             face_chart: layout.face_chart.clone(),
             chart_count: layout.chart_count,
         });
-        let found = crate::parallel::map_items(&missing, |(faces, _)| {
+        let found = crate::parallel::map_items(&missing, |(faces, _, _)| {
             let solved_layout = solved_layout
                 .as_ref()
                 .expect("copied when charts are searched");
             overlapping_pairs_among(mesh, solved_layout, faces)
         });
-        for ((faces, uvs), pairs) in missing.into_iter().zip(found) {
-            entries.insert(faces, (uvs, pairs));
+        for ((faces, solved, placed), pairs) in missing.into_iter().zip(found) {
+            entries.insert(
+                faces,
+                KeptChart {
+                    solved,
+                    placed,
+                    pairs,
+                },
+            );
         }
         let mut pairs: Vec<(u32, u32)> = entries
             .values()
-            .flat_map(|(_, pairs)| pairs.iter().copied())
+            .flat_map(|kept| kept.pairs.iter().copied())
             .collect();
         self.entries = entries;
-        pairs.extend(cross_chart_pairs(mesh, layout, &faces_of));
+        // Pairs across two charts both in place are kept; the others are searched again.
+        let chart_in_place = |f: u32| in_place[layout.face_chart[f as usize] as usize];
+        let mut across: Vec<(u32, u32)> = self
+            .across
+            .iter()
+            .copied()
+            .filter(|&(a, b)| chart_in_place(a) && chart_in_place(b))
+            .collect();
+        across.extend(cross_chart_pairs(mesh, layout, &faces_of, &in_place));
+        across.sort_unstable();
+        pairs.extend_from_slice(&across);
+        self.across = across;
         pairs.sort_unstable();
         pairs
     }
 }
 
-/// The overlapping pairs of `layout` whose triangles lie in two different charts.
-fn cross_chart_pairs(mesh: &TriMesh, layout: &UvLayout, faces_of: &[Vec<u32>]) -> Vec<(u32, u32)> {
+/// The overlapping pairs of `layout` whose triangles lie in two different charts, not both
+/// `in_place`.
+fn cross_chart_pairs(
+    mesh: &TriMesh,
+    layout: &UvLayout,
+    faces_of: &[Vec<u32>],
+    in_place: &[bool],
+) -> Vec<(u32, u32)> {
     let face_box = |f: u32| -> Box2 {
         let [a, b, c] = layout.face_uvs(crate::mesh::FaceId::from_index(f as usize));
         (a.min(b).min(c), a.max(b).max(c))
@@ -113,7 +154,7 @@ fn cross_chart_pairs(mesh: &TriMesh, layout: &UvLayout, faces_of: &[Vec<u32>]) -
     let meet = |(alo, ahi): Box2, (blo, bhi): Box2| {
         alo.x <= bhi.x && blo.x <= ahi.x && alo.y <= bhi.y && blo.y <= ahi.y
     };
-    // Pairs of charts whose boxes meet, by a sweep along u.
+    // Pairs of charts whose boxes meet, not both in place, by a sweep along u.
     let mut order: Vec<usize> = (0..faces_of.len())
         .filter(|&c| chart_boxes[c].0.x <= chart_boxes[c].1.x)
         .collect();
@@ -130,13 +171,13 @@ fn cross_chart_pairs(mesh: &TriMesh, layout: &UvLayout, faces_of: &[Vec<u32>]) -
             if chart_boxes[b].0.x > chart_boxes[a].1.x {
                 break;
             }
-            if meet(chart_boxes[a], chart_boxes[b]) {
+            if !(in_place[a] && in_place[b]) && meet(chart_boxes[a], chart_boxes[b]) {
                 neighbours[a].push(b);
                 neighbours[b].push(a);
             }
         }
     }
-    // The triangles that meet a neighbouring chart's box: only those can overlap across.
+    // The triangles that meet such a neighbouring chart's box: only those can overlap across.
     let candidates: Vec<u32> = (0..layout.face_chart.len() as u32)
         .filter(|&f| {
             let chart = layout.face_chart[f as usize] as usize;
@@ -148,7 +189,10 @@ fn cross_chart_pairs(mesh: &TriMesh, layout: &UvLayout, faces_of: &[Vec<u32>]) -
         .collect();
     overlapping_pairs_among(mesh, layout, &candidates)
         .into_iter()
-        .filter(|&(a, b)| layout.face_chart[a as usize] != layout.face_chart[b as usize])
+        .filter(|&(a, b)| {
+            let (ca, cb) = (layout.face_chart[a as usize], layout.face_chart[b as usize]);
+            ca != cb && !(in_place[ca as usize] && in_place[cb as usize])
+        })
         .collect()
 }
 
@@ -227,5 +271,37 @@ mod tests {
         assert_eq!(across(&reference), 0);
         assert_eq!(kept.pairs(&mesh, &moved, &solved_again), reference);
         assert_eq!((kept.searched, kept.reused), (1, 2));
+        assert_eq!(kept.in_place, 2, "the first square and the strip stayed");
+
+        // Nothing changes: every chart is in place and its pairs are kept.
+        assert_eq!(kept.pairs(&mesh, &moved, &solved_again), reference);
+        assert_eq!((kept.searched, kept.in_place), (0, 3));
+
+        // The second square moves back onto the first (the same solved UVs): the pairs across
+        // come back, found from the moved chart only.
+        let reference = overlapping_pairs_testing_all(&mesh, &layout);
+        assert_eq!(kept.pairs(&mesh, &layout, &solved_again), reference);
+        assert_eq!((kept.searched, kept.in_place), (0, 2));
+        assert!(across(&reference) > 0);
+        // And away again, then the strip moved onto both squares.
+        assert_eq!(
+            kept.pairs(&mesh, &moved, &solved_again),
+            overlapping_pairs_testing_all(&mesh, &moved)
+        );
+        let mut strip_on_squares = moved.clone();
+        for f in 0..mesh.face_count() {
+            if layout.face_chart[f] == 2 {
+                for uv in strip_on_squares.face_uvs_mut(FaceId::from_index(f)) {
+                    *uv -= DVec2::new(4.8, 0.0);
+                }
+            }
+        }
+        let reference = overlapping_pairs_testing_all(&mesh, &strip_on_squares);
+        assert!(across(&reference) > 0);
+        assert_eq!(
+            kept.pairs(&mesh, &strip_on_squares, &solved_again),
+            reference
+        );
+        assert_eq!(kept.in_place, 2);
     }
 }

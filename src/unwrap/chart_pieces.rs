@@ -19,6 +19,7 @@ use super::UnwrapError;
 use super::charts::{Chart, ChartSet, CutPieces, components_as_charts, seams_of_cut};
 use crate::mesh::{CutVertexId, Topology, TriMesh, VertexId};
 use crate::seams::cut::cut_along_seams;
+use std::sync::Arc;
 
 /// One chart of a label's faces, cut on its own.
 #[derive(Clone)]
@@ -63,7 +64,7 @@ pub fn cut_piece(
     let unchanged = first.mesh.vertex_count() == piece.vertex_count();
     let cut = CutPieces {
         topology: if unchanged {
-            piece_topology
+            Arc::unwrap_or_clone(piece_topology)
         } else {
             Topology::build(&first.mesh)
         },
@@ -115,6 +116,17 @@ pub fn assemble(
     let n = mesh.vertex_count();
     let mut original_vertex: Vec<u32> = (0..n as u32).collect();
     let mut triangles = mesh.triangles.clone();
+    // The first face of each vertex, where its original number stays: read once in order (a
+    // lookup in the topology per corner missed the cache at every one).
+    let first_face: Vec<u32> = (0..n as u32)
+        .map(|v| {
+            topology
+                .vertex_faces(v)
+                .first()
+                .copied()
+                .unwrap_or(u32::MAX)
+        })
+        .collect();
     let mut assembled = Vec::with_capacity(charts.len());
     let mut inputs = Vec::with_capacity(charts.len());
     for PieceChart {
@@ -125,7 +137,7 @@ pub fn assemble(
         let mut cut_vertex = vec![u32::MAX; input_vertex.len()];
         for (k, &f) in chart.faces.iter().enumerate() {
             for (corner, &v) in mesh.triangles[f as usize].iter().enumerate() {
-                if topology.vertex_faces(v).first() == Some(&f) {
+                if first_face[v as usize] == f {
                     cut_vertex[chart.mesh.triangles[k][corner] as usize] = v;
                 }
             }

@@ -6,6 +6,7 @@
 //! (or a later request) solves only the charts that changed. Charts of kept faces
 //! (`super::kept_uvs`) are not solved: they take their kept UVs.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use glam::DVec2;
@@ -43,8 +44,9 @@ pub struct Chart {
     pub vertices: Vec<CutVertexId>,
     /// `vertices` sorted, each with its chart vertex, for [`Self::local_vertex`].
     by_cut_vertex: Vec<(CutVertexId, ChartVertexId)>,
-    pub mesh: TriMesh,
-    pub topology: Topology,
+    /// Shared, not copied, between the cuts that keep the chart (`super::region_cut`).
+    pub mesh: Arc<TriMesh>,
+    pub topology: Arc<Topology>,
 }
 
 impl Chart {
@@ -76,8 +78,8 @@ impl Chart {
     pub fn new(
         faces: Vec<u32>,
         vertices: Vec<CutVertexId>,
-        mesh: TriMesh,
-        topology: Topology,
+        mesh: impl Into<Arc<TriMesh>>,
+        topology: impl Into<Arc<Topology>>,
     ) -> Self {
         let mut by_cut_vertex: Vec<(CutVertexId, ChartVertexId)> = vertices
             .iter()
@@ -89,8 +91,8 @@ impl Chart {
             faces,
             vertices,
             by_cut_vertex,
-            mesh,
-            topology,
+            mesh: mesh.into(),
+            topology: topology.into(),
         }
     }
 

@@ -291,7 +291,7 @@ impl UvlabApp {
             // A chart on screen that folds (another method made it) cannot start a drag that
             // must stay injective: the pin then moves on release, as under the other methods.
             let Ok(drag) = SoftPinDrag::new(
-                chart.mesh.clone(),
+                (*chart.mesh).clone(),
                 &start,
                 &soft,
                 self.settings.iterative.energy,
