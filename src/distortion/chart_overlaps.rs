@@ -63,24 +63,29 @@ impl ChartOverlaps {
         for (f, &c) in layout.face_chart.iter().enumerate() {
             faces_of[c as usize].push(f as u32);
         }
-        let bits = |uvs: &[DVec2], faces: &[u32]| -> Vec<[u64; 2]> {
-            faces
-                .iter()
-                .flat_map(|&f| &uvs[3 * f as usize..3 * f as usize + 3])
-                .map(|p| [p.x.to_bits(), p.y.to_bits()])
-                .collect()
-        };
+        let bits = corner_bits;
         let mut entries = BTreeMap::new();
         let mut missing = Vec::new();
         let mut in_place = vec![false; layout.chart_count];
         for (c, faces) in faces_of.iter().enumerate() {
-            let (solved_bits, placed) = (bits(solved, faces), bits(&layout.corner_uvs, faces));
+            // Compared in place: copied only where they changed.
             match self.entries.remove_entry(faces) {
-                Some((key, kept)) if kept.solved == solved_bits => {
-                    in_place[c] = kept.placed == placed;
-                    entries.insert(key, KeptChart { placed, ..kept });
+                Some((key, mut kept)) if kept.solved.iter().copied().eq(bits(solved, faces)) => {
+                    in_place[c] = kept
+                        .placed
+                        .iter()
+                        .copied()
+                        .eq(bits(&layout.corner_uvs, faces));
+                    if !in_place[c] {
+                        kept.placed = bits(&layout.corner_uvs, faces).collect();
+                    }
+                    entries.insert(key, kept);
                 }
-                _ => missing.push((faces.clone(), solved_bits, placed)),
+                _ => missing.push((
+                    faces.clone(),
+                    bits(solved, faces).collect::<Vec<_>>(),
+                    bits(&layout.corner_uvs, faces).collect::<Vec<_>>(),
+                )),
             }
         }
         self.reused = entries.len();
@@ -128,6 +133,14 @@ impl ChartOverlaps {
         pairs.sort_unstable();
         pairs
     }
+}
+
+/// The bits of the corner UVs of `faces` in `uvs` (three per face).
+fn corner_bits<'a>(uvs: &'a [DVec2], faces: &'a [u32]) -> impl Iterator<Item = [u64; 2]> + 'a {
+    faces
+        .iter()
+        .flat_map(move |&f| &uvs[3 * f as usize..3 * f as usize + 3])
+        .map(|p| [p.x.to_bits(), p.y.to_bits()])
 }
 
 /// The overlapping pairs of `layout` whose triangles lie in two different charts, not both

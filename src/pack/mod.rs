@@ -68,14 +68,36 @@ pub struct PackReport {
 /// Packs all charts of `layout` into [0, 1]² and returns the report. `mesh` supplies the 3D
 /// areas; faces and corners are those of the layout.
 pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> PackReport {
+    let nothing_kept = UvLayout {
+        corner_uvs: Vec::new(),
+        face_chart: Vec::new(),
+        chart_count: 0,
+    };
+    let kept = Obstacles {
+        charts: &[],
+        layout: &nothing_kept,
+    };
     pack_around(
         mesh,
         layout,
         options,
-        &[],
+        &kept,
         &mut ObstacleCache::default(),
         None,
     )
+}
+
+/// The charts that stay where they are, and the layout they lie in.
+struct Obstacles<'a> {
+    charts: &'a [KeptChart],
+    layout: &'a UvLayout,
+}
+
+impl Obstacles<'_> {
+    fn grid(&self, cache: &mut ObstacleCache, columns: usize, pad: f64) -> Vec<Column> {
+        let triangle = |f: u32| self.layout.face_uvs(FaceId::from_index(f as usize));
+        cache.grid(self.charts, triangle, columns, pad)
+    }
 }
 
 /// [`pack`], keeping clear of the `kept` charts (their cells from `obstacles` where it has
@@ -85,7 +107,7 @@ fn pack_around(
     mesh: &TriMesh,
     layout: &mut UvLayout,
     options: PackOptions,
-    kept: &[KeptChart],
+    kept: &Obstacles,
     obstacles: &mut ObstacleCache,
     first_try: Option<f64>,
 ) -> PackReport {
@@ -102,7 +124,7 @@ fn pack_around(
         0.0
     };
     let columns = (options.texture_size as usize / 2).clamp(128, 1024);
-    if charts.len() == 1 && kept.is_empty() {
+    if charts.len() == 1 && kept.charts.is_empty() {
         // One chart: its smallest box, scaled to fill the square inside the margin (in a
         // square, turning it changes nothing).
         let size = charts[0].size;
@@ -121,7 +143,7 @@ fn pack_around(
     }
     let total_area: f64 = charts.iter().map(chart_area).sum();
     let coarse_columns = (columns / 4).max(64);
-    let fine_grid = obstacles.grid(kept, columns, 0.5 * margin);
+    let fine_grid = kept.grid(obstacles, columns, 0.5 * margin);
     if let Some(scale) = first_try
         && let Some(placements) =
             place_all(&charts, scale, margin, &fine_grid, options.allow_rotation)
@@ -133,7 +155,7 @@ fn pack_around(
             grid_columns: columns,
         };
     }
-    let coarse_grid = obstacles.grid(kept, coarse_columns, 0.5 * margin);
+    let coarse_grid = kept.grid(obstacles, coarse_columns, 0.5 * margin);
     let place = |scale: f64, columns: usize| {
         let grid = if columns == coarse_columns {
             &coarse_grid
@@ -237,7 +259,7 @@ pub fn pack_keeping(
         face_chart,
         chart_count: next as usize,
     };
-    // The kept charts' triangles, chart by chart in order of their first faces.
+    // The kept charts' faces, chart by chart in order of their first faces.
     let mut kept_index = vec![usize::MAX; layout.chart_count];
     let mut kept: Vec<KeptChart> = Vec::new();
     for f in 0..layout.face_chart.len() {
@@ -247,14 +269,9 @@ pub fn pack_keeping(
         }
         if kept_index[chart] == usize::MAX {
             kept_index[chart] = kept.len();
-            kept.push(KeptChart {
-                first_face: f as u32,
-                triangles: Vec::new(),
-            });
+            kept.push(KeptChart { faces: Vec::new() });
         }
-        kept[kept_index[chart]]
-            .triangles
-            .push(layout.face_uvs(FaceId::from_index(f)));
+        kept[kept_index[chart]].faces.push(f as u32);
     }
     // The kept charts' density, as a scale of the packer's (each chart normalized to its
     // surface area, then scaled): √(UV area / surface area).
@@ -273,6 +290,10 @@ pub fn pack_keeping(
         });
     let density = (kept_uv_area / kept_area).sqrt();
     let density = (density.is_finite() && density > 0.0).then_some(density);
+    let kept = Obstacles {
+        charts: &kept,
+        layout,
+    };
     let report = pack_around(
         &sub_mesh,
         &mut sub_layout,

@@ -20,10 +20,9 @@ use glam::DVec2;
 use super::footprint::clip_to_strip;
 use super::placement::Column;
 
-/// One kept chart: its first face (which names it between packs) and its UV triangles.
+/// One kept chart: its faces, the first of which names it between packs.
 pub(super) struct KeptChart {
-    pub(super) first_face: u32,
-    pub(super) triangles: Vec<[DVec2; 3]>,
+    pub(super) faces: Vec<u32>,
 }
 
 /// The cells each kept chart covered at the last packs, by its first face and grid width.
@@ -48,24 +47,34 @@ struct Raster {
 }
 
 impl ObstacleCache {
-    /// The grid of `columns` columns with the cells `kept` covers (dilated by `pad`) marked.
-    pub(super) fn grid(&mut self, kept: &[KeptChart], columns: usize, pad: f64) -> Vec<Column> {
+    /// The grid of `columns` columns with the cells `kept` covers (dilated by `pad`) marked,
+    /// where face `f` lies at `triangle(f)`.
+    pub(super) fn grid(
+        &mut self,
+        kept: &[KeptChart],
+        triangle: impl Fn(u32) -> [DVec2; 3],
+        columns: usize,
+        pad: f64,
+    ) -> Vec<Column> {
         let mut covered: Vec<Vec<(i64, i64)>> = vec![Vec::new(); columns];
         for chart in kept {
-            let key = (chart.first_face, columns);
+            let key = (chart.faces[0], columns);
+            // Compared in place, copied only when rasterized.
+            let triangles = || chart.faces.iter().map(|&f| triangle(f));
             let fresh = self.rasters.get(&key).is_some_and(|r| {
-                r.pad == pad.to_bits() && r.triangles.as_slice() == chart.triangles.as_slice()
+                r.pad == pad.to_bits() && r.triangles.iter().copied().eq(triangles())
             });
             if fresh {
                 self.reused += 1;
             } else {
                 self.rasterized += 1;
-                let (first_column, cells) = raster(&chart.triangles, columns, pad);
+                let triangles: Vec<[DVec2; 3]> = triangles().collect();
+                let (first_column, cells) = raster(&triangles, columns, pad);
                 self.rasters.insert(
                     key,
                     Raster {
                         pad: pad.to_bits(),
-                        triangles: chart.triangles.clone(),
+                        triangles,
                         first_column,
                         columns: cells,
                         used: false,
@@ -91,10 +100,9 @@ impl ObstacleCache {
 #[cfg(test)]
 pub(super) fn obstacle_grid(obstacles: &[[DVec2; 3]], columns: usize, pad: f64) -> Vec<Column> {
     let kept = KeptChart {
-        first_face: 0,
-        triangles: obstacles.to_vec(),
+        faces: (0..obstacles.len() as u32).collect(),
     };
-    ObstacleCache::default().grid(&[kept], columns, pad)
+    ObstacleCache::default().grid(&[kept], |f| obstacles[f as usize], columns, pad)
 }
 
 /// The cells `triangles` cover on a grid of `columns` columns, dilated by `pad`, merged per
@@ -138,29 +146,28 @@ fn raster(triangles: &[[DVec2; 3]], columns: usize, pad: f64) -> (usize, Vec<Col
 mod tests {
     use super::*;
 
-    /// Scattered small triangles, grouped into `charts` charts.
-    fn scattered(charts: usize, seed: u64) -> Vec<KeptChart> {
+    /// Scattered small triangles, 20 a chart, and the charts (faces in order).
+    fn scattered(charts: usize, seed: u64) -> (Vec<[DVec2; 3]>, Vec<KeptChart>) {
         let mut state = seed;
         let mut noise = || crate::fixtures::noise(&mut state) + 0.5;
-        (0..charts)
-            .map(|c| {
-                let corner = DVec2::new(noise(), noise()) * 0.9;
-                let triangles = (0..20)
-                    .map(|_| {
-                        let a = corner + DVec2::new(noise(), noise()) * 0.1;
-                        [
-                            a,
-                            a + DVec2::new(noise(), 0.0) * 0.05,
-                            a + DVec2::new(0.0, noise()) * 0.05,
-                        ]
-                    })
-                    .collect();
-                KeptChart {
-                    first_face: 20 * c as u32,
-                    triangles,
-                }
+        let mut triangles = Vec::new();
+        for _ in 0..charts {
+            let corner = DVec2::new(noise(), noise()) * 0.9;
+            for _ in 0..20 {
+                let a = corner + DVec2::new(noise(), noise()) * 0.1;
+                triangles.push([
+                    a,
+                    a + DVec2::new(noise(), 0.0) * 0.05,
+                    a + DVec2::new(0.0, noise()) * 0.05,
+                ]);
+            }
+        }
+        let kept = (0..charts as u32)
+            .map(|c| KeptChart {
+                faces: (20 * c..20 * c + 20).collect(),
             })
-            .collect()
+            .collect();
+        (triangles, kept)
     }
 
     fn intervals(grid: &[Column]) -> Vec<Vec<(i64, i64)>> {
@@ -169,11 +176,10 @@ mod tests {
 
     #[test]
     fn the_grid_chart_by_chart_is_the_grid_of_every_triangle_at_once() {
-        let kept = scattered(40, 3);
-        let all: Vec<[DVec2; 3]> = kept.iter().flat_map(|c| c.triangles.clone()).collect();
+        let (all, kept) = scattered(40, 3);
         for (columns, pad) in [(64, 0.0), (256, 0.004), (1024, 0.002)] {
             let whole = obstacle_grid(&all, columns, pad);
-            let by_chart = ObstacleCache::default().grid(&kept, columns, pad);
+            let by_chart = ObstacleCache::default().grid(&kept, |f| all[f as usize], columns, pad);
             assert!(whole.iter().any(|c| c.intervals.len() > 1), "gaps to merge");
             assert_eq!(intervals(&by_chart), intervals(&whole), "{columns} columns");
         }
@@ -181,28 +187,26 @@ mod tests {
 
     #[test]
     fn kept_rasters_are_reused_only_while_the_chart_is_the_same() {
-        let mut kept = scattered(30, 5);
+        let (mut all, mut kept) = scattered(30, 5);
         let mut cache = ObstacleCache::default();
-        let first = cache.grid(&kept, 256, 0.002);
+        let first = cache.grid(&kept, |f| all[f as usize], 256, 0.002);
         cache.finish();
         assert_eq!((cache.reused, cache.rasterized), (0, 30));
         // One chart moves, one goes; the others come from the cache.
-        for t in &mut kept[4].triangles {
-            for p in t {
+        for &f in &kept[4].faces {
+            for p in &mut all[f as usize] {
                 *p += DVec2::new(0.05, 0.0);
             }
         }
         kept.remove(9);
-        let second = cache.grid(&kept, 256, 0.002);
+        let second = cache.grid(&kept, |f| all[f as usize], 256, 0.002);
         cache.finish();
         assert_eq!((cache.reused, cache.rasterized), (28, 31));
-        assert_eq!(
-            intervals(&second),
-            intervals(&ObstacleCache::default().grid(&kept, 256, 0.002))
-        );
+        let fresh = ObstacleCache::default().grid(&kept, |f| all[f as usize], 256, 0.002);
+        assert_eq!(intervals(&second), intervals(&fresh));
         assert_ne!(intervals(&first), intervals(&second));
         // Another margin rasterizes again; the dropped chart's cells went at `finish`.
-        cache.grid(&kept, 256, 0.003);
+        cache.grid(&kept, |f| all[f as usize], 256, 0.003);
         assert_eq!(cache.rasterized, 31 + 29);
         assert_eq!(cache.rasters.len(), 29);
     }
