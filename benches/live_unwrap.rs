@@ -97,8 +97,12 @@ fn live_unwrap(c: &mut Criterion) {
         let outcome =
             pipeline::compute_reusing(&mesh, &topology, &edited[0], &progress, &mut cache).unwrap();
         eprintln!(
-            "{packing}: {} charts, {} solved, {} reused; stages {:?}",
-            outcome.layout.chart_count, cache.solved, cache.reused, outcome.timings
+            "{packing}: {} charts, {} solved, {} reused, {} in place; stages {:?}",
+            outcome.layout.chart_count,
+            cache.solved,
+            cache.reused,
+            cache.overlaps.in_place,
+            outcome.timings
         );
         group.bench_function(
             format!("one seam edit, every chart solved, {packing}"),

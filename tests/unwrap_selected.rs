@@ -192,7 +192,10 @@ fn packing_around_held_islands_again_gives_the_fresh_bytes() {
         let reused =
             pipeline::compute_reusing(&mesh, &topology, edit, &progress, &mut cache).unwrap();
         let fresh = solve(&mesh, &topology, edit);
-        assert_eq!(reused.layout.corner_uvs, fresh.layout.corner_uvs, "turn {turn}");
+        assert_eq!(
+            reused.layout.corner_uvs, fresh.layout.corner_uvs,
+            "turn {turn}"
+        );
         assert_eq!(reused.packing, fresh.packing);
         assert_eq!(reused.overlapping_pairs.len(), 0);
     }

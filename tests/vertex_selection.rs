@@ -270,3 +270,44 @@ fn ctrl_e_marks_the_edge_between_selected_vertices_and_shift_p_pins_them() {
         "redo of unpin"
     );
 }
+
+/// With many charts, automatic pins are drawn only for the selected islands and the one under
+/// the pointer: two rings for each of a hundred charts covered both views.
+#[test]
+fn automatic_pins_of_many_charts_show_for_selected_islands_only() {
+    use uvlab::app::Command;
+    let mut harness = harness();
+    harness
+        .state_mut()
+        .open(&uvlab::fixtures::shared_mesh_path("decimated-knight.obj"));
+    settle(&mut harness);
+    harness.state_mut().send(Command::SegmentCharts);
+    settle(&mut harness);
+    let automatic = |harness: &Harness<'static, UvlabApp>| {
+        let markers = harness.state().pin_markers();
+        markers.iter().filter(|m| m.2).count()
+    };
+    let (charts, every_automatic) = {
+        let outcome = harness.state().outcome.as_ref().unwrap();
+        let pins = &outcome.chart_pins;
+        let every: usize = pins
+            .iter()
+            .filter(|p| p.automatic)
+            .map(|p| p.pins.len())
+            .sum();
+        (pins.len(), every)
+    };
+    assert!(
+        charts > uvlab::app::tools::AUTOMATIC_PINS_OF_EVERY_CHART_UP_TO,
+        "{charts} charts"
+    );
+    assert!(
+        every_automatic >= charts,
+        "{every_automatic} automatic pins"
+    );
+    // Nothing selected: at most the hovered island's pins.
+    assert!(automatic(&harness) <= 2, "{} shown", automatic(&harness));
+    harness.state_mut().send(Command::SelectAll);
+    settle(&mut harness);
+    assert_eq!(automatic(&harness), every_automatic);
+}

@@ -3,6 +3,7 @@
 //! a pin is dragged (one factorization per drag, a back-substitution per frame).
 
 mod pins;
+pub use pins::AUTOMATIC_PINS_OF_EVERY_CHART_UP_TO;
 mod seams;
 
 use glam::DVec2;

@@ -17,6 +17,10 @@ use crate::unwrap::Method;
 /// second on two cores, and the chart catches up with the pointer once it rests.
 const SLIM_ITERATIONS_PER_FRAME: usize = 1;
 
+/// Past this many charts, two rings a chart would cover both views (an automatic segmentation
+/// of a scan makes thousands), and each costs a ray in 3D every frame.
+pub const AUTOMATIC_PINS_OF_EVERY_CHART_UP_TO: usize = 32;
+
 impl UvlabApp {
     /// The pin tool on one view's pointer: in the UV panel a drag moves the pin pressed (live),
     /// and in either view a click pins or unpins the vertex (or the pin marker) under it.
@@ -183,7 +187,9 @@ impl UvlabApp {
             .collect()
     }
 
-    /// Pins to draw: (vertex, UV, chosen automatically).
+    /// Pins to draw: (vertex, UV, chosen automatically). Automatic pins of every chart up to
+    /// [`AUTOMATIC_PINS_OF_EVERY_CHART_UP_TO`] charts, past that of the selected islands and
+    /// the one under the pointer only.
     pub fn pin_markers(&self) -> Vec<(VertexId, DVec2, bool)> {
         let mut markers: Vec<(VertexId, DVec2, bool)> = self
             .settings
@@ -199,8 +205,22 @@ impl UvlabApp {
             }
         }
         if let Some(outcome) = &self.outcome {
+            let every = outcome.chart_pins.len() <= AUTOMATIC_PINS_OF_EVERY_CHART_UP_TO;
+            let selected = if every {
+                Vec::new()
+            } else {
+                self.selected_charts()
+            };
+            let layout = &outcome.layout;
+            let hovered = self
+                .hover
+                .face
+                .and_then(|f| layout.face_chart.get(f as usize));
             for (chart, pins) in outcome.chart_pins.iter().enumerate() {
-                if !pins.automatic {
+                let shown = every
+                    || selected.get(chart).copied().unwrap_or(false)
+                    || hovered == Some(&(chart as u32));
+                if !pins.automatic || !shown {
                     continue;
                 }
                 for (pin, &copy) in pins.pins.iter().zip(&pins.cut_vertices) {
