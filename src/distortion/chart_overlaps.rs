@@ -63,28 +63,29 @@ impl ChartOverlaps {
         for (f, &c) in layout.face_chart.iter().enumerate() {
             faces_of[c as usize].push(f as u32);
         }
-        let bits = corner_bits;
         let mut entries = BTreeMap::new();
         let mut missing = Vec::new();
         let mut in_place = vec![false; layout.chart_count];
         for (c, faces) in faces_of.iter().enumerate() {
             // Compared in place: copied only where they changed.
             match self.entries.remove_entry(faces) {
-                Some((key, mut kept)) if kept.solved.iter().copied().eq(bits(solved, faces)) => {
+                Some((key, mut kept))
+                    if kept.solved.iter().copied().eq(corner_bits(solved, faces)) =>
+                {
                     in_place[c] = kept
                         .placed
                         .iter()
                         .copied()
-                        .eq(bits(&layout.corner_uvs, faces));
+                        .eq(corner_bits(&layout.corner_uvs, faces));
                     if !in_place[c] {
-                        kept.placed = bits(&layout.corner_uvs, faces).collect();
+                        kept.placed = corner_bits(&layout.corner_uvs, faces).collect();
                     }
                     entries.insert(key, kept);
                 }
                 _ => missing.push((
                     faces.clone(),
-                    bits(solved, faces).collect::<Vec<_>>(),
-                    bits(&layout.corner_uvs, faces).collect::<Vec<_>>(),
+                    corner_bits(solved, faces).collect::<Vec<_>>(),
+                    corner_bits(&layout.corner_uvs, faces).collect::<Vec<_>>(),
                 )),
             }
         }

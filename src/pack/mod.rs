@@ -68,20 +68,11 @@ pub struct PackReport {
 /// Packs all charts of `layout` into [0, 1]² and returns the report. `mesh` supplies the 3D
 /// areas; faces and corners are those of the layout.
 pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> PackReport {
-    let nothing_kept = UvLayout {
-        corner_uvs: Vec::new(),
-        face_chart: Vec::new(),
-        chart_count: 0,
-    };
-    let kept = Obstacles {
-        charts: &[],
-        layout: &nothing_kept,
-    };
     pack_around(
         mesh,
         layout,
         options,
-        &kept,
+        &Obstacles::none(),
         &mut ObstacleCache::default(),
         None,
     )
@@ -91,6 +82,20 @@ pub fn pack(mesh: &TriMesh, layout: &mut UvLayout, options: PackOptions) -> Pack
 struct Obstacles<'a> {
     charts: &'a [KeptChart],
     layout: &'a UvLayout,
+}
+
+impl Obstacles<'static> {
+    fn none() -> Self {
+        static NO_LAYOUT: UvLayout = UvLayout {
+            corner_uvs: Vec::new(),
+            face_chart: Vec::new(),
+            chart_count: 0,
+        };
+        Self {
+            charts: &[],
+            layout: &NO_LAYOUT,
+        }
+    }
 }
 
 impl Obstacles<'_> {
@@ -261,17 +266,17 @@ pub fn pack_keeping(
     };
     // The kept charts' faces, chart by chart in order of their first faces.
     let mut kept_index = vec![usize::MAX; layout.chart_count];
-    let mut kept: Vec<KeptChart> = Vec::new();
+    let mut kept_charts: Vec<KeptChart> = Vec::new();
     for f in 0..layout.face_chart.len() {
         let chart = layout.face_chart[f] as usize;
         if !keep.get(chart).copied().unwrap_or(false) {
             continue;
         }
         if kept_index[chart] == usize::MAX {
-            kept_index[chart] = kept.len();
-            kept.push(KeptChart { faces: Vec::new() });
+            kept_index[chart] = kept_charts.len();
+            kept_charts.push(KeptChart { faces: Vec::new() });
         }
-        kept[kept_index[chart]].faces.push(f as u32);
+        kept_charts[kept_index[chart]].faces.push(f as u32);
     }
     // The kept charts' density, as a scale of the packer's (each chart normalized to its
     // surface area, then scaled): √(UV area / surface area).
@@ -291,7 +296,7 @@ pub fn pack_keeping(
     let density = (kept_uv_area / kept_area).sqrt();
     let density = (density.is_finite() && density > 0.0).then_some(density);
     let kept = Obstacles {
-        charts: &kept,
+        charts: &kept_charts,
         layout,
     };
     let report = pack_around(
