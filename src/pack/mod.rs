@@ -231,13 +231,13 @@ pub fn pack_keeping(
     if !keep.iter().any(|&k| k) {
         return Some(pack(mesh, layout, options));
     }
+    let is_kept = |f: usize| {
+        keep.get(layout.face_chart[f] as usize)
+            .copied()
+            .unwrap_or(false)
+    };
     let moving: Vec<usize> = (0..layout.face_chart.len())
-        .filter(|&f| {
-            !keep
-                .get(layout.face_chart[f] as usize)
-                .copied()
-                .unwrap_or(false)
-        })
+        .filter(|&f| !is_kept(f))
         .collect();
     if moving.is_empty() {
         return None;
@@ -267,11 +267,8 @@ pub fn pack_keeping(
     // The kept charts' faces, chart by chart in order of their first faces.
     let mut kept_index = vec![usize::MAX; layout.chart_count];
     let mut kept_charts: Vec<KeptChart> = Vec::new();
-    for f in 0..layout.face_chart.len() {
+    for f in (0..layout.face_chart.len()).filter(|&f| is_kept(f)) {
         let chart = layout.face_chart[f] as usize;
-        if !keep.get(chart).copied().unwrap_or(false) {
-            continue;
-        }
         if kept_index[chart] == usize::MAX {
             kept_index[chart] = kept_charts.len();
             kept_charts.push(KeptChart { faces: Vec::new() });
@@ -280,19 +277,16 @@ pub fn pack_keeping(
     }
     // The kept charts' density, as a scale of the packer's (each chart normalized to its
     // surface area, then scaled): √(UV area / surface area).
-    let (kept_uv_area, kept_area) = (0..layout.face_chart.len())
-        .filter(|&f| {
-            keep.get(layout.face_chart[f] as usize)
-                .copied()
-                .unwrap_or(false)
-        })
-        .fold((0.0, 0.0), |(uv, area), f| {
-            let [a, b, c] = layout.face_uvs(FaceId::from_index(f));
-            (
-                uv + 0.5 * (b - a).perp_dot(c - a).abs(),
-                area + mesh.triangle_area(f),
-            )
-        });
+    let (kept_uv_area, kept_area) =
+        (0..layout.face_chart.len())
+            .filter(|&f| is_kept(f))
+            .fold((0.0, 0.0), |(uv, area), f| {
+                let [a, b, c] = layout.face_uvs(FaceId::from_index(f));
+                (
+                    uv + 0.5 * (b - a).perp_dot(c - a).abs(),
+                    area + mesh.triangle_area(f),
+                )
+            });
     let density = (kept_uv_area / kept_area).sqrt();
     let density = (density.is_finite() && density > 0.0).then_some(density);
     let kept = Obstacles {
