@@ -63,6 +63,12 @@ pub struct SettingsArgs {
     /// Dihedral angle in degrees above which an edge counts as sharp (--seams sharp).
     #[arg(long, default_value_t = 60.0, value_parser = finite_in(0.0, 180.0))]
     pub angle: f64,
+    /// The distortion budget of --seams charts: the mean symmetric Dirichlet energy each chart
+    /// may keep (1 is an isometry), its 95th percentile allowed four times the excess. Lower
+    /// cuts more charts, higher fewer.
+    #[arg(long, default_value_t = Segmentation::default().max_symmetric_dirichlet,
+          value_parser = finite_in(1.001, 10.0))]
+    pub max_distortion: f64,
     /// Iterations of slim (default 20) and arap (default 100), Newton steps of abf (default
     /// 20), 1 to 10000; each also stops once it has converged.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000))]
@@ -104,7 +110,7 @@ impl SettingsArgs {
             "none" => SeamChoice::None,
             "auto" => SeamChoice::Auto,
             "sharp" => SeamChoice::Sharp { angle: self.angle },
-            "charts" => SeamChoice::Charts(Segmentation::default()),
+            "charts" => SeamChoice::Charts(Segmentation::with_budget(self.max_distortion)),
             "keep" => {
                 let Some(uvs) = surface.corner_uvs.clone() else {
                     anyhow::bail!(

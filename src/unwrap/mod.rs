@@ -8,6 +8,7 @@
 //! - [`session`]: session files (`.uvlab`).
 
 pub mod chart_cache;
+mod chart_merging;
 mod chart_pieces;
 pub mod charts;
 mod flaps;

@@ -10,6 +10,7 @@
 use std::collections::BTreeSet;
 
 use super::chart_cache::ChartCache;
+use super::chart_merging::{DistortionBudget, MergedChart, merge_charts};
 use super::chart_pieces::{PieceChart, assemble, cut_piece, with_seams};
 use super::charts::{Chart, ChartSet, SolvedCharts, non_manifold_edges, solve_charts};
 use super::pipeline::Progress;
@@ -46,6 +47,10 @@ pub fn segment_and_solve(
     // The charts of each label, cut on their own; a label whose faces changed is cut again.
     // Indexed by label (labels stay few: two more per split).
     let mut pieces: Vec<Option<Vec<PieceChart>>> = Vec::new();
+    // Whether the charts were merged yet (once, after the splitting converges), and from how
+    // many.
+    let mut merged = false;
+    let mut charts_before_merging = 0;
     loop {
         progress.stage(super::pipeline::Stage::Segmenting { round: round + 1 });
         let label_count = labels.iter().max().map_or(0, |&m| m as usize + 1);
@@ -135,11 +140,38 @@ pub fn segment_and_solve(
             .filter(|&c| fresh[c] && bad[c] && chart_set.charts[c].faces.len() > 1)
             .collect();
         if splittable.is_empty() {
+            if !merged && settings.pins.is_empty() {
+                merged = true;
+                let unions =
+                    merge_round(mesh, topology, &chart_set, settings, segmentation, progress);
+                if progress.cancelled() {
+                    return Err(UnwrapError::Cancelled);
+                }
+                if !unions.is_empty() {
+                    charts_before_merging = chart_set.charts.len();
+                    relabel_merged(
+                        &mut labels,
+                        &mut pieces,
+                        chart_set,
+                        input_vertices,
+                        unions,
+                        cache,
+                    );
+                    round += 1;
+                    continue;
+                }
+            }
             let mut chart_set = with_seams(mesh, topology, chart_set);
             chart_set.notes.push(format!(
                 "segmentation: {} charts after {round} rounds of splitting charts that flipped, \
-                 overlapped themselves or exceeded symmetric Dirichlet {}",
-                layout.chart_count, segmentation.max_symmetric_dirichlet
+                 overlapped themselves or exceeded symmetric Dirichlet {}{}",
+                layout.chart_count,
+                segmentation.max_symmetric_dirichlet,
+                if charts_before_merging > 0 {
+                    format!(", and of merging {charts_before_merging} charts")
+                } else {
+                    String::new()
+                }
             ));
             return Ok((chart_set, result));
         }
@@ -186,5 +218,76 @@ pub fn segment_and_solve(
                 labels[f as usize] = first_label + 2 * k as u32 + h;
             }
         }
+    }
+}
+
+/// The unions of `chart_set`'s charts that stay within the segmentation's budget.
+fn merge_round(
+    mesh: &TriMesh,
+    topology: &Topology,
+    chart_set: &ChartSet,
+    settings: &Settings,
+    segmentation: &Segmentation,
+    progress: &Progress,
+) -> Vec<MergedChart> {
+    let faces: Vec<&[u32]> = chart_set
+        .charts
+        .iter()
+        .map(|c| c.faces.as_slice())
+        .collect();
+    let budget = DistortionBudget {
+        mean: segmentation.max_symmetric_dirichlet,
+        p95: segmentation.max_symmetric_dirichlet_p95,
+    };
+    merge_charts(mesh, topology, &faces, settings, budget, &|| {
+        progress.cancelled()
+    })
+}
+
+/// Gives each union of `unions` a label of its own (it is cut in the next round), and each
+/// other chart of a label that lost charts to a union one too; every chart not in a union
+/// keeps its piece for the next round. The unions' solves go into `cache`, where the next
+/// round finds them.
+fn relabel_merged(
+    labels: &mut [u32],
+    pieces: &mut Vec<Option<Vec<PieceChart>>>,
+    chart_set: ChartSet,
+    input_vertices: Vec<Vec<u32>>,
+    unions: Vec<MergedChart>,
+    cache: &mut ChartCache,
+) {
+    let first_union = labels.iter().max().map_or(0, |&m| m + 1);
+    let mut next_label = first_union;
+    let mut changed = BTreeSet::new();
+    for union in unions {
+        for &f in &union.faces {
+            changed.insert(labels[f as usize]);
+            labels[f as usize] = next_label;
+        }
+        next_label += 1;
+        if let Some((key, solved)) = union.solved {
+            cache.insert(key, solved, false);
+        }
+    }
+    for (chart, input_vertex) in chart_set.charts.into_iter().zip(input_vertices) {
+        let mut label = labels[chart.faces[0] as usize];
+        if label >= first_union {
+            continue;
+        }
+        if changed.contains(&label) {
+            label = next_label;
+            next_label += 1;
+            for &f in &chart.faces {
+                labels[f as usize] = label;
+            }
+        }
+        pieces.resize_with((label as usize + 1).max(pieces.len()), || None);
+        let piece = PieceChart {
+            chart,
+            input_vertex,
+        };
+        pieces[label as usize]
+            .get_or_insert_with(Vec::new)
+            .push(piece);
     }
 }

@@ -149,6 +149,8 @@ pub struct Segmentation {
     pub max_angle_degrees: f64,
     /// Largest area-weighted mean symmetric Dirichlet energy a chart may keep.
     pub max_symmetric_dirichlet: f64,
+    /// Largest 95th percentile (by area) of symmetric Dirichlet a merged chart may keep.
+    pub max_symmetric_dirichlet_p95: f64,
     /// How many times failing charts are split in two and unwrapped again.
     pub max_rounds: usize,
     /// Charts smaller than this fraction of the surface are merged into a neighbour when the
@@ -160,9 +162,23 @@ impl Default for Segmentation {
     fn default() -> Self {
         Self {
             max_angle_degrees: 50.0,
-            max_symmetric_dirichlet: 1.1,
+            max_symmetric_dirichlet: 1.04,
+            max_symmetric_dirichlet_p95: 1.16,
             max_rounds: 16,
             min_chart_area_fraction: 0.01,
+        }
+    }
+}
+
+impl Segmentation {
+    /// The default segmentation under one knob, the mean symmetric Dirichlet each chart may
+    /// keep, with the 95th percentile allowed four times its excess over an isometry (the
+    /// default 1.04 allows 1.16).
+    pub fn with_budget(mean: f64) -> Self {
+        Self {
+            max_symmetric_dirichlet: mean,
+            max_symmetric_dirichlet_p95: 1.0 + 4.0 * (mean - 1.0),
+            ..Self::default()
         }
     }
 }
@@ -347,6 +363,12 @@ impl Settings {
                 range(
                     "the segmentation's symmetric Dirichlet bound",
                     segmentation.max_symmetric_dirichlet,
+                    1.0,
+                    1e6,
+                )?;
+                range(
+                    "the segmentation's 95th percentile of symmetric Dirichlet",
+                    segmentation.max_symmetric_dirichlet_p95,
                     1.0,
                     1e6,
                 )?;
