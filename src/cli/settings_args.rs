@@ -63,10 +63,10 @@ pub struct SettingsArgs {
     /// Dihedral angle in degrees above which an edge counts as sharp (--seams sharp).
     #[arg(long, default_value_t = 60.0, value_parser = finite_in(0.0, 180.0))]
     pub angle: f64,
-    /// The distortion budget of --seams charts: the mean symmetric Dirichlet energy each chart
-    /// may keep (1 is an isometry), its 95th percentile allowed four times the excess. Lower
-    /// cuts more charts, higher fewer.
-    #[arg(long, default_value_t = Segmentation::default().max_symmetric_dirichlet,
+    /// The distortion budget of --seams charts: the layout's mean symmetric Dirichlet energy
+    /// (1 is an isometry; each chart may keep 2.5 times the excess, and 6 times it at its 95th
+    /// percentile). Lower cuts more charts, higher fewer.
+    #[arg(long, default_value_t = Segmentation::default().layout_symmetric_dirichlet,
           value_parser = finite_in(1.001, 10.0))]
     pub max_distortion: f64,
     /// Iterations of slim (default 20) and arap (default 100), Newton steps of abf (default

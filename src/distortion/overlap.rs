@@ -233,6 +233,8 @@ pub fn overlapping_pairs(mesh: &TriMesh, layout: &UvLayout) -> Vec<(u32, u32)> {
 /// Below this many triangles every pair whose boxes meet is tested: finding where overlaps
 /// can start would cost more than it saves.
 const SEARCH_FROM_SEEDS_MIN: usize = 2048;
+/// Below this many triangles testing every pair runs on one thread.
+const SMALL_QUERY: usize = 8192;
 /// Searches from more seeds than this test every pair instead.
 const SEED_LIMIT: usize = 512;
 
@@ -365,6 +367,9 @@ fn flood(records: &[Record], seeds: &[u32], limit: usize) -> Option<Vec<(u32, u3
 /// Every pair of triangles whose boxes meet, tested: the tree descended against itself on
 /// all cores.
 fn all_pairs(records: Vec<Record>) -> Vec<(u32, u32)> {
+    if records.len() < 2 {
+        return Vec::new();
+    }
     let boxes: Vec<(DVec2, DVec2)> = records.iter().map(|r| (r.lo, r.hi)).collect();
     let mut tree = Hierarchy::build(&boxes, (0..records.len() as u32).collect());
     // What the narrow phase reads, in the tree's order: the triangles of a leaf pair then lie
@@ -387,7 +392,22 @@ fn all_pairs(records: Vec<Record>) -> Vec<(u32, u32)> {
             pairs.push((a.face.min(b.face), a.face.max(b.face)));
         }
     };
-    let threads = crate::parallel::thread_count();
+    // A small query runs on the caller's thread: spawning would cost more than it saves (and
+    // the caller may be one of many threads already, solving charts side by side).
+    let threads = if records.len() < SMALL_QUERY {
+        1
+    } else {
+        crate::parallel::thread_count()
+    };
+    if threads == 1 {
+        let mut pairs = Vec::new();
+        let mut stack = Vec::with_capacity(128);
+        tree.descend(NodePair::Within(0), &mut stack, &mut |a, b| {
+            candidate(a, b, &mut pairs)
+        });
+        pairs.sort_unstable();
+        return pairs;
+    }
     let tasks = tree.frontier(NodePair::Within(0), 32 * threads);
     let mut pairs: Vec<(u32, u32)> = std::thread::scope(|scope| {
         let (tasks, tree, candidate) = (&tasks, &tree, &candidate);

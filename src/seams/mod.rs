@@ -7,5 +7,6 @@ pub mod loops;
 pub mod paths;
 pub mod segment;
 pub mod sharp;
+pub mod smooth_borders;
 
 pub use cut::{CutMesh, cut_along_seams};

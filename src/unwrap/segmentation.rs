@@ -10,14 +10,15 @@
 use std::collections::BTreeSet;
 
 use super::chart_cache::ChartCache;
-use super::chart_merging::{DistortionBudget, MergedChart, merge_charts};
+use super::chart_merging::{DistortionBudget, MergedChart, chart_energies, merge_charts};
 use super::chart_pieces::{PieceChart, assemble, cut_piece, with_seams};
 use super::charts::{Chart, ChartSet, SolvedCharts, non_manifold_edges, solve_charts};
 use super::pipeline::Progress;
 use super::{Segmentation, Settings, UnwrapError};
 use crate::distortion::{Measure, MeasureOptions, overlapping_pairs_among, triangle_maps_among};
-use crate::mesh::{Topology, TriMesh};
+use crate::mesh::{Topology, TriMesh, UvLayout};
 use crate::seams::segment::{grow_charts, merge_small_charts, split_in_two};
+use crate::seams::smooth_borders::smooth_borders;
 
 /// Segments `mesh` under `segmentation` and solves the charts with `settings`.
 pub fn segment_and_solve(
@@ -38,6 +39,7 @@ pub fn segment_and_solve(
         min_area,
         segmentation.max_angle_degrees,
     );
+    smooth_borders(mesh, topology, &mut labels, |_| true);
     let mut notes = Vec::new();
     non_manifold_edges(topology, &mut notes);
     let mut round = 0;
@@ -143,7 +145,7 @@ pub fn segment_and_solve(
             if !merged && settings.pins.is_empty() {
                 merged = true;
                 let unions =
-                    merge_round(mesh, topology, &chart_set, settings, segmentation, progress);
+                    merge_round(mesh, topology, &chart_set, layout, settings, segmentation, progress);
                 if progress.cancelled() {
                     return Err(UnwrapError::Cancelled);
                 }
@@ -152,8 +154,7 @@ pub fn segment_and_solve(
                     relabel_merged(
                         &mut labels,
                         &mut pieces,
-                        chart_set,
-                        input_vertices,
+                        &chart_set,
                         unions,
                         cache,
                     );
@@ -218,14 +219,17 @@ pub fn segment_and_solve(
                 labels[f as usize] = first_label + 2 * k as u32 + h;
             }
         }
+        smooth_borders(mesh, topology, &mut labels, |label| label >= first_label);
     }
 }
 
-/// The unions of `chart_set`'s charts that stay within the segmentation's budget.
+/// The unions of `chart_set`'s charts (solved as `layout`) that keep the layout within the
+/// segmentation's budget.
 fn merge_round(
     mesh: &TriMesh,
     topology: &Topology,
     chart_set: &ChartSet,
+    layout: &UvLayout,
     settings: &Settings,
     segmentation: &Segmentation,
     progress: &Progress,
@@ -236,58 +240,39 @@ fn merge_round(
         .map(|c| c.faces.as_slice())
         .collect();
     let budget = DistortionBudget {
-        mean: segmentation.max_symmetric_dirichlet,
-        p95: segmentation.max_symmetric_dirichlet_p95,
+        mean: segmentation.layout_symmetric_dirichlet,
+        chart_mean: segmentation.max_symmetric_dirichlet,
+        chart_p95: segmentation.max_symmetric_dirichlet_p95,
     };
-    merge_charts(mesh, topology, &faces, settings, budget, &|| {
+    let energy = chart_energies(mesh, layout);
+    merge_charts(mesh, topology, &faces, &energy, settings, budget, &|| {
         progress.cancelled()
     })
 }
 
-/// Gives each union of `unions` a label of its own (it is cut in the next round), and each
-/// other chart of a label that lost charts to a union one too; every chart not in a union
-/// keeps its piece for the next round. The unions' solves go into `cache`, where the next
-/// round finds them.
+/// Gives each union of `unions` a label of its own and each other chart one too, and leaves
+/// every label to be cut again. The
+/// unions' solves go into `cache`, where the next round finds those the smoothing left alone.
 fn relabel_merged(
     labels: &mut [u32],
     pieces: &mut Vec<Option<Vec<PieceChart>>>,
-    chart_set: ChartSet,
-    input_vertices: Vec<Vec<u32>>,
+    chart_set: &ChartSet,
     unions: Vec<MergedChart>,
     cache: &mut ChartCache,
 ) {
-    let first_union = labels.iter().max().map_or(0, |&m| m + 1);
-    let mut next_label = first_union;
-    let mut changed = BTreeSet::new();
+    for (c, chart) in chart_set.charts.iter().enumerate() {
+        for &f in &chart.faces {
+            labels[f as usize] = c as u32;
+        }
+    }
+    let mut next_label = chart_set.charts.len() as u32;
     for union in unions {
         for &f in &union.faces {
-            changed.insert(labels[f as usize]);
             labels[f as usize] = next_label;
         }
         next_label += 1;
-        if let Some((key, solved)) = union.solved {
-            cache.insert(key, solved, false);
-        }
+        let (key, solved) = union.solved;
+        cache.insert(key, solved, false);
     }
-    for (chart, input_vertex) in chart_set.charts.into_iter().zip(input_vertices) {
-        let mut label = labels[chart.faces[0] as usize];
-        if label >= first_union {
-            continue;
-        }
-        if changed.contains(&label) {
-            label = next_label;
-            next_label += 1;
-            for &f in &chart.faces {
-                labels[f as usize] = label;
-            }
-        }
-        pieces.resize_with((label as usize + 1).max(pieces.len()), || None);
-        let piece = PieceChart {
-            chart,
-            input_vertex,
-        };
-        pieces[label as usize]
-            .get_or_insert_with(Vec::new)
-            .push(piece);
-    }
+    pieces.clear();
 }

@@ -147,7 +147,11 @@ impl Iterative {
 pub struct Segmentation {
     /// Largest angle between a face's normal and its chart's mean normal, in degrees.
     pub max_angle_degrees: f64,
-    /// Largest area-weighted mean symmetric Dirichlet energy a chart may keep.
+    /// The distortion budget: the area-weighted mean symmetric Dirichlet energy of the whole
+    /// layout that merging charts may reach (each chart scaled to its surface area).
+    pub layout_symmetric_dirichlet: f64,
+    /// Largest area-weighted mean symmetric Dirichlet energy a chart may keep (larger ones are
+    /// split).
     pub max_symmetric_dirichlet: f64,
     /// Largest 95th percentile (by area) of symmetric Dirichlet a merged chart may keep.
     pub max_symmetric_dirichlet_p95: f64,
@@ -162,8 +166,9 @@ impl Default for Segmentation {
     fn default() -> Self {
         Self {
             max_angle_degrees: 50.0,
-            max_symmetric_dirichlet: 1.04,
-            max_symmetric_dirichlet_p95: 1.16,
+            layout_symmetric_dirichlet: 1.04,
+            max_symmetric_dirichlet: 1.1,
+            max_symmetric_dirichlet_p95: 1.24,
             max_rounds: 16,
             min_chart_area_fraction: 0.01,
         }
@@ -171,13 +176,15 @@ impl Default for Segmentation {
 }
 
 impl Segmentation {
-    /// The default segmentation under one knob, the mean symmetric Dirichlet each chart may
-    /// keep, with the 95th percentile allowed four times its excess over an isometry (the
-    /// default 1.04 allows 1.16).
+    /// The default segmentation under one knob, the layout's mean symmetric Dirichlet: each
+    /// chart may keep a mean 2.5 times its excess over an isometry and a 95th percentile six
+    /// times it (the default 1.04 allows charts 1.1 and 1.24).
     pub fn with_budget(mean: f64) -> Self {
+        let excess = mean - 1.0;
         Self {
-            max_symmetric_dirichlet: mean,
-            max_symmetric_dirichlet_p95: 1.0 + 4.0 * (mean - 1.0),
+            layout_symmetric_dirichlet: mean,
+            max_symmetric_dirichlet: 1.0 + 2.5 * excess,
+            max_symmetric_dirichlet_p95: 1.0 + 6.0 * excess,
             ..Self::default()
         }
     }
@@ -363,6 +370,12 @@ impl Settings {
                 range(
                     "the segmentation's symmetric Dirichlet bound",
                     segmentation.max_symmetric_dirichlet,
+                    1.0,
+                    1e6,
+                )?;
+                range(
+                    "the segmentation's budget of mean symmetric Dirichlet",
+                    segmentation.layout_symmetric_dirichlet,
                     1.0,
                     1e6,
                 )?;
