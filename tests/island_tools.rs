@@ -301,6 +301,10 @@ fn rotate_scale_and_mirror_take_typed_values_and_esc_cancels() {
 #[test]
 fn stitch_joins_two_islands_along_their_seam_without_flips_and_undoes() {
     let mut harness = harness();
+    // A tight budget: small islands, which stitch without folding.
+    harness
+        .state_mut()
+        .send(uvlab::app::Command::SetDistortionBudget(1.005));
     harness.state_mut().send(uvlab::app::Command::SegmentCharts);
     settle(&mut harness);
     let topology = harness.state().document.topology.clone();

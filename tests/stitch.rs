@@ -5,7 +5,7 @@
 use uvlab::mesh::{FaceId, Topology};
 use uvlab::unwrap::kept_uvs::unwrap_selected;
 use uvlab::unwrap::pipeline::{self, Progress};
-use uvlab::unwrap::{SeamChoice, Settings};
+use uvlab::unwrap::{SeamChoice, Segmentation, Settings};
 
 #[test]
 fn stitch_closes_the_seam_moves_only_the_smaller_island_and_folds_nothing() {
@@ -14,7 +14,9 @@ fn stitch_closes_the_seam_moves_only_the_smaller_island_and_folds_nothing() {
         .mesh;
     let topology = Topology::build(&mesh);
     let settings = Settings {
-        seams: SeamChoice::Charts(Default::default()),
+        // A tight budget: small islands, which stitch without folding (two large islands
+        // that the segmentation would not merge need not).
+        seams: SeamChoice::Charts(Segmentation::with_budget(1.005)),
         ..Default::default()
     };
     let before = pipeline::compute(&mesh, &topology, &settings, &Progress::default()).unwrap();

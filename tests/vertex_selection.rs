@@ -281,6 +281,10 @@ fn automatic_pins_of_many_charts_show_for_selected_islands_only() {
         .state_mut()
         .open(&uvlab::fixtures::shared_mesh_path("decimated-knight.obj"));
     settle(&mut harness);
+    // A tight budget, for many charts.
+    harness
+        .state_mut()
+        .send(Command::SetDistortionBudget(1.002));
     harness.state_mut().send(Command::SegmentCharts);
     settle(&mut harness);
     let automatic = |harness: &Harness<'static, UvlabApp>| {

@@ -43,6 +43,9 @@ pub enum Command {
     ClearPins,
     /// The angle of the "sharp edges" seam command, degrees.
     SetSharpAngle(f64),
+    /// The distortion budget of the segmentation command (the layout's mean symmetric
+    /// Dirichlet).
+    SetDistortionBudget(f64),
     SetBoundary(BoundaryShape),
     SetSpacing(BoundarySpacing),
     /// Pack into the unit square (with the default margin) or not.
@@ -159,6 +162,7 @@ impl Command {
             Command::SegmentCharts => "Automatic: segment into charts".into(),
             Command::ClearPins => "Clear pins".into(),
             Command::SetSharpAngle(angle) => format!("Sharp-edge angle {angle:.0}°"),
+            Command::SetDistortionBudget(budget) => format!("Distortion budget {budget:.3}"),
             Command::SetBoundary(shape) => {
                 format!("Boundary: {}", crate::choice::Choice::name(*shape))
             }

@@ -7,7 +7,7 @@ use super::document::{keep_original, suggested_name};
 use super::live_holds::EditReach;
 use super::{Command, Confirm, PathPrompt, PathPurpose, UvlabApp, camera_for};
 use crate::render::Shading;
-use crate::unwrap::SeamChoice;
+use crate::unwrap::{SeamChoice, Segmentation};
 
 /// A file dialog that returns in less time than this never showed: nobody picks or cancels
 /// that fast.
@@ -200,7 +200,8 @@ impl UvlabApp {
             Command::CutToDisk => self.settings.seams = SeamChoice::Auto,
             Command::SegmentCharts => {
                 // A segmentation cuts the whole mesh anew: no face keeps its UVs.
-                self.settings.seams = SeamChoice::Charts(Default::default());
+                self.settings.seams =
+                    SeamChoice::Charts(Segmentation::with_budget(self.distortion_budget));
                 self.settings.kept = Default::default();
             }
             Command::ClearPins => self.settings.pins.clear(),
@@ -235,6 +236,7 @@ impl UvlabApp {
                 | Command::ResetSplit
                 | Command::SetTool(_)
                 | Command::SetSharpAngle(_)
+                | Command::SetDistortionBudget(_)
                 | Command::StopIterating
                 | Command::Brush(_)
                 | Command::ScrubTo(..)
@@ -266,6 +268,7 @@ impl UvlabApp {
             Command::SetTool(tool) => self.tool = tool,
             Command::SetLiveUnwrap(live) => self.unwrapping.live = live,
             Command::SetSharpAngle(angle) => self.sharp_angle = angle,
+            Command::SetDistortionBudget(budget) => self.distortion_budget = budget,
             Command::Brush(range) => self.set_brush(range),
             Command::SetTissot(options) => {
                 self.look.tissot = options;

@@ -86,6 +86,17 @@ fn tools_section(ui: &mut egui::Ui, app: &mut UvlabApp) {
         }
     });
     ui.horizontal(|ui| {
+        let mut budget = app.distortion_budget;
+        let slider = egui::Slider::new(&mut budget, 1.002..=1.3)
+            .max_decimals(3)
+            .text("Budget");
+        let tip = "Segment's distortion budget: the layout's mean symmetric Dirichlet (1 is no \
+                   stretch). Lower cuts more charts, higher fewer; press Segment to apply.";
+        if ui.add(slider).on_hover_text(tip).changed() {
+            app.send(Command::SetDistortionBudget(budget));
+        }
+    });
+    ui.horizontal(|ui| {
         ui.label(format!("{} pins", app.settings.pins.len()));
         command_button(ui, app, Command::ClearPins);
     });

@@ -146,6 +146,8 @@ pub struct UvlabApp {
     pub view_rects: Option<(egui::Rect, egui::Rect, [u32; 2])>,
     /// The angle of the "sharp edges" seam command, degrees.
     pub sharp_angle: f64,
+    /// The distortion budget of the segmentation command.
+    pub distortion_budget: f64,
     picking: Option<tools::Picking>,
     hover: tools::Hover,
     /// The hover, and the pin near the pointer, when the primary button last went down.
@@ -224,6 +226,7 @@ impl UvlabApp {
             tool: tools::Tool::default(),
             view_rects: None,
             sharp_angle: 60.0,
+            distortion_budget: crate::unwrap::Segmentation::default().layout_symmetric_dirichlet,
             picking: None,
             hover: Default::default(),
             press_hover: Default::default(),

@@ -52,7 +52,13 @@ fn ear_target(mesh: &TriMesh, topology: &Topology, labels: &[u32], f: usize) -> 
             return None;
         }
         let faces = topology.edge_faces(e);
-        (faces.len() == 2).then(|| if faces[0] as usize == f { faces[1] } else { faces[0] })
+        (faces.len() == 2).then(|| {
+            if faces[0] as usize == f {
+                faces[1]
+            } else {
+                faces[0]
+            }
+        })
     });
     let label = |g: Option<u32>| g.map(|g| labels[g as usize]);
     for inner in 0..3 {

@@ -94,7 +94,9 @@ pub fn merge_charts(
         for (&(a, b), trial) in round.iter().zip(trials) {
             // The layout's mean after this merge, in rank order.
             let spent = trial.as_ref().map(|(_, (_, union))| {
-                total_energy + union.weighted - energy[a as usize].weighted - energy[b as usize].weighted
+                total_energy + union.weighted
+                    - energy[a as usize].weighted
+                    - energy[b as usize].weighted
             });
             let (Some((union, (chart, union_energy))), Some(spent)) = (trial, spent) else {
                 refused.insert((a, b));
@@ -157,7 +159,10 @@ fn shared_lengths(
         if faces.len() != 2 {
             continue;
         }
-        let (g, h) = (group_of_face[faces[0] as usize], group_of_face[faces[1] as usize]);
+        let (g, h) = (
+            group_of_face[faces[0] as usize],
+            group_of_face[faces[1] as usize],
+        );
         if g != h {
             let length = (mesh.positions[a as usize] - mesh.positions[b as usize]).length();
             *shared.entry((g.min(h), g.max(h))).or_insert(0.0) += length;
@@ -167,12 +172,7 @@ fn shared_lengths(
 }
 
 /// Each chart's outline length: its edges with no face of the chart across them.
-fn outlines(
-    count: usize,
-    mesh: &TriMesh,
-    topology: &Topology,
-    group_of_face: &[u32],
-) -> Vec<f64> {
+fn outlines(count: usize, mesh: &TriMesh, topology: &Topology, group_of_face: &[u32]) -> Vec<f64> {
     let mut outline = vec![0.0; count];
     for (f, edges) in topology.face_edges.iter().enumerate() {
         let g = group_of_face[f];
@@ -272,12 +272,19 @@ fn try_union(
         return None;
     }
     let corners = layout.corner_uvs;
-    Some(((ChartKey::new(&chart, &[]), (corners, result.diagnostics)), energy))
+    Some((
+        (ChartKey::new(&chart, &[]), (corners, result.diagnostics)),
+        energy,
+    ))
 }
 
 /// The chart's energy, if no triangle is flipped or collapsed and its mean and 95th
 /// percentile of symmetric Dirichlet are within the per-chart caps of `budget`.
-fn energy_within_caps(mesh: &TriMesh, layout: &UvLayout, budget: DistortionBudget) -> Option<Energy> {
+fn energy_within_caps(
+    mesh: &TriMesh,
+    layout: &UvLayout,
+    budget: DistortionBudget,
+) -> Option<Energy> {
     let mut values: Vec<(f64, f64)> = Vec::with_capacity(mesh.face_count());
     for map in triangle_maps(mesh, layout) {
         if map.flipped || (map.degenerate && map.area > 0.0) {
@@ -354,16 +361,16 @@ fn fans_around(mesh: &TriMesh, around: &[u32], v: u32, inside: &dyn Fn(u32) -> b
     }
     for i in 0..kept.len() {
         for j in i + 1..kept.len() {
-            let shares_edge_at_v = kept[i]
-                .iter()
-                .any(|&x| x != v && kept[j].contains(&x));
+            let shares_edge_at_v = kept[i].iter().any(|&x| x != v && kept[j].contains(&x));
             if shares_edge_at_v {
                 let (a, b) = (root(&mut parent, i), root(&mut parent, j));
                 parent[a] = b;
             }
         }
     }
-    (0..kept.len()).filter(|&i| root(&mut parent, i) == i).count()
+    (0..kept.len())
+        .filter(|&i| root(&mut parent, i) == i)
+        .count()
 }
 
 /// The edges with both their faces among `faces` (sorted).

@@ -144,20 +144,21 @@ pub fn segment_and_solve(
         if splittable.is_empty() {
             if !merged && settings.pins.is_empty() {
                 merged = true;
-                let unions =
-                    merge_round(mesh, topology, &chart_set, layout, settings, segmentation, progress);
+                let unions = merge_round(
+                    mesh,
+                    topology,
+                    &chart_set,
+                    layout,
+                    settings,
+                    segmentation,
+                    progress,
+                );
                 if progress.cancelled() {
                     return Err(UnwrapError::Cancelled);
                 }
                 if !unions.is_empty() {
                     charts_before_merging = chart_set.charts.len();
-                    relabel_merged(
-                        &mut labels,
-                        &mut pieces,
-                        &chart_set,
-                        unions,
-                        cache,
-                    );
+                    relabel_merged(&mut labels, &mut pieces, &chart_set, unions, cache);
                     round += 1;
                     continue;
                 }
