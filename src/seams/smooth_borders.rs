@@ -94,3 +94,83 @@ fn corner_on_mesh_boundary(topology: &Topology, v: u32) -> bool {
         })
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::flat_square;
+
+    /// Labels of the faces on either side of `above`, by face centroid.
+    fn split(mesh: &TriMesh, above: impl Fn(f64, f64) -> bool) -> Vec<u32> {
+        (0..mesh.face_count())
+            .map(|f| {
+                let [a, b, c] = mesh.triangle_positions(f);
+                let m = (a + b + c) / 3.0;
+                above(m.x, m.y) as u32
+            })
+            .collect()
+    }
+
+    /// Length of the edges between two labels.
+    fn border_length(mesh: &TriMesh, topology: &Topology, labels: &[u32]) -> f64 {
+        (0..topology.edges.len() as u32)
+            .filter(|&e| {
+                let faces = topology.edge_faces(e);
+                faces.len() == 2 && labels[faces[0] as usize] != labels[faces[1] as usize]
+            })
+            .map(|e| {
+                let [a, b] = topology.edges[e as usize];
+                (mesh.positions[a as usize] - mesh.positions[b as usize]).length()
+            })
+            .sum()
+    }
+
+    fn each_label_is_a_disk(mesh: &TriMesh, labels: &[u32]) {
+        for label in 0..2 {
+            let faces: Vec<u32> = (0..mesh.face_count() as u32)
+                .filter(|&f| labels[f as usize] == label)
+                .collect();
+            let chart = crate::unwrap::Chart::extract(mesh, faces);
+            let components = &chart.topology.components;
+            assert_eq!(components.len(), 1, "label {label} in one piece");
+            assert!(components[0].is_disk(), "label {label}: {components:?}");
+        }
+    }
+
+    #[test]
+    fn a_staircase_border_gets_shorter_and_both_charts_stay_disks() {
+        let mesh = flat_square(12);
+        let topology = Topology::build(&mesh);
+        let mut labels = split(&mesh, |x, y| y > 0.3 + 0.4 * x);
+        let before = border_length(&mesh, &topology, &labels);
+        let moved = smooth_borders(&mesh, &topology, &mut labels, |_| true);
+        let after = border_length(&mesh, &topology, &labels);
+        assert!(moved > 0, "the staircase has teeth");
+        assert!(after < before - 1e-9, "{after} < {before}");
+        each_label_is_a_disk(&mesh, &labels);
+        // Nothing is left to move, and the same input gives the same labels.
+        let mut again = labels.clone();
+        assert_eq!(smooth_borders(&mesh, &topology, &mut again, |_| true), 0);
+        let mut fresh = split(&mesh, |x, y| y > 0.3 + 0.4 * x);
+        smooth_borders(&mesh, &topology, &mut fresh, |_| true);
+        assert_eq!(fresh, labels);
+    }
+
+    #[test]
+    fn a_straight_border_and_a_frozen_chart_are_left_alone() {
+        let mesh = flat_square(12);
+        let topology = Topology::build(&mesh);
+        let mut straight = split(&mesh, |_, y| y > 0.5);
+        let before = straight.clone();
+        assert_eq!(smooth_borders(&mesh, &topology, &mut straight, |_| true), 0);
+        assert_eq!(straight, before);
+        // Only label 1 may change: no face moves between 0 and 1.
+        let mut staircase = split(&mesh, |x, y| y > 0.3 + 0.4 * x);
+        let before = staircase.clone();
+        assert_eq!(
+            smooth_borders(&mesh, &topology, &mut staircase, |l| l == 1),
+            0
+        );
+        assert_eq!(staircase, before);
+    }
+}

@@ -388,3 +388,153 @@ fn interior_edge_count(topology: &Topology, faces: &[u32]) -> usize {
         .count();
     sides / 2
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::{flat_square, sphere_cap};
+
+    /// The faces of `mesh` by the label `label` gives each face's centroid (x, y), sorted.
+    fn charts_by(mesh: &TriMesh, count: u32, label: impl Fn(f64, f64) -> u32) -> Vec<Vec<u32>> {
+        let mut charts = vec![Vec::new(); count as usize];
+        for f in 0..mesh.face_count() {
+            let [a, b, c] = mesh.triangle_positions(f);
+            let m = (a + b + c) / 3.0;
+            charts[label(m.x, m.y) as usize].push(f as u32);
+        }
+        charts
+    }
+
+    /// Each chart's energy, solved on its own with `settings`.
+    fn energies(mesh: &TriMesh, charts: &[Vec<u32>], settings: &Settings) -> Vec<Energy> {
+        charts
+            .iter()
+            .map(|faces| {
+                let chart = crate::unwrap::Chart::extract(mesh, faces.clone());
+                let result = solve_chart(&chart, settings, &[], false, &mut |_| true).unwrap();
+                let layout = UvLayout::single_chart(&chart.mesh, &result.uvs);
+                chart_energies(&chart.mesh, &layout)[0]
+            })
+            .collect()
+    }
+
+    fn merged(mesh: &TriMesh, charts: &[Vec<u32>], budget: DistortionBudget) -> Vec<Vec<u32>> {
+        let topology = Topology::build(mesh);
+        let settings = Settings::default();
+        let energy = energies(mesh, charts, &settings);
+        let slices: Vec<&[u32]> = charts.iter().map(Vec::as_slice).collect();
+        merge_charts(
+            mesh,
+            &topology,
+            &slices,
+            &energy,
+            &settings,
+            budget,
+            &|| false,
+        )
+        .into_iter()
+        .map(|m| m.faces)
+        .collect()
+    }
+
+    const LOOSE: DistortionBudget = DistortionBudget {
+        mean: 1.04,
+        chart_mean: 1.1,
+        chart_p95: 1.24,
+    };
+
+    #[test]
+    fn quarters_of_a_flat_square_merge_into_one_chart() {
+        let mesh = flat_square(10);
+        let charts = charts_by(&mesh, 4, |x, y| (x > 0.5) as u32 + 2 * (y > 0.5) as u32);
+        let unions = merged(&mesh, &charts, LOOSE);
+        let all: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        assert_eq!(unions, vec![all]);
+    }
+
+    #[test]
+    fn two_charts_meeting_along_two_arcs_are_not_merged_into_a_ring() {
+        // A middle block, and the left and right of the rest: left and right meet above and
+        // below the block, so their union is a ring.
+        let mesh = flat_square(12);
+        let block = |x: f64, y: f64| {
+            (1.0 / 3.0..2.0 / 3.0).contains(&x) && (1.0 / 3.0..2.0 / 3.0).contains(&y)
+        };
+        let charts = charts_by(
+            &mesh,
+            3,
+            |x, y| if block(x, y) { 2 } else { (x > 0.5) as u32 },
+        );
+        let topology = Topology::build(&mesh);
+        let mut ring = [charts[0].as_slice(), &charts[1]].concat();
+        ring.sort_unstable();
+        assert_eq!(euler_characteristic(&mesh, &topology, &ring), 0);
+        let settings = Settings::default();
+        assert!(try_union(&mesh, &topology, &ring, &settings, LOOSE).is_none());
+        // With the block, the three are the square again.
+        let unions = merged(&mesh, &charts, LOOSE);
+        assert_eq!(unions.len(), 1);
+        assert_eq!(unions[0].len(), mesh.face_count());
+    }
+
+    #[test]
+    fn two_squares_touching_at_a_corner_count_as_one_disk_once_split_there() {
+        // Opposite quarters meet at the centre only, plus one neighbour quarter: a disk
+        // pinched at the centre.
+        let mesh = flat_square(10);
+        let topology = Topology::build(&mesh);
+        let charts = charts_by(&mesh, 4, |x, y| (x > 0.5) as u32 + 2 * (y > 0.5) as u32);
+        let mut pinched = [charts[0].as_slice(), &charts[3]].concat();
+        pinched.sort_unstable();
+        // Not connected through an edge: two disks.
+        assert_eq!(euler_characteristic(&mesh, &topology, &pinched), 2);
+        let mut three = [charts[0].as_slice(), &charts[1], &charts[3]].concat();
+        three.sort_unstable();
+        assert_eq!(euler_characteristic(&mesh, &topology, &three), 1);
+    }
+
+    #[test]
+    fn a_curved_cap_merges_only_under_a_loose_budget() {
+        let mesh = sphere_cap(12, 24, 80.0);
+        let charts = charts_by(&mesh, 2, |x, _| (x > 0.0) as u32);
+        let tight = DistortionBudget {
+            mean: 1.0005,
+            chart_mean: 1.001,
+            chart_p95: 1.003,
+        };
+        assert!(merged(&mesh, &charts, tight).is_empty());
+        let loose = DistortionBudget {
+            mean: 3.0,
+            chart_mean: 3.0,
+            chart_p95: 6.0,
+        };
+        let unions = merged(&mesh, &charts, loose);
+        assert_eq!(unions.len(), 1);
+        // The union is within the loose caps but not the tight ones.
+        let topology = Topology::build(&mesh);
+        let settings = Settings::default();
+        let (_, energy) = try_union(&mesh, &topology, &unions[0], &settings, loose).unwrap();
+        let mean = energy.weighted / energy.area;
+        assert!(mean > tight.chart_mean && mean < loose.chart_mean, "{mean}");
+    }
+
+    #[test]
+    fn the_layout_budget_stops_merges_that_would_spend_too_much() {
+        // Each half of the cap is within the caps; their union would push the layout's mean
+        // over a budget set just above the halves' own mean.
+        let mesh = sphere_cap(12, 24, 80.0);
+        let charts = charts_by(&mesh, 2, |x, _| (x > 0.0) as u32);
+        let settings = Settings::default();
+        let energy = energies(&mesh, &charts, &settings);
+        let (weighted, area) = energy
+            .iter()
+            .fold((0.0, 0.0), |(w, a), e| (w + e.weighted, a + e.area));
+        let halves_mean = weighted / area;
+        let budget = DistortionBudget {
+            mean: halves_mean + 1e-6,
+            chart_mean: 3.0,
+            chart_p95: 6.0,
+        };
+        assert!(merged(&mesh, &charts, budget).is_empty());
+    }
+}
