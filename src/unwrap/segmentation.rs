@@ -252,8 +252,8 @@ fn merge_round(
 }
 
 /// Gives each union of `unions` a label of its own and each other chart one too, and leaves
-/// every label to be cut again. The
-/// unions' solves go into `cache`, where the next round finds those the smoothing left alone.
+/// every label to be cut again; the unions' solves go into `cache`, where the next round
+/// finds them.
 fn relabel_merged(
     labels: &mut [u32],
     pieces: &mut Vec<Option<Vec<PieceChart>>>,
@@ -266,12 +266,11 @@ fn relabel_merged(
             labels[f as usize] = c as u32;
         }
     }
-    let mut next_label = chart_set.charts.len() as u32;
-    for union in unions {
+    let first_union = chart_set.charts.len() as u32;
+    for (label, union) in (first_union..).zip(unions) {
         for &f in &union.faces {
-            labels[f as usize] = next_label;
+            labels[f as usize] = label;
         }
-        next_label += 1;
         let (key, solved) = union.solved;
         cache.insert(key, solved, false);
     }
