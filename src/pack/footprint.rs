@@ -73,24 +73,12 @@ pub(super) fn prepare(mesh: &TriMesh, layout: &UvLayout) -> Vec<PreparedChart> {
 pub(super) fn footprint(
     chart: &PreparedChart,
     scale: f64,
-    turned: bool,
+    quarter_turns: u8,
     cell: f64,
     pad: f64,
 ) -> Footprint {
-    let map = |p: DVec2| {
-        let q = if turned {
-            DVec2::new(chart.size.y - p.y, p.x)
-        } else {
-            p
-        };
-        q * scale + DVec2::splat(pad)
-    };
-    let size = if turned {
-        DVec2::new(chart.size.y, chart.size.x)
-    } else {
-        chart.size
-    } * scale
-        + DVec2::splat(2.0 * pad);
+    let map = |p: DVec2| turn(chart.size, quarter_turns, p) * scale + DVec2::splat(pad);
+    let size = turned_size(chart.size, quarter_turns) * scale + DVec2::splat(2.0 * pad);
     let width = ((size.x / cell).ceil() as usize).max(1);
     let mut low = vec![f64::INFINITY; width];
     let mut high = vec![f64::NEG_INFINITY; width];
@@ -127,6 +115,26 @@ pub(super) fn footprint(
     }
     // Empty columns (gaps inside a concave chart) neither rest on nor raise the horizon.
     Footprint { bottom, top }
+}
+
+/// Point `p` of a chart in the box `[0, size]`, turned `quarter_turns` times by 90°
+/// counter-clockwise about the box and moved back into the turned box's corner at the origin.
+pub(super) fn turn(size: DVec2, quarter_turns: u8, p: DVec2) -> DVec2 {
+    match quarter_turns % 4 {
+        0 => p,
+        1 => DVec2::new(size.y - p.y, p.x),
+        2 => DVec2::new(size.x - p.x, size.y - p.y),
+        _ => DVec2::new(p.y, size.x - p.x),
+    }
+}
+
+/// The size of a box of `size` turned `quarter_turns` times.
+pub(super) fn turned_size(size: DVec2, quarter_turns: u8) -> DVec2 {
+    if quarter_turns % 2 == 1 {
+        DVec2::new(size.y, size.x)
+    } else {
+        size
+    }
 }
 
 /// The y range of triangle `t` inside the vertical strip `x0 ≤ x ≤ x1`, if it reaches it.
@@ -204,10 +212,10 @@ mod tests {
             triangles: vec![[DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0)]],
             size: DVec2::ONE,
         };
-        let print = footprint(&chart, 1.0, false, 0.25, 0.0);
+        let print = footprint(&chart, 1.0, 0, 0.25, 0.0);
         assert_eq!(print.bottom, vec![0, 0, 0, 0]);
         assert_eq!(print.top, vec![1, 2, 3, 4]);
-        let padded = footprint(&chart, 1.0, false, 0.25, 0.25);
+        let padded = footprint(&chart, 1.0, 0, 0.25, 0.25);
         assert_eq!(padded.bottom.len(), 6, "a cell of padding on each side");
         assert!(padded.bottom.iter().all(|&b| b == -1 || b == 0));
     }

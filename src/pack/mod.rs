@@ -41,7 +41,7 @@ pub struct PackOptions {
     pub margin_texels: f64,
     /// Texture size the margin is measured in (texels per unit of UV).
     pub texture_size: u32,
-    /// Also try each chart turned by 90°.
+    /// Also try each chart turned by 90°, 180° and 270°.
     pub allow_rotation: bool,
 }
 
@@ -136,7 +136,7 @@ fn pack_around(
         let longest = size.x.max(size.y).max(1e-300);
         let scale = (1.0 - margin).max(0.0) / longest;
         let placement = Placement {
-            turned: false,
+            quarter_turns: 0,
             offset: DVec2::ZERO,
         };
         apply(layout, &charts, &[placement], scale, 0.5 * margin);
@@ -337,11 +337,7 @@ fn apply(
         next_triangle[c] += 1;
         for k in 0..3 {
             let p = t[k];
-            let q = if placement.turned {
-                DVec2::new(chart.size.y - p.y, p.x)
-            } else {
-                p
-            };
+            let q = footprint::turn(chart.size, placement.quarter_turns, p);
             layout.face_uvs_mut(FaceId::from_index(f))[k] =
                 placement.offset + q * scale + DVec2::splat(pad);
         }

@@ -9,7 +9,8 @@ use super::footprint::{Footprint, PreparedChart, chart_area, footprint};
 /// A chart's place: its orientation and its lower-left corner in UV.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Placement {
-    pub(super) turned: bool,
+    /// Quarter turns (counter-clockwise) from the chart's smallest box.
+    pub(super) quarter_turns: u8,
     pub(super) offset: DVec2,
 }
 
@@ -94,16 +95,17 @@ pub(super) fn place_all(
     let mut grid = obstacles.to_vec();
     let mut placements = vec![
         Placement {
-            turned: false,
+            quarter_turns: 0,
             offset: DVec2::ZERO
         };
         charts.len()
     ];
     for &c in &order {
-        let orientations: Vec<(bool, Footprint)> = [false, true]
-            .into_iter()
-            .filter(|&turned| !turned || allow_rotation)
-            .map(|turned| (turned, footprint(&charts[c], scale, turned, cell, pad)))
+        // Each quarter turn: a chart's concave side may face where another's bulge fits.
+        let turns: &[u8] = if allow_rotation { &[0, 1, 2, 3] } else { &[0] };
+        let orientations: Vec<(u8, Footprint)> = turns
+            .iter()
+            .map(|&turns| (turns, footprint(&charts[c], scale, turns, cell, pad)))
             .collect();
         let lowest_free: Vec<i64> = grid.iter().map(Column::lowest_free).collect();
         // (top, x, y, orientation)
@@ -170,14 +172,14 @@ pub(super) fn place_all(
             }
         }
         let (_, x, y, o) = best?;
-        let (turned, print) = &orientations[o];
+        let (quarter_turns, print) = &orientations[o];
         for i in 0..print.bottom.len() {
             if print.bottom[i] != i64::MAX {
                 grid[x + i].insert(y + print.bottom[i], y + print.top[i]);
             }
         }
         placements[c] = Placement {
-            turned: *turned,
+            quarter_turns: *quarter_turns,
             offset: DVec2::new(x as f64 * cell, y as f64 * cell),
         };
     }
