@@ -355,3 +355,61 @@ fn slim_and_arap_unwrap_with_their_options_and_report_every_iteration() {
         stderr(&output)
     );
 }
+
+/// `--max-distortion` is the segmentation's one knob: a tighter budget cuts more charts and
+/// flattens them closer to isometry; values outside 1.001–10 are refused with the range named.
+#[test]
+fn the_distortion_budget_trades_charts_for_stretch() {
+    let dir = tempfile::tempdir().unwrap();
+    let knight = shared_mesh("decimated-knight.obj");
+    let mut results = Vec::new();
+    for budget in ["1.005", "1.1"] {
+        let out = dir.path().join(format!("k{budget}.obj"));
+        let report = dir.path().join(format!("k{budget}.json"));
+        let run = uvlab(&[
+            "unwrap",
+            knight.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--seams",
+            "charts",
+            "--max-distortion",
+            budget,
+            "--report",
+            report.to_str().unwrap(),
+        ]);
+        assert!(run.status.success(), "{}", stderr(&run));
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        let charts = report["chart_count"].as_u64().unwrap();
+        let stats = stats_json(&out);
+        let mean = stats["measures"]["symmetric-dirichlet"]["mean"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            mean <= budget.parse::<f64>().unwrap() + 1e-9,
+            "{budget}: {mean}"
+        );
+        assert_eq!(stats["flipped_triangles"], 0);
+        assert_eq!(stats["overlapping_pairs"], 0);
+        results.push((charts, mean));
+    }
+    let ((tight_charts, tight_mean), (loose_charts, loose_mean)) = (results[0], results[1]);
+    assert!(tight_charts > loose_charts, "{results:?}");
+    assert!(tight_mean < loose_mean, "{results:?}");
+    for bad in ["nan", "inf", "0.9", "1", "11"] {
+        let run = uvlab(&[
+            "unwrap",
+            knight.to_str().unwrap(),
+            "-o",
+            dir.path().join("bad.obj").to_str().unwrap(),
+            "--seams",
+            "charts",
+            "--max-distortion",
+            bad,
+        ]);
+        let err = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{bad}: {err}");
+        assert!(err.contains("1.001 to 10"), "{bad}: {err}");
+    }
+}
