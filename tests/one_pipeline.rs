@@ -401,8 +401,18 @@ fn each_stage_is_heard_as_it_begins() {
     let heard = stages_of(&charts);
     let (rounds, rest) = heard.split_at(heard.len() - 2);
     assert_eq!(rest, [Stage::Packing, Stage::Measuring]);
-    assert!(rounds.len() > 1, "{heard:?}");
-    for (k, stage) in rounds.iter().enumerate() {
+    // The rounds, numbered in turn, with the merge once between the last two.
+    let merges: Vec<usize> = (0..rounds.len())
+        .filter(|&k| rounds[k] == Stage::Merging)
+        .collect();
+    assert_eq!(merges, [rounds.len() - 2], "{heard:?}");
+    let splitting: Vec<Stage> = rounds
+        .iter()
+        .copied()
+        .filter(|&s| s != Stage::Merging)
+        .collect();
+    assert!(splitting.len() > 1, "{heard:?}");
+    for (k, stage) in splitting.iter().enumerate() {
         assert_eq!(*stage, Stage::Segmenting { round: k + 1 });
     }
 }

@@ -66,6 +66,8 @@ pub enum Stage {
     Segmenting {
         round: usize,
     },
+    /// Merging neighbouring charts of the segmentation (each union tried is solved).
+    Merging,
     /// Solving the charts.
     Solving,
     Packing,
@@ -79,6 +81,7 @@ impl Stage {
         match self {
             Stage::Cutting => "Cutting into charts…".to_string(),
             Stage::Segmenting { round } => format!("Segmenting, round {round}…"),
+            Stage::Merging => "Merging charts…".to_string(),
             Stage::Solving => "Solving…".to_string(),
             Stage::Packing => "Packing…".to_string(),
             Stage::Measuring => "Measuring distortion…".to_string(),

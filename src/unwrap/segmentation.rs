@@ -1,11 +1,16 @@
 //! Segmentation into charts, then unwrapping, then splitting in two the charts that fail their
-//! checks (flips, self-overlaps, too much distortion), until none fails or the rounds run out.
+//! checks (flips, self-overlaps, too much distortion), until none fails or the rounds run out;
+//! then merging neighbours back while the layout stays within its distortion budget.
 //!
-//! Charts are grown by normal cone (`seams::segment`), small ones merged. Each round cuts
-//! only the labels that changed (`super::chart_pieces`, label by label, on all cores) and
-//! solves only the charts that changed (the [`ChartCache`]); the solve time reported is the
-//! sum. A chart already failing is not searched for overlaps, and a split that would leave a
-//! half with no area is not made.
+//! Charts are grown by normal cone (`seams::segment`), small ones merged, and their borders
+//! shortened (`seams::smooth_borders`, again after each split, between the new halves only).
+//! Each round cuts only the labels that changed (`super::chart_pieces`, label by label, on all
+//! cores) and solves only the charts that changed (the [`ChartCache`]); the solve time
+//! reported is the sum. A chart already failing is not searched for overlaps, and a split
+//! that would leave a half with no area is not made. Once no chart fails, neighbouring charts
+//! are merged ([`super::chart_merging`]; not when the user pinned vertices, whose charts the
+//! pins define), and one more round cuts and checks the merged charts, whose solves the merge
+//! left in the cache.
 
 use std::collections::BTreeSet;
 
@@ -144,6 +149,7 @@ pub fn segment_and_solve(
         if splittable.is_empty() {
             if !merged && settings.pins.is_empty() {
                 merged = true;
+                progress.stage(super::pipeline::Stage::Merging);
                 let unions = merge_round(
                     mesh,
                     topology,
