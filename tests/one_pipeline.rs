@@ -416,3 +416,35 @@ fn each_stage_is_heard_as_it_begins() {
         assert_eq!(*stage, Stage::Segmenting { round: k + 1 });
     }
 }
+
+/// The editor keeps one chart cache per mesh: segmenting again under another budget through it
+/// gives the bytes of a fresh solve (the merge's trial solves it left there included).
+#[test]
+fn segmenting_again_through_one_cache_gives_the_fresh_bytes() {
+    use uvlab::unwrap::chart_cache::ChartCache;
+    use uvlab::unwrap::pipeline::{self, Progress};
+    use uvlab::unwrap::{SeamChoice, Segmentation, Settings};
+    let mesh = uvlab::fixtures::shared_mesh("decimated-knight.obj");
+    let topology = uvlab::mesh::Topology::build(&mesh);
+    let mut cache = ChartCache::new();
+    for budget in [1.04, 1.2, 1.04] {
+        let settings = Settings {
+            seams: SeamChoice::Charts(Segmentation::with_budget(budget)),
+            pack: Some(Default::default()),
+            ..Default::default()
+        };
+        let progress = Progress::default();
+        let reused =
+            pipeline::compute_reusing(&mesh, &topology, &settings, &progress, &mut cache).unwrap();
+        let fresh = pipeline::compute(&mesh, &topology, &settings, &progress).unwrap();
+        assert_eq!(
+            reused.layout.chart_count, fresh.layout.chart_count,
+            "{budget}"
+        );
+        assert_eq!(
+            reused.layout.corner_uvs, fresh.layout.corner_uvs,
+            "{budget}"
+        );
+        assert_eq!(reused.report.overlapping_pairs, Some(0), "{budget}");
+    }
+}

@@ -310,9 +310,10 @@ impl UvlabApp {
                 continue;
             }
             if let Some(shortcut) = self.keymap.shortcut(&command) {
-                // Plain-key shortcuts only when no text field has the focus.
-                let plain = shortcut.modifiers.is_none();
-                if plain && ctx.text_edit_focused() {
+                // No shortcut while a text field has the focus: its keys are the field's
+                // (typing a budget's "1.2" switched the selection mode, Ctrl+A selected every
+                // island instead of the text).
+                if ctx.text_edit_focused() {
                     continue;
                 }
                 // Esc stops a running method, and is left to menus and popups otherwise.
