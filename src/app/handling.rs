@@ -199,10 +199,13 @@ impl UvlabApp {
             Command::ClearSeams => self.settings.seams = SeamChoice::Edges { edges: Vec::new() },
             Command::CutToDisk => self.settings.seams = SeamChoice::Auto,
             Command::SegmentCharts => {
-                // A segmentation cuts the whole mesh anew: no face keeps its UVs.
+                // A segmentation cuts the whole mesh anew: no face keeps its UVs, and no island
+                // its place (a move names a face, whose new chart it would drag along, over
+                // the others and out of the square).
                 self.settings.seams =
                     SeamChoice::Charts(Segmentation::with_budget(self.distortion_budget));
                 self.settings.kept = Default::default();
+                self.settings.moves.clear();
             }
             Command::ClearPins => self.settings.pins.clear(),
             Command::ToggleSeam(edge) => self.toggle_seam(edge),
