@@ -1,10 +1,11 @@
-//! The command line: `uvlab info|unwrap|stats|render …`, or the editor when no subcommand is
+//! The command line: `uvlab info|unwrap|stats|pack|render …`, or the editor when no subcommand is
 //! given. Errors from the core reach the user here as one `error: …` line and exit status 2.
 
 mod compare;
 mod info;
 mod lesson;
 mod lesson_plot;
+mod pack;
 pub mod render;
 pub mod settings_args;
 mod stats;
@@ -38,6 +39,8 @@ pub enum Command {
     Unwrap(unwrap::UnwrapArgs),
     /// Print the distortion report of the UVs in a file.
     Stats(stats::StatsArgs),
+    /// Repack the charts already in a file into the unit square, keeping their shapes.
+    Pack(pack::PackArgs),
     /// Render the 3D view, the UV layout or both to a PNG, headless.
     Render(render::RenderArgs),
     /// Write a lesson's figures (PNG) and numbers (JSON, Markdown) into a folder, for slides.
@@ -51,6 +54,7 @@ pub fn main() -> ExitCode {
         Some(Command::Info(args)) => info::run(&args),
         Some(Command::Unwrap(args)) => unwrap::run(&args),
         Some(Command::Stats(args)) => stats::run(&args),
+        Some(Command::Pack(args)) => pack::run(&args),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Lesson(args)) => lesson::run(&args),
         None => crate::app::run(cli.file),

@@ -146,6 +146,7 @@ impl SettingsArgs {
                 margin_texels: self.margin,
                 texture_size: self.texture_size,
                 allow_rotation: true,
+                keep_chart_scale: false,
             }),
         };
         settings

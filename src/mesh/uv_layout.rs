@@ -101,6 +101,34 @@ impl UvLayout {
         }
     }
 
+    /// Derives UV islands from corner UVs, for moving charts as wholes: faces that share a
+    /// vertex with bit-identical UVs there belong to the same island, so no vertex welded in
+    /// UV comes apart (two pieces touching at one corner stay one piece). Islands are
+    /// numbered in order of their first faces.
+    pub fn islands_of_corner_uvs(mesh: &TriMesh, corner_uvs: Vec<DVec2>) -> Self {
+        assert_eq!(corner_uvs.len(), 3 * mesh.face_count(), "one UV per corner");
+        // Corners sorted by vertex and UV: equal neighbours in the order are one UV vertex.
+        let key = |c: usize| {
+            let uv = corner_uvs[c];
+            let vertex = mesh.triangles[c / 3][c % 3];
+            (vertex, uv.x.to_bits(), uv.y.to_bits())
+        };
+        let mut corners: Vec<usize> = (0..corner_uvs.len()).collect();
+        corners.sort_unstable_by_key(|&c| (key(c), c));
+        let mut parent: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        for pair in corners.windows(2) {
+            if key(pair[0]) == key(pair[1]) {
+                topology::union(&mut parent, (pair[0] / 3) as u32, (pair[1] / 3) as u32);
+            }
+        }
+        let (face_chart, chart_count) = topology::relabel(&mut parent);
+        Self {
+            corner_uvs,
+            face_chart,
+            chart_count,
+        }
+    }
+
     /// Edges whose two sides lie in different charts or have different UVs (the seams).
     pub fn seam_edges(&self, mesh: &TriMesh, topology: &Topology) -> Vec<u32> {
         (0..topology.edges.len() as u32)
@@ -122,5 +150,42 @@ impl UvLayout {
                 })
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    /// Two triangles that share vertex 0 only.
+    fn bowtie() -> TriMesh {
+        TriMesh::new(
+            vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::NEG_X, DVec3::NEG_Y],
+            vec![[0, 1, 2], [0, 3, 4]],
+        )
+    }
+
+    #[test]
+    fn islands_hold_together_at_a_shared_uv_vertex_and_part_where_uvs_differ() {
+        let mesh = bowtie();
+        let uvs = |second_corner: DVec2| {
+            vec![
+                DVec2::ZERO,
+                DVec2::X,
+                DVec2::Y,
+                second_corner,
+                DVec2::NEG_X,
+                DVec2::NEG_Y,
+            ]
+        };
+        let joined = UvLayout::islands_of_corner_uvs(&mesh, uvs(DVec2::ZERO));
+        assert_eq!((joined.chart_count, joined.face_chart), (1, vec![0, 0]));
+        let apart = UvLayout::islands_of_corner_uvs(&mesh, uvs(DVec2::new(5.0, 5.0)));
+        assert_eq!((apart.chart_count, apart.face_chart), (2, vec![0, 1]));
+        // Charts by edges part them even where the UV vertex is shared.
+        let topology = Topology::build(&mesh);
+        let by_edges = UvLayout::from_corner_uvs(&mesh, &topology, uvs(DVec2::ZERO));
+        assert_eq!(by_edges.chart_count, 2);
     }
 }

@@ -7,9 +7,10 @@
 //!
 //! 1. Each chart is scaled so its UV area equals its 3D area (uniform texel density) and rotated
 //!    to its smallest bounding box (rotating calipers over its convex hull).
-//! 2. At a trial scale, each chart's outline is measured exactly per column of a grid (the y
-//!    range of its triangles clipped to the column), dilated by half the margin on every side,
-//!    so charts placed on the horizon can never come closer than the margin.
+//! 2. At a trial scale, each chart's true shape is measured per column of a grid (the y range
+//!    of each triangle clipped to the column marks its cells), dilated by half the margin on
+//!    every side, so charts can never come closer than the margin. A column of a concave
+//!    chart keeps each of its runs of cells, so a smaller chart can sit in the gap between.
 //! 3. Charts are placed in decreasing area, each in the orientation (0° or 90°) and position
 //!    with the lowest top (bottom-left); the largest scale at which everything fits in the square
 //!    is found by bisection.
@@ -41,8 +42,13 @@ pub struct PackOptions {
     pub margin_texels: f64,
     /// Texture size the margin is measured in (texels per unit of UV).
     pub texture_size: u32,
-    /// Also try each chart turned by 90°, 180° and 270°.
+    /// Turn charts: each to its smallest bounding box, then by whichever quarter turn fits
+    /// best. Off, every chart keeps its orientation (for textures with a direction).
     pub allow_rotation: bool,
+    /// Keep the charts' sizes relative to one another, as the layout has them, instead of
+    /// scaling each to its surface area (one texel density for all).
+    #[serde(default)]
+    pub keep_chart_scale: bool,
 }
 
 impl Default for PackOptions {
@@ -51,6 +57,7 @@ impl Default for PackOptions {
             margin_texels: 4.0,
             texture_size: 1024,
             allow_rotation: true,
+            keep_chart_scale: false,
         }
     }
 }
@@ -116,7 +123,7 @@ fn pack_around(
     obstacles: &mut ObstacleCache,
     first_try: Option<f64>,
 ) -> PackReport {
-    let charts = prepare(mesh, layout);
+    let charts = prepare(mesh, layout, options);
     if charts.is_empty() {
         return PackReport::default();
     }
@@ -384,6 +391,7 @@ mod tests {
             margin_texels: 16.0,
             texture_size: 256,
             allow_rotation: true,
+            keep_chart_scale: false,
         };
         let report = pack(&mesh, &mut layout, options);
         let pad = 0.5 * 16.0 / 256.0;
@@ -402,6 +410,7 @@ mod tests {
                 margin_texels: margin,
                 texture_size: 0,
                 allow_rotation: true,
+                keep_chart_scale: false,
             };
             pack(&mesh, &mut layout, options);
             assert!(

@@ -105,18 +105,22 @@ pub(super) fn place_all(
         let turns: &[u8] = if allow_rotation { &[0, 1, 2, 3] } else { &[0] };
         let orientations: Vec<(u8, Footprint)> = turns
             .iter()
-            .map(|&turns| (turns, footprint(&charts[c], scale, turns, cell, pad)))
+            .filter_map(|&turns| {
+                footprint(&charts[c], scale, turns, cell, pad, columns).map(|p| (turns, p))
+            })
             .collect();
         let lowest_free: Vec<i64> = grid.iter().map(Column::lowest_free).collect();
         // (top, x, y, orientation)
         let mut best: Option<(i64, usize, i64, usize)> = None;
         for (o, (_, print)) in orientations.iter().enumerate() {
-            let width = print.bottom.len();
-            if width > columns {
-                continue;
-            }
+            let width = print.width();
             let used: Vec<usize> = (0..width)
                 .filter(|&i| print.bottom[i] != i64::MAX)
+                .collect();
+            // Every occupied interval, column by column: (column, start, end).
+            let spans: Vec<(usize, i64, i64)> = used
+                .iter()
+                .flat_map(|&i| print.column(i).iter().map(move |&(s, e)| (i, s, e)))
                 .collect();
             let lowest_bottom = used.iter().map(|&i| print.bottom[i]).min().unwrap_or(0);
             let height = used.iter().map(|&i| print.top[i]).max().unwrap_or(0);
@@ -141,24 +145,25 @@ pub(super) fn place_all(
                     .iter()
                     .map(|&i| lowest_free[x + i] - print.bottom[i])
                     .fold(-lowest_bottom, i64::max);
-                // Scan the used columns cyclically; a blocked column lifts the chart past its
-                // blocking interval, and the scan ends once every column in a row is clear.
+                // Scan the intervals cyclically; a blocked one lifts the chart past its
+                // blocking interval, and the scan ends once every interval in a row is clear.
                 let mut clear = 0;
                 let mut k = 0;
-                while clear < used.len() {
+                while clear < spans.len() {
                     if y + height >= limit {
                         break;
                     }
-                    let i = used[k];
-                    match grid[x + i].blocking(y + print.bottom[i], y + print.top[i]) {
-                        // Lifted past the block; this column is checked again at the new height.
-                        Some(end) => {
-                            y = end - print.bottom[i];
+                    let (i, start, end) = spans[k];
+                    match grid[x + i].blocking(y + start, y + end) {
+                        // Lifted past the block; this interval is checked again at the new
+                        // height.
+                        Some(blocked_to) => {
+                            y = blocked_to - start;
                             clear = 0;
                         }
                         None => {
                             clear += 1;
-                            k = if k + 1 == used.len() { 0 } else { k + 1 };
+                            k = if k + 1 == spans.len() { 0 } else { k + 1 };
                         }
                     }
                 }
@@ -173,9 +178,9 @@ pub(super) fn place_all(
         }
         let (_, x, y, o) = best?;
         let (quarter_turns, print) = &orientations[o];
-        for i in 0..print.bottom.len() {
-            if print.bottom[i] != i64::MAX {
-                grid[x + i].insert(y + print.bottom[i], y + print.top[i]);
+        for i in 0..print.width() {
+            for &(start, end) in print.column(i) {
+                grid[x + i].insert(y + start, y + end);
             }
         }
         placements[c] = Placement {

@@ -190,6 +190,7 @@ impl SessionFileV1 {
                     margin_texels: o.margin,
                     texture_size: o.texture_size,
                     allow_rotation: true,
+                    keep_chart_scale: false,
                 }),
                 pins: Vec::new(),
                 iterative: Default::default(),
