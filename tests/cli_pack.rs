@@ -40,8 +40,8 @@ fn similarities(before: &UvLayout, after: &UvLayout) -> Vec<(f64, f64)> {
         reference[chart].get_or_insert(3 * f);
     }
     let mut found = Vec::new();
-    for chart in 0..before.chart_count {
-        let r = reference[chart].unwrap();
+    for (chart, r) in reference.iter().enumerate() {
+        let r = r.unwrap();
         let (in0, in1) = (before.corner_uvs[r], before.corner_uvs[r + 1]);
         let (out0, out1) = (after.corner_uvs[r], after.corner_uvs[r + 1]);
         let (e_in, e_out) = (in1 - in0, out1 - out0);
