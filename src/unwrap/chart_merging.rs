@@ -89,7 +89,9 @@ pub fn merge_charts(
         let trials = crate::parallel::map_items(&round, |&(a, b)| {
             let mut union = [faces_of[a as usize].as_slice(), &faces_of[b as usize]].concat();
             union.sort_unstable();
-            try_union(mesh, topology, &union, settings, budget).map(|chart| (union, chart))
+            let group = &group_of_face;
+            let inside = |g: u32| group[g as usize] == a || group[g as usize] == b;
+            try_union(mesh, topology, &union, &inside, settings, budget).map(|chart| (union, chart))
         });
         for (&(a, b), trial) in round.iter().zip(trials) {
             // The layout's mean after this merge, in rank order.
@@ -238,16 +240,17 @@ fn renamed(
     out
 }
 
-/// The union `faces` as one chart, solved, with its energy, if it is a disk that flattens
+/// The union `faces` (`inside` tells them) as one chart, solved, with its energy, if it is a disk that flattens
 /// within the per-chart caps of `budget`.
 fn try_union(
     mesh: &TriMesh,
     topology: &Topology,
     faces: &[u32],
+    inside: &dyn Fn(u32) -> bool,
     settings: &Settings,
     budget: DistortionBudget,
 ) -> Option<((ChartKey, CachedChart), Energy)> {
-    if euler_characteristic(mesh, topology, faces) != 1 {
+    if euler_characteristic(mesh, topology, faces, inside) != 1 {
         return None;
     }
     let mut pieces = cut_piece(mesh, topology, faces, &[]).ok()?;
@@ -262,7 +265,7 @@ fn try_union(
         .enumerate()
         .filter(|&(e, _)| chart.topology.edge_faces(e as u32).len() == 2)
         .count();
-    if !pieces.is_empty() || interior_edges != interior_edge_count(topology, faces) {
+    if !pieces.is_empty() || interior_edges != interior_edge_count(topology, faces, inside) {
         return None;
     }
     let result = solve_chart(&chart, settings, &[], false, &mut |_| true).ok()?;
@@ -314,12 +317,17 @@ fn energy_within_caps(
     Some(Energy { weighted, area })
 }
 
-/// V − E + F of the faces `faces` (sorted), a vertex counted once per fan of faces around it:
+/// V − E + F of the faces `faces`, a vertex counted once per fan of faces around it:
 /// 1 for the union of two disks that meet along one arc, with or without other single
 /// corners in common (where the union is pinched, the cut splits the vertex and no edge);
 /// less where they meet along more than one arc (a ring, which would need a new cut).
-fn euler_characteristic(mesh: &TriMesh, topology: &Topology, faces: &[u32]) -> i64 {
-    let inside = |g: u32| faces.binary_search(&g).is_ok();
+/// `inside` tells a face of `faces` in constant time (the caller knows each face's chart).
+fn euler_characteristic(
+    mesh: &TriMesh,
+    topology: &Topology,
+    faces: &[u32],
+    inside: &dyn Fn(u32) -> bool,
+) -> i64 {
     let mut vertices: Vec<u32> = faces
         .iter()
         .flat_map(|&f| mesh.triangles[f as usize])
@@ -335,21 +343,30 @@ fn euler_characteristic(mesh: &TriMesh, topology: &Topology, faces: &[u32]) -> i
     vertices.dedup();
     edges.sort_unstable();
     edges.dedup();
+    let mut scratch = Vec::new();
     let fans: usize = vertices
         .iter()
-        .map(|&v| fans_around(mesh, topology.vertex_faces(v), v, &inside))
+        .map(|&v| fans_around(mesh, topology.vertex_faces(v), v, inside, &mut scratch))
         .sum();
     fans as i64 - edges.len() as i64 + faces.len() as i64
 }
 
 /// The fans of faces around `v` among `around` that `inside` keeps: faces joined through the
-/// edges at `v` they share.
-fn fans_around(mesh: &TriMesh, around: &[u32], v: u32, inside: &dyn Fn(u32) -> bool) -> usize {
-    let kept: Vec<[u32; 3]> = around
-        .iter()
-        .filter(|&&g| inside(g))
-        .map(|&g| mesh.triangles[g as usize])
-        .collect();
+/// edges at `v` they share. `kept` is scratch space.
+fn fans_around(
+    mesh: &TriMesh,
+    around: &[u32],
+    v: u32,
+    inside: &dyn Fn(u32) -> bool,
+    kept: &mut Vec<[u32; 3]>,
+) -> usize {
+    kept.clear();
+    kept.extend(
+        around
+            .iter()
+            .filter(|&&g| inside(g))
+            .map(|&g| mesh.triangles[g as usize]),
+    );
     // Union-find over a handful of faces.
     let mut parent: Vec<usize> = (0..kept.len()).collect();
     fn root(parent: &mut [usize], mut i: usize) -> usize {
@@ -373,9 +390,8 @@ fn fans_around(mesh: &TriMesh, around: &[u32], v: u32, inside: &dyn Fn(u32) -> b
         .count()
 }
 
-/// The edges with both their faces among `faces` (sorted).
-fn interior_edge_count(topology: &Topology, faces: &[u32]) -> usize {
-    let inside = |g: u32| faces.binary_search(&g).is_ok();
+/// The edges with both their faces among `faces` (`inside` tells them).
+fn interior_edge_count(topology: &Topology, faces: &[u32], inside: &dyn Fn(u32) -> bool) -> usize {
     let sides: usize = faces
         .iter()
         .flat_map(|&f| topology.face_edges[f as usize])
@@ -468,9 +484,10 @@ mod tests {
         let topology = Topology::build(&mesh);
         let mut ring = [charts[0].as_slice(), &charts[1]].concat();
         ring.sort_unstable();
-        assert_eq!(euler_characteristic(&mesh, &topology, &ring), 0);
+        let in_ring = |g: u32| ring.binary_search(&g).is_ok();
+        assert_eq!(euler_characteristic(&mesh, &topology, &ring, &in_ring), 0);
         let settings = Settings::default();
-        assert!(try_union(&mesh, &topology, &ring, &settings, LOOSE).is_none());
+        assert!(try_union(&mesh, &topology, &ring, &in_ring, &settings, LOOSE).is_none());
         // With the block, the three are the square again.
         let unions = merged(&mesh, &charts, LOOSE);
         assert_eq!(unions.len(), 1);
@@ -487,10 +504,15 @@ mod tests {
         let mut pinched = [charts[0].as_slice(), &charts[3]].concat();
         pinched.sort_unstable();
         // Not connected through an edge: two disks.
-        assert_eq!(euler_characteristic(&mesh, &topology, &pinched), 2);
+        let in_pinched = |g: u32| pinched.binary_search(&g).is_ok();
+        assert_eq!(
+            euler_characteristic(&mesh, &topology, &pinched, &in_pinched),
+            2
+        );
         let mut three = [charts[0].as_slice(), &charts[1], &charts[3]].concat();
         three.sort_unstable();
-        assert_eq!(euler_characteristic(&mesh, &topology, &three), 1);
+        let in_three = |g: u32| three.binary_search(&g).is_ok();
+        assert_eq!(euler_characteristic(&mesh, &topology, &three, &in_three), 1);
     }
 
     #[test]
@@ -513,7 +535,9 @@ mod tests {
         // The union is within the loose caps but not the tight ones.
         let topology = Topology::build(&mesh);
         let settings = Settings::default();
-        let (_, energy) = try_union(&mesh, &topology, &unions[0], &settings, loose).unwrap();
+        let inside = |g: u32| unions[0].binary_search(&g).is_ok();
+        let (_, energy) =
+            try_union(&mesh, &topology, &unions[0], &inside, &settings, loose).unwrap();
         let mean = energy.weighted / energy.area;
         assert!(mean > tight.chart_mean && mean < loose.chart_mean, "{mean}");
     }
