@@ -6,6 +6,7 @@ mod support;
 
 use egui::{Key, Modifiers};
 use egui_kittest::Harness;
+use egui_kittest::kittest::{Queryable, by};
 use glam::DVec2;
 use support::{charts_by_size, click, harness, let_undo_keep, settle, shown_uvs, snapshot};
 use uvlab::app::UvlabApp;
@@ -532,4 +533,102 @@ fn faces_are_selected_grown_shrunk_and_split_into_an_island() {
         harness.state().outcome.as_ref().unwrap().layout.chart_count,
         charts_before
     );
+}
+
+#[test]
+fn a_files_own_uvs_are_kept_as_they_are_and_ctrl_p_repacks_them_keeping_their_shapes() {
+    use uvlab::unwrap::pipeline::{Progress, compute};
+    // A file with a layout of its own: the mug unwrapped, then shrunk into a corner of the
+    // square, as no unwrap of the editor's would leave it.
+    let document = uvlab::app::Document::default_mesh();
+    let (mesh, topology) = (&document.mesh, &document.topology);
+    let outcome = compute(mesh, topology, &Default::default(), &Progress::none()).unwrap();
+    let file_uvs: Vec<DVec2> = outcome
+        .layout
+        .corner_uvs
+        .iter()
+        .map(|uv| *uv * 0.5 + DVec2::new(0.1, 0.05))
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("mug_with_uvs.obj");
+    uvlab::io::save(
+        &path,
+        &uvlab::io::ExportData {
+            mesh,
+            corner_uvs: Some(&file_uvs),
+            face_charts: Some(&outcome.layout.face_chart),
+            corner_normals: None,
+        },
+    )
+    .unwrap();
+
+    // The built-in mug has no UVs to keep: the command says so and changes nothing.
+    let mut harness = harness();
+    let before = harness.state().settings.clone();
+    harness.state_mut().send(uvlab::app::Command::UseFileUvs);
+    settle(&mut harness);
+    assert_eq!(harness.state().settings, before);
+    assert!(
+        harness.state().status.contains("no UVs"),
+        "{}",
+        harness.state().status
+    );
+
+    harness.state_mut().open(&path);
+    settle(&mut harness);
+    assert_ne!(
+        shown_uvs(&harness),
+        file_uvs,
+        "opened, the mesh is unwrapped as usual"
+    );
+    harness.get_by_label("Edit").click();
+    harness.run_steps(2);
+    harness
+        .get(by().label_contains("Use the file's UVs"))
+        .click();
+    settle(&mut harness);
+    let kept = shown_uvs(&harness);
+    assert!(kept == file_uvs, "the file's UVs, byte for byte");
+    let islands = harness.state().outcome.as_ref().unwrap().layout.chart_count;
+    assert_eq!(islands, outcome.layout.chart_count);
+
+    pack_all(&mut harness);
+    let layout = harness.state().outcome.as_ref().unwrap().layout.clone();
+    assert_eq!(layout.chart_count, islands);
+    assert!(layout.corner_uvs != kept, "packed anew");
+    let area = |uvs: &[DVec2]| -> f64 {
+        uvs.chunks_exact(3)
+            .map(|t| 0.5 * (t[1] - t[0]).perp_dot(t[2] - t[0]).abs())
+            .sum()
+    };
+    assert!(
+        area(&layout.corner_uvs) > 2.0 * area(&kept),
+        "the square filled again"
+    );
+    assert!(
+        layout
+            .corner_uvs
+            .iter()
+            .all(|uv| (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y))
+    );
+    // Each island moved as a whole: every corner follows the similarity its first edge takes.
+    for chart in 0..islands as u32 {
+        let corners: Vec<usize> = (0..kept.len())
+            .filter(|&k| layout.face_chart[k / 3] == chart)
+            .collect();
+        let (k0, k1) = (corners[0], corners[1]);
+        let (e_in, e_out) = (
+            kept[k1] - kept[k0],
+            layout.corner_uvs[k1] - layout.corner_uvs[k0],
+        );
+        let scale = e_out.length() / e_in.length();
+        let turn = DVec2::from_angle(e_in.perp_dot(e_out).atan2(e_in.dot(e_out)));
+        for &k in &corners {
+            let expected = layout.corner_uvs[k0] + turn.rotate(kept[k] - kept[k0]) * scale;
+            assert!(
+                (layout.corner_uvs[k] - expected).length() < 1e-9,
+                "island {chart} kept its shape"
+            );
+        }
+    }
 }

@@ -106,6 +106,8 @@ pub enum Command {
     TransformIslands(crate::unwrap::island_moves::Affine2),
     /// Pack the selected islands again (all, with none selected): their moves are dropped.
     PackIslands,
+    /// The opened file's own UVs kept as they are, each island held where it lies.
+    UseFileUvs,
     /// Join the selected islands along the seams they share.
     StitchIslands,
     /// Scale the selected islands (all, with none selected) to one texel density.
@@ -212,6 +214,7 @@ impl Command {
             Command::StartTransform(kind) => kind.label().into(),
             Command::TransformIslands(_) => "Transform islands".into(),
             Command::PackIslands => "Pack islands (the selected, or all)".into(),
+            Command::UseFileUvs => "Use the file's UVs".into(),
             Command::StitchIslands => "Stitch the selected islands".into(),
             Command::AverageIslandScale => "Average the islands' scale (texel density)".into(),
             Command::SetSelectMode(mode) => mode.label().into(),

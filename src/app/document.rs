@@ -19,6 +19,8 @@ pub struct Document {
     pub mesh: Arc<TriMesh>,
     /// Normals per corner from the file, carried through to export.
     pub corner_normals: Option<Vec<glam::DVec3>>,
+    /// UVs per corner from the file, if it had them (Edit → Use the file's UVs keeps them).
+    pub file_uvs: Option<Vec<glam::DVec2>>,
     /// What the loader noticed (and duplicate faces dropped).
     pub warnings: Vec<String>,
     pub topology: Arc<Topology>,
@@ -47,6 +49,7 @@ impl Document {
             name,
             mesh: Arc::new(surface.mesh),
             corner_normals: surface.corner_normals,
+            file_uvs: surface.corner_uvs,
             warnings: surface.warnings,
             topology: Arc::new(topology),
             report,

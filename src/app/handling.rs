@@ -56,6 +56,7 @@ impl UvlabApp {
             | Command::TogglePin(_)
             | Command::TransformIslands(_)
             | Command::PackIslands
+            | Command::UseFileUvs
             | Command::StitchIslands
             | Command::AverageIslandScale
             | Command::SplitSelection
@@ -213,6 +214,7 @@ impl UvlabApp {
             Command::TogglePin(vertex) => self.toggle_pin(vertex),
             Command::TransformIslands(t) => self.transform_islands(t),
             Command::PackIslands => self.pack_islands(),
+            Command::UseFileUvs => self.use_file_uvs(),
             Command::StitchIslands => self.stitch_islands(),
             Command::AverageIslandScale => self.average_island_scale(),
             Command::SplitSelection => self.split_selection(),

@@ -64,6 +64,8 @@ pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
             command_button(ui, app, Command::SplitSelection);
             command_button(ui, app, Command::AverageIslandScale);
             command_button(ui, app, Command::PackIslands);
+            let has_uvs = app.document.file_uvs.is_some();
+            ui.add_enabled_ui(has_uvs, |ui| command_button(ui, app, Command::UseFileUvs));
             ui.separator();
             super::unwrap_menu::unwrap_entries(ui, app);
         });

@@ -5,6 +5,7 @@
 //!   other face keeps its UVs byte for byte, its islands held where they are
 //!   (`unwrap::kept_uvs`); the unwrapped faces are packed around them. With nothing (or
 //!   everything) selected, the whole mesh is unwrapped with that method.
+//! - **Use the file's UVs**: the same with nothing selected, on the UVs the file came with.
 //! - **Live unwrap** (on by default): every seam or pin edit is solved at once; the worker
 //!   keeps the charts of the last solve, so only the charts the edit touched are solved
 //!   again. Off, seam and pin edits are drawn (seams marked but not yet cut, in the seam
@@ -105,6 +106,33 @@ impl UvlabApp {
         self.status = format!(
             "Unwrapped {count} selected faces with {}; the rest kept as they were.",
             method.label()
+        );
+    }
+
+    /// Edit → Use the file's UVs: the opened file's UVs kept byte for byte, its seams the
+    /// layout's own, each island held where it lies (Ctrl+P then packs them, shapes kept).
+    pub(super) fn use_file_uvs(&mut self) {
+        let Some(uvs) = self.document.file_uvs.clone() else {
+            self.status =
+                "The file has no UVs to use (no vt in OBJ, no TEXCOORD_0 in glTF).".into();
+            return;
+        };
+        let (mesh, topology) = (&self.document.mesh, &self.document.topology);
+        let layout = crate::mesh::UvLayout::from_corner_uvs(mesh, topology, uvs);
+        let seams = layout.seam_edges(mesh, topology);
+        let nothing = vec![false; mesh.face_count()];
+        self.settings = crate::unwrap::kept_uvs::unwrap_selected(
+            mesh,
+            topology,
+            &self.settings,
+            &layout,
+            &seams,
+            &nothing,
+        );
+        self.unwrapping.now = true;
+        self.status = format!(
+            "Kept the file's UVs: {} islands where the file has them (Ctrl+P packs them).",
+            layout.chart_count
         );
     }
 
