@@ -12,6 +12,58 @@ pub(super) struct PreparedChart {
     /// Triangles of the chart in the normalized frame.
     pub(super) triangles: Vec<[DVec2; 3]>,
     pub(super) size: DVec2,
+    /// The chart's outline, as directed edges, when all its triangles turn the same way: then
+    /// the outline alone tells which cells the triangles cover (see [`footprint`]).
+    outline: Option<Vec<[DVec2; 2]>>,
+}
+
+impl PreparedChart {
+    pub(super) fn new(triangles: Vec<[DVec2; 3]>, size: DVec2) -> Self {
+        let outline = outline(&triangles);
+        Self {
+            triangles,
+            size,
+            outline,
+        }
+    }
+}
+
+/// The edges of `triangles` that no other triangle's edge cancels (an edge shared in UV is
+/// walked once each way), directed as their triangle walks them; `None` if the triangles do
+/// not all turn the same way (a fold), where the outline would not tell what they cover.
+///
+/// With one orientation, the winding number of the outline at a point is the number of
+/// triangles over it, so "winding number not zero" is "covered", overlaps included.
+fn outline(triangles: &[[DVec2; 3]]) -> Option<Vec<[DVec2; 2]>> {
+    let sign = |t: &[DVec2; 3]| (t[1] - t[0]).perp_dot(t[2] - t[0]);
+    let positive = triangles.iter().any(|t| sign(t) > 0.0);
+    let negative = triangles.iter().any(|t| sign(t) < 0.0);
+    if positive && negative {
+        return None;
+    }
+    // Each edge under its endpoints' bits, lower first, +1 walked from the lower end.
+    type Bits = (u64, u64);
+    let bits = |p: DVec2| -> Bits { (p.x.to_bits(), p.y.to_bits()) };
+    let mut edges: Vec<(Bits, Bits, i32, [DVec2; 2])> = triangles
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| [t[k], t[(k + 1) % 3]]))
+        .map(|[a, b]| {
+            if bits(a) < bits(b) {
+                (bits(a), bits(b), 1, [a, b])
+            } else {
+                (bits(b), bits(a), -1, [b, a])
+            }
+        })
+        .collect();
+    edges.sort_unstable_by_key(|e| (e.0, e.1, e.2));
+    let mut outline = Vec::new();
+    for run in edges.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        let net: i32 = run.iter().map(|e| e.2).sum();
+        let [low, high] = run[0].3;
+        let directed = if net > 0 { [low, high] } else { [high, low] };
+        outline.extend(std::iter::repeat_n(directed, net.unsigned_abs() as usize));
+    }
+    Some(outline)
 }
 
 /// A chart's footprint on the grid: per column, the occupied rows as disjoint half-open
@@ -90,10 +142,7 @@ pub(super) fn prepare(
                 .chunks_exact(3)
                 .map(|t| [t[0] - lo, t[1] - lo, t[2] - lo])
                 .collect();
-            PreparedChart {
-                triangles,
-                size: hi - lo,
-            }
+            PreparedChart::new(triangles, hi - lo)
         })
         .collect()
 }
@@ -105,6 +154,12 @@ pub(super) fn prepare(
 /// widened by `pad`, marks those cells; each column then takes the marks of its neighbours
 /// within `pad`, and its runs of marked cells are its intervals. The dilation is by a box, so
 /// two charts whose footprints do not meet keep at least the margin between them.
+///
+/// A chart with an outline marks the same cover from the outline alone, in time that grows
+/// with its border instead of its triangles: each outline edge marks the cells it crosses,
+/// and each column the runs where the outline winds around the column's centre line. A
+/// covered point's cell is marked either way: the row from it to the centre line either
+/// stays covered (a run) or crosses the outline in that cell.
 pub(super) fn footprint(
     chart: &PreparedChart,
     scale: f64,
@@ -122,18 +177,64 @@ pub(super) fn footprint(
     }
     // Marked cells, column after column.
     let mut marked = vec![false; width * rows];
-    for t in &chart.triangles {
-        let t = t.map(map);
-        let lo_x = t[0].x.min(t[1].x).min(t[2].x);
-        let hi_x = t[0].x.max(t[1].x).max(t[2].x);
+    // Rows from y0 to y1 (widened by the pad) in a column: at least one, unless `thin` is a
+    // line along a row's border (an outline edge there; the cells beside it are marked
+    // through the triangle it bounds).
+    let mut mark = |column: usize, y0: f64, y1: f64, thin: bool| {
+        let low = (((y0 - pad) / cell).floor().max(0.0) as usize).min(rows - 1);
+        let high = ((y1 + pad) / cell).ceil().max(0.0) as usize;
+        if thin && high <= low {
+            return;
+        }
+        let high = high.clamp(low + 1, rows);
+        marked[column * rows + low..column * rows + high].fill(true);
+    };
+    let columns_of = |lo_x: f64, hi_x: f64| {
         let first = ((lo_x / cell).floor().max(0.0) as usize).min(width - 1);
         let last = ((hi_x / cell).floor().max(0.0) as usize).min(width - 1);
-        for column in first..=last {
-            let (x0, x1) = (column as f64 * cell, (column + 1) as f64 * cell);
-            if let Some((y0, y1)) = clip_to_strip(&t, x0, x1) {
-                let low = (((y0 - pad) / cell).floor().max(0.0) as usize).min(rows - 1);
-                let high = (((y1 + pad) / cell).ceil().max(0.0) as usize).clamp(low + 1, rows);
-                marked[column * rows + low..column * rows + high].fill(true);
+        first..=last
+    };
+    if let Some(outline) = &chart.outline {
+        // (column, y, +1 or −1): where the outline crosses a column's centre line.
+        let mut crossings: Vec<(usize, f64, i32)> = Vec::new();
+        for edge in outline {
+            let [a, b] = edge.map(map);
+            for column in columns_of(a.x.min(b.x), a.x.max(b.x)) {
+                let (x0, x1) = (column as f64 * cell, (column + 1) as f64 * cell);
+                if let Some((y0, y1)) = clip_segment_to_strip(a, b, x0, x1) {
+                    mark(column, y0, y1, true);
+                }
+                let centre = x0 + 0.5 * cell;
+                if (a.x <= centre) != (b.x <= centre) {
+                    let y = a.y + (b.y - a.y) * (centre - a.x) / (b.x - a.x);
+                    crossings.push((column, y, if b.x > a.x { 1 } else { -1 }));
+                }
+            }
+        }
+        crossings.sort_unstable_by(|p, q| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1)));
+        for column_crossings in crossings.chunk_by(|p, q| p.0 == q.0) {
+            let mut winding = 0;
+            let mut from = 0.0;
+            for &(column, y, direction) in column_crossings {
+                if winding == 0 {
+                    from = y;
+                }
+                winding += direction;
+                if winding == 0 {
+                    mark(column, from, y, false);
+                }
+            }
+        }
+    } else {
+        for t in &chart.triangles {
+            let t = t.map(map);
+            let lo_x = t[0].x.min(t[1].x).min(t[2].x);
+            let hi_x = t[0].x.max(t[1].x).max(t[2].x);
+            for column in columns_of(lo_x, hi_x) {
+                let (x0, x1) = (column as f64 * cell, (column + 1) as f64 * cell);
+                if let Some((y0, y1)) = clip_to_strip(&t, x0, x1) {
+                    mark(column, y0, y1, false);
+                }
             }
         }
     }
@@ -201,6 +302,27 @@ pub(super) fn turned_size(size: DVec2, quarter_turns: u8) -> DVec2 {
     } else {
         size
     }
+}
+
+/// The y range of segment `a`–`b` inside the vertical strip `x0 ≤ x ≤ x1`, if it reaches it.
+fn clip_segment_to_strip(a: DVec2, b: DVec2, x0: f64, x1: f64) -> Option<(f64, f64)> {
+    let (lo_x, hi_x) = (a.x.min(b.x), a.x.max(b.x));
+    if hi_x < x0 || lo_x > x1 {
+        return None;
+    }
+    let y_at = |x: f64| {
+        if b.x == a.x {
+            a.y
+        } else {
+            a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x)
+        }
+    };
+    let (y0, y1) = if b.x == a.x {
+        (a.y, b.y)
+    } else {
+        (y_at(lo_x.max(x0)), y_at(hi_x.min(x1)))
+    };
+    Some((y0.min(y1), y0.max(y1)))
 }
 
 /// The y range of triangle `t` inside the vertical strip `x0 ≤ x ≤ x1`, if it reaches it.
@@ -274,10 +396,10 @@ mod tests {
 
     #[test]
     fn footprints_cover_the_chart_and_its_padding() {
-        let chart = PreparedChart {
-            triangles: vec![[DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0)]],
-            size: DVec2::ONE,
-        };
+        let chart = PreparedChart::new(
+            vec![[DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0)]],
+            DVec2::ONE,
+        );
         let print = footprint(&chart, 1.0, 0, 0.25, 0.0, 100).unwrap();
         assert_eq!(print.bottom, vec![0, 0, 0, 0]);
         assert_eq!(print.top, vec![1, 2, 3, 4]);
@@ -289,6 +411,67 @@ mod tests {
             footprint(&chart, 1.0, 0, 0.25, 0.0, 3).is_none(),
             "four columns do not fit in three"
         );
+    }
+
+    /// A mesh of `n` × `n` quads bent into a C and wrinkled, as a chart.
+    fn bent_chart(n: usize) -> PreparedChart {
+        let point = |i: usize, j: usize| {
+            let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
+            let angle = 0.3 + 4.5 * s;
+            let radius = 1.0 + 0.6 * t + 0.05 * (17.0 * s).sin();
+            DVec2::new(2.0 + radius * angle.cos(), 2.0 + radius * angle.sin())
+        };
+        let mut triangles = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                let (a, b, c, d) = (
+                    point(i, j),
+                    point(i + 1, j),
+                    point(i + 1, j + 1),
+                    point(i, j + 1),
+                );
+                triangles.push([a, b, c]);
+                triangles.push([a, c, d]);
+            }
+        }
+        PreparedChart::new(triangles, DVec2::splat(4.0))
+    }
+
+    #[test]
+    fn the_outline_marks_the_cells_the_triangles_cover() {
+        let chart = bent_chart(24);
+        assert!(chart.outline.as_ref().is_some_and(|o| o.len() == 4 * 24));
+        let by_triangles = PreparedChart {
+            outline: None,
+            ..PreparedChart::new(chart.triangles.clone(), chart.size)
+        };
+        for (cell, pad, turns) in [(0.05, 0.0, 0), (0.13, 0.02, 1), (0.5, 0.3, 3)] {
+            let fast = footprint(&chart, 1.0, turns, cell, pad, 1000).unwrap();
+            let exact = footprint(&by_triangles, 1.0, turns, cell, pad, 1000).unwrap();
+            // Every triangle's cells are marked, corners and centres (the cover, dilated).
+            let rows_of = |print: &Footprint, column: usize| -> Vec<i64> {
+                print
+                    .column(column)
+                    .iter()
+                    .flat_map(|&(s, e)| s..e)
+                    .collect()
+            };
+            for column in 0..exact.width() {
+                assert_eq!(
+                    rows_of(&fast, column),
+                    rows_of(&exact, column),
+                    "column {column} at cell {cell}, pad {pad}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_folded_chart_is_measured_by_its_triangles() {
+        let mut chart = bent_chart(4);
+        chart.triangles[3].swap(0, 1);
+        let folded = PreparedChart::new(chart.triangles, chart.size);
+        assert!(folded.outline.is_none());
     }
 
     #[test]
@@ -307,10 +490,7 @@ mod tests {
         triangles.extend(quad(0.0, 0.0, 3.0, 1.0));
         triangles.extend(quad(0.0, 1.0, 0.9, 3.0));
         triangles.extend(quad(2.1, 1.0, 3.0, 3.0));
-        let u = PreparedChart {
-            triangles,
-            size: DVec2::new(3.0, 3.0),
-        };
+        let u = PreparedChart::new(triangles, DVec2::new(3.0, 3.0));
         let print = footprint(&u, 1.0, 0, 0.5, 0.0, 100).unwrap();
         assert_eq!(print.column(0), &[(0, 6)]);
         assert_eq!(print.column(2), &[(0, 2)], "the gap of the U is free");

@@ -202,10 +202,7 @@ mod tests {
             DVec2::new(side, side),
             DVec2::new(0.0, side),
         );
-        PreparedChart {
-            triangles: vec![[a, b, c], [a, c, d]],
-            size: DVec2::splat(side),
-        }
+        PreparedChart::new(vec![[a, b, c], [a, c, d]], DVec2::splat(side))
     }
 
     #[test]
