@@ -111,19 +111,46 @@ pub(super) fn prepare(
     for (f, &c) in layout.face_chart.iter().enumerate() {
         faces_of[c as usize].push(f);
     }
-    faces_of
+    // UVs far from unit size (1e300 in a file) are divided by the layout's extent first, so
+    // that their areas neither overflow nor vanish.
+    let (lo, hi) = layout
+        .corner_uvs
+        .iter()
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(*p), hi.max(*p))
+        });
+    let extent = (hi - lo).max_element();
+    let unit = if (1e-100..=1e100).contains(&extent) || !extent.is_finite() || extent <= 0.0 {
+        1.0
+    } else {
+        1.0 / extent
+    };
+    let uv = |f: usize, k: usize| layout.uv(FaceId::from_index(f).corner(k)) * unit;
+    // Each chart's scale to its surface area; a chart with no area on the surface or in UV
+    // (where its own would make it a point, or infinite) takes the median of the others'.
+    let densities: Vec<Option<f64>> = faces_of
         .iter()
         .map(|faces| {
             let area_3d: f64 = faces.iter().map(|&f| mesh.triangle_area(f)).sum();
-            let uv = |f: usize, k: usize| layout.uv(FaceId::from_index(f).corner(k));
             let area_uv: f64 = faces
                 .iter()
                 .map(|&f| 0.5 * (uv(f, 1) - uv(f, 0)).perp_dot(uv(f, 2) - uv(f, 0)).abs())
                 .sum();
-            let scale = if options.keep_chart_scale || area_uv <= 0.0 {
+            let density = (area_3d / area_uv).sqrt();
+            (density.is_finite() && density > 0.0).then_some(density)
+        })
+        .collect();
+    let mut valid: Vec<f64> = densities.iter().flatten().copied().collect();
+    valid.sort_by(f64::total_cmp);
+    let median = valid.get(valid.len() / 2).copied().unwrap_or(1.0);
+    faces_of
+        .iter()
+        .zip(&densities)
+        .map(|(faces, density)| {
+            let scale = if options.keep_chart_scale {
                 1.0
             } else {
-                (area_3d / area_uv).sqrt()
+                density.unwrap_or(median)
             };
             let points: Vec<DVec2> = faces
                 .iter()

@@ -421,6 +421,30 @@ mod tests {
     }
 
     #[test]
+    fn huge_uvs_and_a_chart_with_no_surface_area_are_packed_at_a_size() {
+        let area = |uvs: &[DVec2]| -> f64 {
+            uvs.chunks_exact(3)
+                .map(|t| 0.5 * (t[1] - t[0]).perp_dot(t[2] - t[0]).abs())
+                .sum()
+        };
+        // UVs of 1e300 square to infinity: measured so, every chart would be a point.
+        let (mesh, mut layout) = two_charts();
+        for uv in &mut layout.corner_uvs {
+            *uv *= 1e300;
+        }
+        let report = pack(&mesh, &mut layout, PackOptions::default());
+        assert!(report.utilization > 0.2, "{report:?}");
+        assert!(area(&layout.corner_uvs[..3]) > 0.05 && area(&layout.corner_uvs[3..]) > 0.05);
+        // The second chart collapsed to a point on the surface: it takes the first's density
+        // instead of vanishing.
+        let (mut mesh, mut layout) = two_charts();
+        mesh.positions[4] = mesh.positions[3];
+        pack(&mesh, &mut layout, PackOptions::default());
+        let (first, second) = (area(&layout.corner_uvs[..3]), area(&layout.corner_uvs[3..]));
+        assert!((second / first - 1.0).abs() < 1e-6, "{first} {second}");
+    }
+
+    #[test]
     fn kept_charts_stay_and_the_others_avoid_them() {
         let (mesh, mut layout) = two_charts();
         let kept = layout.corner_uvs[..3].to_vec();
