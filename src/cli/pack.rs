@@ -2,10 +2,11 @@
 //! uvlab) into the unit square without changing their shapes.
 //!
 //! A chart is a UV island: faces joined through vertices with the same UVs on both sides
-//! ([`UvLayout::islands_of_corner_uvs`]), so nothing welded in UV comes apart. Each is moved, turned and scaled as a whole, so
-//! angles and proportions inside it stay as they were; by default each is also scaled to its
-//! surface area (one texel density for all), which `--keep-scale` leaves out. The mesh is
-//! written back as it was read, faces and vertices in the same order, with only the UVs new.
+//! ([`UvLayout::islands_of_corner_uvs`]), so nothing welded in UV comes apart. Each is moved,
+//! turned and scaled as a whole, so angles and proportions inside it stay as they were; by
+//! default each is also scaled to its surface area (one texel density for all), which
+//! `--keep-scale` leaves out. The mesh is written back as it was read, faces and vertices in
+//! the same order, with only the UVs new.
 
 use std::path::PathBuf;
 

@@ -11,9 +11,11 @@
 //!    of each triangle clipped to the column marks its cells), dilated by half the margin on
 //!    every side, so charts can never come closer than the margin. A column of a concave
 //!    chart keeps each of its runs of cells, so a smaller chart can sit in the gap between.
-//! 3. Charts are placed in decreasing area, each in the orientation (0° or 90°) and position
-//!    with the lowest top (bottom-left); the largest scale at which everything fits in the square
-//!    is found by bisection.
+//!    A chart whose triangles all turn one way is measured from its outline alone (the same
+//!    cells, in time of its border).
+//! 3. Charts are placed in decreasing area, each in the quarter turn and position with the
+//!    lowest top (bottom-left); the largest scale at which everything fits in the square is
+//!    found by a bracket search.
 //!
 //! Everything is ordered by chart index on ties: the same input gives the same layout.
 //!

@@ -240,8 +240,8 @@ fn renamed(
     out
 }
 
-/// The union `faces` (`inside` tells them) as one chart, solved, with its energy, if it is a disk that flattens
-/// within the per-chart caps of `budget`.
+/// The union `faces` (`inside` tells them) as one chart, solved, with its energy, if it is a
+/// disk that flattens within the per-chart caps of `budget`.
 fn try_union(
     mesh: &TriMesh,
     topology: &Topology,
