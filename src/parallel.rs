@@ -41,29 +41,31 @@ pub fn map_ranges<T: Send>(count: usize, map: impl Fn(Range<usize>) -> Vec<T> + 
     })
 }
 
-/// `map` on each of `items`, spread over the threads (item `i` on thread `i mod threads`),
-/// the results in the items' order.
+/// `map` on each of `items`, spread over the threads, the results in the items' order.
+///
+/// Each thread takes the next item not yet taken, so one slow item does not leave the other
+/// threads idle behind a fixed share (a merge round's unions vary in size by a hundredfold).
+/// Which thread ran an item does not reach its result. Callers whose items vary in cost should
+/// put the costly ones first.
 pub fn map_items<I: Sync, T: Send>(items: &[I], map: impl Fn(&I) -> T + Sync) -> Vec<T> {
     let threads = thread_count().min(items.len().max(1));
     if threads == 1 {
         return items.iter().map(map).collect();
     }
-    let map = &map;
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let work = || {
+        let mut done = Vec::new();
+        loop {
+            let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let Some(item) = items.get(i) else {
+                return done;
+            };
+            done.push((i, map(item)));
+        }
+    };
     let mut results: Vec<(usize, T)> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (1..threads)
-            .map(|t| {
-                scope.spawn(move || {
-                    (t..items.len())
-                        .step_by(threads)
-                        .map(|i| (i, map(&items[i])))
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        let mut results: Vec<(usize, T)> = (0..items.len())
-            .step_by(threads)
-            .map(|i| (i, map(&items[i])))
-            .collect();
+        let handles: Vec<_> = (1..threads).map(|_| scope.spawn(work)).collect();
+        let mut results = work();
         for handle in handles {
             results.extend(handle.join().expect("a worker thread panicked"));
         }

@@ -81,26 +81,62 @@ pub fn merge_charts(
     let mut shared = shared_lengths(mesh, topology, &group_of_face);
     let mut outline: Vec<f64> = outlines(charts.len(), mesh, topology, &group_of_face);
     let mut refused: BTreeSet<(u32, u32)> = BTreeSet::new();
+    // Each chart's shape, so that a trial learns its union's from the two charts' border
+    // alone (a chart that absorbs small neighbours is not walked again for each).
+    let mut shape: Vec<Shape> = crate::parallel::map_items(charts, |faces| {
+        let c = group_of_face[faces[0] as usize];
+        let inside = |g: u32| group_of_face[g as usize] == c;
+        Shape {
+            euler_characteristic: euler_characteristic(mesh, topology, faces, &inside),
+            interior_edges: interior_edge_count(topology, faces, &inside),
+        }
+    });
     while !cancelled() {
         let round = matching(&shared, &outline, &refused);
         if round.is_empty() {
             break;
         }
-        let trials = crate::parallel::map_items(&round, |&(a, b)| {
+        // Largest unions first, so that the threads finish together.
+        let size = |&(a, b): &(u32, u32)| faces_of[a as usize].len() + faces_of[b as usize].len();
+        let mut by_size: Vec<usize> = (0..round.len()).collect();
+        by_size.sort_by_key(|&k| (std::cmp::Reverse(size(&round[k])), k));
+        let tried = crate::parallel::map_items(&by_size, |&k| {
+            let (a, b) = round[k];
+            let group = &group_of_face;
+            let (small, large) = if faces_of[a as usize].len() <= faces_of[b as usize].len() {
+                (a, b)
+            } else {
+                (b, a)
+            };
+            let joined = join_shape(
+                mesh,
+                topology,
+                &faces_of[small as usize],
+                shape[small as usize],
+                shape[large as usize],
+                &|g: u32| group[g as usize] == small,
+                &|g: u32| group[g as usize] == large,
+            );
+            if joined.euler_characteristic != 1 {
+                return None;
+            }
             let mut union = [faces_of[a as usize].as_slice(), &faces_of[b as usize]].concat();
             union.sort_unstable();
-            let group = &group_of_face;
-            let inside = |g: u32| group[g as usize] == a || group[g as usize] == b;
-            try_union(mesh, topology, &union, &inside, settings, budget).map(|chart| (union, chart))
+            try_union(mesh, topology, &union, joined, settings, budget)
+                .map(|chart| (union, chart, joined))
         });
+        let mut trials: Vec<Option<_>> = (0..round.len()).map(|_| None).collect();
+        for (k, trial) in by_size.into_iter().zip(tried) {
+            trials[k] = trial;
+        }
         for (&(a, b), trial) in round.iter().zip(trials) {
             // The layout's mean after this merge, in rank order.
-            let spent = trial.as_ref().map(|(_, (_, union))| {
+            let spent = trial.as_ref().map(|(_, (_, union), _)| {
                 total_energy + union.weighted
                     - energy[a as usize].weighted
                     - energy[b as usize].weighted
             });
-            let (Some((union, (chart, union_energy))), Some(spent)) = (trial, spent) else {
+            let (Some((union, (chart, union_energy), joined)), Some(spent)) = (trial, spent) else {
                 refused.insert((a, b));
                 continue;
             };
@@ -118,6 +154,7 @@ pub fn merge_charts(
             faces_of.push(union);
             solved.push(Some(chart));
             energy.push(union_energy);
+            shape.push(joined);
             outline.push(outline[a as usize] + outline[b as usize] - 2.0 * shared[&(a, b)]);
             shared = renamed(shared, a, b, merged);
         }
@@ -240,17 +277,17 @@ fn renamed(
     out
 }
 
-/// The union `faces` (`inside` tells them) as one chart, solved, with its energy, if it is a
+/// The union `faces` (of shape `shape`) as one chart, solved, with its energy, if it is a
 /// disk that flattens within the per-chart caps of `budget`.
 fn try_union(
     mesh: &TriMesh,
     topology: &Topology,
     faces: &[u32],
-    inside: &dyn Fn(u32) -> bool,
+    shape: Shape,
     settings: &Settings,
     budget: DistortionBudget,
 ) -> Option<((ChartKey, CachedChart), Energy)> {
-    if euler_characteristic(mesh, topology, faces, inside) != 1 {
+    if shape.euler_characteristic != 1 {
         return None;
     }
     let mut pieces = cut_piece(mesh, topology, faces, &[]).ok()?;
@@ -265,7 +302,7 @@ fn try_union(
         .enumerate()
         .filter(|&(e, _)| chart.topology.edge_faces(e as u32).len() == 2)
         .count();
-    if !pieces.is_empty() || interior_edges != interior_edge_count(topology, faces, inside) {
+    if !pieces.is_empty() || interior_edges != shape.interior_edges {
         return None;
     }
     let result = solve_chart(&chart, settings, &[], false, &mut |_| true).ok()?;
@@ -315,6 +352,79 @@ fn energy_within_caps(
         }
     }
     Some(Energy { weighted, area })
+}
+
+/// What the disk test needs of a set of faces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Shape {
+    /// As [`euler_characteristic`] counts it.
+    euler_characteristic: i64,
+    /// As [`interior_edge_count`] counts them.
+    interior_edges: usize,
+}
+
+/// The shape of the union of the faces `small` (`in_small` tells them, shape `small_shape`)
+/// and of another set of faces (`in_large`, shape `large_shape`), from what the two have in
+/// common, found by walking `small` alone:
+/// χ(A ∪ B) = χ(A) + χ(B) + (edges of both, counted twice before) − Σ over vertices of both
+/// of (fans in A + fans in B − fans in A ∪ B); the interior edges add, with the edges
+/// between the two.
+fn join_shape(
+    mesh: &TriMesh,
+    topology: &Topology,
+    small: &[u32],
+    small_shape: Shape,
+    large_shape: Shape,
+    in_small: &dyn Fn(u32) -> bool,
+    in_large: &dyn Fn(u32) -> bool,
+) -> Shape {
+    let touches_large = |v: u32| topology.vertex_faces(v).iter().any(|&g| in_large(g));
+    let mut common: Vec<u32> = small
+        .iter()
+        .flat_map(|&f| mesh.triangles[f as usize])
+        .filter(|&v| touches_large(v))
+        .collect();
+    common.sort_unstable();
+    common.dedup();
+    let is_common = |v: u32| common.binary_search(&v).is_ok();
+    // Vertex pairs that are an edge of a face on each side.
+    let mut common_edges: Vec<(u32, u32)> = Vec::new();
+    let mut between = 0;
+    for &f in small {
+        let [a, b, c] = mesh.triangles[f as usize];
+        for (p, q) in [(a, b), (b, c), (c, a)] {
+            let in_large_face = |g: &u32| in_large(*g) && mesh.triangles[*g as usize].contains(&q);
+            if is_common(p) && is_common(q) && topology.vertex_faces(p).iter().any(in_large_face) {
+                common_edges.push((p.min(q), p.max(q)));
+            }
+        }
+        for &e in &topology.face_edges[f as usize] {
+            if e != NO_EDGE {
+                let across = topology.edge_faces(e);
+                if across.len() == 2 && across.iter().any(|&g| in_large(g)) {
+                    between += 1;
+                }
+            }
+        }
+    }
+    common_edges.sort_unstable();
+    common_edges.dedup();
+    let in_union = |g: u32| in_small(g) || in_large(g);
+    let mut scratch = Vec::new();
+    let mut fans_lost = 0;
+    for &v in &common {
+        let around = topology.vertex_faces(v);
+        fans_lost += fans_around(mesh, around, v, in_small, &mut scratch) as i64
+            + fans_around(mesh, around, v, in_large, &mut scratch) as i64
+            - fans_around(mesh, around, v, &in_union, &mut scratch) as i64;
+    }
+    Shape {
+        euler_characteristic: small_shape.euler_characteristic
+            + large_shape.euler_characteristic
+            + common_edges.len() as i64
+            - fans_lost,
+        interior_edges: small_shape.interior_edges + large_shape.interior_edges + between,
+    }
 }
 
 /// V − E + F of the faces `faces`, a vertex counted once per fan of faces around it:
@@ -453,6 +563,70 @@ mod tests {
         .collect()
     }
 
+    /// The shape of `faces` computed directly.
+    fn shape_of(mesh: &TriMesh, topology: &Topology, faces: &[u32]) -> Shape {
+        let inside = |g: u32| faces.binary_search(&g).is_ok();
+        Shape {
+            euler_characteristic: euler_characteristic(mesh, topology, faces, &inside),
+            interior_edges: interior_edge_count(topology, faces, &inside),
+        }
+    }
+
+    #[test]
+    fn a_unions_shape_from_the_border_is_its_shape_counted_whole() {
+        // Disks meeting along an arc, at a corner only, along two arcs (a ring), and with
+        // the pinch of a corner added to an arc; on a flat square and on a closed sphere.
+        let flat = flat_square(12);
+        let sphere = crate::fixtures::uv_sphere(10, 16);
+        let cases: Vec<(&TriMesh, Vec<Vec<u32>>)> = vec![
+            (
+                &flat,
+                charts_by(&flat, 4, |x, y| (x > 0.5) as u32 + 2 * (y > 0.5) as u32),
+            ),
+            (
+                &flat,
+                charts_by(&flat, 3, |x, y| {
+                    let block = (0.3..0.7).contains(&x) && (0.3..0.7).contains(&y);
+                    if block { 2 } else { (x > 0.5) as u32 }
+                }),
+            ),
+            (
+                &sphere,
+                charts_by(&sphere, 4, |x, y| (x > 0.0) as u32 + 2 * (y > 0.3) as u32),
+            ),
+        ];
+        let mut checked = 0;
+        for (mesh, charts) in cases {
+            let topology = Topology::build(mesh);
+            for i in 0..charts.len() {
+                for j in 0..charts.len() {
+                    let (small, large) = (&charts[i], &charts[j]);
+                    if i == j || small.is_empty() || large.is_empty() {
+                        continue;
+                    }
+                    let mut union = [small.as_slice(), large].concat();
+                    union.sort_unstable();
+                    let joined = join_shape(
+                        mesh,
+                        &topology,
+                        small,
+                        shape_of(mesh, &topology, small),
+                        shape_of(mesh, &topology, large),
+                        &|g| small.binary_search(&g).is_ok(),
+                        &|g| large.binary_search(&g).is_ok(),
+                    );
+                    assert_eq!(
+                        joined,
+                        shape_of(mesh, &topology, &union),
+                        "charts {i} and {j}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked >= 20);
+    }
+
     const LOOSE: DistortionBudget = DistortionBudget {
         mean: 1.04,
         chart_mean: 1.1,
@@ -487,7 +661,8 @@ mod tests {
         let in_ring = |g: u32| ring.binary_search(&g).is_ok();
         assert_eq!(euler_characteristic(&mesh, &topology, &ring, &in_ring), 0);
         let settings = Settings::default();
-        assert!(try_union(&mesh, &topology, &ring, &in_ring, &settings, LOOSE).is_none());
+        let ring_shape = shape_of(&mesh, &topology, &ring);
+        assert!(try_union(&mesh, &topology, &ring, ring_shape, &settings, LOOSE).is_none());
         // With the block, the three are the square again.
         let unions = merged(&mesh, &charts, LOOSE);
         assert_eq!(unions.len(), 1);
@@ -535,9 +710,8 @@ mod tests {
         // The union is within the loose caps but not the tight ones.
         let topology = Topology::build(&mesh);
         let settings = Settings::default();
-        let inside = |g: u32| unions[0].binary_search(&g).is_ok();
-        let (_, energy) =
-            try_union(&mesh, &topology, &unions[0], &inside, &settings, loose).unwrap();
+        let shape = shape_of(&mesh, &topology, &unions[0]);
+        let (_, energy) = try_union(&mesh, &topology, &unions[0], shape, &settings, loose).unwrap();
         let mean = energy.weighted / energy.area;
         assert!(mean > tight.chart_mean && mean < loose.chart_mean, "{mean}");
     }
