@@ -149,8 +149,12 @@ pub fn merge_charts(
             for &f in &union {
                 group_of_face[f as usize] = merged;
             }
-            faces_of[a as usize].clear();
-            faces_of[b as usize].clear();
+            // The two charts are gone: their faces and solves are freed (at 1.4M faces the
+            // solves of every union on the way to the last would be hundreds of megabytes).
+            for gone in [a as usize, b as usize] {
+                faces_of[gone] = Vec::new();
+                solved[gone] = None;
+            }
             faces_of.push(union);
             solved.push(Some(chart));
             energy.push(union_energy);
