@@ -84,8 +84,8 @@ pub fn merge_charts(
     // Each chart's shape, so that a trial learns its union's from the two charts' border
     // alone (a chart that absorbs small neighbours is not walked again for each).
     let mut shape: Vec<Shape> = crate::parallel::map_items(charts, |faces| {
-        let c = group_of_face[faces[0] as usize];
-        let inside = |g: u32| group_of_face[g as usize] == c;
+        let c = faces.first().map(|&f| group_of_face[f as usize]);
+        let inside = |g: u32| Some(group_of_face[g as usize]) == c;
         Shape {
             euler_characteristic: euler_characteristic(mesh, topology, faces, &inside),
             interior_edges: interior_edge_count(topology, faces, &inside),
@@ -578,8 +578,9 @@ mod tests {
 
     #[test]
     fn a_unions_shape_from_the_border_is_its_shape_counted_whole() {
-        // Disks meeting along an arc, at a corner only, along two arcs (a ring), and with
-        // the pinch of a corner added to an arc; on a flat square and on a closed sphere.
+        // Quarters of a square (neighbours meet along an arc, opposite ones at a corner
+        // only), two charts meeting along two arcs (a ring), and quarters of a closed sphere
+        // (unions that are not disks).
         let flat = flat_square(12);
         let sphere = crate::fixtures::uv_sphere(10, 16);
         let cases: Vec<(&TriMesh, Vec<Vec<u32>>)> = vec![
