@@ -168,6 +168,26 @@ fn a_file_without_uvs_or_an_impossible_margin_is_refused_and_nothing_is_written(
         "{message}"
     );
     assert!(!out.exists());
+    // UVs on some corners only: the warning says how many, and the refusal what is needed.
+    let partial = dir.path().join("partial.obj");
+    std::fs::write(
+        &partial,
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nf 1/1 2/2 3/3\nf 1 3 4\n",
+    )
+    .unwrap();
+    let run = uvlab(&[
+        "pack",
+        partial.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    let message = stderr(&run);
+    assert!(
+        message.contains("3 of 6 face corners") && message.contains("every face corner needs one"),
+        "{message}"
+    );
+    assert!(!out.exists());
     let input = unpacked_spot(dir.path());
     let run = uvlab(&[
         "pack",

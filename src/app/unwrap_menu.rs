@@ -114,7 +114,7 @@ impl UvlabApp {
     pub(super) fn use_file_uvs(&mut self) {
         let Some(uvs) = self.document.file_uvs.clone() else {
             self.status =
-                "The file has no UVs to use (no vt in OBJ, no TEXCOORD_0 in glTF).".into();
+                "The file has no UVs to use (every face corner needs one: vt in OBJ, TEXCOORD_0 in glTF).".into();
             return;
         };
         let (mesh, topology) = (&self.document.mesh, &self.document.topology);

@@ -51,8 +51,8 @@ pub fn run(args: &PackArgs) -> anyhow::Result<()> {
     }
     let Some(corner_uvs) = surface.corner_uvs.clone() else {
         anyhow::bail!(
-            "{}: the file has no UVs to repack (no `vt` in OBJ, no TEXCOORD_0 in glTF); make \
-             charts first with `uvlab unwrap`",
+            "{}: the file has no UVs to repack (every face corner needs one: `vt` in OBJ, \
+             TEXCOORD_0 in glTF); make charts first with `uvlab unwrap`",
             shown_input.display()
         );
     };

@@ -30,7 +30,7 @@ pub fn run(args: &StatsArgs) -> anyhow::Result<()> {
     }
     let Some(corner_uvs) = surface.corner_uvs.clone() else {
         anyhow::bail!(
-            "{}: the file has no UVs (no `vt` in OBJ, no TEXCOORD_0 in glTF); unwrap it first with `uvlab unwrap`",
+            "{}: the file has no UVs (every face corner needs one: `vt` in OBJ, TEXCOORD_0 in glTF); unwrap it first with `uvlab unwrap`",
             args.file.display()
         );
     };
