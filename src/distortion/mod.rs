@@ -14,6 +14,7 @@
 pub mod chart_overlaps;
 pub mod histogram;
 mod measures;
+mod one_pass_summary;
 mod overlap;
 mod overlap_regions;
 mod surface_frames;
@@ -105,36 +106,74 @@ fn maps_of_faces(
 ) -> Vec<TriangleMap> {
     let frames = surface_frames::frames_of(mesh);
     let frames = &frames.frames;
-    // Per chart: 3D area, signed UV area (for its orientation) and unsigned UV area.
-    let mut area_3d = vec![0.0; layout.chart_count];
-    let mut signed_uv = vec![0.0; layout.chart_count];
-    let mut unsigned_uv = vec![0.0; layout.chart_count];
-    let uv_triangle =
-        |f: usize| -> [DVec2; 3] { layout.face_uvs(crate::mesh::FaceId::from_index(f)) };
-    for k in 0..count {
-        let f = face(k);
-        let chart = layout.face_chart[f] as usize;
-        let [a, b, c] = uv_triangle(f);
-        let uv_area = 0.5 * (b - a).perp_dot(c - a);
-        area_3d[chart] += frames[f].area;
-        signed_uv[chart] += uv_area;
-        unsigned_uv[chart] += uv_area.abs();
-    }
-    let scale: Vec<f64> = (0..layout.chart_count)
-        .map(|c| (area_3d[c] / unsigned_uv[c].max(1e-300)).sqrt())
-        .collect();
-
+    let charts = ChartNormalization::of(mesh, layout, frames, count, &face);
     crate::parallel::map_ranges(count, |range| {
         range
             .map(|k| {
                 let f = face(k);
-                let chart = layout.face_chart[f] as usize;
-                let orientation = if signed_uv[chart] >= 0.0 { 1.0 } else { -1.0 };
-                let uv = uv_triangle(f).map(|w| w * scale[chart]);
-                triangle_map(&frames[f], uv, orientation)
+                charts.triangle_map(layout, &frames[f], f)
             })
             .collect()
     })
+}
+
+/// Per chart, the scale that makes its UV area its 3D area, and its orientation.
+struct ChartNormalization {
+    scale: Vec<f64>,
+    /// ±1: the sign of the chart's signed UV area.
+    orientation: Vec<f64>,
+}
+
+impl ChartNormalization {
+    /// From the faces `face(0..count)`, which hold every face of each chart they touch.
+    fn of(
+        mesh: &TriMesh,
+        layout: &UvLayout,
+        frames: &[SurfaceFrame],
+        count: usize,
+        face: impl Fn(usize) -> usize + Sync,
+    ) -> Self {
+        debug_assert_eq!(frames.len(), mesh.face_count());
+        // Each face's signed UV area on all cores (gathering its corners is the cost), then
+        // per chart, in face order: 3D area, signed UV area (for its orientation) and
+        // unsigned UV area.
+        let face_uv_areas = crate::parallel::map_ranges(count, |range| {
+            range
+                .map(|k| {
+                    let [a, b, c] = layout.face_uvs(crate::mesh::FaceId::from_index(face(k)));
+                    0.5 * (b - a).perp_dot(c - a)
+                })
+                .collect()
+        });
+        let mut area_3d = vec![0.0; layout.chart_count];
+        let mut signed_uv = vec![0.0; layout.chart_count];
+        let mut unsigned_uv = vec![0.0; layout.chart_count];
+        for (k, uv_area) in face_uv_areas.into_iter().enumerate() {
+            let f = face(k);
+            let chart = layout.face_chart[f] as usize;
+            area_3d[chart] += frames[f].area;
+            signed_uv[chart] += uv_area;
+            unsigned_uv[chart] += uv_area.abs();
+        }
+        Self {
+            scale: (0..layout.chart_count)
+                .map(|c| (area_3d[c] / unsigned_uv[c].max(1e-300)).sqrt())
+                .collect(),
+            orientation: signed_uv
+                .iter()
+                .map(|&a| if a >= 0.0 { 1.0 } else { -1.0 })
+                .collect(),
+        }
+    }
+
+    /// The map of face `f`, whose surface frame is `surface`.
+    fn triangle_map(&self, layout: &UvLayout, surface: &SurfaceFrame, f: usize) -> TriangleMap {
+        let chart = layout.face_chart[f] as usize;
+        let uv = layout
+            .face_uvs(crate::mesh::FaceId::from_index(f))
+            .map(|w| w * self.scale[chart]);
+        triangle_map(surface, uv, self.orientation[chart])
+    }
 }
 
 /// The map of one triangle from its surface frame to its (normalized) UV corners;
@@ -536,8 +575,16 @@ pub fn report(
     options: MeasureOptions,
     with_overlaps: bool,
 ) -> DistortionReport {
-    let maps = triangle_maps(mesh, layout);
-    let mut report = report_from_maps(mesh, layout, &maps, options);
+    // Each triangle's map is made where it is measured, not kept in a list first.
+    let frames = surface_frames::frames_of(mesh);
+    let frames = &frames.frames;
+    let charts = ChartNormalization::of(mesh, layout, frames, mesh.face_count(), |k| k);
+    let measured = one_pass_summary::summarize_triangles(
+        mesh.face_count(),
+        |f| charts.triangle_map(layout, &frames[f], f),
+        options,
+    );
+    let mut report = report_of(mesh, layout, options, measured);
     report.overlapping_pairs = with_overlaps.then(|| overlapping_pairs(mesh, layout).len());
     report
 }
@@ -550,38 +597,17 @@ pub fn report_from_maps(
     maps: &[TriangleMap],
     options: MeasureOptions,
 ) -> DistortionReport {
-    // The singular values in the chosen direction, the angle term and the weight of the
-    // measured (non-degenerate) triangles, in one compact read; then each measure's values
-    // and summary on a thread of its own: they share nothing.
-    let measured: Vec<MeasuredTriangle> = crate::parallel::map_ranges(maps.len(), |range| {
-        maps[range]
-            .iter()
-            .filter(|t| !t.degenerate)
-            .map(|t| {
-                let (sigma1, sigma2) = t.singular_values(options.direction);
-                MeasuredTriangle {
-                    sigma1,
-                    sigma2,
-                    angle: t.angle_distortion_degrees,
-                    area: t.area,
-                }
-            })
-            .collect()
-    });
-    let weights: Vec<f64> = measured.iter().map(|t| t.area).collect();
-    let theta = options.amips_theta;
-    let summaries = crate::parallel::map_items(&Measure::ALL, |&m| {
-        let mut values = Vec::with_capacity(measured.len());
-        let totals = if m == Measure::AngleDistortion {
-            Totals::evaluating(&measured, &mut values, |t| t.angle)
-        } else {
-            Totals::evaluating(&measured, &mut values, |t| {
-                m.from_singular_values(t.sigma1, t.sigma2, theta)
-            })
-        };
-        summarize_with_totals(&values, &weights, totals)
-    });
-    let measures = Measure::ALL.into_iter().zip(summaries).collect();
+    let measured = one_pass_summary::summarize_triangles(maps.len(), |k| maps[k], options);
+    report_of(mesh, layout, options, measured)
+}
+
+/// The report of `layout` with its triangles measured.
+fn report_of(
+    mesh: &TriMesh,
+    layout: &UvLayout,
+    options: MeasureOptions,
+    measured: one_pass_summary::MeasuredLayout,
+) -> DistortionReport {
     let uv_area = (0..mesh.face_count())
         .map(|f| {
             let [a, b, c] = layout.face_uvs(crate::mesh::FaceId::from_index(f));
@@ -595,13 +621,41 @@ pub fn report_from_maps(
     DistortionReport {
         charts: layout.chart_count,
         direction: options.direction,
-        measures,
-        flipped_triangles: maps.iter().filter(|t| t.flipped).count(),
-        degenerate_triangles: maps.iter().filter(|t| t.degenerate).count(),
+        measures: Measure::ALL.into_iter().zip(measured.summaries).collect(),
+        flipped_triangles: measured.flipped,
+        degenerate_triangles: measured.degenerate,
         overlapping_pairs: None,
         uv_area,
         inside_unit_square: inside,
     }
+}
+
+/// The summary of one measure, `value(t)` of each measured triangle, by the full selection.
+fn summarize_measure(
+    measured: &[MeasuredTriangle],
+    value: impl Fn(&MeasuredTriangle) -> f64,
+) -> Summary {
+    let weights: Vec<f64> = measured.iter().map(|t| t.area).collect();
+    let mut values = Vec::with_capacity(measured.len());
+    let totals = Totals::evaluating(measured, &mut values, value);
+    summarize_with_totals(&values, &weights, totals)
+}
+
+/// For each target, the smallest of `values` whose cumulative weight (in increasing order)
+/// reaches it.
+fn weighted_quantiles_of<const K: usize>(
+    values: &[f64],
+    weights: &[f64],
+    targets: [f64; K],
+) -> [f64; K] {
+    let keys = values.iter().map(|&v| order_key(v));
+    let samples = Samples {
+        values,
+        weights,
+        low: keys.clone().min().unwrap_or(0),
+        high: keys.max().unwrap_or(0),
+    };
+    weighted_quantiles(samples, targets)
 }
 
 #[cfg(test)]
