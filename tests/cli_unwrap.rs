@@ -413,3 +413,45 @@ fn the_distortion_budget_trades_charts_for_stretch() {
         assert!(err.contains("1.001 to 10"), "{bad}: {err}");
     }
 }
+
+/// `--seam-visibility` weighs seams by how visible the surface is where they run; `stats`
+/// reports the seams' length and visibility for any file; out-of-range weights are refused.
+#[test]
+fn seams_can_be_asked_to_hide_and_stats_say_where_they_lie() {
+    let dir = tempfile::tempdir().unwrap();
+    let knight = shared_mesh("decimated-knight.obj");
+    let out = dir.path().join("hidden.obj");
+    let run = uvlab(&[
+        "unwrap",
+        knight.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--seams",
+        "charts",
+        "--seam-visibility",
+        "3",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let stats = stats_json(&out);
+    let seams = &stats["seams"];
+    let length = seams["seam_length"].as_f64().unwrap();
+    let seen = seams["seam_visibility"].as_f64().unwrap();
+    let surface = seams["surface_visibility"].as_f64().unwrap();
+    assert!(length > 1.0, "charts have seams: {seams}");
+    assert!((0.05..0.6).contains(&seen), "{seams}");
+    assert!((0.2..0.5).contains(&surface), "{seams}");
+    for bad in ["nan", "-1", "11"] {
+        let run = uvlab(&[
+            "unwrap",
+            knight.to_str().unwrap(),
+            "-o",
+            dir.path().join("bad.obj").to_str().unwrap(),
+            "--seams",
+            "charts",
+            &format!("--seam-visibility={bad}"),
+        ]);
+        let err = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{bad}: {err}");
+        assert!(err.contains("0 to 10"), "{bad}: {err}");
+    }
+}

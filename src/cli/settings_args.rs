@@ -69,6 +69,11 @@ pub struct SettingsArgs {
     #[arg(long, default_value_t = Segmentation::default().layout_symmetric_dirichlet,
           value_parser = finite_in(1.001, 10.0))]
     pub max_distortion: f64,
+    /// How much --seams charts prefers seams where the surface is seen least (in folds and
+    /// hollows), 0 (by length alone) to 10; the default is 1.
+    #[arg(long, default_value_t = Segmentation::default().seam_visibility_weight,
+          value_parser = finite_in(0.0, 10.0))]
+    pub seam_visibility: f64,
     /// Iterations of slim (default 20) and arap (default 100), Newton steps of abf (default
     /// 20), 1 to 10000; each also stops once it has converged.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000))]
@@ -110,7 +115,10 @@ impl SettingsArgs {
             "none" => SeamChoice::None,
             "auto" => SeamChoice::Auto,
             "sharp" => SeamChoice::Sharp { angle: self.angle },
-            "charts" => SeamChoice::Charts(Segmentation::with_budget(self.max_distortion)),
+            "charts" => SeamChoice::Charts(Segmentation {
+                seam_visibility_weight: self.seam_visibility,
+                ..Segmentation::with_budget(self.max_distortion)
+            }),
             "keep" => {
                 let Some(uvs) = surface.corner_uvs.clone() else {
                     anyhow::bail!(

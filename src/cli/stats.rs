@@ -41,8 +41,10 @@ pub fn run(args: &StatsArgs) -> anyhow::Result<()> {
         amips_theta: args.amips_theta,
     };
     let report = distortion::report(&surface.mesh, &layout, options, true);
+    let seams = crate::seams::visibility::seam_visibility(&surface.mesh, &layout.corner_uvs);
     if args.json {
         let mut value = serde_json::to_value(&report)?;
+        value["seams"] = serde_json::to_value(seams)?;
         value["file"] = json!(args.file.display().to_string());
         value["faces"] = json!(surface.mesh.face_count());
         println!("{}", serde_json::to_string_pretty(&value)?);
@@ -65,6 +67,12 @@ pub fn run(args: &StatsArgs) -> anyhow::Result<()> {
         } else {
             ""
         }
+    );
+    println!(
+        "  seams {:.2} × √area long, seen from {:.0} % of directions on average (the surface: {:.0} %)",
+        seams.seam_length,
+        100.0 * seams.seam_visibility,
+        100.0 * seams.surface_visibility
     );
     println!(
         "  {:<20} {:>12} {:>12} {:>12} {:>12}",

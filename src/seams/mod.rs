@@ -8,5 +8,6 @@ pub mod paths;
 pub mod segment;
 pub mod sharp;
 pub mod smooth_borders;
+pub mod visibility;
 
 pub use cut::{CutMesh, cut_along_seams};

@@ -6,7 +6,10 @@
 //! The charts the growing and splitting rounds leave are many: a normal cone cuts long before
 //! a chart stops flattening well. Here every pair of charts that share edges is a candidate,
 //! ranked by how much of the smaller chart's outline the merge removes (seam saved, compact
-//! union). Each round takes the best candidates that share no chart, tries them on all cores
+//! union). Outlines are measured in seam cost: an edge's length, weighed by how visible the
+//! surface is there when the segmentation asks seams to hide (`seams::visibility`), so the
+//! visible borders go first and the seams left when the budget runs out lie where they show
+//! least. Each round takes the best candidates that share no chart, tries them on all cores
 //! and, in rank order, keeps every union that
 //! - is a disk (two charts meeting along two separate arcs would need a new cut: refused; the
 //!   Euler characteristic tells before anything is cut),
@@ -56,7 +59,10 @@ pub struct Energy {
 
 /// Groups the charts `charts` (each a sorted list of faces of `mesh`, with its `energy` as
 /// solved) into unions that meet `budget` under `settings.method`. Returns the unions of more
-/// than one chart; charts in no union stay as they are. `cancelled` is asked between rounds.
+/// than one chart; charts in no union stay as they are. `seam_cost` is what cutting each edge
+/// costs (its length, or its length weighed by visibility), by which pairs are ranked.
+/// `cancelled` is asked between rounds.
+#[allow(clippy::too_many_arguments)] // each is a distinct input of the merge, documented here
 pub fn merge_charts(
     mesh: &TriMesh,
     topology: &Topology,
@@ -64,6 +70,7 @@ pub fn merge_charts(
     energy: &[Energy],
     settings: &Settings,
     budget: DistortionBudget,
+    seam_cost: &[f64],
     cancelled: &dyn Fn() -> bool,
 ) -> Vec<MergedChart> {
     let mut group_of_face = vec![u32::MAX; mesh.face_count()];
@@ -78,8 +85,8 @@ pub fn merge_charts(
     let total_area: f64 = energy.iter().map(|e| e.area).sum();
     let mut total_energy: f64 = energy.iter().map(|e| e.weighted).sum();
     let mut solved: Vec<Option<(ChartKey, CachedChart)>> = vec![None; charts.len()];
-    let mut shared = shared_lengths(mesh, topology, &group_of_face);
-    let mut outline: Vec<f64> = outlines(charts.len(), mesh, topology, &group_of_face);
+    let mut shared = shared_costs(topology, &group_of_face, seam_cost);
+    let mut outline: Vec<f64> = outlines(charts.len(), topology, &group_of_face, seam_cost);
     let mut refused: BTreeSet<(u32, u32)> = BTreeSet::new();
     // Each chart's shape, so that a trial learns its union's from the two charts' border
     // alone (a chart that absorbs small neighbours is not walked again for each).
@@ -191,13 +198,13 @@ pub fn chart_energies(mesh: &TriMesh, layout: &UvLayout) -> Vec<Energy> {
 
 /// Length of the edges each pair of charts shares (pairs as (lower, higher) chart), over the
 /// manifold edges between two charts.
-fn shared_lengths(
-    mesh: &TriMesh,
+fn shared_costs(
     topology: &Topology,
     group_of_face: &[u32],
+    seam_cost: &[f64],
 ) -> BTreeMap<(u32, u32), f64> {
     let mut shared = BTreeMap::new();
-    for (e, &[a, b]) in topology.edges.iter().enumerate() {
+    for e in 0..topology.edges.len() {
         let faces = topology.edge_faces(e as u32);
         if faces.len() != 2 {
             continue;
@@ -207,15 +214,19 @@ fn shared_lengths(
             group_of_face[faces[1] as usize],
         );
         if g != h {
-            let length = (mesh.positions[a as usize] - mesh.positions[b as usize]).length();
-            *shared.entry((g.min(h), g.max(h))).or_insert(0.0) += length;
+            *shared.entry((g.min(h), g.max(h))).or_insert(0.0) += seam_cost[e];
         }
     }
     shared
 }
 
-/// Each chart's outline length: its edges with no face of the chart across them.
-fn outlines(count: usize, mesh: &TriMesh, topology: &Topology, group_of_face: &[u32]) -> Vec<f64> {
+/// Each chart's outline, in seam cost: its edges with no face of the chart across them.
+fn outlines(
+    count: usize,
+    topology: &Topology,
+    group_of_face: &[u32],
+    seam_cost: &[f64],
+) -> Vec<f64> {
     let mut outline = vec![0.0; count];
     for (f, edges) in topology.face_edges.iter().enumerate() {
         let g = group_of_face[f];
@@ -226,9 +237,7 @@ fn outlines(count: usize, mesh: &TriMesh, topology: &Topology, group_of_face: &[
             let faces = topology.edge_faces(e);
             let inside = faces.len() == 2 && faces.iter().all(|&h| group_of_face[h as usize] == g);
             if !inside {
-                let [a, b] = topology.edges[e as usize];
-                outline[g as usize] +=
-                    (mesh.positions[a as usize] - mesh.positions[b as usize]).length();
+                outline[g as usize] += seam_cost[e as usize];
             }
         }
     }
@@ -560,6 +569,7 @@ mod tests {
             &energy,
             &settings,
             budget,
+            &crate::seams::visibility::edge_seam_costs(mesh, &topology, 0.0),
             &|| false,
         )
         .into_iter()

@@ -252,9 +252,21 @@ fn merge_round(
         chart_p95: segmentation.max_symmetric_dirichlet_p95,
     };
     let energy = chart_energies(mesh, layout);
-    merge_charts(mesh, topology, &faces, &energy, settings, budget, &|| {
-        progress.cancelled()
-    })
+    let seam_cost = crate::seams::visibility::edge_seam_costs(
+        mesh,
+        topology,
+        segmentation.seam_visibility_weight,
+    );
+    merge_charts(
+        mesh,
+        topology,
+        &faces,
+        &energy,
+        settings,
+        budget,
+        &seam_cost,
+        &|| progress.cancelled(),
+    )
 }
 
 /// Gives each union of `unions` a label of its own and each other chart one too, and leaves

@@ -160,6 +160,10 @@ pub struct Segmentation {
     /// Charts smaller than this fraction of the surface are merged into a neighbour when the
     /// union still fits the normal cone.
     pub min_chart_area_fraction: f64,
+    /// How much merging prefers to remove the seams that show: 0 ranks the borders between
+    /// charts by their length alone; above 0 each edge's length is weighed by how visible the
+    /// surface is there (`seams::visibility`), so the seams that stay lie in folds and hollows.
+    pub seam_visibility_weight: f64,
 }
 
 impl Default for Segmentation {
@@ -171,6 +175,7 @@ impl Default for Segmentation {
             max_symmetric_dirichlet_p95: 1.24,
             max_rounds: 16,
             min_chart_area_fraction: 0.01,
+            seam_visibility_weight: 1.0,
         }
     }
 }
