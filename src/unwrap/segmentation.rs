@@ -4,6 +4,8 @@
 //!
 //! Charts are grown by normal cone (`seams::segment`), small ones merged, and their borders
 //! shortened (`seams::smooth_borders`, again after each split, between the new halves only).
+//! A split's border is first moved to the cheapest cut near it (`seams::cheapest_border`),
+//! each edge costing its length weighed by how visible the surface is there.
 //! Each round cuts only the labels that changed (`super::chart_pieces`, label by label, on all
 //! cores) and solves only the charts that changed (the [`ChartCache`]); the solve time
 //! reported is the sum. A chart already failing is not searched for overlaps, and a split
@@ -22,6 +24,7 @@ use super::pipeline::Progress;
 use super::{Segmentation, Settings, UnwrapError};
 use crate::distortion::{Measure, MeasureOptions, overlapping_pairs_among, triangle_maps_among};
 use crate::mesh::{Topology, TriMesh, UvLayout};
+use crate::seams::cheapest_border::settle_border;
 use crate::seams::segment::{grow_charts, merge_small_charts, split_in_two};
 use crate::seams::smooth_borders::smooth_borders;
 
@@ -35,6 +38,12 @@ pub fn segment_and_solve(
     cache: &mut ChartCache,
 ) -> Result<(ChartSet, SolvedCharts), UnwrapError> {
     let all: Vec<u32> = (0..mesh.face_count() as u32).collect();
+    // What cutting each edge costs, for the splits' borders and the merges' ranks.
+    let seam_cost = crate::seams::visibility::edge_seam_costs(
+        mesh,
+        topology,
+        segmentation.seam_visibility_weight,
+    );
     let mut labels = grow_charts(mesh, topology, &all, segmentation.max_angle_degrees, 0);
     let min_area = mesh.total_area() * segmentation.min_chart_area_fraction;
     merge_small_charts(
@@ -157,6 +166,7 @@ pub fn segment_and_solve(
                     layout,
                     settings,
                     segmentation,
+                    &seam_cost,
                     progress,
                 );
                 if progress.cancelled() {
@@ -210,7 +220,9 @@ pub fn segment_and_solve(
         // Split on all cores; the labels of split `k` are `first + 2k` and `first + 2k + 1`.
         let first_label = label_count as u32;
         let halves = crate::parallel::map_items(&to_split, |(faces, seeds)| {
-            split_in_two(mesh, topology, faces, *seeds, 0)
+            let mut half = split_in_two(mesh, topology, faces, *seeds, 0);
+            settle_border(topology, faces, &mut half, &seam_cost);
+            half
         });
         for (k, ((faces, _), mut half)) in to_split.iter().zip(halves).enumerate() {
             // A half with no area (zero-area triangles split off) has nothing to flatten: such
@@ -231,7 +243,8 @@ pub fn segment_and_solve(
 }
 
 /// The unions of `chart_set`'s charts (solved as `layout`) that keep the layout within the
-/// segmentation's budget.
+/// segmentation's budget, pairs ranked by `seam_cost`.
+#[allow(clippy::too_many_arguments)] // each is a distinct input of the merge, documented here
 fn merge_round(
     mesh: &TriMesh,
     topology: &Topology,
@@ -239,6 +252,7 @@ fn merge_round(
     layout: &UvLayout,
     settings: &Settings,
     segmentation: &Segmentation,
+    seam_cost: &[f64],
     progress: &Progress,
 ) -> Vec<MergedChart> {
     let faces: Vec<&[u32]> = chart_set
@@ -252,11 +266,6 @@ fn merge_round(
         chart_p95: segmentation.max_symmetric_dirichlet_p95,
     };
     let energy = chart_energies(mesh, layout);
-    let seam_cost = crate::seams::visibility::edge_seam_costs(
-        mesh,
-        topology,
-        segmentation.seam_visibility_weight,
-    );
     merge_charts(
         mesh,
         topology,
@@ -264,7 +273,7 @@ fn merge_round(
         &energy,
         settings,
         budget,
-        &seam_cost,
+        seam_cost,
         &|| progress.cancelled(),
     )
 }
