@@ -68,12 +68,16 @@ pub fn run(args: &StatsArgs) -> anyhow::Result<()> {
             ""
         }
     );
-    println!(
-        "  seams {:.2} × √area long, seen from {:.0} % of directions on average (the surface: {:.0} %)",
-        seams.seam_length,
-        100.0 * seams.seam_visibility,
-        100.0 * seams.surface_visibility
-    );
+    if seams.seam_length > 0.0 {
+        println!(
+            "  seams {:.2} × √area long, seen from {:.0} % of directions on average (the surface: {:.0} %)",
+            seams.seam_length,
+            100.0 * seams.seam_visibility,
+            100.0 * seams.surface_visibility
+        );
+    } else {
+        println!("  no seams");
+    }
     println!(
         "  {:<20} {:>12} {:>12} {:>12} {:>12}",
         "measure", "mean", "median", "p95", "max"

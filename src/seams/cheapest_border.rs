@@ -26,22 +26,7 @@ pub fn settle_border(
     half: &mut [u32],
     seam_cost: &[f64],
 ) -> bool {
-    let member = |f: u32| faces.binary_search(&f).ok();
-    // Each face's neighbours inside `faces`, with the edge between them.
-    let neighbours: Vec<Vec<(usize, usize)>> = faces
-        .iter()
-        .map(|&f| {
-            topology.face_edges[f as usize]
-                .iter()
-                .filter(|&&e| e != NO_EDGE && topology.edge_faces(e).len() == 2)
-                .filter_map(|&e| {
-                    let pair = topology.edge_faces(e);
-                    let g = if pair[0] == f { pair[1] } else { pair[0] };
-                    member(g).map(|j| (j, e as usize))
-                })
-                .collect()
-        })
-        .collect();
+    let neighbours = neighbours_within(topology, faces);
     // The band: faces within BAND_RINGS rings of a face on the border.
     let mut ring = vec![usize::MAX; faces.len()];
     let mut queue = VecDeque::new();
@@ -111,6 +96,25 @@ pub fn settle_border(
     }
     half.copy_from_slice(&settled);
     true
+}
+
+/// Each face's neighbours across manifold edges inside `faces` (sorted), as places in
+/// `faces`, with the edge between them.
+fn neighbours_within(topology: &Topology, faces: &[u32]) -> Vec<Vec<(usize, usize)>> {
+    faces
+        .iter()
+        .map(|&f| {
+            topology.face_edges[f as usize]
+                .iter()
+                .filter(|&&e| e != NO_EDGE && topology.edge_faces(e).len() == 2)
+                .filter_map(|&e| {
+                    let pair = topology.edge_faces(e);
+                    let g = if pair[0] == f { pair[1] } else { pair[0] };
+                    faces.binary_search(&g).ok().map(|j| (j, e as usize))
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// Whether the faces of `side` are one piece through shared edges.
@@ -244,14 +248,7 @@ mod tests {
         let topology = Topology::build(&mesh);
         let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
         // Left and right of a wavy line around x = 0.5.
-        let mut half: Vec<u32> = faces
-            .iter()
-            .map(|&f| {
-                let [a, b, c] = mesh.triangle_positions(f as usize);
-                let m = (a + b + c) / 3.0;
-                (m.x > 0.5 + 0.05 * (m.y * 25.0).sin()) as u32
-            })
-            .collect();
+        let mut half = halves(&mesh, &faces, |m| m.x > 0.5 + 0.05 * (m.y * 25.0).sin());
         let cost = lengths(&mesh, &topology);
         let before = border_cost(&topology, &faces, &half, &cost);
         assert!(settle_border(&topology, &faces, &mut half, &cost));
@@ -272,20 +269,15 @@ mod tests {
         let mesh = crate::fixtures::flat_square(24);
         let topology = Topology::build(&mesh);
         let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
-        let mut half: Vec<u32> = faces
-            .iter()
-            .map(|&f| {
-                let [a, b, c] = mesh.triangle_positions(f as usize);
-                ((a.x + b.x + c.x) / 3.0 > 0.5) as u32
-            })
-            .collect();
+        let mut half = halves(&mesh, &faces, |m| m.x > 0.5);
+        let length = lengths(&mesh, &topology);
         let cost: Vec<f64> = topology
             .edges
             .iter()
-            .enumerate()
-            .map(|(e, &[a, b])| {
+            .zip(&length)
+            .map(|(&[a, b], &l)| {
                 let x = 0.5 * (mesh.positions[a as usize].x + mesh.positions[b as usize].x);
-                lengths(&mesh, &topology)[e] * if (x - 0.5).abs() < 0.03 { 10.0 } else { 1.0 }
+                l * if (x - 0.5).abs() < 0.03 { 10.0 } else { 1.0 }
             })
             .collect();
         let before = border_cost(&topology, &faces, &half, &cost);
@@ -296,20 +288,18 @@ mod tests {
     }
 
     fn connected_halves(topology: &Topology, faces: &[u32], half: &[u32]) -> bool {
-        let neighbours: Vec<Vec<(usize, usize)>> = faces
+        let neighbours = neighbours_within(topology, faces);
+        (0..2).all(|side| connected(&neighbours, half, side))
+    }
+
+    /// Half 1 where `right(centroid)` holds, half 0 elsewhere.
+    fn halves(mesh: &TriMesh, faces: &[u32], right: impl Fn(glam::DVec3) -> bool) -> Vec<u32> {
+        faces
             .iter()
             .map(|&f| {
-                topology.face_edges[f as usize]
-                    .iter()
-                    .filter(|&&e| e != NO_EDGE && topology.edge_faces(e).len() == 2)
-                    .map(|&e| {
-                        let pair = topology.edge_faces(e);
-                        let g = if pair[0] == f { pair[1] } else { pair[0] };
-                        (faces.binary_search(&g).unwrap(), e as usize)
-                    })
-                    .collect()
+                let [a, b, c] = mesh.triangle_positions(f as usize);
+                right((a + b + c) / 3.0) as u32
             })
-            .collect();
-        (0..2).all(|side| connected(&neighbours, half, side))
+            .collect()
     }
 }

@@ -160,9 +160,10 @@ pub struct Segmentation {
     /// Charts smaller than this fraction of the surface are merged into a neighbour when the
     /// union still fits the normal cone.
     pub min_chart_area_fraction: f64,
-    /// How much merging prefers to remove the seams that show: 0 ranks the borders between
-    /// charts by their length alone; above 0 each edge's length is weighed by how visible the
-    /// surface is there (`seams::visibility`), so the seams that stay lie in folds and hollows.
+    /// How much the segmentation prefers seams where the surface is seen least: a split's
+    /// border settles on the cheapest cut near it and merges are ranked by the seam they
+    /// remove, each edge costing its length times `0.1 + w · visibility`
+    /// (`seams::visibility`); 0 weighs length alone.
     pub seam_visibility_weight: f64,
 }
 
