@@ -7,7 +7,7 @@
 //! orthographic depth image, and the vertex is seen when it faces the viewer and lies within a
 //! few pixels of the nearest depth at its pixel. Every vertex is also drawn as a point, so
 //! that triangles smaller than a pixel leave no holes to see through. On a convex surface
-//! every vertex is seen from about half the directions; in a crease, a armpit or the inside of
+//! every vertex is seen from about half the directions; in a crease, an armpit or the inside of
 //! an ear, from far fewer.
 //!
 //! The directions are drawn on all cores and their counts added in order, so the result is
