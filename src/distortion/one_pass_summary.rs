@@ -124,20 +124,21 @@ impl Evaluator {
     /// Measure `M` of [`Measure::ALL`], compiled for that measure alone.
     #[inline(always)]
     fn value_of<const M: usize>(&self, sigma1: f64, sigma2: f64, angle: f64, theta: f64) -> f64 {
-        let m = Measure::ALL[M];
-        if m == Measure::AngleDistortion {
-            angle
-        } else {
-            m.from_singular_values(sigma1, sigma2, theta)
-        }
+        measure_value(Measure::ALL[M], sigma1, sigma2, angle, theta)
     }
 
     fn value(&self, m: Measure, t: &MeasuredTriangle) -> f64 {
-        if m == Measure::AngleDistortion {
-            t.angle
-        } else {
-            m.from_singular_values(t.sigma1, t.sigma2, self.options.amips_theta)
-        }
+        measure_value(m, t.sigma1, t.sigma2, t.angle, self.options.amips_theta)
+    }
+}
+
+/// Measure `m` from the singular values and the angle distortion.
+#[inline(always)]
+fn measure_value(m: Measure, sigma1: f64, sigma2: f64, angle: f64, theta: f64) -> f64 {
+    if m == Measure::AngleDistortion {
+        angle
+    } else {
+        m.from_singular_values(sigma1, sigma2, theta)
     }
 }
 

@@ -15,7 +15,7 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::mesh::{Topology, TriMesh};
+use crate::mesh::{Topology, TriMesh, UvLayout};
 
 /// View directions.
 const DIRECTIONS: usize = 48;
@@ -107,27 +107,13 @@ pub fn seam_visibility(mesh: &TriMesh, corner_uvs: &[DVec2]) -> SeamVisibility {
     );
     let topology = Topology::build(&welded);
     let visibility = vertex_visibility(&welded);
-    let uv_at = |f: u32, v: u32| {
-        let k = welded.triangles[f as usize]
-            .iter()
-            .position(|&w| w == v)
-            .unwrap_or(0);
-        corner_uvs[3 * f as usize + k]
-    };
+    let layout = UvLayout::from_corner_uvs(&welded, &topology, corner_uvs.to_vec());
     let (mut length, mut seen) = (0.0, 0.0);
-    for (e, &[a, b]) in topology.edges.iter().enumerate() {
-        let faces = topology.edge_faces(e as u32);
-        if faces.len() != 2 {
-            continue;
-        }
-        let cut = [a, b]
-            .iter()
-            .any(|&v| uv_at(faces[0], v) != uv_at(faces[1], v));
-        if cut {
-            let l = (welded.positions[a as usize] - welded.positions[b as usize]).length();
-            length += l;
-            seen += l * 0.5 * (visibility[a as usize] + visibility[b as usize]);
-        }
+    for e in layout.seam_edges(&welded, &topology) {
+        let [a, b] = topology.edges[e as usize];
+        let l = (welded.positions[a as usize] - welded.positions[b as usize]).length();
+        length += l;
+        seen += l * 0.5 * (visibility[a as usize] + visibility[b as usize]);
     }
     let (mut area, mut surface_seen) = (0.0, 0.0);
     for (f, t) in welded.triangles.iter().enumerate() {
