@@ -4,7 +4,7 @@
 use glam::DVec2;
 
 use super::PackOptions;
-use super::hull::minimal_box_rotation;
+use super::hull::{convex_hull, minimal_box_rotation};
 use crate::mesh::{FaceId, TriMesh, UvLayout};
 
 /// A chart normalized to 3D scale and rotated to its smallest bounding box, corner at (0, 0).
@@ -15,15 +15,69 @@ pub(super) struct PreparedChart {
     /// The chart's outline, as directed edges, when all its triangles turn the same way: then
     /// the outline alone tells which cells the triangles cover (see [`footprint`]).
     outline: Option<Vec<[DVec2; 2]>>,
+    /// The chart turned by each of [`ORIENTATIONS`] angles, evenly spaced over the full turn.
+    pub(super) orientations: Vec<Orientation>,
+}
+
+/// Turns tried per chart: every 22.5°. Charts are curved and concave; a turn between the
+/// quarter turns often lets one chart's bulge into another's hollow.
+pub(super) const ORIENTATIONS: usize = 16;
+
+/// A chart turned by one angle, moved back to the first quadrant.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Orientation {
+    /// The turn, as a unit complex number (exact for the quarter turns).
+    rotation: DVec2,
+    /// The turned chart's lowest corner, subtracted so it starts at the origin.
+    lowest: DVec2,
+    /// The turned chart's box.
+    pub(super) size: DVec2,
+}
+
+impl Orientation {
+    /// Point `p` of the chart's frame in this orientation's frame.
+    pub(super) fn apply(&self, p: DVec2) -> DVec2 {
+        self.rotation.rotate(p) - self.lowest
+    }
 }
 
 impl PreparedChart {
     pub(super) fn new(triangles: Vec<[DVec2; 3]>, size: DVec2) -> Self {
         let outline = outline(&triangles);
+        let points: Vec<DVec2> = triangles.iter().flatten().copied().collect();
+        let hull = convex_hull(&points);
+        let orientations = (0..ORIENTATIONS)
+            .map(|o| {
+                let rotation = if (4 * o) % ORIENTATIONS == 0 {
+                    [DVec2::X, DVec2::Y, -DVec2::X, -DVec2::Y][4 * o / ORIENTATIONS]
+                } else {
+                    DVec2::from_angle(o as f64 * std::f64::consts::TAU / ORIENTATIONS as f64)
+                };
+                if hull.is_empty() {
+                    return Orientation {
+                        rotation,
+                        lowest: DVec2::ZERO,
+                        size: DVec2::ZERO,
+                    };
+                }
+                let (lo, hi) =
+                    hull.iter()
+                        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+                            let q = rotation.rotate(*p);
+                            (lo.min(q), hi.max(q))
+                        });
+                Orientation {
+                    rotation,
+                    lowest: lo,
+                    size: hi - lo,
+                }
+            })
+            .collect();
         Self {
             triangles,
             size,
             outline,
+            orientations,
         }
     }
 }
@@ -190,13 +244,14 @@ pub(super) fn prepare(
 pub(super) fn footprint(
     chart: &PreparedChart,
     scale: f64,
-    quarter_turns: u8,
+    orientation: usize,
     cell: f64,
     pad: f64,
     limit: usize,
 ) -> Option<Footprint> {
-    let map = |p: DVec2| turn(chart.size, quarter_turns, p) * scale + DVec2::splat(pad);
-    let size = turned_size(chart.size, quarter_turns) * scale + DVec2::splat(2.0 * pad);
+    let orientation = chart.orientations[orientation];
+    let map = |p: DVec2| orientation.apply(p) * scale + DVec2::splat(pad);
+    let size = orientation.size * scale + DVec2::splat(2.0 * pad);
     let width = ((size.x / cell).ceil() as usize).max(1);
     let rows = ((size.y / cell).ceil() as usize).max(1) + 1;
     if width > limit || rows > limit + 1 {
@@ -311,26 +366,6 @@ pub(super) fn footprint(
     })
 }
 
-/// Point `p` of a chart in the box `[0, size]`, turned `quarter_turns` times by 90°
-/// counter-clockwise about the box and moved back into the turned box's corner at the origin.
-pub(super) fn turn(size: DVec2, quarter_turns: u8, p: DVec2) -> DVec2 {
-    match quarter_turns % 4 {
-        0 => p,
-        1 => DVec2::new(size.y - p.y, p.x),
-        2 => DVec2::new(size.x - p.x, size.y - p.y),
-        _ => DVec2::new(p.y, size.x - p.x),
-    }
-}
-
-/// The size of a box of `size` turned `quarter_turns` times.
-pub(super) fn turned_size(size: DVec2, quarter_turns: u8) -> DVec2 {
-    if quarter_turns % 2 == 1 {
-        DVec2::new(size.y, size.x)
-    } else {
-        size
-    }
-}
-
 /// The y range of segment `a`–`b` inside the vertical strip `x0 ≤ x ≤ x1`, if it reaches it.
 fn clip_segment_to_strip(a: DVec2, b: DVec2, x0: f64, x1: f64) -> Option<(f64, f64)> {
     let (lo_x, hi_x) = (a.x.min(b.x), a.x.max(b.x));
@@ -377,6 +412,9 @@ pub(super) fn clip_to_strip(t: &[DVec2; 3], x0: f64, x1: f64) -> Option<(f64, f6
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The orientation a quarter turn counter-clockwise from the chart's own.
+    const QUARTER: usize = ORIENTATIONS / 4;
 
     #[test]
     fn a_triangle_clipped_to_strips() {
@@ -472,7 +510,12 @@ mod tests {
             outline: None,
             ..PreparedChart::new(chart.triangles.clone(), chart.size)
         };
-        for (cell, pad, turns) in [(0.05, 0.0, 0), (0.13, 0.02, 1), (0.5, 0.3, 3)] {
+        for (cell, pad, turns) in [
+            (0.05, 0.0, 0),
+            (0.13, 0.02, 1),
+            (0.5, 0.3, 3),
+            (0.2, 0.1, QUARTER),
+        ] {
             let fast = footprint(&chart, 1.0, turns, cell, pad, 1000).unwrap();
             let exact = footprint(&by_triangles, 1.0, turns, cell, pad, 1000).unwrap();
             // Every triangle's cells are marked, corners and centres (the cover, dilated).
@@ -523,7 +566,7 @@ mod tests {
         assert_eq!(print.column(2), &[(0, 2)], "the gap of the U is free");
         // A quarter turn makes it a C open to the left: its columns over the posts have two
         // intervals, with room between them.
-        let turned = footprint(&u, 1.0, 1, 0.5, 0.0, 100).unwrap();
+        let turned = footprint(&u, 1.0, QUARTER, 0.5, 0.0, 100).unwrap();
         assert_eq!(turned.column(0), &[(0, 2), (4, 6)]);
         assert_eq!((turned.bottom[0], turned.top[0]), (0, 6));
         assert_eq!(turned.column(5), &[(0, 6)], "the base");

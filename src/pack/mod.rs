@@ -13,14 +13,18 @@
 //!    chart keeps each of its runs of cells, so a smaller chart can sit in the gap between.
 //!    A chart whose triangles all turn one way is measured from its outline alone (the same
 //!    cells, in time of its border).
-//! 3. Charts are placed in decreasing area, each in the quarter turn and position with the
-//!    lowest top (bottom-left); the largest scale at which everything fits in the square is
-//!    found by a bracket search.
+//! 3. Charts are placed in decreasing area, each in the turn (of 16, every 22.5°) and
+//!    position with the lowest top; if they do not all fit, by the lowest centre of gravity
+//!    (which drops concave charts into each other's hollows), then in orders near the first
+//!    with neighbours swapped. How many turns, scores and orders are tried is set by the number
+//!    of charts ([`placement::Effort`]): few charts get all of them, where each chart's shape
+//!    decides most of the waste; a thousand get the quarter turns and one order. The largest
+//!    scale at which everything fits in the square is found by a bracket search.
 //!
 //! Everything is ordered by chart index on ties: the same input gives the same layout.
 //!
 //! The parts, one file each: [`footprint`] (charts normalized and measured per column),
-//! [`hull`] (convex hull and the minimal box), [`placement`] (the grid and bottom-left
+//! [`hull`] (convex hull and the minimal box), [`placement`] (the grid and greedy
 //! placement), [`scale_search`] (the largest scale that fits).
 
 mod footprint;
@@ -35,7 +39,7 @@ use crate::mesh::{FaceId, TriMesh, UvLayout};
 use footprint::{PreparedChart, chart_area, prepare};
 use obstacles::KeptChart;
 pub use obstacles::ObstacleCache;
-use placement::{Column, Placement, place_all};
+use placement::{Column, Effort, Placement, place_all};
 use scale_search::largest_fitting_scale;
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -44,8 +48,9 @@ pub struct PackOptions {
     pub margin_texels: f64,
     /// Texture size the margin is measured in (texels per unit of UV).
     pub texture_size: u32,
-    /// Turn charts: each to its smallest bounding box, then by whichever quarter turn fits
-    /// best. Off, every chart keeps its orientation (for textures with a direction).
+    /// Turn charts: each to its smallest bounding box, then by whichever of 16 turns (every
+    /// 22.5°) fits best. Off, every chart keeps its orientation (for textures with a
+    /// direction).
     pub allow_rotation: bool,
     /// Keep the charts' sizes relative to one another, as the layout has them, instead of
     /// scaling each to its surface area (one texel density for all).
@@ -145,7 +150,7 @@ fn pack_around(
         let longest = size.x.max(size.y).max(1e-300);
         let scale = (1.0 - margin).max(0.0) / longest;
         let placement = Placement {
-            quarter_turns: 0,
+            orientation: 0,
             offset: DVec2::ZERO,
         };
         apply(layout, &charts, &[placement], scale, 0.5 * margin);
@@ -156,11 +161,11 @@ fn pack_around(
         };
     }
     let total_area: f64 = charts.iter().map(chart_area).sum();
+    let effort = Effort::for_charts(charts.len(), options.allow_rotation);
     let coarse_columns = (columns / 4).max(64);
     let fine_grid = kept.grid(obstacles, columns, 0.5 * margin);
     if let Some(scale) = first_try
-        && let Some(placements) =
-            place_all(&charts, scale, margin, &fine_grid, options.allow_rotation)
+        && let Some(placements) = place_all(&charts, scale, margin, &fine_grid, effort)
     {
         apply(layout, &charts, &placements, scale, 0.5 * margin);
         return PackReport {
@@ -176,7 +181,7 @@ fn pack_around(
         } else {
             &fine_grid
         };
-        place_all(&charts, scale, margin, grid, options.allow_rotation)
+        place_all(&charts, scale, margin, grid, effort)
     };
 
     // The search for the largest scale that fits runs first on a coarse grid, where a round
@@ -207,7 +212,7 @@ fn pack_around(
                 let placed = if halvings <= 40 {
                     place(scale, columns)
                 } else {
-                    place_all(&charts, scale, margin, &empty, options.allow_rotation)
+                    place_all(&charts, scale, margin, &empty, effort)
                 };
                 if let Some(p) = placed {
                     break (scale, p);
@@ -346,7 +351,7 @@ fn apply(
         next_triangle[c] += 1;
         for k in 0..3 {
             let p = t[k];
-            let q = footprint::turn(chart.size, placement.quarter_turns, p);
+            let q = chart.orientations[placement.orientation].apply(p);
             layout.face_uvs_mut(FaceId::from_index(f))[k] =
                 placement.offset + q * scale + DVec2::splat(pad);
         }

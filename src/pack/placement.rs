@@ -1,17 +1,34 @@
-//! The packing grid and bottom-left placement: occupied row intervals per column (kept charts
-//! are marked on it by [`super::obstacles`]), and each chart dropped to the lowest top it can
-//! reach.
+//! The packing grid and greedy placement: occupied row intervals per column (kept charts are
+//! marked on it by [`super::obstacles`]), and each chart dropped to the position and turn with
+//! the lowest score it can reach (its top, or its centre of gravity).
+//!
+//! The search is exact but mostly skips: per column, the lowest free run of each power-of-two
+//! length ([`Column::first_gaps`]) bounds from below where a chart's interval of that length
+//! can sit, and blocks of [`BLOCK`] positions, then single positions from a few columns, then
+//! from all columns, are dropped as soon as their bound cannot beat the best position found.
+//! Only the rest are tested interval by interval. The choice is the one trying every position
+//! makes (`the_bounded_search_takes_the_position_trying_every_one_takes`).
+
+use std::cell::OnceCell;
 
 use glam::DVec2;
 
-use super::footprint::{Footprint, PreparedChart, chart_area, footprint};
+use super::footprint::{Footprint, ORIENTATIONS, PreparedChart, chart_area, footprint};
 
 /// A chart's place: its orientation and its lower-left corner in UV.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Placement {
-    /// Quarter turns (counter-clockwise) from the chart's smallest box.
-    pub(super) quarter_turns: u8,
+    /// Which of the chart's orientations (counter-clockwise turns from its smallest box).
+    pub(super) orientation: usize,
     pub(super) offset: DVec2,
+}
+
+/// Levels of [`Column::first_gaps`]: runs of 1, 2, 4, … 1,024 rows and more.
+pub(super) const GAP_LEVELS: usize = 11;
+
+/// The level of [`Column::first_gaps`] a run of `length` rows needs.
+fn gap_level(length: i64) -> usize {
+    ((63 - length.max(1).leading_zeros()) as usize).min(GAP_LEVELS - 1)
 }
 
 /// Gaps in a column shorter than this many cells are counted as occupied: few charts fit them,
@@ -41,13 +58,37 @@ impl Column {
     }
 
     /// The lowest free row: everything below it is occupied.
+    #[cfg(test)]
     pub(super) fn lowest_free(&self) -> i64 {
-        match self.intervals.first() {
-            Some(&(s, e)) if s <= 0 => e,
-            _ => 0,
-        }
+        self.first_gaps()[0]
     }
 
+    /// Per level `k`, the lowest row where a free run of at least 2^k rows starts (the run
+    /// above the column's top is endless): a chart's interval of `n` rows in this column can
+    /// start no lower than the entry of level ⌊log₂ n⌋.
+    pub(super) fn first_gaps(&self) -> [i64; GAP_LEVELS] {
+        let mut first = [i64::MAX; GAP_LEVELS];
+        let mut free_from = 0;
+        for &(s, e) in &self.intervals {
+            let length = s - free_from;
+            if length > 0 {
+                for (k, entry) in first.iter_mut().enumerate() {
+                    if *entry == i64::MAX && length >= 1 << k {
+                        *entry = free_from;
+                    }
+                }
+            }
+            free_from = free_from.max(e);
+        }
+        for entry in &mut first {
+            if *entry == i64::MAX {
+                *entry = free_from;
+            }
+        }
+        first
+    }
+
+    #[cfg(test)]
     pub(super) fn insert(&mut self, start: i64, end: i64) {
         let at = self.intervals.partition_point(|&(s, _)| s < start);
         self.intervals.insert(at, (start, end));
@@ -69,122 +110,337 @@ impl Column {
     }
 }
 
+/// Positions searched together first: their bound is a block's, from the lowest runs over
+/// the block's columns ([`block_minimum`]).
+const BLOCK: usize = 8;
+
+/// Per level, the lowest [`Column::first_gaps`] entry of columns `j..j + BLOCK`: a chart's
+/// column `i` at any position `x` in `block..block + BLOCK` sits over one of the columns
+/// `block + i..block + i + BLOCK`, so the minimum bounds them all.
+fn block_minimum(gaps: &[[i64; GAP_LEVELS]], j: usize) -> [i64; GAP_LEVELS] {
+    let mut lowest = [i64::MAX; GAP_LEVELS];
+    for column in &gaps[j..(j + BLOCK).min(gaps.len())] {
+        for (low, &g) in lowest.iter_mut().zip(column) {
+            *low = (*low).min(g);
+        }
+    }
+    lowest
+}
+
+/// A footprint as the search reads it.
+struct Shape {
+    width: usize,
+    /// The columns with cells, each with its lowest interval and its longest: a position
+    /// needs free runs for both, so neither can sit lower than the column's first run of
+    /// its length allows.
+    used: Vec<ColumnNeed>,
+    /// A few of `used`, spread over the chart, for a quick lower bound on its height.
+    samples: Vec<ColumnNeed>,
+    /// Every occupied interval, column by column: (column, start, end).
+    spans: Vec<(usize, i64, i64)>,
+    lowest_bottom: i64,
+    height: i64,
+    /// Four times the row of the footprint's centroid.
+    centroid: i64,
+    /// Which of the chart's orientations this is.
+    orientation: usize,
+}
+
+/// What one column of a chart needs of the grid column under it.
+#[derive(Clone, Copy)]
+struct ColumnNeed {
+    column: usize,
+    lowest_start: i64,
+    lowest_level: usize,
+    longest_start: i64,
+    longest_level: usize,
+}
+
+impl ColumnNeed {
+    /// The lowest row the chart can take over grid column `gaps` (its [`Column::first_gaps`]).
+    fn lowest_row(&self, gaps: &[i64; GAP_LEVELS]) -> i64 {
+        (gaps[self.lowest_level] - self.lowest_start)
+            .max(gaps[self.longest_level] - self.longest_start)
+    }
+}
+
+impl Shape {
+    /// A lower bound on the row the chart can take at `x`, from a few columns, over `gaps`
+    /// (the grid's [`Column::first_gaps`] or their block minima).
+    fn sampled_row(&self, gaps: &[[i64; GAP_LEVELS]], x: usize) -> i64 {
+        self.samples
+            .iter()
+            .map(|need| need.lowest_row(&gaps[x + need.column]))
+            .fold(-self.lowest_bottom, i64::max)
+    }
+
+    /// What the score adds to four times the chart's row: four times its height (when its
+    /// top is scored) or its centroid's row (when its centre of gravity is).
+    fn lift(&self, gravity: bool) -> i64 {
+        if gravity {
+            self.centroid
+        } else {
+            4 * self.height
+        }
+    }
+
+    fn of(print: &Footprint, orientation: usize) -> Self {
+        let width = print.width();
+        let used: Vec<ColumnNeed> = (0..width)
+            .filter(|&i| !print.column(i).is_empty())
+            .map(|i| {
+                let intervals = print.column(i);
+                let (lowest_start, lowest_end) = intervals[0];
+                let (longest_start, longest_end) = intervals
+                    .iter()
+                    .copied()
+                    .max_by_key(|&(s, e)| (e - s, std::cmp::Reverse(s)))
+                    .unwrap_or(intervals[0]);
+                ColumnNeed {
+                    column: i,
+                    lowest_start,
+                    lowest_level: gap_level(lowest_end - lowest_start),
+                    longest_start,
+                    longest_level: gap_level(longest_end - longest_start),
+                }
+            })
+            .collect();
+        let spans: Vec<(usize, i64, i64)> = used
+            .iter()
+            .flat_map(|n| {
+                print
+                    .column(n.column)
+                    .iter()
+                    .map(move |&(s, e)| (n.column, s, e))
+            })
+            .collect();
+        let lowest_bottom = used.iter().map(|n| n.lowest_start).min().unwrap_or(0);
+        let height = used.iter().map(|n| print.top[n.column]).max().unwrap_or(0);
+        let (cells, rows_sum) = spans.iter().fold((0i64, 0i64), |(n, sum), &(_, s, e)| {
+            (n + (e - s), sum + (e - s) * (s + e))
+        });
+        // 4 × Σ (r + ½) / n over the cells = 2 Σ (e − s)(s + e) / n over the intervals.
+        let centroid = (2 * rows_sum) / cells.max(1);
+        let stride = (used.len() / 8).max(1);
+        let samples = used.iter().copied().step_by(stride).collect();
+        Self {
+            width,
+            used,
+            samples,
+            spans,
+            lowest_bottom,
+            height,
+            centroid,
+            orientation,
+        }
+    }
+}
+
+/// How hard the placement tries at each scale: which orientations of each chart, which
+/// scores and how many orders. The work grows with their product and the number of charts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Effort {
+    /// Every `orientation_step`-th of a chart's orientations is tried (1, 2 or 4).
+    pub(super) orientation_step: usize,
+    /// The centre-of-gravity score is tried after the top's.
+    pub(super) both_scores: bool,
+    /// Orders tried: the charts by decreasing area, then that order with neighbours swapped.
+    pub(super) orders: usize,
+}
+
+/// What [`Effort::for_charts`] lets charts × orientations × scores × orders reach.
+const EFFORT_BUDGET: usize = 4096;
+
+impl Effort {
+    /// As much as `count` charts allow within [`EFFORT_BUDGET`]: few charts (where each
+    /// chart's shape decides most of the waste) get every orientation (if `turn`), both
+    /// scores and eight orders; many get fewer orders first, then one score, then fewer
+    /// orientations.
+    pub(super) fn for_charts(count: usize, turn: bool) -> Self {
+        let mut effort = Self {
+            orientation_step: if turn { 1 } else { ORIENTATIONS },
+            both_scores: true,
+            orders: 8,
+        };
+        let work = |e: &Self| {
+            count * (ORIENTATIONS / e.orientation_step) * (1 + e.both_scores as usize) * e.orders
+        };
+        while work(&effort) > EFFORT_BUDGET && effort.orders > 1 {
+            effort.orders /= 2;
+        }
+        if work(&effort) > EFFORT_BUDGET {
+            effort.both_scores = false;
+        }
+        while work(&effort) > EFFORT_BUDGET && effort.orientation_step < ORIENTATIONS / 4 {
+            effort.orientation_step *= 2;
+        }
+        effort
+    }
+}
+
 /// Places every chart at `scale`; `None` if they do not fit in the unit square.
 ///
-/// Bottom-left placement on a grid: each chart (largest first) goes to the position with the
-/// lowest top, then leftmost, where its per-column footprint meets no occupied cell. For each
-/// column offset the lowest free height is found by jumping past the blocking intervals, so
-/// charts also drop into gaps left under earlier charts.
+/// Greedy placement on a grid, in each of `effort`'s orders and scores until one fits: each
+/// chart in turn goes to the position and orientation with the lowest score (its top, or its
+/// centre of gravity: the second drops concave charts into each other's hollows), then
+/// leftmost, where its per-column footprint meets no occupied cell. For each column offset
+/// the lowest free height is found by jumping past the blocking intervals, so charts also
+/// drop into gaps left under earlier charts.
 pub(super) fn place_all(
     charts: &[PreparedChart],
     scale: f64,
     margin: f64,
     obstacles: &[Column],
-    allow_rotation: bool,
+    effort: Effort,
 ) -> Option<Vec<Placement>> {
-    let columns = obstacles.len();
-    let cell = 1.0 / columns as f64;
-    let pad = 0.5 * margin;
-    let rows = columns as i64;
-    let mut order: Vec<usize> = (0..charts.len()).collect();
-    order.sort_by(|&a, &b| {
+    let mut by_area: Vec<usize> = (0..charts.len()).collect();
+    by_area.sort_by(|&a, &b| {
         chart_area(&charts[b])
             .total_cmp(&chart_area(&charts[a]))
             .then(a.cmp(&b))
     });
+    // Each chart's footprints at this scale, measured when first needed and shared by every
+    // order and score.
+    let columns = obstacles.len();
+    let (cell, pad) = (1.0 / columns as f64, 0.5 * margin);
+    let cached: Vec<OnceCell<Vec<Shape>>> = charts.iter().map(|_| OnceCell::new()).collect();
+    let shapes_of = |c: usize| -> &[Shape] {
+        cached[c].get_or_init(|| {
+            // Each orientation: a chart's concave side may face where another's bulge fits.
+            (0..charts[c].orientations.len())
+                .step_by(effort.orientation_step)
+                .filter_map(|turn| {
+                    footprint(&charts[c], scale, turn, cell, pad, columns)
+                        .map(|print| Shape::of(&print, turn))
+                })
+                .collect()
+        })
+    };
+    let scores: &[bool] = if effort.both_scores {
+        &[false, true]
+    } else {
+        &[false]
+    };
+    for variant in 0..effort.orders {
+        let order = swapped_neighbours(&by_area, variant);
+        for &gravity in scores {
+            let placed = place_in_order(&order, gravity, &shapes_of, obstacles);
+            if placed.is_some() {
+                return placed;
+            }
+        }
+    }
+    None
+}
+
+/// `order` with a third of its neighbours swapped at random, from a seed of `variant` (0
+/// leaves it as it is): near the largest-first order, where big charts still go first.
+fn swapped_neighbours(order: &[usize], variant: usize) -> Vec<usize> {
+    let mut swapped = order.to_vec();
+    if variant == 0 || order.len() < 2 {
+        return swapped;
+    }
+    let mut state = 0x9E37_79B9_7F4A_7C15u64.wrapping_mul(variant as u64);
+    for _ in 0..order.len().div_ceil(3) {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let i = (state >> 33) as usize % (order.len() - 1);
+        swapped.swap(i, i + 1);
+    }
+    swapped
+}
+
+/// [`place_all`] in one order and by one score; `shapes_of` gives a chart's footprints.
+fn place_in_order<'a>(
+    order: &[usize],
+    gravity: bool,
+    shapes_of: &impl Fn(usize) -> &'a [Shape],
+    obstacles: &[Column],
+) -> Option<Vec<Placement>> {
+    let columns = obstacles.len();
+    let cell = 1.0 / columns as f64;
+    let rows = columns as i64;
     let mut grid = obstacles.to_vec();
+    let mut gaps: Vec<[i64; GAP_LEVELS]> = grid.iter().map(Column::first_gaps).collect();
+    let mut block_gaps: Vec<[i64; GAP_LEVELS]> =
+        (0..columns).map(|j| block_minimum(&gaps, j)).collect();
     let mut placements = vec![
         Placement {
-            quarter_turns: 0,
+            orientation: 0,
             offset: DVec2::ZERO
         };
-        charts.len()
+        order.len()
     ];
-    for &c in &order {
-        // Each quarter turn: a chart's concave side may face where another's bulge fits.
-        let turns: &[u8] = if allow_rotation { &[0, 1, 2, 3] } else { &[0] };
-        let orientations: Vec<(u8, Footprint)> = turns
-            .iter()
-            .filter_map(|&turns| {
-                footprint(&charts[c], scale, turns, cell, pad, columns).map(|p| (turns, p))
-            })
-            .collect();
-        let lowest_free: Vec<i64> = grid.iter().map(Column::lowest_free).collect();
-        // (top, x, y, orientation)
-        let mut best: Option<(i64, usize, i64, usize)> = None;
-        for (o, (_, print)) in orientations.iter().enumerate() {
-            let width = print.width();
-            let used: Vec<usize> = (0..width)
-                .filter(|&i| print.bottom[i] != i64::MAX)
-                .collect();
-            // Every occupied interval, column by column: (column, start, end).
-            let spans: Vec<(usize, i64, i64)> = used
-                .iter()
-                .flat_map(|&i| print.column(i).iter().map(move |&(s, e)| (i, s, e)))
-                .collect();
-            let lowest_bottom = used.iter().map(|&i| print.bottom[i]).min().unwrap_or(0);
-            let height = used.iter().map(|&i| print.top[i]).max().unwrap_or(0);
-            // A few columns spread over the chart, for a quick lower bound on its height.
-            let stride = (used.len() / 8).max(1);
-            let samples: Vec<usize> = used.iter().copied().step_by(stride).collect();
-            for x in 0..=columns - width {
-                // Tops must stay inside the square and below the best top found so far (ties
-                // go to the leftmost, found first).
-                let limit = best.map_or(rows + 1, |b| b.0.min(rows + 1));
-                // Most positions lose on a handful of columns: test those first.
-                let quick_bound = samples
-                    .iter()
-                    .map(|&i| lowest_free[x + i] - print.bottom[i])
-                    .fold(-lowest_bottom, i64::max);
-                if quick_bound + height >= limit {
+    for &c in order {
+        let shapes = shapes_of(c);
+        // (score, orientation, x, y): the score is in quarter rows, ties to the first
+        // orientation, then the leftmost.
+        let mut best: Option<(i64, usize, usize, i64)> = None;
+        for (o, shape) in shapes.iter().enumerate() {
+            let lift = shape.lift(gravity);
+            let fits_below = rows - shape.height + 1;
+            // Whether a position at `x` with its chart at row `y` or above cannot win.
+            let beaten = |best: Option<(i64, usize, usize, i64)>, x: usize, y: i64| {
+                y >= fits_below || best.is_some_and(|b| (4 * y + lift, o, x) >= (b.0, b.1, b.2))
+            };
+            let last = columns - shape.width;
+            for block in (0..=last).step_by(BLOCK) {
+                // Every position in the block at once, from a few columns' lowest runs over
+                // the block's columns, then each position from those columns, then from all,
+                // then the full test: most positions lose at one of the cheap bounds.
+                if beaten(best, block, shape.sampled_row(&block_gaps, block)) {
                     continue;
                 }
-                // Start where every column clears its solid bottom (cheap, no search), then
-                // jump past whatever else blocks the chart.
-                let mut y = used
-                    .iter()
-                    .map(|&i| lowest_free[x + i] - print.bottom[i])
-                    .fold(-lowest_bottom, i64::max);
-                // Scan the intervals cyclically; a blocked one lifts the chart past its
-                // blocking interval, and the scan ends once every interval in a row is clear.
-                let mut clear = 0;
-                let mut k = 0;
-                while clear < spans.len() {
-                    if y + height >= limit {
-                        break;
+                for x in block..(block + BLOCK).min(last + 1) {
+                    if beaten(best, x, shape.sampled_row(&gaps, x)) {
+                        continue;
                     }
-                    let (i, start, end) = spans[k];
-                    match grid[x + i].blocking(y + start, y + end) {
-                        // Lifted past the block; this interval is checked again at the new
-                        // height.
-                        Some(blocked_to) => {
-                            y = blocked_to - start;
-                            clear = 0;
-                        }
-                        None => {
-                            clear += 1;
-                            k = if k + 1 == spans.len() { 0 } else { k + 1 };
+                    let mut y = shape
+                        .used
+                        .iter()
+                        .map(|need| need.lowest_row(&gaps[x + need.column]))
+                        .fold(-shape.lowest_bottom, i64::max);
+                    // Scan the intervals cyclically; a blocked one lifts the chart past its
+                    // blocking interval, and the scan ends once every interval in a row is
+                    // clear.
+                    let mut clear = 0;
+                    let mut k = 0;
+                    while clear < shape.spans.len() && !beaten(best, x, y) {
+                        let (i, start, end) = shape.spans[k];
+                        match grid[x + i].blocking(y + start, y + end) {
+                            // Lifted past the block; this interval is checked again at the
+                            // new height.
+                            Some(blocked_to) => {
+                                y = blocked_to - start;
+                                clear = 0;
+                            }
+                            None => {
+                                clear += 1;
+                                k = if k + 1 == shape.spans.len() { 0 } else { k + 1 };
+                            }
                         }
                     }
-                }
-                let top = y + height;
-                if top >= limit {
-                    continue;
-                }
-                if best.is_none_or(|b| (top, x) < (b.0, b.1)) {
-                    best = Some((top, x, y, o));
+                    if !beaten(best, x, y) {
+                        best = Some((4 * y + lift, o, x, y));
+                    }
                 }
             }
         }
-        let (_, x, y, o) = best?;
-        let (quarter_turns, print) = &orientations[o];
-        for i in 0..print.width() {
-            for &(start, end) in print.column(i) {
-                grid[x + i].insert(y + start, y + end);
-            }
+        let (_, o, x, y) = best?;
+        let shape = &shapes[o];
+        for column_spans in shape.spans.chunk_by(|a, b| a.0 == b.0) {
+            let i = x + column_spans[0].0;
+            let mut intervals = std::mem::take(&mut grid[i].intervals);
+            intervals.extend(column_spans.iter().map(|&(_, s, e)| (y + s, y + e)));
+            grid[i] = Column::merged(intervals);
+            gaps[i] = grid[i].first_gaps();
+        }
+        for j in x.saturating_sub(BLOCK - 1)..x + shape.width {
+            block_gaps[j] = block_minimum(&gaps, j);
         }
         placements[c] = Placement {
-            quarter_turns: *quarter_turns,
+            orientation: shape.orientation,
             offset: DVec2::new(x as f64 * cell, y as f64 * cell),
         };
     }
@@ -239,8 +495,14 @@ mod tests {
     #[test]
     fn four_squares_fill_the_square_without_overlap() {
         let charts = vec![square(0.5), square(0.5), square(0.5), square(0.5)];
-        let placements = place_all(&charts, 0.99, 0.0, &vec![Column::default(); 200], true)
-            .expect("four half squares fit");
+        let placements = place_all(
+            &charts,
+            0.99,
+            0.0,
+            &vec![Column::default(); 200],
+            Effort::for_charts(4, true),
+        )
+        .expect("four half squares fit");
         for (i, a) in placements.iter().enumerate() {
             for b in &placements[i + 1..] {
                 let apart = (a.offset - b.offset).abs();
@@ -248,7 +510,16 @@ mod tests {
             }
         }
         // Too large: they no longer fit.
-        assert!(place_all(&charts, 1.2, 0.0, &vec![Column::default(); 200], true).is_none());
+        assert!(
+            place_all(
+                &charts,
+                1.2,
+                0.0,
+                &vec![Column::default(); 200],
+                Effort::for_charts(4, true)
+            )
+            .is_none()
+        );
     }
 
     #[test]
@@ -263,7 +534,211 @@ mod tests {
             100,
             0.0,
         );
-        let placements = place_all(&[square(0.4)], 1.0, 0.0, &grid, false).unwrap();
+        let placements = place_all(
+            &[square(0.4)],
+            1.0,
+            0.0,
+            &grid,
+            Effort::for_charts(1, false),
+        )
+        .unwrap();
         assert!(placements[0].offset.y >= 0.5 - 1e-9, "{:?}", placements[0]);
+    }
+
+    #[test]
+    fn first_gaps_are_the_lowest_runs_of_each_length() {
+        let column = Column {
+            intervals: vec![(0, 4), (7, 10), (30, 40)],
+        };
+        let gaps = column.first_gaps();
+        // Free runs: 4..7 (3 rows), 10..30 (20 rows), 40.. (endless).
+        assert_eq!(gaps[0], 4, "one row");
+        assert_eq!(gaps[1], 4, "two rows");
+        assert_eq!(gaps[2], 10, "four rows");
+        assert_eq!(gaps[4], 10, "sixteen rows");
+        assert_eq!(gaps[5], 40, "thirty-two rows");
+        assert_eq!(gaps[GAP_LEVELS - 1], 40);
+        assert_eq!(Column::default().first_gaps(), [0; GAP_LEVELS]);
+        assert_eq!(
+            (gap_level(1), gap_level(3), gap_level(4), gap_level(1 << 20)),
+            (0, 1, 2, 10)
+        );
+    }
+
+    /// A C of `n` × `n` quads with a wavy rim, turned by `angle`, as a prepared chart.
+    fn c_chart(n: usize, size: f64, angle: f64) -> PreparedChart {
+        let turn = DVec2::from_angle(angle);
+        let point = |i: usize, j: usize| {
+            let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
+            let a = 0.3 + 4.5 * s;
+            let r = size * (0.5 + 0.3 * t + 0.03 * (17.0 * s).sin());
+            turn.rotate(DVec2::new(r * a.cos(), r * a.sin()))
+        };
+        let mut triangles = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                let (a, b, c, d) = (
+                    point(i, j),
+                    point(i + 1, j),
+                    point(i + 1, j + 1),
+                    point(i, j + 1),
+                );
+                triangles.push([a, b, c]);
+                triangles.push([a, c, d]);
+            }
+        }
+        let lo = triangles
+            .iter()
+            .flatten()
+            .fold(DVec2::INFINITY, |m, p| m.min(*p));
+        let hi = triangles
+            .iter()
+            .flatten()
+            .fold(DVec2::NEG_INFINITY, |m, p| m.max(*p));
+        let triangles = triangles.iter().map(|t| t.map(|p| p - lo)).collect();
+        PreparedChart::new(triangles, hi - lo)
+    }
+
+    #[test]
+    fn orientations_stay_in_their_boxes_and_quarter_turns_are_exact() {
+        let chart = c_chart(8, 1.0, 0.4);
+        assert_eq!(chart.orientations.len(), ORIENTATIONS);
+        for orientation in &chart.orientations {
+            let (lo, hi) = chart
+                .triangles
+                .iter()
+                .flatten()
+                .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(orientation.apply(*p)), hi.max(orientation.apply(*p)))
+                });
+            assert!(lo.abs().max_element() < 1e-12, "{lo}");
+            assert!((hi - orientation.size).abs().max_element() < 1e-12);
+        }
+        // A quarter turn swaps the box's sides exactly.
+        let quarter = chart.orientations[ORIENTATIONS / 4].size;
+        assert_eq!((quarter.x, quarter.y), (chart.size.y, chart.size.x));
+    }
+
+    #[test]
+    fn the_bounded_search_takes_the_position_trying_every_one_takes() {
+        // Obstacles: random triangles over the square, so the grid has runs, gaps and holes.
+        let mut state = 5;
+        let mut noise = || crate::fixtures::noise(&mut state) + 0.5;
+        let obstacles: Vec<[DVec2; 3]> = (0..40)
+            .map(|_| {
+                let corner = DVec2::new(noise(), noise() * 0.8);
+                let size = 0.05 + 0.12 * noise();
+                [
+                    corner,
+                    corner + DVec2::new(size, 0.3 * size * noise()),
+                    corner + DVec2::new(0.4 * size * noise(), size),
+                ]
+            })
+            .collect();
+        let columns = 96;
+        let mut grid = super::super::obstacles::obstacle_grid(&obstacles, columns, 0.0);
+        let cell = 1.0 / columns as f64;
+        // Charts placed one after another, each search checked against trying every position
+        // on the grid the earlier ones left.
+        let charts: Vec<PreparedChart> = (0..40)
+            .map(|k| match k % 3 {
+                0 => c_chart(6, 0.05 + 0.002 * k as f64, k as f64),
+                1 => c_chart(4, 0.1, 0.5 * k as f64),
+                _ => square(0.02 + 0.002 * k as f64),
+            })
+            .collect();
+        let shapes: Vec<Vec<Shape>> = charts
+            .iter()
+            .map(|chart| {
+                (0..ORIENTATIONS)
+                    .filter_map(|o| {
+                        footprint(chart, 1.0, o, cell, 0.0, columns).map(|p| Shape::of(&p, o))
+                    })
+                    .collect()
+            })
+            .collect();
+        let order: Vec<usize> = (0..charts.len()).collect();
+        for gravity in [false, true] {
+            let obstacles = grid.clone();
+            let placed = place_in_order(&order, gravity, &|c| shapes[c].as_slice(), &obstacles);
+            for (c, chart_shapes) in shapes.iter().enumerate() {
+                // Every orientation, every column offset, the lowest row where nothing blocks.
+                let mut brute: Option<(i64, usize, usize, i64)> = None;
+                for (o, shape) in chart_shapes.iter().enumerate() {
+                    for x in 0..=columns - shape.width {
+                        let free = (0..=columns as i64 - shape.height).find(|&y| {
+                            y + shape.lowest_bottom >= 0
+                                && shape
+                                    .spans
+                                    .iter()
+                                    .all(|&(i, s, e)| grid[x + i].blocking(y + s, y + e).is_none())
+                        });
+                        if let Some(y) = free {
+                            let candidate = (4 * y + shape.lift(gravity), o, x, y);
+                            if brute.is_none_or(|b| candidate < b) {
+                                brute = Some(candidate);
+                            }
+                        }
+                    }
+                }
+                let Some((_, o, x, y)) = brute else {
+                    assert!(placed.is_none(), "chart {c} fits nowhere");
+                    break;
+                };
+                let placed = placed.as_ref().expect("every chart fits");
+                assert_eq!(
+                    (placed[c].orientation, placed[c].offset),
+                    (
+                        chart_shapes[o].orientation,
+                        DVec2::new(x as f64 * cell, y as f64 * cell)
+                    ),
+                    "chart {c}, gravity {gravity}"
+                );
+                for &(i, s, e) in &chart_shapes[o].spans {
+                    grid[x + i].insert(y + s, y + e);
+                }
+            }
+            grid = obstacles;
+        }
+    }
+
+    #[test]
+    fn effort_spends_its_budget_on_few_charts_and_saves_it_on_many() {
+        let few = Effort::for_charts(4, true);
+        assert_eq!(
+            (few.orientation_step, few.both_scores, few.orders),
+            (1, true, 8)
+        );
+        let many = Effort::for_charts(1000, true);
+        assert_eq!(
+            (many.orientation_step, many.both_scores, many.orders),
+            (ORIENTATIONS / 4, false, 1)
+        );
+        let unturned = Effort::for_charts(100, false);
+        assert_eq!(unturned.orientation_step, ORIENTATIONS, "one orientation");
+        assert!(unturned.orders > 1, "the budget goes to orders instead");
+        for count in [1, 10, 100, 1000, 100_000] {
+            let e = Effort::for_charts(count, true);
+            let work =
+                (ORIENTATIONS / e.orientation_step) * (1 + e.both_scores as usize) * e.orders;
+            assert!(count * work <= EFFORT_BUDGET || work == 4, "{count}: {e:?}");
+        }
+    }
+
+    #[test]
+    fn swapped_orders_are_permutations_and_the_first_is_the_given_one() {
+        let order: Vec<usize> = (0..10).collect();
+        assert_eq!(swapped_neighbours(&order, 0), order);
+        for variant in 1..8 {
+            let mut swapped = swapped_neighbours(&order, variant);
+            assert_ne!(swapped, order, "variant {variant}");
+            assert_eq!(
+                swapped,
+                swapped_neighbours(&order, variant),
+                "deterministic"
+            );
+            swapped.sort();
+            assert_eq!(swapped, order);
+        }
     }
 }
