@@ -224,6 +224,9 @@ fn rotate_scale_and_mirror_take_typed_values_and_esc_cancels() {
     harness.run_steps(2);
     assert!(shown_uvs(&harness) == before);
     assert!(harness.state().settings.moves.is_empty());
+    // Back over the island: the pointer may have left the UV panel, and its keys with it.
+    harness.hover_at(at_handle);
+    harness.run_steps(1);
 
     // Each transform's map, read from the island's new corners: R 90 turns it a quarter
     // (determinant 1), S 0.5 halves it (1/4), mirror X flips it (−1).
