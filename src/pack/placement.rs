@@ -377,7 +377,28 @@ fn place_in_order<'a>(
         // (score, orientation, x, y): the score is in quarter rows, ties to the first
         // orientation, then the leftmost.
         let mut best: Option<(i64, usize, usize, i64)> = None;
+        // Blocks of positions, with a bound for every position in the block at once from a
+        // few columns' lowest runs over the block's columns, searched lowest bound first: a
+        // good position found early makes most of the others lose at a cheap bound (each
+        // position then from those few columns, then from all, then the full test). The
+        // choice does not depend on the order: a position wins only by beating the best.
+        let mut blocks: Vec<(i64, usize, usize)> = Vec::new();
         for (o, shape) in shapes.iter().enumerate() {
+            let fits_below = rows - shape.height + 1;
+            for block in (0..=columns - shape.width).step_by(BLOCK) {
+                let bound = shape.sampled_row(&block_gaps, block);
+                if bound < fits_below {
+                    blocks.push((4 * bound + shape.lift(gravity), o, block));
+                }
+            }
+        }
+        blocks.sort_unstable();
+        for (block_score, o, block) in blocks {
+            if best.is_some_and(|b| (block_score, o, block) >= (b.0, b.1, b.2)) {
+                // So are all the blocks after it.
+                break;
+            }
+            let shape = &shapes[o];
             let lift = shape.lift(gravity);
             let fits_below = rows - shape.height + 1;
             // Whether a position at `x` with its chart at row `y` or above cannot win.
@@ -385,22 +406,19 @@ fn place_in_order<'a>(
                 y >= fits_below || best.is_some_and(|b| (4 * y + lift, o, x) >= (b.0, b.1, b.2))
             };
             let last = columns - shape.width;
-            for block in (0..=last).step_by(BLOCK) {
-                // Every position in the block at once, from a few columns' lowest runs over
-                // the block's columns, then each position from those columns, then from all,
-                // then the full test: most positions lose at one of the cheap bounds.
-                if beaten(best, block, shape.sampled_row(&block_gaps, block)) {
-                    continue;
-                }
+            {
                 for x in block..(block + BLOCK).min(last + 1) {
                     if beaten(best, x, shape.sampled_row(&gaps, x)) {
                         continue;
                     }
-                    let mut y = shape
-                        .used
-                        .iter()
-                        .map(|need| need.lowest_row(&gaps[x + need.column]))
-                        .fold(-shape.lowest_bottom, i64::max);
+                    // Every column's bound, until one alone makes the position lose.
+                    let mut y = -shape.lowest_bottom;
+                    for need in &shape.used {
+                        y = y.max(need.lowest_row(&gaps[x + need.column]));
+                        if beaten(best, x, y) {
+                            break;
+                        }
+                    }
                     // Scan the intervals cyclically; a blocked one lifts the chart past its
                     // blocking interval, and the scan ends once every interval in a row is
                     // clear.
