@@ -11,8 +11,11 @@
 //! visible borders go first and the seams left when the budget runs out lie where they show
 //! least. Each round takes the best candidates that share no chart, tries them on all cores
 //! and, in rank order, keeps every union that
-//! - is a disk (two charts meeting along two separate arcs would need a new cut: refused; the
-//!   Euler characteristic tells before anything is cut),
+//! - needs no cut its two charts did not (two disks meeting along two separate arcs would make
+//!   a ring: refused; the Euler characteristic tells before anything is cut, χ(A ∪ B) ≥ χ(A) +
+//!   χ(B) − 1). A chart with holes (a small chart inside it) can fill them one at a time: each
+//!   such union has one hole fewer, and is cut open at the holes it still has, as its larger
+//!   chart was,
 //! - unwraps with the method, with no flipped triangle and no overlap in it,
 //! - keeps its own area-weighted mean and 95th percentile of symmetric Dirichlet under the
 //!   per-chart caps, and
@@ -124,7 +127,7 @@ pub fn merge_charts(
                 &|g: u32| group[g as usize] == small,
                 &|g: u32| group[g as usize] == large,
             );
-            if joined.euler_characteristic != 1 {
+            if !adds_no_cut(joined, shape[small as usize], shape[large as usize]) {
                 return None;
             }
             let mut union = [faces_of[a as usize].as_slice(), &faces_of[b as usize]].concat();
@@ -290,6 +293,13 @@ fn renamed(
     out
 }
 
+/// Whether the union of charts of shapes `a` and `b` (of shape `union`) needs no cut they did
+/// not: joined along one arc, χ(A ∪ B) = χ(A) + χ(B) − 1 (two disks make a disk); along a
+/// closed loop, one more (a hole filled); along two separate arcs, one less (a ring).
+fn adds_no_cut(union: Shape, a: Shape, b: Shape) -> bool {
+    union.euler_characteristic >= a.euler_characteristic + b.euler_characteristic - 1
+}
+
 /// The union `faces` (of shape `shape`) as one chart, solved, with its energy, if it is a
 /// disk that flattens within the per-chart caps of `budget`.
 fn try_union(
@@ -300,14 +310,12 @@ fn try_union(
     settings: &Settings,
     budget: DistortionBudget,
 ) -> Option<((ChartKey, CachedChart), Energy)> {
-    if shape.euler_characteristic != 1 {
-        return None;
-    }
     let mut pieces = cut_piece(mesh, topology, faces, &[]).ok()?;
     let PieceChart { chart, .. } = pieces.pop()?;
-    // A cut along edges inside the union would add a seam: only a union that is a disk once
-    // its pinched corners are split will do (the Euler characteristic already says so, unless
-    // a non-manifold edge splits it).
+    // A cut along edges inside a disk would add a seam: a union that is a disk once its
+    // pinched corners are split must come out uncut (the Euler characteristic already says
+    // so, unless a non-manifold edge splits it). A union with holes is cut open at them, as
+    // the chart that had them was.
     let interior_edges = chart
         .topology
         .edges
@@ -315,7 +323,9 @@ fn try_union(
         .enumerate()
         .filter(|&(e, _)| chart.topology.edge_faces(e as u32).len() == 2)
         .count();
-    if !pieces.is_empty() || interior_edges != shape.interior_edges {
+    if !pieces.is_empty()
+        || (shape.euler_characteristic == 1 && interior_edges != shape.interior_edges)
+    {
         return None;
     }
     let result = solve_chart(&chart, settings, &[], false, &mut |_| true).ok()?;
@@ -549,7 +559,12 @@ mod tests {
         charts
             .iter()
             .map(|faces| {
-                let chart = crate::unwrap::Chart::extract(mesh, faces.clone());
+                // Cut open where it has holes, as the segmentation's charts are.
+                let topology = Topology::build(mesh);
+                let chart = cut_piece(mesh, &topology, faces, &[])
+                    .unwrap()
+                    .remove(0)
+                    .chart;
                 let result = solve_chart(&chart, settings, &[], false, &mut |_| true).unwrap();
                 let layout = UvLayout::single_chart(&chart.mesh, &result.uvs);
                 chart_energies(&chart.mesh, &layout)[0]
@@ -675,12 +690,45 @@ mod tests {
         ring.sort_unstable();
         let in_ring = |g: u32| ring.binary_search(&g).is_ok();
         assert_eq!(euler_characteristic(&mesh, &topology, &ring, &in_ring), 0);
-        let settings = Settings::default();
-        let ring_shape = shape_of(&mesh, &topology, &ring);
-        assert!(try_union(&mesh, &topology, &ring, ring_shape, &settings, LOOSE).is_none());
+        // Left and right alone would make a ring: refused.
+        let [left, right] = [&charts[0], &charts[1]].map(|c| shape_of(&mesh, &topology, c));
+        assert!(!adds_no_cut(shape_of(&mesh, &topology, &ring), left, right));
         // With the block, the three are the square again.
         let unions = merged(&mesh, &charts, LOOSE);
         assert_eq!(unions.len(), 1);
+        assert_eq!(unions[0].len(), mesh.face_count());
+    }
+
+    #[test]
+    fn a_chart_fills_its_holes_one_at_a_time() {
+        // A square with two small charts inside it, apart: the square is a disk with two holes
+        // (χ = −1), and each hole filled leaves it one hole fewer, until it is a disk again.
+        let mesh = flat_square(12);
+        let inside =
+            |x: f64, y: f64, x0: f64| (x0..x0 + 0.2).contains(&x) && (0.4..0.6).contains(&y);
+        let charts = charts_by(&mesh, 3, |x, y| {
+            if inside(x, y, 0.2) {
+                1
+            } else if inside(x, y, 0.6) {
+                2
+            } else {
+                0
+            }
+        });
+        let topology = Topology::build(&mesh);
+        let holed = shape_of(&mesh, &topology, &charts[0]);
+        assert_eq!(holed.euler_characteristic, -1);
+        let mut filled = [charts[0].as_slice(), &charts[1]].concat();
+        filled.sort_unstable();
+        let filled = shape_of(&mesh, &topology, &filled);
+        assert_eq!(filled.euler_characteristic, 0, "one hole left");
+        assert!(adds_no_cut(
+            filled,
+            holed,
+            shape_of(&mesh, &topology, &charts[1])
+        ));
+        let unions = merged(&mesh, &charts, LOOSE);
+        assert_eq!(unions.len(), 1, "{} unions", unions.len());
         assert_eq!(unions[0].len(), mesh.face_count());
     }
 
