@@ -315,13 +315,19 @@ fn stitch_joins_two_islands_along_their_seam_without_flips_and_undoes() {
     let (a, b, seam_before, charts_before) = {
         let outcome = harness.state().outcome.as_ref().unwrap();
         let chart_of = |f: u32| outcome.layout.face_chart[f as usize];
-        // Two islands that share a seam: the first seam edge between different charts.
+        // Two islands that share a seam, the smaller as small as any such pair has it (a
+        // small island stitches without folding): a seam edge between different charts.
+        let size = |c: u32| outcome.layout.face_chart.iter().filter(|&&x| x == c).count();
         let e = *outcome
             .seam_edges
             .iter()
-            .find(|&&e| {
+            .filter(|&&e| {
                 let faces = topology.edge_faces(e);
                 faces.len() == 2 && chart_of(faces[0]) != chart_of(faces[1])
+            })
+            .min_by_key(|&&e| {
+                let faces = topology.edge_faces(e);
+                (size(chart_of(faces[0])).min(size(chart_of(faces[1]))), e)
             })
             .expect("the segmentation has neighbouring charts");
         let faces = topology.edge_faces(e);

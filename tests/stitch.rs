@@ -22,16 +22,21 @@ fn stitch_closes_the_seam_moves_only_the_smaller_island_and_folds_nothing() {
     let before = pipeline::compute(&mesh, &topology, &settings, &Progress::default()).unwrap();
     let layout = &before.layout;
     let chart_of = |f: u32| layout.face_chart[f as usize];
+    let size = |c: u32| layout.face_chart.iter().filter(|&&x| x == c).count();
+    // Two neighbouring islands, the smaller as small as any such pair has it.
     let e = *before
         .seam_edges
         .iter()
-        .find(|&&e| {
+        .filter(|&&e| {
             let faces = topology.edge_faces(e);
             faces.len() == 2 && chart_of(faces[0]) != chart_of(faces[1])
         })
+        .min_by_key(|&&e| {
+            let faces = topology.edge_faces(e);
+            (size(chart_of(faces[0])).min(size(chart_of(faces[1]))), e)
+        })
         .unwrap();
     let faces = topology.edge_faces(e);
-    let size = |c: u32| layout.face_chart.iter().filter(|&&x| x == c).count();
     let (mut fixed, mut moving) = (chart_of(faces[0]), chart_of(faces[1]));
     if size(moving) > size(fixed) {
         std::mem::swap(&mut fixed, &mut moving);
