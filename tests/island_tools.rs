@@ -317,7 +317,14 @@ fn stitch_joins_two_islands_along_their_seam_without_flips_and_undoes() {
         let chart_of = |f: u32| outcome.layout.face_chart[f as usize];
         // Two islands that share a seam, the smaller as small as any such pair has it (a
         // small island stitches without folding): a seam edge between different charts.
-        let size = |c: u32| outcome.layout.face_chart.iter().filter(|&&x| x == c).count();
+        let size = |c: u32| {
+            outcome
+                .layout
+                .face_chart
+                .iter()
+                .filter(|&&x| x == c)
+                .count()
+        };
         let e = *outcome
             .seam_edges
             .iter()

@@ -101,6 +101,52 @@ pub fn merge_charts(
             interior_edges: interior_edge_count(topology, faces, &inside),
         }
     });
+    // Charts with several small charts inside them fill all their holes in one trial first:
+    // pair by pair, a chart would take one hole a round and be solved again for each.
+    let holes = holes_by_chart(&shared, &outline, &faces_of);
+    let filled = crate::parallel::map_items(&holes, |(chart, inside)| {
+        let mut union = faces_of[*chart as usize].clone();
+        for &hole in inside {
+            union.extend_from_slice(&faces_of[hole as usize]);
+        }
+        union.sort_unstable();
+        let member = |g: u32| union.binary_search(&g).is_ok();
+        let joined = Shape {
+            euler_characteristic: euler_characteristic(mesh, topology, &union, &member),
+            interior_edges: interior_edge_count(topology, &union, &member),
+        };
+        try_union(mesh, topology, &union, joined, settings, budget)
+            .map(|chart| (union, chart, joined))
+    });
+    for ((chart, inside), trial) in holes.iter().zip(filled) {
+        let Some((union, (solve, union_energy), joined)) = trial else {
+            continue;
+        };
+        let parts = || std::iter::once(*chart).chain(inside.iter().copied());
+        let spent = total_energy + union_energy.weighted
+            - parts().map(|c| energy[c as usize].weighted).sum::<f64>();
+        if spent > budget.mean * total_area {
+            continue;
+        }
+        total_energy = spent;
+        let merged = faces_of.len() as u32;
+        for &f in &union {
+            group_of_face[f as usize] = merged;
+        }
+        // Every hole's outline was shared with the chart, and is inside the union now.
+        let union_outline =
+            outline[*chart as usize] - inside.iter().map(|&h| outline[h as usize]).sum::<f64>();
+        for gone in parts() {
+            faces_of[gone as usize] = Vec::new();
+            solved[gone as usize] = None;
+            shared = renamed(shared, gone, gone, merged);
+        }
+        faces_of.push(union);
+        solved.push(Some(solve));
+        energy.push(union_energy);
+        shape.push(joined);
+        outline.push(union_outline.max(0.0));
+    }
     while !cancelled() {
         let round = matching(&shared, &outline, &refused);
         if round.is_empty() {
@@ -245,6 +291,33 @@ fn outlines(
         }
     }
     outline
+}
+
+/// Per chart with two or more charts inside it (each such chart's whole outline shared with
+/// it), those charts; in chart order. A chart inside another is not itself taken as one with
+/// charts inside it.
+fn holes_by_chart(
+    shared: &BTreeMap<(u32, u32), f64>,
+    outline: &[f64],
+    faces_of: &[Vec<u32>],
+) -> Vec<(u32, Vec<u32>)> {
+    let mut inside: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
+    let mut is_hole = BTreeSet::new();
+    for (&(a, b), &length) in shared {
+        for (hole, around) in [(a, b), (b, a)] {
+            let whole = outline[hole as usize];
+            if faces_of[hole as usize].len() < faces_of[around as usize].len()
+                && (whole - length).abs() <= 1e-9 * whole
+            {
+                inside.entry(around).or_default().push(hole);
+                is_hole.insert(hole);
+            }
+        }
+    }
+    inside
+        .into_iter()
+        .filter(|(chart, holes)| holes.len() >= 2 && !is_hole.contains(chart))
+        .collect()
 }
 
 /// The pairs to try this round: best rank first (shared length over the smaller outline), no
@@ -730,6 +803,22 @@ mod tests {
         let unions = merged(&mesh, &charts, LOOSE);
         assert_eq!(unions.len(), 1, "{} unions", unions.len());
         assert_eq!(unions[0].len(), mesh.face_count());
+    }
+
+    #[test]
+    fn charts_inside_another_are_found_by_their_whole_outline() {
+        // Chart 0 holds 1 and 2 inside it; 3 only borders it; 4 is inside 3 alone.
+        let shared: BTreeMap<(u32, u32), f64> =
+            [((0, 1), 2.0), ((0, 2), 3.0), ((0, 3), 1.0), ((3, 4), 0.5)].into();
+        let outline = [10.0, 2.0, 3.0, 5.0, 0.5];
+        let faces: Vec<Vec<u32>> = [40, 2, 3, 20, 1]
+            .iter()
+            .map(|&n| (0..n).collect())
+            .collect();
+        assert_eq!(
+            holes_by_chart(&shared, &outline, &faces),
+            vec![(0, vec![1, 2])]
+        );
     }
 
     #[test]
