@@ -409,6 +409,26 @@ pub(super) fn clip_to_strip(t: &[DVec2; 3], x0: f64, x1: f64) -> Option<(f64, f6
     lo.is_finite().then_some((lo, hi))
 }
 
+/// The triangles of an `n` × `n` grid of quads whose corner `(i, j)` is at `point(i, j)`, two
+/// per quad, for the tests' charts.
+#[cfg(test)]
+pub(super) fn grid_triangles(n: usize, point: impl Fn(usize, usize) -> DVec2) -> Vec<[DVec2; 3]> {
+    let mut triangles = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            let (a, b, c, d) = (
+                point(i, j),
+                point(i + 1, j),
+                point(i + 1, j + 1),
+                point(i, j + 1),
+            );
+            triangles.push([a, b, c]);
+            triangles.push([a, c, d]);
+        }
+    }
+    triangles
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -486,20 +506,7 @@ mod tests {
             let radius = 1.0 + 0.6 * t + 0.05 * (17.0 * s).sin();
             DVec2::new(2.0 + radius * angle.cos(), 2.0 + radius * angle.sin())
         };
-        let mut triangles = Vec::new();
-        for i in 0..n {
-            for j in 0..n {
-                let (a, b, c, d) = (
-                    point(i, j),
-                    point(i + 1, j),
-                    point(i + 1, j + 1),
-                    point(i, j + 1),
-                );
-                triangles.push([a, b, c]);
-                triangles.push([a, c, d]);
-            }
-        }
-        PreparedChart::new(triangles, DVec2::splat(4.0))
+        PreparedChart::new(grid_triangles(n, point), DVec2::splat(4.0))
     }
 
     #[test]

@@ -592,19 +592,7 @@ mod tests {
             let r = size * (0.5 + 0.3 * t + 0.03 * (17.0 * s).sin());
             turn.rotate(DVec2::new(r * a.cos(), r * a.sin()))
         };
-        let mut triangles = Vec::new();
-        for i in 0..n {
-            for j in 0..n {
-                let (a, b, c, d) = (
-                    point(i, j),
-                    point(i + 1, j),
-                    point(i + 1, j + 1),
-                    point(i, j + 1),
-                );
-                triangles.push([a, b, c]);
-                triangles.push([a, c, d]);
-            }
-        }
+        let triangles = super::super::footprint::grid_triangles(n, point);
         let lo = triangles
             .iter()
             .flatten()
