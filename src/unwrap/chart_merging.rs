@@ -13,9 +13,9 @@
 //! and, in rank order, keeps every union that
 //! - needs no cut its two charts did not (two disks meeting along two separate arcs would make
 //!   a ring: refused; the Euler characteristic tells before anything is cut, χ(A ∪ B) ≥ χ(A) +
-//!   χ(B) − 1). A chart with holes (a small chart inside it) can fill them one at a time: each
-//!   such union has one hole fewer, and is cut open at the holes it still has, as its larger
-//!   chart was,
+//!   χ(B) − 1). A chart with holes (small charts inside it) fills them: all at once first, in
+//!   one trial before the rounds, then one at a time; each such union is cut open at the
+//!   holes it still has, as its larger chart was,
 //! - unwraps with the method, with no flipped triangle and no overlap in it,
 //! - keeps its own area-weighted mean and 95th percentile of symmetric Dirichlet under the
 //!   per-chart caps, and
