@@ -11,7 +11,6 @@ use crate::mesh::{FaceId, TriMesh, UvLayout};
 pub(super) struct PreparedChart {
     /// Triangles of the chart in the normalized frame.
     pub(super) triangles: Vec<[DVec2; 3]>,
-    pub(super) size: DVec2,
     /// The chart's outline, as directed edges, when all its triangles turn the same way: then
     /// the outline alone tells which cells the triangles cover (see [`footprint`]).
     outline: Option<Vec<[DVec2; 2]>>,
@@ -42,7 +41,7 @@ impl Orientation {
 }
 
 impl PreparedChart {
-    pub(super) fn new(triangles: Vec<[DVec2; 3]>, size: DVec2) -> Self {
+    pub(super) fn new(triangles: Vec<[DVec2; 3]>) -> Self {
         let outline = outline(&triangles);
         let points: Vec<DVec2> = triangles.iter().flatten().copied().collect();
         let hull = convex_hull(&points);
@@ -75,10 +74,14 @@ impl PreparedChart {
             .collect();
         Self {
             triangles,
-            size,
             outline,
             orientations,
         }
+    }
+
+    /// The chart's box, in its own orientation (the first).
+    pub(super) fn size(&self) -> DVec2 {
+        self.orientations[0].size
     }
 }
 
@@ -218,12 +221,11 @@ pub(super) fn prepare(
                 points
             };
             let lo = rotated.iter().fold(DVec2::INFINITY, |m, p| m.min(*p));
-            let hi = rotated.iter().fold(DVec2::NEG_INFINITY, |m, p| m.max(*p));
             let triangles = rotated
                 .chunks_exact(3)
                 .map(|t| [t[0] - lo, t[1] - lo, t[2] - lo])
                 .collect();
-            PreparedChart::new(triangles, hi - lo)
+            PreparedChart::new(triangles)
         })
         .collect()
 }
@@ -476,15 +478,16 @@ mod tests {
             .iter()
             .fold(DVec2::INFINITY, |m, p| m.min(*p));
         assert!(lo.length() < 1e-12, "{lo}");
-        assert!(charts[0].size.x >= charts[0].size.y, "wider than tall");
+        assert!(charts[0].size().x >= charts[0].size().y, "wider than tall");
     }
 
     #[test]
     fn footprints_cover_the_chart_and_its_padding() {
-        let chart = PreparedChart::new(
-            vec![[DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0)]],
-            DVec2::ONE,
-        );
+        let chart = PreparedChart::new(vec![[
+            DVec2::ZERO,
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 1.0),
+        ]]);
         let print = footprint(&chart, 1.0, 0, 0.25, 0.0, 100).unwrap();
         assert_eq!(print.bottom, vec![0, 0, 0, 0]);
         assert_eq!(print.top, vec![1, 2, 3, 4]);
@@ -506,7 +509,7 @@ mod tests {
             let radius = 1.0 + 0.6 * t + 0.05 * (17.0 * s).sin();
             DVec2::new(2.0 + radius * angle.cos(), 2.0 + radius * angle.sin())
         };
-        PreparedChart::new(grid_triangles(n, point), DVec2::splat(4.0))
+        PreparedChart::new(grid_triangles(n, point))
     }
 
     #[test]
@@ -515,7 +518,7 @@ mod tests {
         assert!(chart.outline.as_ref().is_some_and(|o| o.len() == 4 * 24));
         let by_triangles = PreparedChart {
             outline: None,
-            ..PreparedChart::new(chart.triangles.clone(), chart.size)
+            ..PreparedChart::new(chart.triangles.clone())
         };
         for (cell, pad, turns) in [
             (0.05, 0.0, 0),
@@ -547,7 +550,7 @@ mod tests {
     fn a_folded_chart_is_measured_by_its_triangles() {
         let mut chart = bent_chart(4);
         chart.triangles[3].swap(0, 1);
-        let folded = PreparedChart::new(chart.triangles, chart.size);
+        let folded = PreparedChart::new(chart.triangles);
         assert!(folded.outline.is_none());
     }
 
@@ -567,7 +570,7 @@ mod tests {
         triangles.extend(quad(0.0, 0.0, 3.0, 1.0));
         triangles.extend(quad(0.0, 1.0, 0.9, 3.0));
         triangles.extend(quad(2.1, 1.0, 3.0, 3.0));
-        let u = PreparedChart::new(triangles, DVec2::new(3.0, 3.0));
+        let u = PreparedChart::new(triangles);
         let print = footprint(&u, 1.0, 0, 0.5, 0.0, 100).unwrap();
         assert_eq!(print.column(0), &[(0, 6)]);
         assert_eq!(print.column(2), &[(0, 2)], "the gap of the U is free");

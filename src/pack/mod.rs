@@ -146,7 +146,7 @@ fn pack_around(
     if charts.len() == 1 && kept.charts.is_empty() {
         // One chart: its smallest box, scaled to fill the square inside the margin (in a
         // square, turning it changes nothing).
-        let size = charts[0].size;
+        let size = charts[0].size();
         let longest = size.x.max(size.y).max(1e-300);
         let scale = (1.0 - margin).max(0.0) / longest;
         let placement = Placement {

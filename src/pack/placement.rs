@@ -476,7 +476,7 @@ mod tests {
             DVec2::new(side, side),
             DVec2::new(0.0, side),
         );
-        PreparedChart::new(vec![[a, b, c], [a, c, d]], DVec2::splat(side))
+        PreparedChart::new(vec![[a, b, c], [a, c, d]])
     }
 
     #[test]
@@ -597,12 +597,8 @@ mod tests {
             .iter()
             .flatten()
             .fold(DVec2::INFINITY, |m, p| m.min(*p));
-        let hi = triangles
-            .iter()
-            .flatten()
-            .fold(DVec2::NEG_INFINITY, |m, p| m.max(*p));
         let triangles = triangles.iter().map(|t| t.map(|p| p - lo)).collect();
-        PreparedChart::new(triangles, hi - lo)
+        PreparedChart::new(triangles)
     }
 
     #[test]
@@ -622,7 +618,7 @@ mod tests {
         }
         // A quarter turn swaps the box's sides exactly.
         let quarter = chart.orientations[ORIENTATIONS / 4].size;
-        assert_eq!((quarter.x, quarter.y), (chart.size.y, chart.size.x));
+        assert_eq!((quarter.x, quarter.y), (chart.size().y, chart.size().x));
     }
 
     #[test]
