@@ -17,7 +17,7 @@
 
 use super::UnwrapError;
 use super::charts::{Chart, ChartSet, CutPieces, components_as_charts, seams_of_cut};
-use crate::mesh::{CutVertexId, Topology, TriMesh, VertexId};
+use crate::mesh::{CutVertexId, NO_EDGE, Topology, TriMesh, VertexId};
 use crate::seams::cut::cut_along_seams;
 use std::sync::Arc;
 
@@ -49,27 +49,40 @@ pub fn cut_piece(
     } = Chart::extract(mesh, faces.to_vec());
     let vertices: Vec<u32> = vertices.iter().map(|v| v.0).collect();
     // An edge with two faces here may have more in the whole mesh, which always splits it.
-    let split: Vec<bool> = piece_topology
-        .edges
-        .iter()
-        .map(|&[a, b]| {
-            let edge = topology.find_edge(vertices[a as usize], vertices[b as usize]);
-            edge.is_some_and(|e| {
-                topology.edge_faces(e).len() > 2 || slits.binary_search(&e).is_ok()
-            })
-        })
-        .collect();
-    let first = cut_along_seams(&piece, &piece_topology, &split);
-    // Most pieces are a disk already: then nothing was split, and the piece is the chart.
-    let unchanged = first.mesh.vertex_count() == piece.vertex_count();
-    let cut = CutPieces {
-        topology: if unchanged {
-            Arc::unwrap_or_clone(piece_topology)
-        } else {
-            Topology::build(&first.mesh)
-        },
-        mesh: first.mesh,
-        original_vertex: first.original_vertex,
+    // The piece's faces keep their corners' order, so side `s` of piece face `k` is side `s`
+    // of whole face `faces[k]`: each edge's whole-mesh id without a search.
+    let mut split = vec![false; piece_topology.edges.len()];
+    for (k, piece_edges) in piece_topology.face_edges.iter().enumerate() {
+        let whole_edges = topology.face_edges[faces[k] as usize];
+        for (&e, &whole) in piece_edges.iter().zip(&whole_edges) {
+            if e != NO_EDGE && whole != NO_EDGE {
+                split[e as usize] =
+                    topology.edge_faces(whole).len() > 2 || slits.binary_search(&whole).is_ok();
+            }
+        }
+    }
+    // Most pieces are disks with nothing to split. A disk has no bow-tie vertex either (a
+    // vertex of k fans would leave χ = 1 + k − 1 > 1 once its fans were split apart, more than
+    // a connected surface with a boundary can have), and disks that touch at a vertex are
+    // separate components, taken apart as charts below: cutting would change nothing.
+    let cut = if !split.contains(&true) && piece_topology.components.iter().all(|c| c.is_disk()) {
+        CutPieces {
+            original_vertex: (0..piece.vertex_count() as u32).collect(),
+            mesh: Arc::unwrap_or_clone(piece),
+            topology: Arc::unwrap_or_clone(piece_topology),
+        }
+    } else {
+        let first = cut_along_seams(&piece, &piece_topology, &split);
+        let unchanged = first.mesh.vertex_count() == piece.vertex_count();
+        CutPieces {
+            topology: if unchanged {
+                Arc::unwrap_or_clone(piece_topology)
+            } else {
+                Topology::build(&first.mesh)
+            },
+            mesh: first.mesh,
+            original_vertex: first.original_vertex,
+        }
     }
     .cut_to_disks();
     let charts = if cut.topology.components.len() == 1 && cut.topology.components[0].is_disk() {
