@@ -61,27 +61,41 @@ impl Permuted {
             inverse[old as usize] = new as u32;
         }
         let symbolic = matrix.symbolic();
-        let mut entries: Vec<(u32, u32, u32)> = Vec::with_capacity(symbolic.row_idx().len());
+        // Each lower-triangle entry's (column, row) in the permuted matrix, and where its value
+        // is: by a counting sort on the column, then a sort of each (short) column by row.
+        let permuted_entry = |col: usize, k: usize| {
+            let row = symbolic.row_idx()[k] as usize;
+            (row >= col).then(|| {
+                let (a, b) = (inverse[row], inverse[col]);
+                (a.min(b), a.max(b))
+            })
+        };
+        let mut col_ptr = vec![0u32; n + 1];
         for col in 0..n {
             for k in symbolic.col_range(col) {
-                let row = symbolic.row_idx()[k] as usize;
-                if row >= col {
-                    let (a, b) = (inverse[row], inverse[col]);
-                    entries.push((a.min(b), a.max(b), k as u32));
+                if let Some((c, _)) = permuted_entry(col, k) {
+                    col_ptr[c as usize + 1] += 1;
                 }
             }
-        }
-        // (column, row) order; a lower-triangle entry has row ≥ column.
-        entries.sort_unstable_by_key(|&(c, r, _)| (c, r));
-        let mut col_ptr = vec![0u32; n + 1];
-        for &(c, _, _) in &entries {
-            col_ptr[c as usize + 1] += 1;
         }
         for i in 0..n {
             col_ptr[i + 1] += col_ptr[i];
         }
-        let row_idx = entries.iter().map(|&(_, r, _)| r).collect();
-        let gather: Vec<u32> = entries.iter().map(|&(_, _, k)| k).collect();
+        let mut next = col_ptr.clone();
+        let mut entries: Vec<(u32, u32)> = vec![(0, 0); col_ptr[n] as usize];
+        for col in 0..n {
+            for k in symbolic.col_range(col) {
+                if let Some((c, r)) = permuted_entry(col, k) {
+                    entries[next[c as usize] as usize] = (r, k as u32);
+                    next[c as usize] += 1;
+                }
+            }
+        }
+        for c in 0..n {
+            entries[col_ptr[c] as usize..col_ptr[c + 1] as usize].sort_unstable();
+        }
+        let row_idx = entries.iter().map(|&(r, _)| r).collect();
+        let gather: Vec<u32> = entries.iter().map(|&(_, k)| k).collect();
         let pattern = SymbolicSparseColMat::<u32>::new_checked(n, n, col_ptr, None, row_idx);
         let mut this = Self {
             forward,

@@ -128,8 +128,13 @@ impl ColumnFactor {
         } else {
             self.forward.iter().map(|&old| rhs[old as usize]).collect()
         };
-        // L y = b, column by column.
-        for c in 0..n {
+        // L y = b, column by column, from the first non-zero (a column of zeros subtracts
+        // nothing; the second solve of `lscm_boundary` is zero but on the trailing boundary).
+        let first = x
+            .iter()
+            .position(|v| v.iter().any(|&e| e != 0.0))
+            .unwrap_or(n);
+        for c in first..n {
             let scale = self.inverse_diagonal[c];
             let xc = x[c].map(|v| v * scale);
             x[c] = xc;

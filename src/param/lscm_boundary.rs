@@ -68,12 +68,16 @@ impl BoundarySchur {
             return Ok(None);
         }
         let l = matrix_from_triplets(m, &laplacian);
-        let l_v = matrix_from_triplets(m, &laplacian_v);
-        if l.symbolic().col_ptr() != l_v.symbolic().col_ptr()
-            || l.symbolic().row_idx() != l_v.symbolic().row_idx()
-            || l.val() != l_v.val()
-        {
-            return Ok(None);
+        // The same triplets in the same order (as the assembly emits them) make the same
+        // matrix; otherwise the two are compared once assembled.
+        if laplacian != laplacian_v {
+            let l_v = matrix_from_triplets(m, &laplacian_v);
+            if l.symbolic().col_ptr() != l_v.symbolic().col_ptr()
+                || l.symbolic().row_idx() != l_v.symbolic().row_idx()
+                || l.val() != l_v.val()
+            {
+                return Ok(None);
+            }
         }
         let factor = factor_laplacian(&l, &boundary, &on_boundary)?;
         let schur = factor.trailing_gram(b);
