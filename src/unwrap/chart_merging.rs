@@ -47,6 +47,12 @@ pub struct DistortionBudget {
     pub chart_p95: f64,
 }
 
+/// How many rounds ahead a round's idle cores may try pairs.
+const LOOKAHEAD_ROUNDS: usize = 4;
+
+/// A union that passed its trial: its faces, its chart as solved with its energy, and its shape.
+type Trial = (Vec<u32>, ((ChartKey, CachedChart), Energy), Shape);
+
 /// A union tried and kept: its faces, and its chart as solved (for the cache).
 pub struct MergedChart {
     pub faces: Vec<u32>,
@@ -147,23 +153,54 @@ pub fn merge_charts(
         shape.push(joined);
         outline.push(union_outline.max(0.0));
     }
+    // Trials made ahead of their round, by pair. A trial depends on its two charts only, and
+    // a chart never changes (a merge makes a new one), so a result stays valid while both
+    // charts exist.
+    let mut ahead: BTreeMap<(u32, u32), Option<Trial>> = BTreeMap::new();
     while !cancelled() {
         let round = matching(&shared, &outline, &refused);
         if round.is_empty() {
             break;
         }
-        // Largest unions first, so that the threads finish together.
         let size = |&(a, b): &(u32, u32)| faces_of[a as usize].len() + faces_of[b as usize].len();
-        let mut by_size: Vec<usize> = (0..round.len()).collect();
-        by_size.sort_by_key(|&k| (std::cmp::Reverse(size(&round[k])), k));
-        let tried = crate::parallel::map_items(&by_size, |&k| {
-            let (a, b) = round[k];
-            let group = &group_of_face;
+        let mut to_try: Vec<(u32, u32)> = round
+            .iter()
+            .copied()
+            .filter(|pair| !ahead.contains_key(pair))
+            .collect();
+        // Late rounds have a few large unions, most of them refused, and cores wait behind
+        // the largest. They take the next rounds' pairs as those would be if every pair
+        // tried were refused, as long as the work stays within what the largest union keeps
+        // the other cores waiting for; which ones are tried ahead never changes a result.
+        let capacity = crate::parallel::thread_count() * to_try.iter().map(size).max().unwrap_or(0);
+        let mut work: usize = to_try.iter().map(size).sum();
+        let mut assumed_refused = refused.clone();
+        let mut next = round.clone();
+        for _ in 0..LOOKAHEAD_ROUNDS {
+            if work >= capacity {
+                break;
+            }
+            assumed_refused.extend(next.iter().copied());
+            next = matching(&shared, &outline, &assumed_refused);
+            for pair in &next {
+                if work + size(pair) <= capacity
+                    && !ahead.contains_key(pair)
+                    && !to_try.contains(pair)
+                {
+                    work += size(pair);
+                    to_try.push(*pair);
+                }
+            }
+        }
+        // Largest unions first, so that the threads finish together.
+        to_try.sort_by_key(|pair| (std::cmp::Reverse(size(pair)), *pair));
+        let tried = crate::parallel::map_items(&to_try, |&(a, b)| {
             let (small, large) = if faces_of[a as usize].len() <= faces_of[b as usize].len() {
                 (a, b)
             } else {
                 (b, a)
             };
+            let group = &group_of_face;
             let joined = join_shape(
                 mesh,
                 topology,
@@ -181,10 +218,15 @@ pub fn merge_charts(
             try_union(mesh, topology, &union, joined, settings, budget)
                 .map(|chart| (union, chart, joined))
         });
-        let mut trials: Vec<Option<_>> = (0..round.len()).map(|_| None).collect();
-        for (k, trial) in by_size.into_iter().zip(tried) {
-            trials[k] = trial;
-        }
+        ahead.extend(to_try.into_iter().zip(tried));
+        let trials: Vec<Option<Trial>> = round
+            .iter()
+            .map(|pair| {
+                ahead
+                    .remove(pair)
+                    .expect("every pair of the round was tried")
+            })
+            .collect();
         for (&(a, b), trial) in round.iter().zip(trials) {
             // The layout's mean after this merge, in rank order.
             let spent = trial.as_ref().map(|(_, (_, union), _)| {
@@ -218,6 +260,10 @@ pub fn merge_charts(
             outline.push(outline[a as usize] + outline[b as usize] - 2.0 * shared[&(a, b)]);
             shared = renamed(shared, a, b, merged);
         }
+        // Trials of charts merged this round are of no more use.
+        ahead.retain(|&(a, b), _| {
+            !faces_of[a as usize].is_empty() && !faces_of[b as usize].is_empty()
+        });
     }
     faces_of
         .into_iter()

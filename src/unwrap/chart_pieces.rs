@@ -61,11 +61,12 @@ pub fn cut_piece(
             }
         }
     }
-    // Most pieces are disks with nothing to split. A disk has no bow-tie vertex either (a
+    // Most pieces are one disk with nothing to split. A disk has no bow-tie vertex either (a
     // vertex of k fans would leave χ = 1 + k − 1 > 1 once its fans were split apart, more than
-    // a connected surface with a boundary can have), and disks that touch at a vertex are
-    // separate components, taken apart as charts below: cutting would change nothing.
-    let cut = if !split.contains(&true) && piece_topology.components.iter().all(|c| c.is_disk()) {
+    // a connected surface with a boundary can have), so cutting would change nothing. (Two
+    // disks that touch at a vertex are cut: the copy it makes numbers that vertex last.)
+    let one_disk = piece_topology.components.len() == 1 && piece_topology.components[0].is_disk();
+    let cut = if one_disk && !split.contains(&true) {
         CutPieces {
             original_vertex: (0..piece.vertex_count() as u32).collect(),
             mesh: Arc::unwrap_or_clone(piece),
