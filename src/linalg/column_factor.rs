@@ -128,13 +128,13 @@ impl ColumnFactor {
         } else {
             self.forward.iter().map(|&old| rhs[old as usize]).collect()
         };
-        // L y = b, column by column, from the first non-zero (a column of zeros subtracts
-        // nothing; the second solve of `lscm_boundary` is zero but on the trailing boundary).
-        let first = x
-            .iter()
-            .position(|v| v.iter().any(|&e| e != 0.0))
-            .unwrap_or(n);
-        for c in first..n {
+        // L y = b, column by column. A zero column subtracts nothing and is skipped: a
+        // right-hand side with few non-zeros (LSCM's pins, the boundary of `lscm_boundary`'s
+        // second solve) reaches only their ancestors in the elimination tree.
+        for c in 0..n {
+            if x[c].iter().all(|&v| v == 0.0) {
+                continue;
+            }
             let scale = self.inverse_diagonal[c];
             let xc = x[c].map(|v| v * scale);
             x[c] = xc;
