@@ -10,7 +10,8 @@
 //! surface is there when the segmentation asks seams to hide (`seams::visibility`), so the
 //! visible borders go first and the seams left when the budget runs out lie where they show
 //! least. Each round takes the best candidates that share no chart, tries them on all cores
-//! and, in rank order, keeps every union that
+//! (cores the round would leave idle try the next rounds' pairs ahead, as those rounds would
+//! be if this one refused everything) and, in rank order, keeps every union that
 //! - needs no cut its two charts did not (two disks meeting along two separate arcs would make
 //!   a ring: refused; the Euler characteristic tells before anything is cut, χ(A ∪ B) ≥ χ(A) +
 //!   χ(B) − 1). A chart with holes (small charts inside it) fills them: all at once first, in
