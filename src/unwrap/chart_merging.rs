@@ -83,6 +83,27 @@ pub fn merge_charts(
     seam_cost: &[f64],
     cancelled: &dyn Fn() -> bool,
 ) -> Vec<MergedChart> {
+    let cores = crate::parallel::thread_count();
+    let (unions, _) = merge_looking_ahead(
+        mesh, topology, charts, energy, settings, budget, seam_cost, cancelled, cores,
+    );
+    unions
+}
+
+/// [`merge_charts`], with rounds looking ahead as if `cores` cores were to be kept busy (0:
+/// never). Also returns how many trials were made a round or more before they were needed.
+#[allow(clippy::too_many_arguments)] // merge_charts's inputs, and the cores to fill
+fn merge_looking_ahead(
+    mesh: &TriMesh,
+    topology: &Topology,
+    charts: &[&[u32]],
+    energy: &[Energy],
+    settings: &Settings,
+    budget: DistortionBudget,
+    seam_cost: &[f64],
+    cancelled: &dyn Fn() -> bool,
+    cores: usize,
+) -> (Vec<MergedChart>, usize) {
     let mut group_of_face = vec![u32::MAX; mesh.face_count()];
     let mut faces_of: Vec<Vec<u32>> = Vec::with_capacity(2 * charts.len());
     for (c, faces) in charts.iter().enumerate() {
@@ -158,6 +179,7 @@ pub fn merge_charts(
     // a chart never changes (a merge makes a new one), so a result stays valid while both
     // charts exist.
     let mut ahead: BTreeMap<(u32, u32), Option<Trial>> = BTreeMap::new();
+    let mut tried_ahead = 0;
     while !cancelled() {
         let round = matching(&shared, &outline, &refused);
         if round.is_empty() {
@@ -173,7 +195,8 @@ pub fn merge_charts(
         // the largest. They take the next rounds' pairs as those would be if every pair
         // tried were refused, as long as the work stays within what the largest union keeps
         // the other cores waiting for; which ones are tried ahead never changes a result.
-        let capacity = crate::parallel::thread_count() * to_try.iter().map(size).max().unwrap_or(0);
+        tried_ahead += round.len() - to_try.len();
+        let capacity = cores * to_try.iter().map(size).max().unwrap_or(0);
         let mut work: usize = to_try.iter().map(size).sum();
         let mut assumed_refused = refused.clone();
         let mut next = round.clone();
@@ -266,7 +289,7 @@ pub fn merge_charts(
             !faces_of[a as usize].is_empty() && !faces_of[b as usize].is_empty()
         });
     }
-    faces_of
+    let unions = faces_of
         .into_iter()
         .zip(solved)
         .skip(charts.len())
@@ -275,7 +298,8 @@ pub fn merge_charts(
             faces,
             solved: solved.expect("every union was solved"),
         })
-        .collect()
+        .collect();
+    (unions, tried_ahead)
 }
 
 /// Each chart's energy in `layout` (charts as `layout` numbers them).
@@ -913,6 +937,46 @@ mod tests {
         let (_, energy) = try_union(&mesh, &topology, &unions[0], shape, &settings, loose).unwrap();
         let mean = energy.weighted / energy.area;
         assert!(mean > tight.chart_mean && mean < loose.chart_mean, "{mean}");
+    }
+
+    #[test]
+    fn trials_made_ahead_give_the_merges_of_trials_made_in_their_round() {
+        // A sphere cut into 24 charts: merges are kept and refused over many rounds, some of
+        // them with a single trial. Looking ahead as if 64 cores were idle tries most pairs
+        // a round or more early; the unions, and their solves, must be those of trying each
+        // round's pairs in that round.
+        let mesh = crate::fixtures::uv_sphere(16, 24);
+        let charts = charts_by(&mesh, 24, |x, y| {
+            let angle = y.atan2(x) + std::f64::consts::PI;
+            (angle / std::f64::consts::TAU * 24.0).min(23.0) as u32
+        });
+        let topology = Topology::build(&mesh);
+        let settings = Settings::default();
+        let energy = energies(&mesh, &charts, &settings);
+        let slices: Vec<&[u32]> = charts.iter().map(Vec::as_slice).collect();
+        let costs = crate::seams::visibility::edge_seam_costs(&mesh, &topology, 0.0);
+        let run = |cores| {
+            merge_looking_ahead(
+                &mesh,
+                &topology,
+                &slices,
+                &energy,
+                &settings,
+                LOOSE,
+                &costs,
+                &|| false,
+                cores,
+            )
+        };
+        let ((in_round, none_ahead), (looking_ahead, tried_ahead)) = (run(0), run(64));
+        assert_eq!(none_ahead, 0);
+        assert!(tried_ahead > 0, "no trial was made ahead");
+        assert!(!in_round.is_empty() && in_round.len() < charts.len() / 2);
+        assert_eq!(in_round.len(), looking_ahead.len());
+        for (a, b) in in_round.iter().zip(&looking_ahead) {
+            assert_eq!(a.faces, b.faces);
+            assert!(a.solved.0 == b.solved.0 && a.solved.1.0 == b.solved.1.0);
+        }
     }
 
     #[test]
