@@ -67,43 +67,43 @@ pub struct Energy {
     pub area: f64,
 }
 
-/// Groups the charts `charts` (each a sorted list of faces of `mesh`, with its `energy` as
-/// solved) into unions that meet `budget` under `settings.method`. Returns the unions of more
-/// than one chart; charts in no union stay as they are. `seam_cost` is what cutting each edge
-/// costs (its length, or its length weighed by visibility), by which pairs are ranked.
-/// `cancelled` is asked between rounds.
-#[allow(clippy::too_many_arguments)] // each is a distinct input of the merge, documented here
-pub fn merge_charts(
-    mesh: &TriMesh,
-    topology: &Topology,
-    charts: &[&[u32]],
-    energy: &[Energy],
-    settings: &Settings,
-    budget: DistortionBudget,
-    seam_cost: &[f64],
-    cancelled: &dyn Fn() -> bool,
-) -> Vec<MergedChart> {
-    let cores = crate::parallel::thread_count();
-    let (unions, _) = merge_looking_ahead(
-        mesh, topology, charts, energy, settings, budget, seam_cost, cancelled, cores,
-    );
-    unions
+/// What a merge starts from: the charts `charts` (each a sorted list of faces of `mesh`, with
+/// its `energy` as solved), the `budget` they must stay within under `settings.method`, and
+/// what cutting each edge costs (`seam_cost`: its length, or its length weighed by
+/// visibility), by which pairs are ranked.
+#[derive(Clone, Copy)]
+pub struct MergeInputs<'a> {
+    pub mesh: &'a TriMesh,
+    pub topology: &'a Topology,
+    pub charts: &'a [&'a [u32]],
+    pub energy: &'a [Energy],
+    pub settings: &'a Settings,
+    pub budget: DistortionBudget,
+    pub seam_cost: &'a [f64],
+}
+
+/// Groups the charts of `inputs` into unions that meet its budget. Returns the unions of more
+/// than one chart; charts in no union stay as they are. `cancelled` is asked between rounds.
+pub fn merge_charts(inputs: &MergeInputs<'_>, cancelled: &dyn Fn() -> bool) -> Vec<MergedChart> {
+    merge_looking_ahead(inputs, cancelled, crate::parallel::thread_count()).0
 }
 
 /// [`merge_charts`], with rounds looking ahead as if `cores` cores were to be kept busy (0:
 /// never). Also returns how many trials were made a round or more before they were needed.
-#[allow(clippy::too_many_arguments)] // merge_charts's inputs, and the cores to fill
 fn merge_looking_ahead(
-    mesh: &TriMesh,
-    topology: &Topology,
-    charts: &[&[u32]],
-    energy: &[Energy],
-    settings: &Settings,
-    budget: DistortionBudget,
-    seam_cost: &[f64],
+    inputs: &MergeInputs<'_>,
     cancelled: &dyn Fn() -> bool,
     cores: usize,
 ) -> (Vec<MergedChart>, usize) {
+    let MergeInputs {
+        mesh,
+        topology,
+        charts,
+        energy,
+        settings,
+        budget,
+        seam_cost,
+    } = *inputs;
     let mut group_of_face = vec![u32::MAX; mesh.face_count()];
     let mut faces_of: Vec<Vec<u32>> = Vec::with_capacity(2 * charts.len());
     for (c, faces) in charts.iter().enumerate() {
@@ -721,19 +721,20 @@ mod tests {
         let settings = Settings::default();
         let energy = energies(mesh, charts, &settings);
         let slices: Vec<&[u32]> = charts.iter().map(Vec::as_slice).collect();
-        merge_charts(
+        let seam_cost = crate::seams::visibility::edge_seam_costs(mesh, &topology, 0.0);
+        let inputs = MergeInputs {
             mesh,
-            &topology,
-            &slices,
-            &energy,
-            &settings,
+            topology: &topology,
+            charts: &slices,
+            energy: &energy,
+            settings: &settings,
             budget,
-            &crate::seams::visibility::edge_seam_costs(mesh, &topology, 0.0),
-            &|| false,
-        )
-        .into_iter()
-        .map(|m| m.faces)
-        .collect()
+            seam_cost: &seam_cost,
+        };
+        merge_charts(&inputs, &|| false)
+            .into_iter()
+            .map(|m| m.faces)
+            .collect()
     }
 
     /// The shape of `faces` computed directly.
@@ -955,19 +956,16 @@ mod tests {
         let energy = energies(&mesh, &charts, &settings);
         let slices: Vec<&[u32]> = charts.iter().map(Vec::as_slice).collect();
         let costs = crate::seams::visibility::edge_seam_costs(&mesh, &topology, 0.0);
-        let run = |cores| {
-            merge_looking_ahead(
-                &mesh,
-                &topology,
-                &slices,
-                &energy,
-                &settings,
-                LOOSE,
-                &costs,
-                &|| false,
-                cores,
-            )
+        let inputs = MergeInputs {
+            mesh: &mesh,
+            topology: &topology,
+            charts: &slices,
+            energy: &energy,
+            settings: &settings,
+            budget: LOOSE,
+            seam_cost: &costs,
         };
+        let run = |cores| merge_looking_ahead(&inputs, &|| false, cores);
         let ((in_round, none_ahead), (looking_ahead, tried_ahead)) = (run(0), run(64));
         assert_eq!(none_ahead, 0);
         assert!(tried_ahead > 0, "no trial was made ahead");

@@ -17,7 +17,9 @@
 use std::collections::BTreeSet;
 
 use super::chart_cache::ChartCache;
-use super::chart_merging::{DistortionBudget, MergedChart, chart_energies, merge_charts};
+use super::chart_merging::{
+    DistortionBudget, MergeInputs, MergedChart, chart_energies, merge_charts,
+};
 use super::chart_pieces::{PieceChart, assemble, cut_piece, with_seams};
 use super::charts::{Chart, ChartSet, SolvedCharts, non_manifold_edges, solve_charts};
 use super::pipeline::Progress;
@@ -266,16 +268,16 @@ fn merge_round(
         chart_p95: segmentation.max_symmetric_dirichlet_p95,
     };
     let energy = chart_energies(mesh, layout);
-    merge_charts(
+    let inputs = MergeInputs {
         mesh,
         topology,
-        &faces,
-        &energy,
+        charts: &faces,
+        energy: &energy,
         settings,
         budget,
         seam_cost,
-        &|| progress.cancelled(),
-    )
+    };
+    merge_charts(&inputs, &|| progress.cancelled())
 }
 
 /// Gives each union of `unions` a label of its own and each other chart one too, and leaves
