@@ -193,6 +193,8 @@ impl SparseCholesky {
     /// Numeric factorization of `matrix`, or of its permuted copy when there is one.
     fn factorize(&mut self, matrix: &SparseMatrix) -> Result<(), SolveError> {
         let matrix = self.permuted.as_ref().map_or(matrix, |p| &p.matrix);
+        // Values taken by `take_column_factor` are made anew.
+        self.factor.resize(self.symbolic.len_val(), 0.0);
         self.symbolic
             .factorize_numeric_llt::<f64>(
                 &mut self.factor,
@@ -211,14 +213,25 @@ impl SparseCholesky {
         self.symbolic.nrows()
     }
 
-    /// The factor copied to compressed columns, for many back-substitutions of it.
+    /// The factor, copied, for many back-substitutions of it.
     pub fn column_factor(&self) -> ColumnFactor {
-        let forward = match (&self.permuted, self.symbolic.perm()) {
+        ColumnFactor::new(&self.symbolic, self.factor.clone(), self.forward())
+    }
+
+    /// The factor, for many back-substitutions of it, with its values taken rather than
+    /// copied: this solver has none left until [`Self::refactor`] makes new ones.
+    pub fn take_column_factor(&mut self) -> ColumnFactor {
+        let values = std::mem::take(&mut self.factor);
+        ColumnFactor::new(&self.symbolic, values, self.forward())
+    }
+
+    /// `forward[new] = old` of the elimination order, or `None` for the identity.
+    fn forward(&self) -> Option<&[u32]> {
+        match (&self.permuted, self.symbolic.perm()) {
             (Some(permuted), _) => Some(permuted.forward.as_slice()),
             (None, Some(perm)) => Some(perm.arrays().0),
             (None, None) => None,
-        };
-        ColumnFactor::new(&self.symbolic, &self.factor, forward)
+        }
     }
 
     /// Number of non-zeros stored in the factor (a measure of fill-in).
@@ -232,6 +245,11 @@ impl SparseCholesky {
         if n == 0 {
             return;
         }
+        assert_eq!(
+            self.factor.len(),
+            self.symbolic.len_val(),
+            "the values were taken by take_column_factor: refactor first"
+        );
         let columns = rhs.len() / n;
         let scratch = self
             .symbolic

@@ -90,7 +90,7 @@ pub fn arap(
     let assembly_ms = elapsed_ms(begin);
     let factor_start = Instant::now();
     let laplacian = matrix_from_triplets(n - 1, &triplets);
-    let solver = SparseCholesky::new(&laplacian, CholeskyOrdering::Amd)?.column_factor();
+    let solver = SparseCholesky::new(&laplacian, CholeskyOrdering::Amd)?.take_column_factor();
     let factorization_ms = elapsed_ms(factor_start);
 
     let mut uvs = start.to_vec();

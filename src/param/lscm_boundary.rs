@@ -161,9 +161,10 @@ const KEPT_FROM_VERTICES: usize = 4096;
 /// How many analyses are kept (the most recent).
 const KEPT_ANALYSES: usize = 4;
 
-/// A factorization kept with the pattern and boundary it was analysed for: a chart solved
-/// again (another method and back, new pins on the same vertices, a repeated run) skips the
-/// ordering and the symbolic analysis, and only factors the new values.
+/// An analysis kept with the pattern and boundary it was made for: a chart solved again
+/// (another method and back, new pins on the same vertices, a repeated run) skips the
+/// ordering and the symbolic analysis, and only factors the new values. The values of each
+/// factorization go to its column factor, not into the kept analysis.
 struct KeptAnalysis {
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
@@ -199,7 +200,7 @@ fn factor_laplacian(
         if let Some(k) = kept.iter().position(same) {
             let mut entry = kept.remove(k);
             let refactored = entry.factor.refactor(l);
-            let factor = refactored.map(|()| entry.factor.column_factor());
+            let factor = refactored.map(|()| entry.factor.take_column_factor());
             kept.push(entry);
             return factor;
         }
@@ -209,8 +210,9 @@ fn factor_laplacian(
         .filter(|&f| !on_boundary[f as usize])
         .collect();
     forward.extend(boundary);
-    let factor = SparseCholesky::new(l, CholeskyOrdering::Custom(forward))?;
-    let column_factor = factor.column_factor();
+    let mut factor = SparseCholesky::new(l, CholeskyOrdering::Custom(forward))?;
+    // The values go to the column factor; a kept analysis makes new ones when it refactors.
+    let column_factor = factor.take_column_factor();
     if l.nrows() >= KEPT_FROM_VERTICES {
         let mut kept = KEPT.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         if kept.len() == KEPT_ANALYSES {

@@ -55,7 +55,7 @@ pub fn spectral_conformal(mesh: &TriMesh, topology: &Topology) -> Result<ParamRe
     let factor_start = Instant::now();
     // Inverse iteration back-substitutes the same factor tens of times: the plain-column copy
     // solves faster than faer's supernodal solve on a mesh's small supernodes.
-    let solver = SparseCholesky::new(&matrix, CholeskyOrdering::Amd)?.column_factor();
+    let solver = SparseCholesky::new(&matrix, CholeskyOrdering::Amd)?.take_column_factor();
     let factorization_ms = elapsed_ms(factor_start);
 
     let solve_start = Instant::now();
