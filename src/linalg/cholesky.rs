@@ -420,6 +420,48 @@ mod tests {
         }
     }
 
+    /// A factor's values taken by its column factor are made anew by the next
+    /// refactorization, and the column factors before and after solve as faer's own solve.
+    #[test]
+    fn taken_values_are_made_anew_when_refactored() {
+        let side = 150u32; // large enough to be factorized by supernodes
+        let n = (side * side) as usize;
+        let grid = |scale: f64| {
+            let mut t = Vec::new();
+            for i in 0..side * side {
+                t.push((i, i, scale * 4.5));
+                if i % side > 0 {
+                    t.push((i, i - 1, -scale));
+                }
+                if i >= side {
+                    t.push((i, i - side, -scale));
+                }
+            }
+            matrix_from_triplets(n, &t)
+        };
+        let mut solver = SparseCholesky::new(&grid(1.0), CholeskyOrdering::Amd).unwrap();
+        assert!(matches!(
+            solver.symbolic.raw(),
+            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(_)
+        ));
+        let mut expected: Vec<f64> = (0..n).map(|i| (i % 5) as f64).collect();
+        solver.solve_in_place(&mut expected);
+        let taken = solver.take_column_factor();
+        solver.refactor(&grid(2.0)).unwrap();
+        let again = solver.take_column_factor();
+        for (factor, scale) in [(taken, 1.0), (again, 2.0)] {
+            let mut rows: Vec<[f64; 1]> = (0..n).map(|i| [(i % 5) as f64]).collect();
+            factor.solve_rows_in_place(&mut rows);
+            for (row, e) in rows.iter().zip(&expected) {
+                assert!(
+                    (row[0] * scale - e).abs() < 1e-9,
+                    "{} against {e}",
+                    row[0] * scale
+                );
+            }
+        }
+    }
+
     #[test]
     fn indefinite_matrix_is_an_error_not_a_panic() {
         let a = matrix_from_triplets(2, &[(0, 0, 1.0), (1, 0, 2.0), (1, 1, 1.0)]);
