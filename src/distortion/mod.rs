@@ -217,10 +217,29 @@ fn angle_distortion(surface: &SurfaceFrame, uv: [DVec2; 3], twice_area_uv: f64) 
     let difference = |k: usize| {
         let c3 = surface.corner_dots[k];
         let c2 = (uv[(k + 1) % 3] - uv[k]).dot(uv[(k + 2) % 3] - uv[k]);
-        (s2 * c3 - c2 * s3).atan2(c2 * c3 + s2 * s3)
+        small_angle_atan2(s2 * c3 - c2 * s3, c2 * c3 + s2 * s3)
     };
     let (d0, d1) = (difference(0), difference(1));
     (d0.abs() + d1.abs() + (d0 + d1).abs()).to_degrees() / 3.0
+}
+
+/// `y.atan2(x)`, by its Taylor series where the angle is small (|y| ≤ x / 8, under 7.1°:
+/// a map of low distortion changes most angles by less), otherwise by `atan2` itself. Nine
+/// terms of `atan z = z − z³/3 + z⁵/5 − …` leave under 3e-18 relative error at z = 1/8, and
+/// cost a fraction of the library call, which was a fifth of a distortion summary.
+#[inline]
+fn small_angle_atan2(y: f64, x: f64) -> f64 {
+    if x > 0.0 && y.abs() <= x * 0.125 {
+        let z = y / x;
+        let z2 = z * z;
+        let mut series = 1.0 / 17.0;
+        for k in (0..8).rev() {
+            series = 1.0 / (2 * k + 1) as f64 - z2 * series;
+        }
+        z * series
+    } else {
+        y.atan2(x)
+    }
 }
 
 /// Area-weighted statistics of one measure over the non-degenerate triangles.
@@ -763,6 +782,33 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The series agrees with the library's `atan2` to a unit in the last place or two over
+    /// the whole range it serves, and hands everything else to `atan2`.
+    #[test]
+    fn small_angle_atan2_is_atan2() {
+        let mut state = 11u64;
+        let mut worst: f64 = 0.0;
+        for _ in 0..200_000 {
+            let x = 1e-3 + crate::fixtures::noise(&mut state).abs() * 1e3;
+            let y = x * 0.125 * 2.0 * crate::fixtures::noise(&mut state);
+            let (ours, theirs) = (super::small_angle_atan2(y, x), y.atan2(x));
+            if theirs != 0.0 {
+                worst = worst.max(((ours - theirs) / theirs).abs());
+            }
+        }
+        assert!(worst <= 2.0 * f64::EPSILON, "relative error {worst:e}");
+        for (y, x) in [
+            (1.0, 1.0),
+            (0.2, 1.0),
+            (1.0, -1.0),
+            (0.0, -1.0),
+            (-1.0, 0.0),
+        ] {
+            assert_eq!(super::small_angle_atan2(y, x), f64::atan2(y, x), "{y}, {x}");
+        }
+        assert!(super::small_angle_atan2(f64::NAN, 1.0).is_nan());
     }
 
     fn single_triangle_layout(uv: [DVec2; 3]) -> (TriMesh, UvLayout) {
