@@ -232,10 +232,22 @@ fn small_angle_atan2(y: f64, x: f64) -> f64 {
     if x > 0.0 && y.abs() <= x * 0.125 {
         let z = y / x;
         let z2 = z * z;
-        let mut series = 1.0 / 17.0;
-        for k in (0..8).rev() {
-            series = 1.0 / (2 * k + 1) as f64 - z2 * series;
-        }
+        // 1/1, 1/3, …, 1/17: the series' coefficients, from the highest term down by Horner.
+        const INVERSE_ODD: [f64; 9] = [
+            1.0,
+            1.0 / 3.0,
+            1.0 / 5.0,
+            1.0 / 7.0,
+            1.0 / 9.0,
+            1.0 / 11.0,
+            1.0 / 13.0,
+            1.0 / 15.0,
+            1.0 / 17.0,
+        ];
+        let series = INVERSE_ODD[..8]
+            .iter()
+            .rev()
+            .fold(INVERSE_ODD[8], |higher, &c| c - z2 * higher);
         z * series
     } else {
         y.atan2(x)

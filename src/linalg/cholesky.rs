@@ -213,11 +213,6 @@ impl SparseCholesky {
         self.symbolic.nrows()
     }
 
-    /// The factor, copied, for many back-substitutions of it.
-    pub fn column_factor(&self) -> ColumnFactor {
-        ColumnFactor::new(&self.symbolic, self.factor.clone(), self.forward())
-    }
-
     /// The factor, for many back-substitutions of it, with its values taken rather than
     /// copied: this solver has none left until [`Self::refactor`] makes new ones.
     pub fn take_column_factor(&mut self) -> ColumnFactor {
@@ -362,7 +357,7 @@ mod tests {
             }
             matrix_from_triplets(n, &t)
         };
-        let amd = SparseCholesky::new(&grid(1.0), CholeskyOrdering::Amd).unwrap();
+        let mut amd = SparseCholesky::new(&grid(1.0), CholeskyOrdering::Amd).unwrap();
         let mut shuffled = amd.symbolic.perm().unwrap().arrays().0.to_vec();
         let mut state = 3u64;
         for i in (0..n - 1).step_by(2) {
@@ -394,7 +389,11 @@ mod tests {
                 SymbolicCholeskyRaw::Supernodal(_)
             ));
         }
-        for (factor, scale) in [(amd.column_factor(), 1.0), (custom.column_factor(), 4.0)] {
+        let factors = [
+            (amd.take_column_factor(), 1.0),
+            (custom.take_column_factor(), 4.0),
+        ];
+        for (factor, scale) in factors {
             let mut rows: Vec<[f64; 2]> = (0..n).map(|i| [rhs[i], rhs[n + i]]).collect();
             factor.solve_rows_in_place(&mut rows);
             for i in 0..n {
@@ -406,7 +405,7 @@ mod tests {
         }
         // A small matrix, factorized simplicially.
         let small = path_laplacian(50, 1.0);
-        let direct = SparseCholesky::new(&small, CholeskyOrdering::Amd).unwrap();
+        let mut direct = SparseCholesky::new(&small, CholeskyOrdering::Amd).unwrap();
         assert!(matches!(
             direct.symbolic.raw(),
             SymbolicCholeskyRaw::Simplicial(_)
@@ -414,7 +413,7 @@ mod tests {
         let mut expected = vec![1.0; 50];
         direct.solve_in_place(&mut expected);
         let mut rows = vec![[1.0]; 50];
-        direct.column_factor().solve_rows_in_place(&mut rows);
+        direct.take_column_factor().solve_rows_in_place(&mut rows);
         for (row, e) in rows.iter().zip(&expected) {
             assert!((row[0] - e).abs() < 1e-9);
         }
