@@ -167,6 +167,7 @@ impl ChartNormalization {
     }
 
     /// The map of face `f`, whose surface frame is `surface`.
+    #[inline]
     fn triangle_map(&self, layout: &UvLayout, surface: &SurfaceFrame, f: usize) -> TriangleMap {
         let chart = layout.face_chart[f] as usize;
         let uv = layout
@@ -178,6 +179,7 @@ impl ChartNormalization {
 
 /// The map of one triangle from its surface frame to its (normalized) UV corners;
 /// `orientation` is its chart's (±1).
+#[inline]
 fn triangle_map(surface: &SurfaceFrame, uv: [DVec2; 3], orientation: f64) -> TriangleMap {
     let [w0, w1, w2] = uv;
     let (d1, d2) = (w1 - w0, w2 - w0);
@@ -208,6 +210,7 @@ fn triangle_map(surface: &SurfaceFrame, uv: [DVec2; 3], orientation: f64) -> Tri
 /// area. The third corner's difference follows from the first two, since both triangles'
 /// angles sum to π (for a flipped triangle the UV angles are measured unsigned and still sum
 /// to π).
+#[inline]
 fn angle_distortion(surface: &SurfaceFrame, uv: [DVec2; 3], twice_area_uv: f64) -> f64 {
     // The difference of two angles from one atan2: arg(z_uv · conj(z_3d)), where each z is
     // (dot, |cross|) of the corner's edges; |cross| is twice the area at every corner. Both
