@@ -448,3 +448,94 @@ fn segmenting_again_through_one_cache_gives_the_fresh_bytes() {
         assert_eq!(reused.report.overlapping_pairs, Some(0), "{budget}");
     }
 }
+
+/// A segmentation solves many charts that its later rounds split or merge away. The iterates
+/// heard are the final charts' only, numbered as the layout numbers them, on the faces the
+/// layout gives them, and each chart's last iterate is its UVs in the layout. (Before, the
+/// mug's four charts came with iterates of "chart 36" of an earlier round's set.)
+#[test]
+fn a_segmentation_reports_the_iterates_of_its_final_charts_only() {
+    use std::collections::BTreeMap;
+    use uvlab::mesh::{FaceId, Topology};
+    use uvlab::unwrap::pipeline::{ChartIterate, Progress, compute};
+    use uvlab::unwrap::{Method, SeamChoice, Segmentation, Settings};
+
+    let surface = uvlab::io::from_bytes(
+        uvlab::io::Format::Obj,
+        std::path::Path::new("mug.obj"),
+        uvlab::io::BUILTIN_MUG_OBJ,
+    )
+    .unwrap();
+    let mesh = surface.mesh;
+    let topology = Topology::build(&mesh);
+    let settings = Settings {
+        method: Method::Arap,
+        seams: SeamChoice::Charts(Segmentation::default()),
+        ..Default::default()
+    };
+    // Per chart heard: its chart count, faces, iterations, and its last iterate's corner UVs.
+    type Heard = (usize, Vec<u32>, Vec<usize>, Vec<glam::DVec2>);
+    let heard = std::cell::RefCell::new(BTreeMap::<usize, Heard>::new());
+    let on_iterate = |it: &ChartIterate| {
+        let corners: Vec<glam::DVec2> = it
+            .chart_mesh
+            .triangles
+            .iter()
+            .flatten()
+            .map(|&v| it.iterate.uvs[v as usize])
+            .collect();
+        let mut heard = heard.borrow_mut();
+        let entry = heard
+            .entry(it.chart)
+            .or_insert_with(|| (it.charts, it.faces.to_vec(), Vec::new(), Vec::new()));
+        assert_eq!(entry.0, it.charts, "one chart set");
+        assert_eq!(entry.1, it.faces, "chart {} keeps its faces", it.chart);
+        entry.2.push(it.iterate.iteration);
+        entry.3 = corners;
+    };
+    let progress = Progress {
+        on_iterate: Some(&on_iterate),
+        ..Progress::default()
+    };
+    let heard_outcome = compute(&mesh, &topology, &settings, &progress).unwrap();
+    let quiet_outcome = compute(&mesh, &topology, &settings, &Progress::default()).unwrap();
+    assert_eq!(
+        heard_outcome.layout.corner_uvs, quiet_outcome.layout.corner_uvs,
+        "hearing the iterates changes no UV"
+    );
+    let layout = &heard_outcome.layout;
+    assert!(layout.chart_count > 1, "the mug is segmented");
+    let heard = heard.into_inner();
+    assert_eq!(
+        heard.keys().copied().collect::<Vec<_>>(),
+        (0..layout.chart_count).collect::<Vec<_>>(),
+        "every final chart, and no other, has iterates"
+    );
+    for (&chart, (charts, faces, iterations, last)) in &heard {
+        assert_eq!(*charts, layout.chart_count);
+        let layout_faces: Vec<u32> = (0..mesh.face_count() as u32)
+            .filter(|&f| layout.face_chart[f as usize] as usize == chart)
+            .collect();
+        assert_eq!(*faces, layout_faces, "chart {chart}'s faces");
+        assert!(
+            iterations.windows(2).all(|w| w[1] == w[0] + 1) && iterations[0] == 1,
+            "chart {chart}: one run, in order: {iterations:?}"
+        );
+        // The layout shows the solved UVs placed (packed): the placement maps one to the other.
+        let placement = heard_outcome.chart_placements[chart];
+        let scale = placement.determinant().abs().sqrt();
+        let shown = faces
+            .iter()
+            .flat_map(|&f| (0..3).map(move |c| FaceId(f).corner(c).index()))
+            .map(|corner| layout.corner_uvs[corner]);
+        let worst = last
+            .iter()
+            .zip(shown)
+            .map(|(&uv, shown)| (placement.apply(uv) - shown).length())
+            .fold(0.0, f64::max);
+        assert!(
+            worst <= 1e-12 * scale.max(1.0),
+            "chart {chart}'s last iterate is {worst} off its UVs in the layout"
+        );
+    }
+}

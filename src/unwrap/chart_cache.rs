@@ -69,6 +69,8 @@ struct Entry {
     chart: CachedChart,
     /// The generation that last used it.
     used: u64,
+    /// The generation that solved it.
+    made: u64,
     /// Its iterations were stopped by the user: not a full solve.
     stopped: bool,
 }
@@ -128,6 +130,13 @@ impl ChartCache {
         })
     }
 
+    /// Whether the chart was solved in this generation (not found from an earlier one).
+    pub fn solved_now(&self, key: &ChartKey) -> bool {
+        self.entries
+            .get(key)
+            .is_some_and(|e| e.made == self.generation)
+    }
+
     pub fn insert(&mut self, key: ChartKey, chart: CachedChart, stopped: bool) {
         let used = self.generation;
         self.entries.insert(
@@ -135,6 +144,7 @@ impl ChartCache {
             Entry {
                 chart,
                 used,
+                made: used,
                 stopped,
             },
         );

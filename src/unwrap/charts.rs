@@ -433,6 +433,37 @@ fn solve_fresh_chart(
     Ok(((corners, result.diagnostics), stopped))
 }
 
+/// [`solve_charts`] for a segmentation's final charts, after rounds that solved them without
+/// reporting iterates (most charts of a round are split or merged away, and their iterates
+/// would be numbered by a chart set that no longer exists): each chart this generation of
+/// `cache` solved is solved once more, in turn, its iterates reported to `progress` under its
+/// final number, and the layout is assembled from the cache, so that a chart's last iterate
+/// is its UVs. Charts found from an earlier generation report none, as in [`solve_charts`].
+pub fn solve_charts_heard_again(
+    mesh: &TriMesh,
+    charts: &[Chart],
+    settings: &Settings,
+    cache: &mut ChartCache,
+    progress: &Progress,
+) -> Result<SolvedCharts, UnwrapError> {
+    let start = Instant::now();
+    for (index, chart) in charts.iter().enumerate() {
+        let pins = pins_in_chart(settings, chart);
+        let key = ChartKey::new(chart, &pins);
+        if cache.solved_now(&key) {
+            let (solved, stopped) = solve_fresh_chart(charts, index, settings, &pins, progress)?;
+            cache.insert(key, solved, stopped);
+        }
+    }
+    let quiet = Progress {
+        on_iterate: None,
+        ..*progress
+    };
+    let (mut solved, _) = solve_charts(mesh, charts, settings, cache, &quiet)?;
+    solved.solve_ms = start.elapsed().as_secs_f64() * 1e3;
+    Ok(solved)
+}
+
 /// Parametrizes every chart with `settings.method` and assembles the per-corner layout,
 /// taking charts already solved from `cache` and adding the new ones; also returns which
 /// charts were solved now.

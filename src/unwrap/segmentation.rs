@@ -12,7 +12,9 @@
 //! that would leave a half with no area is not made. Once no chart fails, neighbouring charts
 //! are merged ([`super::chart_merging`]; not when the user pinned vertices, whose charts the
 //! pins define), and one more round cuts and checks the merged charts, whose solves the merge
-//! left in the cache.
+//! left in the cache. The rounds solve on all cores and report no iterates; when the caller
+//! listens for them, the final charts solved in this run are solved again in turn, reporting
+//! theirs ([`solve_charts_heard_again`]).
 
 use std::collections::BTreeSet;
 
@@ -21,7 +23,9 @@ use super::chart_merging::{
     DistortionBudget, MergeInputs, MergedChart, chart_energies, merge_charts,
 };
 use super::chart_pieces::{PieceChart, assemble, cut_piece, with_seams};
-use super::charts::{Chart, ChartSet, SolvedCharts, non_manifold_edges, solve_charts};
+use super::charts::{
+    Chart, ChartSet, SolvedCharts, non_manifold_edges, solve_charts, solve_charts_heard_again,
+};
 use super::pipeline::Progress;
 use super::{Segmentation, Settings, UnwrapError};
 use crate::distortion::{Measure, MeasureOptions, overlapping_pairs_among, triangle_maps_among};
@@ -69,6 +73,32 @@ pub fn segment_and_solve(
     // many.
     let mut merged = false;
     let mut charts_before_merging = 0;
+    // The rounds' solves report no iterates: the final charts' are heard at the end.
+    let heard = progress.on_iterate.is_some() && settings.method.is_iterative();
+    let quiet = Progress {
+        on_iterate: None,
+        ..*progress
+    };
+    let finish = |chart_set: ChartSet,
+                  mut result: SolvedCharts,
+                  cache: &mut ChartCache|
+     -> Result<(ChartSet, SolvedCharts), UnwrapError> {
+        if heard {
+            progress.stage(super::pipeline::Stage::Solving);
+            let again = solve_charts_heard_again(
+                &chart_set.cut_mesh,
+                &chart_set.charts,
+                settings,
+                cache,
+                progress,
+            )?;
+            result = SolvedCharts {
+                solve_ms: result.solve_ms + again.solve_ms,
+                ..again
+            };
+        }
+        Ok((with_seams(mesh, topology, chart_set), result))
+    };
     loop {
         progress.stage(super::pipeline::Stage::Segmenting { round: round + 1 });
         let label_count = labels.iter().max().map_or(0, |&m| m as usize + 1);
@@ -100,7 +130,7 @@ pub fn segment_and_solve(
             &chart_set.charts,
             settings,
             cache,
-            progress,
+            &quiet,
         )?;
         // The charts this round made are checked; one found in the cache from an earlier
         // solve is checked all the same, so a layout does not depend on what came before.
@@ -113,7 +143,7 @@ pub fn segment_and_solve(
         solve_ms += result.solve_ms;
         result.solve_ms = solve_ms;
         if round >= segmentation.max_rounds {
-            return Ok((with_seams(mesh, topology, chart_set), result));
+            return finish(chart_set, result, cache);
         }
         let checked: Vec<u32> = (0..mesh.face_count() as u32)
             .filter(|&f| fresh[result.layout.face_chart[f as usize] as usize])
@@ -181,7 +211,7 @@ pub fn segment_and_solve(
                     continue;
                 }
             }
-            let mut chart_set = with_seams(mesh, topology, chart_set);
+            let mut chart_set = chart_set;
             chart_set.notes.push(format!(
                 "segmentation: {} charts after {round} rounds of splitting charts that flipped, \
                  overlapped themselves or exceeded symmetric Dirichlet {}{}",
@@ -193,7 +223,7 @@ pub fn segment_and_solve(
                     String::new()
                 }
             ));
-            return Ok((chart_set, result));
+            return finish(chart_set, result, cache);
         }
         round += 1;
         // Keep the pieces of the labels that do not change, for the next round; a label with
