@@ -435,3 +435,49 @@ fn the_overlap_search_finds_what_testing_every_pair_finds() {
         "no layout overlapped: the search was not put to the test"
     );
 }
+
+/// Distortion splits stop after `max_rounds`, but a chart that overlaps itself is split until
+/// it does not. A low ramp winding twice round an axis is one chart by its normals, and
+/// flattens to a spiral that lies over itself; with no distortion rounds at all (the limit a
+/// noisy scan reaches after its 16), it must still come out without an overlap, merged back
+/// as far as the budget allows, and the note must say how many rounds that took.
+#[test]
+fn charts_that_overlap_themselves_are_split_after_the_rounds_run_out() {
+    let mesh = uvlab::fixtures::helicoid_strip(40, 2.0, 0.05);
+    let topology = Topology::build(&mesh);
+    let whole = Settings {
+        seams: SeamChoice::None,
+        pack: None,
+        ..Default::default()
+    };
+    let one_chart = pipeline::compute(&mesh, &topology, &whole, &Progress::none()).unwrap();
+    assert!(
+        !overlapping_pairs(&mesh, &one_chart.layout).is_empty(),
+        "the premise: the ramp in one chart overlaps itself"
+    );
+    let settings = Settings {
+        seams: SeamChoice::Charts(unwrap::Segmentation {
+            max_rounds: 0,
+            ..Default::default()
+        }),
+        pack: None,
+        ..Default::default()
+    };
+    let result = pipeline::compute(&mesh, &topology, &settings, &Progress::none()).unwrap();
+    assert!(result.layout.chart_count > 1);
+    assert!(overlapping_pairs(&mesh, &result.layout).is_empty());
+    assert_eq!(result.report.flipped_triangles, 0);
+    let note = result
+        .notes
+        .iter()
+        .find(|n| n.starts_with("segmentation:"))
+        .expect("a segmentation note");
+    assert!(!note.contains("still flip or overlap"), "{note}");
+    let rounds: usize = note
+        .split(" rounds")
+        .next()
+        .and_then(|s| s.rsplit(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{note}"));
+    assert!(rounds >= 1, "{note}");
+}

@@ -1,6 +1,10 @@
 //! Segmentation into charts, then unwrapping, then splitting in two the charts that fail their
-//! checks (flips, self-overlaps, too much distortion), until none fails or the rounds run out;
-//! then merging neighbours back while the layout stays within its distortion budget.
+//! checks (flips, self-overlaps, too much distortion), until none fails; then merging
+//! neighbours back while the layout stays within its distortion budget. Distortion splits
+//! stop after `max_rounds`; a chart that flips or overlaps itself is split for up to
+//! [`SOUNDNESS_ROUNDS`] rounds more, since a layout must be sound (a single triangle always
+//! is, so these splits end). A noisy scan needs them: its splitting can run out of rounds
+//! with a chart still overlapping itself.
 //!
 //! Charts are grown by normal cone (`seams::segment`), small ones merged, and their borders
 //! shortened (`seams::smooth_borders`, again after each split, between the new halves only).
@@ -33,6 +37,9 @@ use crate::mesh::{Topology, TriMesh, UvLayout};
 use crate::seams::cheapest_border::settle_border;
 use crate::seams::segment::{grow_charts, merge_small_charts, split_in_two};
 use crate::seams::smooth_borders::smooth_borders;
+
+/// Rounds after `max_rounds` in which charts that flip or overlap themselves are still split.
+pub const SOUNDNESS_ROUNDS: usize = 48;
 
 /// Segments `mesh` under `segmentation` and solves the charts with `settings`.
 pub fn segment_and_solve(
@@ -73,6 +80,9 @@ pub fn segment_and_solve(
     // many.
     let mut merged = false;
     let mut charts_before_merging = 0;
+    // Whether a chart over the distortion cap was left whole, the distortion splits' rounds
+    // having run out.
+    let mut left_over_cap = false;
     // The rounds' solves report no iterates: the final charts' are heard at the end.
     let heard = progress.on_iterate.is_some() && settings.method.is_iterative();
     let quiet = Progress {
@@ -142,9 +152,8 @@ pub fn segment_and_solve(
         // Each round solves only the new charts; the time that counts is the sum.
         solve_ms += result.solve_ms;
         result.solve_ms = solve_ms;
-        if round >= segmentation.max_rounds {
-            return finish(chart_set, result, cache);
-        }
+        // Past `max_rounds` a chart over the distortion cap is left as it is.
+        let distortion_splits = round < segmentation.max_rounds;
         let checked: Vec<u32> = (0..mesh.face_count() as u32)
             .filter(|&f| fresh[result.layout.face_chart[f as usize] as usize])
             .collect();
@@ -169,7 +178,9 @@ pub fn segment_and_solve(
             }
         }
         for (c, &(weighted, area)) in energy.iter().enumerate() {
-            bad[c] |= area > 0.0 && weighted / area > segmentation.max_symmetric_dirichlet;
+            let over_cap = area > 0.0 && weighted / area > segmentation.max_symmetric_dirichlet;
+            bad[c] |= distortion_splits && over_cap;
+            left_over_cap |= !distortion_splits && over_cap;
         }
         // A chart already failing is split anyway: looking for its overlaps would only cost.
         let still_good: Vec<u32> = checked
@@ -187,8 +198,9 @@ pub fn segment_and_solve(
         let splittable: Vec<usize> = (0..layout.chart_count)
             .filter(|&c| fresh[c] && bad[c] && chart_set.charts[c].faces.len() > 1)
             .collect();
-        if splittable.is_empty() {
-            if !merged && settings.pins.is_empty() {
+        let out_of_rounds = round >= segmentation.max_rounds + SOUNDNESS_ROUNDS;
+        if splittable.is_empty() || out_of_rounds {
+            if !merged && settings.pins.is_empty() && !out_of_rounds {
                 merged = true;
                 progress.stage(super::pipeline::Stage::Merging);
                 let unions = merge_round(
@@ -211,18 +223,29 @@ pub fn segment_and_solve(
                     continue;
                 }
             }
-            let mut chart_set = chart_set;
-            chart_set.notes.push(format!(
+            let mut note = format!(
                 "segmentation: {} charts after {round} rounds of splitting charts that flipped, \
-                 overlapped themselves or exceeded symmetric Dirichlet {}{}",
-                layout.chart_count,
-                segmentation.max_symmetric_dirichlet,
-                if charts_before_merging > 0 {
-                    format!(", and of merging {charts_before_merging} charts")
-                } else {
-                    String::new()
-                }
-            ));
+                 overlapped themselves or exceeded symmetric Dirichlet {}",
+                layout.chart_count, segmentation.max_symmetric_dirichlet,
+            );
+            if left_over_cap {
+                note += &format!(
+                    " (over it only in the first {} rounds: charts over it after them were \
+                     left whole)",
+                    segmentation.max_rounds
+                );
+            }
+            if charts_before_merging > 0 {
+                note += &format!(", and of merging {charts_before_merging} charts");
+            }
+            if !splittable.is_empty() {
+                note += &format!(
+                    "; {} charts still flip or overlap themselves: the rounds ran out",
+                    splittable.len()
+                );
+            }
+            let mut chart_set = chart_set;
+            chart_set.notes.push(note);
             return finish(chart_set, result, cache);
         }
         round += 1;

@@ -155,7 +155,9 @@ pub struct Segmentation {
     pub max_symmetric_dirichlet: f64,
     /// Largest 95th percentile (by area) of symmetric Dirichlet a merged chart may keep.
     pub max_symmetric_dirichlet_p95: f64,
-    /// How many times failing charts are split in two and unwrapped again.
+    /// How many rounds split the charts over the distortion cap in two and unwrap them again.
+    /// Charts that flip or overlap themselves are split for up to
+    /// [`super::segmentation::SOUNDNESS_ROUNDS`] rounds more.
     pub max_rounds: usize,
     /// Charts smaller than this fraction of the surface are merged into a neighbour when the
     /// union still fits the normal cone.
