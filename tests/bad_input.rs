@@ -532,6 +532,80 @@ fn a_surface_without_area_is_refused_by_every_method() {
     }
 }
 
+/// A surface with area and, hanging from one of its vertices, a triangle with none (two of
+/// its corners at one point, as scans leave behind): that triangle's chart is laid on a line
+/// with a note, and the rest is unwrapped, under every method and with automatic charts,
+/// instead of the whole unwrap failing for one triangle.
+#[test]
+fn a_chart_without_area_beside_one_with_area_is_laid_on_a_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::new();
+    let n = 6;
+    for i in 0..=n {
+        for j in 0..=n {
+            text += &format!("v {} {} {}\n", i, j, 0.1 * ((i * j) % 3) as f64);
+        }
+    }
+    let at = |i: usize, j: usize| i * (n + 1) + j + 1;
+    for i in 0..n {
+        for j in 0..n {
+            let (a, b, c, d) = (at(i, j), at(i, j + 1), at(i + 1, j), at(i + 1, j + 1));
+            text += &format!("f {a} {b} {d}\nf {a} {d} {c}\n");
+        }
+    }
+    // Two new vertices at one point, joined to vertex 1: a triangle with no area.
+    let count = (n + 1) * (n + 1);
+    text += &format!("v -2 -3 0\nv -2 -3 0\nf 1 {} {}\n", count + 1, count + 2);
+    let file = write(dir.path(), "hanging.obj", text.as_bytes());
+    let out = dir.path().join("out.obj");
+    for (method, seams) in [
+        ("lscm", "auto"),
+        ("harmonic", "auto"),
+        ("arap", "auto"),
+        ("lscm", "charts"),
+    ] {
+        let output = uvlab_within(
+            60,
+            &[
+                "unwrap",
+                &file,
+                "-o",
+                out.to_str().unwrap(),
+                "--method",
+                method,
+                "--seams",
+                seams,
+            ],
+        );
+        let err = stderr(&output);
+        assert!(output.status.success(), "{method} {seams}: {err}");
+        assert!(
+            err.contains("it has no area (all its triangles are degenerate): laid on a line"),
+            "{method} {seams}: {err}"
+        );
+        let surface = uvlab::io::load(&out).unwrap();
+        let uvs = surface.corner_uvs.expect("UVs written");
+        assert!(
+            uvs.iter().all(|uv| uv.is_finite()
+                && (0.0..=1.0).contains(&uv.x)
+                && (0.0..=1.0).contains(&uv.y)),
+            "{method} {seams}: every UV finite and in the square"
+        );
+        let last = surface.mesh.face_count() - 1;
+        let [a, b, c] = [0, 1, 2].map(|k| uvs[3 * last + k]);
+        assert_eq!(
+            (b - a).perp_dot(c - a),
+            0.0,
+            "{method} {seams}: no area in UV"
+        );
+        // The triangle's two collapsed corners stay at one point; its third lies apart.
+        assert!(
+            (b - c).length() < 1e-12 && (a - b).length() > 1e-3,
+            "{a} {b} {c}"
+        );
+    }
+}
+
 /// A glTF whose TEXCOORD_0 holds a NaN: the UVs are dropped with a warning naming the corner,
 /// and `stats` shows that warning before saying the file has no UVs (found by fuzzing the
 /// reader: the warning was kept but `stats` never printed it).

@@ -87,7 +87,9 @@ impl PreparedChart {
 
 /// The edges of `triangles` that no other triangle's edge cancels (an edge shared in UV is
 /// walked once each way), directed as their triangle walks them; `None` if the triangles do
-/// not all turn the same way (a fold), where the outline would not tell what they cover.
+/// not all turn the same way (a fold), where the outline would not tell what they cover, or
+/// when one has no area: two corners at one point make its other two edges cancel each other,
+/// and the segment it covers would be left out.
 ///
 /// With one orientation, the winding number of the outline at a point is the number of
 /// triangles over it, so "winding number not zero" is "covered", overlaps included.
@@ -95,7 +97,8 @@ fn outline(triangles: &[[DVec2; 3]]) -> Option<Vec<[DVec2; 2]>> {
     let sign = |t: &[DVec2; 3]| (t[1] - t[0]).perp_dot(t[2] - t[0]);
     let positive = triangles.iter().any(|t| sign(t) > 0.0);
     let negative = triangles.iter().any(|t| sign(t) < 0.0);
-    if positive && negative {
+    let flat = triangles.iter().any(|t| sign(t) == 0.0 || sign(t).is_nan());
+    if (positive && negative) || flat {
         return None;
     }
     // Each edge under its endpoints' bits, lower first, +1 walked from the lower end.

@@ -451,6 +451,41 @@ mod tests {
         assert!((second / first - 1.0).abs() < 1e-6, "{first} {second}");
     }
 
+    /// A chart that is a segment (a triangle with two corners at one point, as a chart with no
+    /// area is laid out) is packed inside the square, in every turn and length: its two edges
+    /// that cancel must not leave it with a footprint of one cell.
+    #[test]
+    fn a_chart_that_is_a_segment_is_packed_inside_the_square() {
+        let square =
+            [(0.0, 0.0), (6.0, 0.0), (6.0, 6.0), (0.0, 6.0)].map(|(x, y)| DVec2::new(x, y));
+        for turn in [0.0, 45.0, 90.0, 123.0, 180.0, 270.0] {
+            for length in [1.0, 3.6, 6.0] {
+                let direction = DVec2::from_angle(f64::to_radians(turn));
+                let [a, b] = [
+                    DVec2::new(8.0, 1.0),
+                    DVec2::new(8.0, 1.0) + length * direction,
+                ];
+                let uvs = [
+                    square[0], square[1], square[2], square[0], square[2], square[3], a, b, b,
+                ];
+                let mesh = TriMesh::new(
+                    uvs.iter().map(|p| DVec3::new(p.x, p.y, 0.0)).collect(),
+                    vec![[0, 1, 2], [3, 4, 5], [6, 7, 8]],
+                );
+                let mut layout = UvLayout {
+                    corner_uvs: uvs.to_vec(),
+                    face_chart: vec![0, 0, 1],
+                    chart_count: 2,
+                };
+                pack(&mesh, &mut layout, PackOptions::default());
+                for uv in &layout.corner_uvs {
+                    let inside = (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y);
+                    assert!(inside, "turned {turn}°, length {length}: {uv}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn kept_charts_stay_and_the_others_avoid_them() {
         let (mesh, mut layout) = two_charts();

@@ -12,7 +12,7 @@ use std::time::Instant;
 use glam::DVec2;
 
 use super::chart_cache::{CachedChart, ChartCache, ChartKey};
-use super::methods::solve_chart;
+use super::methods::{has_no_area, solve_chart};
 use super::pipeline::{ChartIterate, Progress};
 use super::region_cut::RegionCuts;
 use super::{SeamChoice, Settings};
@@ -386,8 +386,24 @@ fn solve_fresh_chart(
     settings: &Settings,
     local_pins: &[Pin],
     progress: &Progress,
+    lay_on_a_line: bool,
 ) -> Result<(CachedChart, bool), UnwrapError> {
     let chart = &charts[index];
+    if lay_on_a_line && let Some(uvs) = super::flaps::laid_on_a_line(&chart.mesh) {
+        let corners = chart.mesh.triangles.iter().flatten();
+        let diagnostics = Diagnostics {
+            notes: vec![
+                "it has no area (all its triangles are degenerate): laid on a line as in 3D, \
+                 with no area in UV either"
+                    .to_string(),
+            ],
+            ..Default::default()
+        };
+        return Ok((
+            (corners.map(|&v| uvs[v as usize]).collect(), diagnostics),
+            false,
+        ));
+    }
     let iterations = settings.iterative.iterations_for(settings.method);
     let mut stopped = false;
     let mut on_iterate = |iterate: &Iterate| {
@@ -433,6 +449,23 @@ fn solve_fresh_chart(
     Ok(((corners, result.diagnostics), stopped))
 }
 
+/// Which of the charts `candidates` of `charts` are laid on a line instead of solved: those
+/// with no area (degenerate triangles a scan or an exporter left, on their own) and no pins,
+/// when the mesh has area elsewhere. A mesh with no area at all is an error, as is such a
+/// chart with pins.
+fn to_lay_on_a_line(charts: &[Chart], local_pins: &[Vec<Pin>], candidates: &[usize]) -> Vec<bool> {
+    let arealess: Vec<usize> = candidates
+        .iter()
+        .copied()
+        .filter(|&c| local_pins[c].is_empty() && has_no_area(&charts[c].mesh))
+        .collect();
+    let mut lay_on_a_line = vec![false; charts.len()];
+    if !arealess.is_empty() && charts.iter().any(|c| !has_no_area(&c.mesh)) {
+        arealess.iter().for_each(|&c| lay_on_a_line[c] = true);
+    }
+    lay_on_a_line
+}
+
 /// [`solve_charts`] for a segmentation's final charts, after rounds that solved them without
 /// reporting iterates (most charts of a round are split or merged away, and their iterates
 /// would be numbered by a chart set that no longer exists): each chart this generation of
@@ -447,13 +480,16 @@ pub fn solve_charts_heard_again(
     progress: &Progress,
 ) -> Result<SolvedCharts, UnwrapError> {
     let start = Instant::now();
-    for (index, chart) in charts.iter().enumerate() {
-        let pins = pins_in_chart(settings, chart);
-        let key = ChartKey::new(chart, &pins);
-        if cache.solved_now(&key) {
-            let (solved, stopped) = solve_fresh_chart(charts, index, settings, &pins, progress)?;
-            cache.insert(key, solved, stopped);
-        }
+    let local_pins: Vec<Vec<Pin>> = charts.iter().map(|c| pins_in_chart(settings, c)).collect();
+    let again: Vec<usize> = (0..charts.len())
+        .filter(|&c| cache.solved_now(&ChartKey::new(&charts[c], &local_pins[c])))
+        .collect();
+    let lay_on_a_line = to_lay_on_a_line(charts, &local_pins, &again);
+    for index in again {
+        let pins = &local_pins[index];
+        let line = lay_on_a_line[index];
+        let (solved, stopped) = solve_fresh_chart(charts, index, settings, pins, progress, line)?;
+        cache.insert(ChartKey::new(&charts[index], pins), solved, stopped);
     }
     let quiet = Progress {
         on_iterate: None,
@@ -507,8 +543,10 @@ pub fn solve_charts(
     let to_solve: Vec<usize> = (0..charts.len()).filter(|&c| fresh[c]).collect();
     cache.solved += to_solve.len();
     cache.reused += keys.iter().flatten().count() - to_solve.len();
+    let lay_on_a_line = to_lay_on_a_line(charts, &local_pins, &to_solve);
     let solve = |index: usize, progress: &Progress| {
-        solve_fresh_chart(charts, index, settings, &local_pins[index], progress)
+        let line = lay_on_a_line[index];
+        solve_fresh_chart(charts, index, settings, &local_pins[index], progress, line)
     };
     let report = |done: usize| {
         if let Some(report) = progress.on_charts_solved {

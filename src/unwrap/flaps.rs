@@ -9,6 +9,10 @@
 //! vertex where its triangle's own geometry says, on the line through two placed corners at
 //! the same fraction as in 3D (the UV triangle is as degenerate as the surface one). With no
 //! two placed corners, a vertex takes a placed neighbour's UV.
+//!
+//! A chart with no area at all (such triangles split off on their own, or hanging from the
+//! mesh at one vertex) has no method's answer, but the same sound one: [`laid_on_a_line`]
+//! puts its vertices on the line their 3D positions nearly lie on, at their 3D distances.
 
 use glam::DVec2;
 
@@ -161,6 +165,37 @@ fn along(mesh: &TriMesh, uvs: &[Option<DVec2>], a: u32, b: u32, c: u32) -> DVec2
     ua + (ub - ua) * t
 }
 
+/// The UVs of a chart with no area: each vertex at its 3D position's distance along the line
+/// through the chart's two farthest-apart vertices (found from vertex 0, then from the
+/// farthest from it), so that the UV triangles are as degenerate as the 3D ones and no
+/// longer. `None` when a position is not finite.
+pub fn laid_on_a_line(mesh: &TriMesh) -> Option<Vec<DVec2>> {
+    let positions = &mesh.positions;
+    if !positions.iter().all(|p| p.is_finite()) {
+        return None;
+    }
+    let first = *positions.first()?;
+    let farthest_from = |from: glam::DVec3| {
+        positions
+            .iter()
+            .copied()
+            .max_by(|a, b| {
+                a.distance_squared(from)
+                    .total_cmp(&b.distance_squared(from))
+            })
+            .unwrap_or(from)
+    };
+    let start = farthest_from(first);
+    let end = farthest_from(start);
+    let direction = (end - start).normalize_or_zero();
+    Some(
+        positions
+            .iter()
+            .map(|&p| DVec2::new((p - start).dot(direction), 0.0))
+            .collect(),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -204,5 +239,27 @@ mod tests {
             vec![[0, 1, 2]],
         );
         assert!(without_flaps(&collinear).is_none());
+    }
+
+    #[test]
+    fn a_chart_with_no_area_is_laid_on_its_line_at_its_distances() {
+        // Collinear corners along (1, 2, 2) / 3, and one corner collapsed onto another.
+        let along = |t: f64| DVec3::new(1.0, 2.0, 2.0) * (t / 3.0) + DVec3::new(5.0, -1.0, 0.5);
+        let ts = [0.0, 1.5, 4.0, 1.5];
+        let mesh = TriMesh::new(ts.map(along).to_vec(), vec![[0, 1, 2], [1, 3, 2]]);
+        let uvs = laid_on_a_line(&mesh).unwrap();
+        for i in 0..4 {
+            assert_eq!(uvs[i].y, 0.0);
+            for j in 0..4 {
+                let (uv, surface) = ((uvs[i] - uvs[j]).length(), (ts[i] - ts[j]).abs());
+                assert!(
+                    (uv - surface).abs() < 1e-12,
+                    "{i} {j}: {uv} against {surface}"
+                );
+            }
+        }
+        let mut nan = mesh.clone();
+        nan.positions[2].x = f64::NAN;
+        assert!(laid_on_a_line(&nan).is_none(), "a NaN is not laid anywhere");
     }
 }

@@ -221,7 +221,7 @@ fn at_surface_scale(mesh: &crate::mesh::TriMesh, mut uvs: Vec<DVec2>) -> Vec<DVe
 /// Whether a chart's triangles have no area to speak of: below 1e-12 of its bounding box's
 /// squared diagonal (a collinear strip, or every triangle collapsed). Every method would put
 /// all its vertices on one point or fail to factorize.
-fn has_no_area(mesh: &TriMesh) -> bool {
+pub(super) fn has_no_area(mesh: &TriMesh) -> bool {
     let Some((low, high)) = mesh.bounding_box() else {
         return false;
     };
