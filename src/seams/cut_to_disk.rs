@@ -1,7 +1,8 @@
 //! Cutting any connected surface open into a disk, automatically and deterministically.
 //!
 //! - Several boundary loops: each hole is joined to the others by the shortest path from it to
-//!   what is already joined (multi-source Dijkstra), until one boundary loop remains.
+//!   what is already joined (multi-source Dijkstra, its distances corrected as each path joins
+//!   rather than run again), until one boundary loop remains.
 //! - Closed genus 0: the shortest path between two extremities, found by two sweeps of
 //!   farthest-point search (the lecture's "topological cutting"; Sheffer & Hart, "Seamster",
 //!   2002). A cut along a simple path turns a sphere into a disk; the cut is a tree.
@@ -83,17 +84,20 @@ pub fn cut_to_disk(
                     .then(b.cmp(&a))
             })
             .unwrap();
-        let mut joined: Vec<u32> = loops[outer].clone();
         let mut pending: Vec<usize> = (0..loops.len()).filter(|&l| l != outer).collect();
+        // Walking along boundary edges is not allowed: a path must cross the surface.
+        let cost = |e: u32| {
+            if topology.is_boundary_edge(e) {
+                f64::INFINITY
+            } else {
+                costs[e as usize]
+            }
+        };
+        // Distances from what is joined so far, corrected as each path and loop joins.
+        let mut from_joined = graph.growing_distances();
+        from_joined.add_sources(graph, loops[outer], cost);
         while !pending.is_empty() {
-            // Walking along boundary edges is not allowed: a path must cross the surface.
-            let (distance, via) = graph.dijkstra(&joined, |e| {
-                if topology.is_boundary_edge(e) {
-                    f64::INFINITY
-                } else {
-                    costs[e as usize]
-                }
-            });
+            let (distance, via) = (&from_joined.distance, &from_joined.via);
             // The nearest vertex of a pending loop.
             let target = pending
                 .iter()
@@ -105,7 +109,8 @@ pub fn cut_to_disk(
                         .then(a.cmp(&b))
                 });
             let Some(target) = target else { break };
-            let path = graph.path_edges(topology, &via, target);
+            let path = graph.path_edges(topology, via, target);
+            let mut joined = Vec::with_capacity(2 * path.len());
             for &e in &path {
                 is_cut[e as usize] = true;
                 joined.extend(topology.edges[e as usize]);
@@ -118,8 +123,7 @@ pub fn cut_to_disk(
                 .find(|&l| loops[l].contains(&target))
                 .expect("the target lies on a pending loop");
             joined.extend(loops[reached].iter().copied());
-            joined.sort_unstable();
-            joined.dedup();
+            from_joined.add_sources(graph, &joined, cost);
             pending.retain(|&l| l != reached);
         }
     }

@@ -77,6 +77,16 @@ impl EdgeGraph {
         (distance, via)
     }
 
+    /// Distances from no source yet: [`GrowingDistances::add_sources`] adds them.
+    pub fn growing_distances(&self) -> GrowingDistances {
+        let n = self.offsets.len() - 1;
+        GrowingDistances {
+            distance: vec![f64::INFINITY; n],
+            via: vec![u32::MAX; n],
+            heap: BinaryHeap::new(),
+        }
+    }
+
     /// The path `from → to` as edges, read back through `via` from a [`Self::dijkstra`] run
     /// started at `from`.
     pub fn path_edges(&self, topology: &Topology, via: &[u32], to: u32) -> Vec<u32> {
@@ -90,6 +100,46 @@ impl EdgeGraph {
         }
         edges.reverse();
         edges
+    }
+}
+
+/// Shortest distances from a set of sources that grows, as [`EdgeGraph::dijkstra`] gives them
+/// from the set as it stands: each [`Self::add_sources`] corrects only the distances its new
+/// sources shorten. Joining a surface's k holes one at a time (each the nearest to those joined)
+/// then costs about one run over the surface instead of k. Where a vertex is as far from a new
+/// source as from an old one, it keeps the way it was reached (a fresh run could take either).
+pub struct GrowingDistances {
+    pub distance: Vec<f64>,
+    /// Per vertex, the edge it was reached through (`u32::MAX` for sources and unreachable
+    /// vertices).
+    pub via: Vec<u32>,
+    heap: BinaryHeap<Reverse<Entry>>,
+}
+
+impl GrowingDistances {
+    /// Makes `sources` sources too, and updates every distance they shorten; `cost` as in
+    /// [`EdgeGraph::dijkstra`], the same on every call.
+    pub fn add_sources(&mut self, graph: &EdgeGraph, sources: &[u32], cost: impl Fn(u32) -> f64) {
+        for &s in sources {
+            if self.distance[s as usize] != 0.0 || self.via[s as usize] != u32::MAX {
+                self.distance[s as usize] = 0.0;
+                self.via[s as usize] = u32::MAX;
+                self.heap.push(Reverse(Entry(0.0, s)));
+            }
+        }
+        while let Some(Reverse(Entry(d, v))) = self.heap.pop() {
+            if d > self.distance[v as usize] {
+                continue;
+            }
+            for &(w, e) in graph.neighbours(v) {
+                let next = d + cost(e);
+                if next < self.distance[w as usize] {
+                    self.distance[w as usize] = next;
+                    self.via[w as usize] = e;
+                    self.heap.push(Reverse(Entry(next, w)));
+                }
+            }
+        }
     }
 }
 
@@ -212,6 +262,59 @@ mod nearby_tests {
                 shortest_path_nearby(&graph, &topology, a, b),
                 shortest_path(&graph, &topology, a, b)
             );
+        }
+    }
+
+    /// Sources added in five steps give, after each, the distances a fresh run from all the
+    /// sources so far gives (to the bit), and a way back from every vertex reached that is a
+    /// shortest one: its edges' costs add up to the vertex's distance and it ends at a source.
+    #[test]
+    fn growing_distances_are_those_of_a_fresh_run() {
+        let mesh = crate::fixtures::perturbed_planar(14, 5, 0.3);
+        let topology = Topology::build(&mesh);
+        let graph = EdgeGraph::new(&mesh, &topology);
+        // A cost that blocks some edges, as boundary edges are blocked when joining holes.
+        let cost = |e: u32| {
+            if e.is_multiple_of(11) {
+                f64::INFINITY
+            } else {
+                graph.lengths[e as usize] * (1.0 + (e % 3) as f64)
+            }
+        };
+        let mut growing = graph.growing_distances();
+        let mut sources: Vec<u32> = Vec::new();
+        for step in [
+            vec![0],
+            vec![200, 17],
+            vec![99],
+            vec![150, 151, 152],
+            vec![60],
+        ] {
+            sources.extend(&step);
+            growing.add_sources(&graph, &step, cost);
+            let (fresh, _) = graph.dijkstra(&sources, cost);
+            let bits = |d: &[f64]| d.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&growing.distance), bits(&fresh), "after {step:?}");
+            for v in 0..fresh.len() as u32 {
+                if !fresh[v as usize].is_finite() {
+                    continue;
+                }
+                let path = graph.path_edges(&topology, &growing.via, v);
+                let walked: f64 = path.iter().map(|&e| cost(e)).sum();
+                assert!(
+                    (walked - fresh[v as usize]).abs() <= 1e-9 * (1.0 + walked),
+                    "{v}"
+                );
+                let mut at = v;
+                for &e in path.iter().rev() {
+                    let [a, b] = topology.edges[e as usize];
+                    at = if a == at { b } else { a };
+                }
+                assert!(
+                    sources.contains(&at),
+                    "{v}'s way back ends at {at}, not a source"
+                );
+            }
         }
     }
 }
