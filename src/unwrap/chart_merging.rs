@@ -116,7 +116,10 @@ fn merge_looking_ahead(
     let total_area: f64 = energy.iter().map(|e| e.area).sum();
     let mut total_energy: f64 = energy.iter().map(|e| e.weighted).sum();
     let mut solved: Vec<Option<(ChartKey, CachedChart)>> = vec![None; charts.len()];
-    let mut shared = shared_costs(topology, &group_of_face, seam_cost);
+    let mut borders = SharedBorders::new(
+        shared_costs(topology, &group_of_face, seam_cost),
+        charts.len(),
+    );
     let mut outline: Vec<f64> = outlines(charts.len(), topology, &group_of_face, seam_cost);
     let mut refused: BTreeSet<(u32, u32)> = BTreeSet::new();
     // Each chart's shape, so that a trial learns its union's from the two charts' border
@@ -131,7 +134,7 @@ fn merge_looking_ahead(
     });
     // Charts with several small charts inside them fill all their holes in one trial first:
     // pair by pair, a chart would take one hole a round and be solved again for each.
-    let holes = holes_by_chart(&shared, &outline, &faces_of);
+    let holes = holes_by_chart(&borders.cost, &outline, &faces_of);
     let filled = crate::parallel::map_items(&holes, |(chart, inside)| {
         let mut union = faces_of[*chart as usize].clone();
         for &hole in inside {
@@ -167,7 +170,7 @@ fn merge_looking_ahead(
         for gone in parts() {
             faces_of[gone as usize] = Vec::new();
             solved[gone as usize] = None;
-            shared = renamed(shared, gone, gone, merged);
+            borders.rename(gone, gone, merged);
         }
         faces_of.push(union);
         solved.push(Some(solve));
@@ -181,7 +184,7 @@ fn merge_looking_ahead(
     let mut ahead: BTreeMap<(u32, u32), Option<Trial>> = BTreeMap::new();
     let mut tried_ahead = 0;
     while !cancelled() {
-        let round = matching(&shared, &outline, &refused);
+        let round = matching(&borders.cost, &outline, &refused);
         if round.is_empty() {
             break;
         }
@@ -205,7 +208,7 @@ fn merge_looking_ahead(
                 break;
             }
             assumed_refused.extend(next.iter().copied());
-            next = matching(&shared, &outline, &assumed_refused);
+            next = matching(&borders.cost, &outline, &assumed_refused);
             for pair in &next {
                 if work + size(pair) <= capacity
                     && !ahead.contains_key(pair)
@@ -281,8 +284,8 @@ fn merge_looking_ahead(
             solved.push(Some(chart));
             energy.push(union_energy);
             shape.push(joined);
-            outline.push(outline[a as usize] + outline[b as usize] - 2.0 * shared[&(a, b)]);
-            shared = renamed(shared, a, b, merged);
+            outline.push(outline[a as usize] + outline[b as usize] - 2.0 * borders.cost[&(a, b)]);
+            borders.rename(a, b, merged);
         }
         // Trials of charts merged this round are of no more use.
         ahead.retain(|&(a, b), _| {
@@ -419,22 +422,64 @@ fn matching(
     round
 }
 
-/// `shared` with charts `a` and `b` become chart `merged`.
-fn renamed(
-    shared: BTreeMap<(u32, u32), f64>,
-    a: u32,
-    b: u32,
-    merged: u32,
-) -> BTreeMap<(u32, u32), f64> {
-    let mut out = BTreeMap::new();
-    for ((g, h), length) in shared {
-        let rename = |x: u32| if x == a || x == b { merged } else { x };
-        let (g, h) = (rename(g), rename(h));
-        if g != h {
-            *out.entry((g.min(h), g.max(h))).or_insert(0.0) += length;
+/// The seam cost each pair of neighbouring charts shares (pairs as (lower, higher) chart),
+/// with each chart's neighbours, so that a merge renames only its two charts' pairs rather
+/// than rebuilding the whole map (ten thousand charts of a noisy scan make ten thousand
+/// merges).
+struct SharedBorders {
+    cost: BTreeMap<(u32, u32), f64>,
+    /// Per chart, the charts it shares a border with.
+    adjacent: Vec<BTreeSet<u32>>,
+}
+
+impl SharedBorders {
+    fn new(cost: BTreeMap<(u32, u32), f64>, charts: usize) -> Self {
+        let mut adjacent = vec![BTreeSet::new(); charts];
+        for &(g, h) in cost.keys() {
+            adjacent[g as usize].insert(h);
+            adjacent[h as usize].insert(g);
+        }
+        Self { cost, adjacent }
+    }
+
+    /// Charts `a` and `b` become chart `merged`: a new chart, or one already renamed into
+    /// (`a == b` renames one chart into it). Each pair's cost is the sum of the pairs it
+    /// gathers, added in their old pairs' order, as a map rebuilt in key order adds them.
+    fn rename(&mut self, a: u32, b: u32, merged: u32) {
+        let key = |x: u32, y: u32| (x.min(y), x.max(y));
+        if self.adjacent.len() <= merged as usize {
+            self.adjacent.resize(merged as usize + 1, BTreeSet::new());
+        }
+        let neighbours: BTreeSet<u32> = self.adjacent[a as usize]
+            .iter()
+            .chain(&self.adjacent[b as usize])
+            .copied()
+            .filter(|&n| n != a && n != b && n != merged)
+            .collect();
+        for n in neighbours {
+            let mut parts: Vec<((u32, u32), f64)> = [a, b, merged]
+                .into_iter()
+                .filter_map(|old| self.cost.remove_entry(&key(n, old)))
+                .collect();
+            parts.sort_by_key(|part| part.0);
+            let cost = parts.iter().fold(0.0, |sum, part| sum + part.1);
+            self.cost.insert(key(n, merged), cost);
+            let around = &mut self.adjacent[n as usize];
+            around.remove(&a);
+            around.remove(&b);
+            around.insert(merged);
+            self.adjacent[merged as usize].insert(n);
+        }
+        for (x, y) in [(a, b), (a, merged), (b, merged)] {
+            self.cost.remove(&key(x, y));
+        }
+        for gone in [a, b] {
+            self.adjacent[merged as usize].remove(&gone);
+            if gone != merged {
+                self.adjacent[gone as usize].clear();
+            }
         }
     }
-    out
 }
 
 /// Whether the union of charts of shapes `a` and `b` (of shape `union`) needs no cut they did
@@ -875,6 +920,83 @@ mod tests {
         let unions = merged(&mesh, &charts, LOOSE);
         assert_eq!(unions.len(), 1, "{} unions", unions.len());
         assert_eq!(unions[0].len(), mesh.face_count());
+    }
+
+    /// The map rebuilt in key order with `a` and `b` renamed `merged`: what
+    /// [`SharedBorders::rename`] must give without rebuilding it.
+    fn renamed(
+        shared: &BTreeMap<(u32, u32), f64>,
+        a: u32,
+        b: u32,
+        merged: u32,
+    ) -> BTreeMap<(u32, u32), f64> {
+        let mut out = BTreeMap::new();
+        for (&(g, h), &length) in shared {
+            let rename = |x: u32| if x == a || x == b { merged } else { x };
+            let (g, h) = (rename(g), rename(h));
+            if g != h {
+                *out.entry((g.min(h), g.max(h))).or_insert(0.0) += length;
+            }
+        }
+        out
+    }
+
+    /// Pairwise merges and a chart filling its holes one after another, on the borders of a
+    /// grid of 64 charts with uneven costs: after each, the renamed borders are the rebuilt
+    /// map to the bit, and every chart's neighbours are the charts it shares a pair with.
+    #[test]
+    fn renaming_a_merge_gives_the_rebuilt_borders() {
+        let side = 8u32;
+        let mut state = 3;
+        let mut cost = BTreeMap::new();
+        for y in 0..side {
+            for x in 0..side {
+                let c = y * side + x;
+                for n in [
+                    (x + 1 < side).then(|| c + 1),
+                    (y + 1 < side).then(|| c + side),
+                ] {
+                    if let Some(n) = n {
+                        cost.insert((c, n), 0.5 + crate::fixtures::noise(&mut state));
+                    }
+                }
+            }
+        }
+        let mut borders = SharedBorders::new(cost.clone(), (side * side) as usize);
+        let mut next = side * side;
+        // Pairs (the second step merges unions with each other), then 9 into 18 one by one.
+        let mut steps = vec![(0, 1), (2, 10), (64, 65), (27, 28), (35, 36)];
+        steps.extend([18, 9, 17, 19, 26].map(|c| (c, c)));
+        let mut filling = None;
+        for (a, b) in steps {
+            let merged = if a == b {
+                *filling.get_or_insert_with(|| {
+                    next += 1;
+                    next - 1
+                })
+            } else {
+                next += 1;
+                next - 1
+            };
+            cost = renamed(&cost, a, b, merged);
+            borders.rename(a, b, merged);
+            let bits = |m: &BTreeMap<(u32, u32), f64>| {
+                m.iter().map(|(&k, v)| (k, v.to_bits())).collect::<Vec<_>>()
+            };
+            assert_eq!(
+                bits(&borders.cost),
+                bits(&cost),
+                "after merging {a} and {b}"
+            );
+            for (c, around) in borders.adjacent.iter().enumerate() {
+                let c = c as u32;
+                let expected: BTreeSet<u32> = cost
+                    .keys()
+                    .filter_map(|&(g, h)| (g == c).then_some(h).or((h == c).then_some(g)))
+                    .collect();
+                assert_eq!(*around, expected, "chart {c}'s neighbours");
+            }
+        }
     }
 
     #[test]
