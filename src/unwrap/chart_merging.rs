@@ -952,13 +952,10 @@ mod tests {
         for y in 0..side {
             for x in 0..side {
                 let c = y * side + x;
-                for n in [
-                    (x + 1 < side).then(|| c + 1),
-                    (y + 1 < side).then(|| c + side),
-                ] {
-                    if let Some(n) = n {
-                        cost.insert((c, n), 0.5 + crate::fixtures::noise(&mut state));
-                    }
+                let right = (x + 1 < side).then(|| c + 1);
+                let up = (y + 1 < side).then(|| c + side);
+                for n in [right, up].into_iter().flatten() {
+                    cost.insert((c, n), 0.5 + crate::fixtures::noise(&mut state));
                 }
             }
         }
