@@ -97,7 +97,7 @@ pub fn cut_to_disk(
         let mut from_joined = graph.growing_distances();
         from_joined.add_sources(graph, loops[outer], cost);
         while !pending.is_empty() {
-            let (distance, via) = (&from_joined.distance, &from_joined.via);
+            let distance = &from_joined.distance;
             // The nearest vertex of a pending loop.
             let target = pending
                 .iter()
@@ -109,7 +109,7 @@ pub fn cut_to_disk(
                         .then(a.cmp(&b))
                 });
             let Some(target) = target else { break };
-            let path = graph.path_edges(topology, via, target);
+            let path = from_joined.path_to(graph, topology, cost, target);
             let mut joined = Vec::with_capacity(2 * path.len());
             for &e in &path {
                 is_cut[e as usize] = true;

@@ -82,7 +82,7 @@ impl EdgeGraph {
         let n = self.offsets.len() - 1;
         GrowingDistances {
             distance: vec![f64::INFINITY; n],
-            via: vec![u32::MAX; n],
+            is_source: vec![false; n],
             heap: BinaryHeap::new(),
         }
     }
@@ -106,13 +106,12 @@ impl EdgeGraph {
 /// Shortest distances from a set of sources that grows, as [`EdgeGraph::dijkstra`] gives them
 /// from the set as it stands: each [`Self::add_sources`] corrects only the distances its new
 /// sources shorten. Joining a surface's k holes one at a time (each the nearest to those joined)
-/// then costs about one run over the surface instead of k. Where a vertex is as far from a new
-/// source as from an old one, it keeps the way it was reached (a fresh run could take either).
+/// then costs about one run over the surface instead of k. The way back from a vertex is
+/// read from the distances ([`Self::path_to`]) as a fresh run would have recorded it, so that
+/// ties (a subdivided mesh is full of equal lengths) are broken as by a fresh run.
 pub struct GrowingDistances {
     pub distance: Vec<f64>,
-    /// Per vertex, the edge it was reached through (`u32::MAX` for sources and unreachable
-    /// vertices).
-    pub via: Vec<u32>,
+    is_source: Vec<bool>,
     heap: BinaryHeap<Reverse<Entry>>,
 }
 
@@ -121,9 +120,9 @@ impl GrowingDistances {
     /// [`EdgeGraph::dijkstra`], the same on every call.
     pub fn add_sources(&mut self, graph: &EdgeGraph, sources: &[u32], cost: impl Fn(u32) -> f64) {
         for &s in sources {
-            if self.distance[s as usize] != 0.0 || self.via[s as usize] != u32::MAX {
+            if !self.is_source[s as usize] {
+                self.is_source[s as usize] = true;
                 self.distance[s as usize] = 0.0;
-                self.via[s as usize] = u32::MAX;
                 self.heap.push(Reverse(Entry(0.0, s)));
             }
         }
@@ -135,11 +134,42 @@ impl GrowingDistances {
                 let next = d + cost(e);
                 if next < self.distance[w as usize] {
                     self.distance[w as usize] = next;
-                    self.via[w as usize] = e;
                     self.heap.push(Reverse(Entry(next, w)));
                 }
             }
         }
+    }
+
+    /// The path from a source to `to` (reached), as edges, that [`EdgeGraph::dijkstra`] from
+    /// the same sources records: at each vertex the edge from the neighbour a fresh run takes
+    /// it from, the first popped (lowest distance, then index) of those whose distance plus
+    /// the edge's cost is the vertex's, through the first such edge.
+    pub fn path_to(
+        &self,
+        graph: &EdgeGraph,
+        topology: &Topology,
+        cost: impl Fn(u32) -> f64,
+        to: u32,
+    ) -> Vec<u32> {
+        let mut edges = Vec::new();
+        let mut v = to;
+        while !self.is_source[v as usize] && self.distance[v as usize].is_finite() {
+            let here = self.distance[v as usize];
+            let from = graph
+                .neighbours(v)
+                .iter()
+                .filter(|&&(w, e)| self.distance[w as usize] + cost(e) == here)
+                .min_by(|&&(w, e), &&(x, f)| {
+                    let (dw, dx) = (self.distance[w as usize], self.distance[x as usize]);
+                    dw.total_cmp(&dx).then(w.cmp(&x)).then(e.cmp(&f))
+                });
+            let Some(&(w, e)) = from else { break };
+            edges.push(e);
+            debug_assert!(topology.edges[e as usize].contains(&w));
+            v = w;
+        }
+        edges.reverse();
+        edges
     }
 }
 
@@ -266,54 +296,48 @@ mod nearby_tests {
     }
 
     /// Sources added in five steps give, after each, the distances a fresh run from all the
-    /// sources so far gives (to the bit), and a way back from every vertex reached that is a
-    /// shortest one: its edges' costs add up to the vertex's distance and it ends at a source.
+    /// sources so far gives (to the bit), and the same way back from every vertex, on a
+    /// perturbed grid and on a regular one (whose equal lengths tie).
     #[test]
     fn growing_distances_are_those_of_a_fresh_run() {
-        let mesh = crate::fixtures::perturbed_planar(14, 5, 0.3);
-        let topology = Topology::build(&mesh);
-        let graph = EdgeGraph::new(&mesh, &topology);
-        // A cost that blocks some edges, as boundary edges are blocked when joining holes.
-        let cost = |e: u32| {
-            if e.is_multiple_of(11) {
-                f64::INFINITY
-            } else {
-                graph.lengths[e as usize] * (1.0 + (e % 3) as f64)
-            }
-        };
-        let mut growing = graph.growing_distances();
-        let mut sources: Vec<u32> = Vec::new();
-        for step in [
-            vec![0],
-            vec![200, 17],
-            vec![99],
-            vec![150, 151, 152],
-            vec![60],
+        for (mesh, uneven) in [
+            (crate::fixtures::perturbed_planar(14, 5, 0.3), true),
+            (crate::fixtures::flat_square(14), false),
         ] {
-            sources.extend(&step);
-            growing.add_sources(&graph, &step, cost);
-            let (fresh, _) = graph.dijkstra(&sources, cost);
-            let bits = |d: &[f64]| d.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&growing.distance), bits(&fresh), "after {step:?}");
-            for v in 0..fresh.len() as u32 {
-                if !fresh[v as usize].is_finite() {
-                    continue;
+            let topology = Topology::build(&mesh);
+            let graph = EdgeGraph::new(&mesh, &topology);
+            // A cost that blocks some edges, as boundary edges are blocked when joining holes;
+            // on the regular grid, the lengths themselves, whose sums tie.
+            let cost = |e: u32| {
+                if e.is_multiple_of(11) {
+                    f64::INFINITY
+                } else if uneven {
+                    graph.lengths[e as usize] * (1.0 + (e % 3) as f64)
+                } else {
+                    graph.lengths[e as usize]
                 }
-                let path = graph.path_edges(&topology, &growing.via, v);
-                let walked: f64 = path.iter().map(|&e| cost(e)).sum();
-                assert!(
-                    (walked - fresh[v as usize]).abs() <= 1e-9 * (1.0 + walked),
-                    "{v}"
-                );
-                let mut at = v;
-                for &e in path.iter().rev() {
-                    let [a, b] = topology.edges[e as usize];
-                    at = if a == at { b } else { a };
+            };
+            let mut growing = graph.growing_distances();
+            let mut sources: Vec<u32> = Vec::new();
+            for step in [
+                vec![0],
+                vec![200, 17],
+                vec![99],
+                vec![150, 151, 152],
+                vec![60],
+            ] {
+                sources.extend(&step);
+                growing.add_sources(&graph, &step, cost);
+                let (fresh, via) = graph.dijkstra(&sources, cost);
+                let bits = |d: &[f64]| d.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&growing.distance), bits(&fresh), "after {step:?}");
+                for v in 0..fresh.len() as u32 {
+                    assert_eq!(
+                        growing.path_to(&graph, &topology, cost, v),
+                        graph.path_edges(&topology, &via, v),
+                        "the way back from {v} after {step:?}"
+                    );
                 }
-                assert!(
-                    sources.contains(&at),
-                    "{v}'s way back ends at {at}, not a source"
-                );
             }
         }
     }
