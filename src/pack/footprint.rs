@@ -94,11 +94,16 @@ impl PreparedChart {
 /// With one orientation, the winding number of the outline at a point is the number of
 /// triangles over it, so "winding number not zero" is "covered", overlaps included.
 fn outline(triangles: &[[DVec2; 3]]) -> Option<Vec<[DVec2; 2]>> {
-    let sign = |t: &[DVec2; 3]| (t[1] - t[0]).perp_dot(t[2] - t[0]);
-    let positive = triangles.iter().any(|t| sign(t) > 0.0);
-    let negative = triangles.iter().any(|t| sign(t) < 0.0);
-    let flat = triangles.iter().any(|t| sign(t) == 0.0 || sign(t).is_nan());
-    if (positive && negative) || flat {
+    let (mut positive, mut negative) = (false, false);
+    for t in triangles {
+        let sign = (t[1] - t[0]).perp_dot(t[2] - t[0]);
+        if sign == 0.0 || sign.is_nan() {
+            return None;
+        }
+        positive |= sign > 0.0;
+        negative |= sign < 0.0;
+    }
+    if positive && negative {
         return None;
     }
     // Each edge under its endpoints' bits, lower first, +1 walked from the lower end.

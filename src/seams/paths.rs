@@ -61,6 +61,20 @@ impl EdgeGraph {
             distance[s as usize] = 0.0;
             heap.push(Reverse(Entry(0.0, s)));
         }
+        self.settle(&mut heap, &mut distance, Some(&mut via), cost);
+        (distance, via)
+    }
+
+    /// Dijkstra's loop: pops `heap` (lowest distance, then index) until it is empty, lowering
+    /// `distance` (and recording in `via`, when given, the edge each vertex was reached
+    /// through) wherever a popped vertex offers a shorter way.
+    fn settle(
+        &self,
+        heap: &mut BinaryHeap<Reverse<Entry>>,
+        distance: &mut [f64],
+        mut via: Option<&mut [u32]>,
+        cost: impl Fn(u32) -> f64,
+    ) {
         while let Some(Reverse(Entry(d, v))) = heap.pop() {
             if d > distance[v as usize] {
                 continue;
@@ -69,12 +83,13 @@ impl EdgeGraph {
                 let next = d + cost(e);
                 if next < distance[w as usize] {
                     distance[w as usize] = next;
-                    via[w as usize] = e;
+                    if let Some(via) = via.as_deref_mut() {
+                        via[w as usize] = e;
+                    }
                     heap.push(Reverse(Entry(next, w)));
                 }
             }
         }
-        (distance, via)
     }
 
     /// Distances from no source yet: [`GrowingDistances::add_sources`] adds them.
@@ -126,18 +141,7 @@ impl GrowingDistances {
                 self.heap.push(Reverse(Entry(0.0, s)));
             }
         }
-        while let Some(Reverse(Entry(d, v))) = self.heap.pop() {
-            if d > self.distance[v as usize] {
-                continue;
-            }
-            for &(w, e) in graph.neighbours(v) {
-                let next = d + cost(e);
-                if next < self.distance[w as usize] {
-                    self.distance[w as usize] = next;
-                    self.heap.push(Reverse(Entry(next, w)));
-                }
-            }
-        }
+        graph.settle(&mut self.heap, &mut self.distance, None, cost);
     }
 
     /// The path from a source to `to` (reached), as edges, that [`EdgeGraph::dijkstra`] from

@@ -481,15 +481,16 @@ pub fn solve_charts_heard_again(
 ) -> Result<SolvedCharts, UnwrapError> {
     let start = Instant::now();
     let local_pins: Vec<Vec<Pin>> = charts.iter().map(|c| pins_in_chart(settings, c)).collect();
-    let again: Vec<usize> = (0..charts.len())
-        .filter(|&c| cache.solved_now(&ChartKey::new(&charts[c], &local_pins[c])))
+    let again: Vec<(usize, ChartKey)> = (0..charts.len())
+        .map(|c| (c, ChartKey::new(&charts[c], &local_pins[c])))
+        .filter(|(_, key)| cache.solved_now(key))
         .collect();
-    let lay_on_a_line = to_lay_on_a_line(charts, &local_pins, &again);
-    for index in again {
-        let pins = &local_pins[index];
-        let line = lay_on_a_line[index];
+    let indices: Vec<usize> = again.iter().map(|(c, _)| *c).collect();
+    let lay_on_a_line = to_lay_on_a_line(charts, &local_pins, &indices);
+    for (index, key) in again {
+        let (pins, line) = (&local_pins[index], lay_on_a_line[index]);
         let (solved, stopped) = solve_fresh_chart(charts, index, settings, pins, progress, line)?;
-        cache.insert(ChartKey::new(&charts[index], pins), solved, stopped);
+        cache.insert(key, solved, stopped);
     }
     let quiet = Progress {
         on_iterate: None,
