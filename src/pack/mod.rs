@@ -193,7 +193,24 @@ fn pack_around(
         Some((scale, _)) => (*scale, (scale * 1.15).min(area_bound)),
         None => (0.0, area_bound),
     };
-    let fine = largest_fitting_scale(low, high, 5e-3, |s| place(s, columns));
+    let mut fine = largest_fitting_scale(low, high, 5e-3, |s| place(s, columns));
+    // The coarse grid rounds every chart and margin up to its larger cells, which costs many
+    // small charts far more than 15 %: when the bracket's top still fits, the largest scale
+    // lies above it, and the search goes on from there.
+    let mut high = high;
+    while let Some((scale, _)) = &fine
+        && high < area_bound
+        && *scale >= high * (1.0 - 1e-2)
+    {
+        // One trial just above first: most often nothing fits there, and the search ends.
+        let step = (*scale * 1.02).min(area_bound);
+        let Some(placements) = place(step, columns) else {
+            break;
+        };
+        high = (high * 1.5).min(area_bound);
+        let found = largest_fitting_scale(step, high, 5e-3, |s| place(s, columns));
+        fine = Some(found.unwrap_or((step, placements)));
+    }
     let (scale, placements) = match (fine, coarse) {
         (Some((scale, placements)), _) => (scale, placements),
         // Greedy placement on the fine grid can fail where the coarse one succeeded; the
@@ -406,6 +423,45 @@ mod tests {
             assert!(uv.x >= pad - 1e-9 && uv.x <= 1.0 - pad + 1e-9, "{uv}");
             assert!(uv.y >= pad - 1e-9 && uv.y <= 1.0 - pad + 1e-9, "{uv}");
         }
+        assert!(report.utilization > 0.3, "{report:?}");
+    }
+
+    /// Many small charts, where the margin is a large part of each: the coarse grid of the
+    /// scale search rounds each chart up to a few of its cells, and a search kept within 15 %
+    /// above the coarse scale left a fifth of the square empty at the top (a noisy scan of
+    /// 2,560 charts: utilization 0.26, 0.35 once the search goes on above the bracket).
+    #[test]
+    fn many_small_charts_fill_the_square_up_to_its_top() {
+        let count = 600;
+        let mut positions = Vec::new();
+        let mut triangles = Vec::new();
+        let mut corner_uvs = Vec::new();
+        let mut face_chart = Vec::new();
+        for c in 0..count {
+            // Triangles of a few sizes and shapes, each its own chart.
+            let size = 1.0 + (c % 7) as f64 * 0.3;
+            let lean = (c % 5) as f64 * 0.2;
+            let corners = [
+                DVec2::ZERO,
+                DVec2::new(size, 0.0),
+                DVec2::new(lean * size, size),
+            ];
+            let base = positions.len() as u32;
+            positions.extend(corners.map(|q| DVec3::new(q.x, q.y, c as f64)));
+            triangles.push([base, base + 1, base + 2]);
+            corner_uvs.extend(corners.map(|q| q + DVec2::new(3.0 * c as f64, 0.0)));
+            face_chart.push(c as u32);
+        }
+        let mesh = TriMesh::new(positions, triangles);
+        let mut layout = UvLayout {
+            corner_uvs,
+            face_chart,
+            chart_count: count,
+        };
+        let report = pack(&mesh, &mut layout, PackOptions::default());
+        let top = layout.corner_uvs.iter().map(|uv| uv.y).fold(0.0, f64::max);
+        let right = layout.corner_uvs.iter().map(|uv| uv.x).fold(0.0, f64::max);
+        assert!(top > 0.97 && right > 0.97, "top {top}, right {right}");
         assert!(report.utilization > 0.3, "{report:?}");
     }
 
