@@ -455,3 +455,82 @@ fn seams_can_be_asked_to_hide_and_stats_say_where_they_lie() {
         assert!(err.contains("0 to 10"), "{bad}: {err}");
     }
 }
+
+/// A flat grid with one tall spike is a disk, and LSCM folds it over itself: the defaults write
+/// that layout (exit 0, the counts in the summary) and say what would unfold it; charts mode
+/// gives a layout without folds and no such note.
+#[test]
+fn a_layout_that_folds_over_itself_says_how_to_unfold_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let n = 16;
+    let mut obj = String::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let z = if (i, j) == (n / 2, n / 2) { 3.0 } else { 0.0 };
+            obj += &format!("v {} {} {z}\n", i as f64 / n as f64, j as f64 / n as f64);
+        }
+    }
+    for j in 0..n {
+        for i in 0..n {
+            let a = j * (n + 1) + i + 1;
+            let (b, c, d) = (a + 1, a + n + 2, a + n + 1);
+            obj += &format!("f {a} {b} {c}\nf {a} {c} {d}\n");
+        }
+    }
+    let mesh = dir.path().join("spike.obj");
+    std::fs::write(&mesh, obj).unwrap();
+    let out = dir.path().join("out.obj");
+    let run = |seams: &str| {
+        uvlab(&[
+            "unwrap",
+            mesh.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--seams",
+            seams,
+        ])
+    };
+    let folded = run("auto");
+    let (err, summary) = (stderr(&folded), stdout(&folded));
+    assert_eq!(folded.status.code(), Some(0), "{err}");
+    assert!(!summary.contains(" 0 overlapping pairs"), "{summary}");
+    let hint = err
+        .lines()
+        .find(|l| l.contains("inside charts"))
+        .unwrap_or_else(|| panic!("no hint: {err}"));
+    assert!(
+        hint.contains("spike.obj")
+            && hint.contains("lscm folded them")
+            && hint.contains("--seams charts"),
+        "{hint}"
+    );
+    // The hint's counts are the summary's.
+    let count_before = |text: &str, what: &str| -> usize {
+        let at = text
+            .find(what)
+            .unwrap_or_else(|| panic!("{what} in {text}"));
+        let digits: String = text[..at]
+            .trim_end()
+            .chars()
+            .rev()
+            .take_while(char::is_ascii_digit)
+            .collect();
+        digits.chars().rev().collect::<String>().parse().unwrap()
+    };
+    assert_eq!(
+        count_before(hint, " flipped triangles"),
+        count_before(&summary, " flipped,")
+    );
+    assert_eq!(
+        count_before(hint, " overlapping pairs inside"),
+        count_before(&summary, " overlapping pairs,")
+    );
+    let unfolded = run("charts");
+    let (err, summary) = (stderr(&unfolded), stdout(&unfolded));
+    assert_eq!(unfolded.status.code(), Some(0), "{err}");
+    assert!(
+        summary.contains(" 0 flipped, 0 overlapping pairs"),
+        "{summary}"
+    );
+    assert!(!err.contains("inside charts"), "{err}");
+}

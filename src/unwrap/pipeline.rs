@@ -354,6 +354,9 @@ pub fn compute_reusing(
             with_notes.len() - CHARTS_WITH_NOTES_SHOWN
         ));
     }
+    if let Some(hint) = folding_hint(settings, &outcome) {
+        outcome.notes.push(hint);
+    }
     outcome.chart_pins = solved
         .charts
         .iter()
@@ -412,6 +415,32 @@ pub fn pinned_charts(method: Method, charts: &[ChartReport]) -> Vec<bool> {
             method.uses_pins() && !c.diagnostics.automatic_pins && !c.diagnostics.pins.is_empty()
         })
         .collect()
+}
+
+/// A note for a layout whose charts fold over themselves (flipped triangles, or pairs of one
+/// chart that overlap) when the seams were not chosen by segmenting, which splits charts until
+/// none does: LSCM on a disk with a spike, say, is not injective, and the defaults say only
+/// how many pairs overlap.
+fn folding_hint(settings: &Settings, outcome: &Outcome) -> Option<String> {
+    if matches!(settings.seams, SeamChoice::Charts(_)) {
+        return None;
+    }
+    let chart = |f: u32| outcome.layout.face_chart[f as usize];
+    let folded_pairs = outcome
+        .overlapping_pairs
+        .iter()
+        .filter(|&&(a, b)| chart(a) == chart(b))
+        .count();
+    let flipped = outcome.report.flipped_triangles;
+    if folded_pairs == 0 && flipped == 0 {
+        return None;
+    }
+    Some(format!(
+        "{flipped} flipped triangles and {folded_pairs} overlapping pairs inside charts: {} \
+         folded them over themselves; segmenting into charts (--seams charts, or Segment in \
+         the editor) splits charts until none flips or overlaps",
+        settings.method.name()
+    ))
 }
 
 /// The distortion data of an existing layout (a file's own UVs).
