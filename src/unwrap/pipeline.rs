@@ -337,6 +337,10 @@ pub fn compute_reusing(
     outcome.seam_length = chart_set.seam_length;
     outcome.packing = packing;
     outcome.notes = chart_set.notes.clone();
+    // Before the charts' notes: the editor shows the first few.
+    if let Some(hint) = folding_hint(settings, &outcome) {
+        outcome.notes.push(hint);
+    }
     let with_notes: Vec<(usize, &ChartReport)> = solved
         .charts
         .iter()
@@ -353,9 +357,6 @@ pub fn compute_reusing(
             "{} more charts have notes; the report (--report) lists them",
             with_notes.len() - CHARTS_WITH_NOTES_SHOWN
         ));
-    }
-    if let Some(hint) = folding_hint(settings, &outcome) {
-        outcome.notes.push(hint);
     }
     outcome.chart_pins = solved
         .charts
