@@ -436,10 +436,13 @@ fn folding_hint(settings: &Settings, outcome: &Outcome) -> Option<String> {
     if folded_pairs == 0 && flipped == 0 {
         return None;
     }
+    let plural = |n: usize| if n == 1 { "" } else { "s" };
     Some(format!(
-        "{flipped} flipped triangles and {folded_pairs} overlapping pairs inside charts: {} \
+        "{flipped} flipped triangle{} and {folded_pairs} overlapping pair{} inside charts: {} \
          folded them over themselves; segmenting into charts (--seams charts, or Segment in \
          the editor) splits charts until none flips or overlaps",
+        plural(flipped),
+        plural(folded_pairs),
         settings.method.name()
     ))
 }
