@@ -462,23 +462,12 @@ fn seams_can_be_asked_to_hide_and_stats_say_where_they_lie() {
 #[test]
 fn a_layout_that_folds_over_itself_says_how_to_unfold_it() {
     let dir = tempfile::tempdir().unwrap();
-    let n = 16;
-    let mut obj = String::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            let z = if (i, j) == (n / 2, n / 2) { 3.0 } else { 0.0 };
-            obj += &format!("v {} {} {z}\n", i as f64 / n as f64, j as f64 / n as f64);
-        }
-    }
-    for j in 0..n {
-        for i in 0..n {
-            let a = j * (n + 1) + i + 1;
-            let (b, c, d) = (a + 1, a + n + 2, a + n + 1);
-            obj += &format!("f {a} {b} {c}\nf {a} {c} {d}\n");
-        }
-    }
+    let spike = uvlab::fixtures::grid(16, |x, y| {
+        let z = if (x, y) == (0.5, 0.5) { 3.0 } else { 0.0 };
+        glam::DVec3::new(x, y, z)
+    });
     let mesh = dir.path().join("spike.obj");
-    std::fs::write(&mesh, obj).unwrap();
+    uvlab::io::save(&mesh, &uvlab::io::ExportData::mesh_only(&spike)).unwrap();
     let out = dir.path().join("out.obj");
     let run = |seams: &str| {
         uvlab(&[
