@@ -355,7 +355,8 @@ fn cancel_keeps_the_layout_shown_and_the_next_change_solves() {
 }
 
 /// The stages a caller hears begin, in order: cutting, solving, packing and measuring, or a
-/// segmentation's rounds in place of the first two; without packing, no packing stage.
+/// segmentation's rounds in place of the first two; without packing, no packing stage and no
+/// cuts for packing.
 #[test]
 fn each_stage_is_heard_as_it_begins() {
     use uvlab::unwrap::pipeline::{self, Progress, Stage};
@@ -401,15 +402,31 @@ fn each_stage_is_heard_as_it_begins() {
     let heard = stages_of(&charts);
     let (rounds, rest) = heard.split_at(heard.len() - 2);
     assert_eq!(rest, [Stage::Packing, Stage::Measuring]);
-    // The rounds, numbered in turn, with the merge once between the last two.
-    let merges: Vec<usize> = (0..rounds.len())
-        .filter(|&k| rounds[k] == Stage::Merging)
-        .collect();
-    assert_eq!(merges, [rounds.len() - 2], "{heard:?}");
+    // The rounds, numbered in turn, with the merge once between the last two, or before the
+    // last three when the cuts for packing cut a chart (spot has such charts): then those
+    // come between the last two.
+    let at = |wanted: Stage| -> Vec<usize> {
+        (0..rounds.len()).filter(|&k| rounds[k] == wanted).collect()
+    };
+    assert_eq!(
+        at(Stage::CuttingForPacking),
+        [rounds.len() - 2],
+        "{heard:?}"
+    );
+    assert_eq!(at(Stage::Merging), [rounds.len() - 4], "{heard:?}");
+    let unpacked_charts = Settings {
+        pack: None,
+        ..charts.clone()
+    };
+    let heard_unpacked = stages_of(&unpacked_charts);
+    assert!(
+        !heard_unpacked.contains(&Stage::CuttingForPacking),
+        "{heard_unpacked:?}"
+    );
     let splitting: Vec<Stage> = rounds
         .iter()
         .copied()
-        .filter(|&s| s != Stage::Merging)
+        .filter(|&s| s != Stage::Merging && s != Stage::CuttingForPacking)
         .collect();
     assert!(splitting.len() > 1, "{heard:?}");
     for (k, stage) in splitting.iter().enumerate() {

@@ -74,6 +74,12 @@ pub struct SettingsArgs {
     #[arg(long, default_value_t = Segmentation::default().seam_visibility_weight,
           value_parser = finite_in(0.0, 10.0))]
     pub seam_visibility: f64,
+    /// With --seams charts and packing, a chart that covers less than this fraction of its
+    /// convex hull in UV is cut in two where its halves cover theirs best, so that packing
+    /// wastes less of the square, for a little more seam; 0 (never) to 1.
+    #[arg(long, default_value_t = Segmentation::default().min_hull_fill,
+          value_parser = finite_in(0.0, 1.0))]
+    pub min_hull_fill: f64,
     /// Iterations of slim (default 20) and arap (default 100), Newton steps of abf (default
     /// 20), 1 to 10000; each also stops once it has converged.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000))]
@@ -117,6 +123,7 @@ impl SettingsArgs {
             "sharp" => SeamChoice::Sharp { angle: self.angle },
             "charts" => SeamChoice::Charts(Segmentation {
                 seam_visibility_weight: self.seam_visibility,
+                min_hull_fill: self.min_hull_fill,
                 ..Segmentation::with_budget(self.max_distortion)
             }),
             "keep" => {

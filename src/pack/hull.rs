@@ -41,7 +41,7 @@ pub(super) fn minimal_box_rotation(points: &[DVec2]) -> DVec2 {
 }
 
 /// Andrew's monotone chain; counter-clockwise, no collinear points.
-pub(super) fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
+pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
     let mut sorted: Vec<DVec2> = points.to_vec();
     sorted.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     sorted.dedup();

@@ -489,6 +489,27 @@ fn adds_no_cut(union: Shape, a: Shape, b: Shape) -> bool {
     union.euler_characteristic >= a.euler_characteristic + b.euler_characteristic - 1
 }
 
+/// The faces `faces` (sorted, one piece) as a chart, solved, if they are a disk that flattens
+/// within the per-chart caps of `budget` with no flip and no overlap: what a merge asks of a
+/// union, asked of a part cut off a chart.
+pub(super) fn try_disk(
+    mesh: &TriMesh,
+    topology: &Topology,
+    faces: &[u32],
+    settings: &Settings,
+    budget: DistortionBudget,
+) -> Option<(ChartKey, CachedChart)> {
+    let inside = |g: u32| faces.binary_search(&g).is_ok();
+    let shape = Shape {
+        euler_characteristic: euler_characteristic(mesh, topology, faces, &inside),
+        interior_edges: interior_edge_count(topology, faces, &inside),
+    };
+    if shape.euler_characteristic != 1 {
+        return None;
+    }
+    try_union(mesh, topology, faces, shape, settings, budget).map(|(solved, _)| solved)
+}
+
 /// The union `faces` (of shape `shape`) as one chart, solved, with its energy, if it is a
 /// disk that flattens within the per-chart caps of `budget`.
 fn try_union(

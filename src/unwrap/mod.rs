@@ -16,6 +16,7 @@ pub mod island_moves;
 pub mod iterates;
 pub mod kept_uvs;
 mod methods;
+mod packing_splits;
 pub mod pipeline;
 pub mod region_cut;
 pub mod report;

@@ -68,6 +68,9 @@ pub enum Stage {
     },
     /// Merging neighbouring charts of the segmentation (each union tried is solved).
     Merging,
+    /// Cutting charts that fill their convex hulls poorly in two, for packing (each half
+    /// tried is solved).
+    CuttingForPacking,
     /// Solving the charts.
     Solving,
     Packing,
@@ -82,6 +85,7 @@ impl Stage {
             Stage::Cutting => "Cutting into charts…".to_string(),
             Stage::Segmenting { round } => format!("Segmenting, round {round}…"),
             Stage::Merging => "Merging charts…".to_string(),
+            Stage::CuttingForPacking => "Cutting charts for packing…".to_string(),
             Stage::Solving => "Solving…".to_string(),
             Stage::Packing => "Packing…".to_string(),
             Stage::Measuring => "Measuring distortion…".to_string(),

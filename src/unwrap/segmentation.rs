@@ -22,14 +22,17 @@
 
 use std::collections::BTreeSet;
 
+use glam::DVec2;
+
 use super::chart_cache::ChartCache;
 use super::chart_merging::{
-    DistortionBudget, MergeInputs, MergedChart, chart_energies, merge_charts,
+    DistortionBudget, MergeInputs, MergedChart, chart_energies, merge_charts, try_disk,
 };
 use super::chart_pieces::{PieceChart, assemble, cut_piece, with_seams};
 use super::charts::{
     Chart, ChartSet, SolvedCharts, non_manifold_edges, solve_charts, solve_charts_heard_again,
 };
+use super::packing_splits::{CutOptions, keep_within, packing_parts};
 use super::pipeline::Progress;
 use super::{Segmentation, Settings, UnwrapError};
 use crate::distortion::{Measure, MeasureOptions, overlapping_pairs_among, triangle_maps_among};
@@ -40,6 +43,9 @@ use crate::seams::smooth_borders::smooth_borders;
 
 /// Rounds after `max_rounds` in which charts that flip or overlap themselves are still split.
 pub const SOUNDNESS_ROUNDS: usize = 48;
+
+/// How much the cuts for packing may add to the seams between charts, as a fraction of them.
+pub const PACKING_SEAM_FRACTION: f64 = 0.15;
 
 /// Segments `mesh` under `segmentation` and solves the charts with `settings`.
 pub fn segment_and_solve(
@@ -83,6 +89,14 @@ pub fn segment_and_solve(
     // Whether a chart over the distortion cap was left whole, the distortion splits' rounds
     // having run out.
     let mut left_over_cap = false;
+    // Whether the charts were cut for packing yet (once, after merging), and how many charts
+    // were cut into how many parts.
+    let cuts_for_packing_allowed = segmentation.min_hull_fill > 0.0
+        && settings.pack.is_some()
+        && settings.pins.is_empty()
+        && settings.moves.is_empty();
+    let mut cut_for_packing = false;
+    let mut charts_cut_for_packing = (0, 0);
     // The rounds' solves report no iterates: the final charts' are heard at the end.
     let heard = progress.on_iterate.is_some() && settings.method.is_iterative();
     let quiet = Progress {
@@ -223,6 +237,69 @@ pub fn segment_and_solve(
                     continue;
                 }
             }
+            if !cut_for_packing && !out_of_rounds && cuts_for_packing_allowed {
+                cut_for_packing = true;
+                progress.stage(super::pipeline::Stage::CuttingForPacking);
+                let budget = DistortionBudget {
+                    mean: segmentation.layout_symmetric_dirichlet,
+                    chart_mean: segmentation.max_symmetric_dirichlet,
+                    chart_p95: segmentation.max_symmetric_dirichlet_p95,
+                };
+                let solve = |faces: &[u32]| try_disk(mesh, topology, faces, settings, budget);
+                let options = CutOptions {
+                    min_fill: segmentation.min_hull_fill,
+                    min_area: mesh.total_area() * segmentation.min_chart_area_fraction,
+                    seam_cost: &seam_cost,
+                    solve: &solve,
+                };
+                let mut parts = crate::parallel::map_items(&chart_set.charts, |chart| {
+                    let uvs: Vec<DVec2> = chart
+                        .faces
+                        .iter()
+                        .flat_map(|&f| &layout.corner_uvs[3 * f as usize..3 * f as usize + 3])
+                        .copied()
+                        .collect();
+                    packing_parts(mesh, topology, &chart.faces, &uvs, &options)
+                });
+                let seams = border_length(mesh, topology, &layout.face_chart);
+                keep_within(&mut parts, PACKING_SEAM_FRACTION * seams);
+                if parts.iter().any(|p| p.count() > 1) {
+                    // Each chart its own label, and each part past a cut chart's first a new
+                    // one; the charts left whole keep their pieces, the cut ones are cut again.
+                    let count = chart_set.charts.len();
+                    pieces.clear();
+                    pieces.resize_with(count, || None);
+                    let mut next = count as u32;
+                    let kept = chart_set.charts.into_iter().zip(input_vertices);
+                    for (c, ((chart, input_vertex), parts_of_chart)) in kept.zip(parts).enumerate()
+                    {
+                        let (part, parts) = (&parts_of_chart.part, parts_of_chart.count());
+                        if parts == 1 {
+                            for &f in &chart.faces {
+                                labels[f as usize] = c as u32;
+                            }
+                            let piece = PieceChart {
+                                chart,
+                                input_vertex,
+                            };
+                            pieces[c] = Some(vec![piece]);
+                            continue;
+                        }
+                        charts_cut_for_packing.0 += 1;
+                        charts_cut_for_packing.1 += parts as usize;
+                        for (&f, &p) in chart.faces.iter().zip(part) {
+                            labels[f as usize] = if p == 0 { c as u32 } else { next + p - 1 };
+                        }
+                        next += parts - 1;
+                        // The parts as solved: the next round finds them in the cache.
+                        for (key, solved) in parts_of_chart.solved_parts() {
+                            cache.insert(key, solved, false);
+                        }
+                    }
+                    round += 1;
+                    continue;
+                }
+            }
             let mut note = format!(
                 "segmentation: {} charts after {round} rounds of splitting charts that flipped, \
                  overlapped themselves or exceeded symmetric Dirichlet {}",
@@ -237,6 +314,13 @@ pub fn segment_and_solve(
             }
             if charts_before_merging > 0 {
                 note += &format!(", and of merging {charts_before_merging} charts");
+            }
+            if charts_cut_for_packing.0 > 0 {
+                note += &format!(
+                    ", {} of them parts of {} charts cut for packing (each had covered less \
+                     than {} of its convex hull)",
+                    charts_cut_for_packing.1, charts_cut_for_packing.0, segmentation.min_hull_fill
+                );
             }
             if !splittable.is_empty() {
                 note += &format!(
@@ -357,4 +441,16 @@ fn relabel_merged(
         cache.insert(key, solved, false);
     }
     pieces.clear();
+}
+
+/// The 3D length of the edges between faces of different charts (`face_chart`).
+fn border_length(mesh: &TriMesh, topology: &Topology, face_chart: &[u32]) -> f64 {
+    let mut length = 0.0;
+    for (e, &[a, b]) in topology.edges.iter().enumerate() {
+        let faces = topology.edge_faces(e as u32);
+        if faces.len() == 2 && face_chart[faces[0] as usize] != face_chart[faces[1] as usize] {
+            length += mesh.positions[a as usize].distance(mesh.positions[b as usize]);
+        }
+    }
+    length
 }

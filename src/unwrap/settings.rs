@@ -167,6 +167,12 @@ pub struct Segmentation {
     /// remove, each edge costing its length times `0.1 + w · visibility`
     /// (`seams::visibility`); 0 weighs length alone.
     pub seam_visibility_weight: f64,
+    /// When the layout is packed, a chart whose layout covers less than this fraction of its
+    /// convex hull is cut in two along a straight line in UV where the halves cover theirs
+    /// best, if that raises the fraction by 0.08 or more (`packing_splits`); the halves are
+    /// looked at again, down to parts of `min_chart_area_fraction` of the surface. Compact
+    /// charts leave less of the square empty, for a little more seam. 0 never cuts.
+    pub min_hull_fill: f64,
 }
 
 impl Default for Segmentation {
@@ -179,6 +185,7 @@ impl Default for Segmentation {
             max_rounds: 16,
             min_chart_area_fraction: 0.01,
             seam_visibility_weight: 1.0,
+            min_hull_fill: 0.75,
         }
     }
 }
@@ -396,6 +403,12 @@ impl Settings {
                 range(
                     "the segmentation's smallest chart fraction",
                     segmentation.min_chart_area_fraction,
+                    0.0,
+                    1.0,
+                )?;
+                range(
+                    "the segmentation's smallest hull fill",
+                    segmentation.min_hull_fill,
                     0.0,
                     1.0,
                 )?;
