@@ -51,6 +51,34 @@ pub fn flat_square(n: usize) -> TriMesh {
     grid(n, |s, t| DVec3::new(s, t, 0.0))
 }
 
+/// The faces of the flat `n × n` grid over [0, 1]² whose centroid `inside` keeps, with the
+/// vertices they use: a flat region of any outline (an L, a U, a ring), its own isometric
+/// parametrization.
+pub fn flat_region(n: usize, inside: impl Fn(f64, f64) -> bool) -> TriMesh {
+    let square = flat_square(n);
+    let mut index = vec![u32::MAX; square.vertex_count()];
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    for triangle in &square.triangles {
+        let centroid = triangle
+            .iter()
+            .map(|&v| square.positions[v as usize])
+            .sum::<DVec3>()
+            / 3.0;
+        if !inside(centroid.x, centroid.y) {
+            continue;
+        }
+        triangles.push(triangle.map(|v| {
+            if index[v as usize] == u32::MAX {
+                index[v as usize] = positions.len() as u32;
+                positions.push(square.positions[v as usize]);
+            }
+            index[v as usize]
+        }));
+    }
+    TriMesh::new(positions, triangles)
+}
+
 /// Half a cylinder of radius 1, height 2: developable (flattens with every measure ideal).
 pub fn cylinder_patch(n: usize) -> TriMesh {
     grid(n, |s, t| {

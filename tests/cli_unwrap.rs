@@ -456,6 +456,62 @@ fn seams_can_be_asked_to_hide_and_stats_say_where_they_lie() {
     }
 }
 
+/// `--min-hull-fill` sets how poorly a chart may fill its convex hull before it is cut for
+/// packing: 0 cuts none, the default cuts some of the knight's concave charts (the report's
+/// note and settings say so), and values outside 0 to 1 are refused with the range named.
+#[test]
+fn the_hull_fill_for_packing_is_an_option() {
+    let dir = tempfile::tempdir().unwrap();
+    let knight = shared_mesh("decimated-knight.obj");
+    let report_of = |fill: Option<&str>| {
+        let out = dir.path().join("knight.obj");
+        let report = dir.path().join("report.json");
+        let mut args = vec![
+            "unwrap".to_string(),
+            knight.to_str().unwrap().to_string(),
+            "-o".to_string(),
+            out.to_str().unwrap().to_string(),
+            "--seams".to_string(),
+            "charts".to_string(),
+            "--report".to_string(),
+            report.to_str().unwrap().to_string(),
+        ];
+        args.extend(fill.map(|f| format!("--min-hull-fill={f}")));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = uvlab(&args);
+        assert!(run.status.success(), "{}", stderr(&run));
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        report
+    };
+    let cut = report_of(None);
+    let whole = report_of(Some("0"));
+    let segmentation_note =
+        |report: &serde_json::Value| report["notes"][0].as_str().unwrap().to_string();
+    assert!(segmentation_note(&cut).contains("cut for packing"), "{cut}");
+    assert!(
+        !segmentation_note(&whole).contains("cut for packing"),
+        "{whole}"
+    );
+    assert_eq!(cut["settings"]["seams"]["min_hull_fill"], 0.75);
+    assert_eq!(whole["settings"]["seams"]["min_hull_fill"], 0.0);
+    assert!(cut["chart_count"].as_u64() > whole["chart_count"].as_u64());
+    for bad in ["nan", "-0.1", "1.5", "inf"] {
+        let run = uvlab(&[
+            "unwrap",
+            knight.to_str().unwrap(),
+            "-o",
+            dir.path().join("bad.obj").to_str().unwrap(),
+            "--seams",
+            "charts",
+            &format!("--min-hull-fill={bad}"),
+        ]);
+        let err = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{bad}: {err}");
+        assert!(err.contains("0 to 1"), "{bad}: {err}");
+    }
+}
+
 /// A flat grid with one tall spike is a disk, and LSCM folds it over itself: the defaults write
 /// that layout (exit 0, the counts in the summary) and say what would unfold it; charts mode
 /// gives a layout without folds and no such note.

@@ -481,3 +481,102 @@ fn charts_that_overlap_themselves_are_split_after_the_rounds_run_out() {
         .unwrap_or_else(|| panic!("{note}"));
     assert!(rounds >= 1, "{note}");
 }
+
+/// A flat U is one chart by its normals, and flattens without distortion, but fills only 0.62
+/// of its convex hull. In charts mode with packing it is cut for packing into pieces that fill
+/// their hulls; the cuts stay within the seam budget (15 % of the U's outline), add no
+/// distortion, flip nothing and overlap nothing, and the note says so. Without packing, or
+/// with `min_hull_fill` 0, the U stays whole. (Packed alone, a U fills its bounding square
+/// about as well as its pieces do: what the cuts gain shows among other charts, below.)
+#[test]
+fn charts_that_fill_their_hulls_poorly_are_cut_for_packing() {
+    let mesh = uvlab::fixtures::flat_region(24, |x, y| x < 0.25 || x > 0.75 || y < 0.25);
+    let topology = Topology::build(&mesh);
+    let run = |min_hull_fill: f64, packed: bool| {
+        let settings = with_hull_fill(min_hull_fill, packed);
+        pipeline::compute(&mesh, &topology, &settings, &Progress::none()).unwrap()
+    };
+    assert_eq!(run(0.0, true).layout.chart_count, 1);
+    assert_eq!(run(0.75, false).layout.chart_count, 1);
+    let cut = run(0.75, true);
+    assert!(cut.layout.chart_count >= 2, "{:?}", cut.notes);
+    // The U's outline: 2 × (1 + 1) + 2 × 3/4 on the inside, less the hollow's top (1/2).
+    let outline = 4.0 + 1.5 - 0.5;
+    assert!(cut.seam_length > 0.0 && cut.seam_length <= 0.15 * outline + 1e-9);
+    assert_eq!(cut.report.flipped_triangles, 0);
+    assert!(cut.overlapping_pairs.is_empty());
+    let worst = cut
+        .maps
+        .iter()
+        .map(|m| uvlab::distortion::Measure::SymmetricDirichlet.evaluate(m, Default::default()))
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 1.0 + 1e-6,
+        "flat pieces flatten without distortion: {worst}"
+    );
+    let note = cut
+        .notes
+        .iter()
+        .find(|n| n.starts_with("segmentation:"))
+        .unwrap();
+    assert!(note.contains("cut for packing"), "{note}");
+}
+
+/// Charts mode with packing under `min_hull_fill` (0: no cuts for packing).
+fn with_hull_fill(min_hull_fill: f64, packed: bool) -> Settings {
+    Settings {
+        seams: SeamChoice::Charts(unwrap::Segmentation {
+            min_hull_fill,
+            ..Default::default()
+        }),
+        pack: packed.then(Default::default),
+        ..Default::default()
+    }
+}
+
+/// On two shared meshes whose charts are concave (fertility's arms and rings, the knight's
+/// many small charts), the cuts for packing raise the packer's utilization by 0.04 or more
+/// (measured 0.505 → 0.613 and 0.630 → 0.702 by uveval), for at most 15 % more seam, with
+/// every UV in the square, no flip, no overlap, and the layout's mean symmetric Dirichlet
+/// within issue 11's 1.05 and not above the uncut layout's (the halves are solved anew; it
+/// measured lower: 1.033 → 1.026 and 1.039 → 1.029).
+#[test]
+fn cuts_for_packing_use_more_of_the_square_on_concave_charts() {
+    for name in ["fertility.obj", "decimated-knight.obj"] {
+        let mesh = load(name);
+        let topology = Topology::build(&mesh);
+        let run = |min_hull_fill: f64| {
+            let settings = with_hull_fill(min_hull_fill, true);
+            pipeline::compute(&mesh, &topology, &settings, &Progress::none()).unwrap()
+        };
+        let (whole, cut) = (run(0.0), run(0.75));
+        let utilization = |o: &pipeline::Outcome| o.packing.unwrap().utilization;
+        assert!(
+            utilization(&cut) >= utilization(&whole) + 0.04,
+            "{name}: {} against {}",
+            utilization(&cut),
+            utilization(&whole)
+        );
+        assert!(cut.layout.chart_count > whole.layout.chart_count);
+        assert!(cut.seam_length <= 1.15 * whole.seam_length, "{name}");
+        assert_eq!(cut.report.flipped_triangles, 0, "{name}");
+        assert!(cut.overlapping_pairs.is_empty(), "{name}");
+        assert!(
+            cut.layout
+                .corner_uvs
+                .iter()
+                .all(|uv| uv.cmpge(DVec2::ZERO).all() && uv.cmple(DVec2::ONE).all())
+        );
+        let mean = |o: &pipeline::Outcome| {
+            o.report
+                .measure(uvlab::distortion::Measure::SymmetricDirichlet)
+                .mean
+        };
+        assert!(
+            mean(&cut) <= 1.05 && mean(&cut) <= mean(&whole) + 0.002,
+            "{name}: {} against {}",
+            mean(&cut),
+            mean(&whole)
+        );
+    }
+}

@@ -433,3 +433,144 @@ fn polygon_area(points: &[DVec2]) -> f64 {
         .sum::<f64>()
         .max(0.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::unwrap::Settings;
+    use crate::unwrap::chart_merging::{DistortionBudget, try_disk};
+
+    /// The parts the whole of the flat `mesh` is cut into (its own positions as its layout),
+    /// each solved by LSCM under the default caps.
+    fn parts_of(mesh: &TriMesh, min_fill: f64) -> PackingParts {
+        let topology = Topology::build(mesh);
+        let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        let corner_uvs: Vec<DVec2> = mesh
+            .triangles
+            .iter()
+            .flat_map(|t| t.map(|v| mesh.positions[v as usize].truncate()))
+            .collect();
+        let seam_cost: Vec<f64> = topology
+            .edges
+            .iter()
+            .map(|&[a, b]| mesh.positions[a as usize].distance(mesh.positions[b as usize]))
+            .collect();
+        let settings = Settings::default();
+        let budget = DistortionBudget {
+            mean: 1.04,
+            chart_mean: 1.1,
+            chart_p95: 1.24,
+        };
+        let solve = |faces: &[u32]| try_disk(mesh, &topology, faces, &settings, budget);
+        let options = CutOptions {
+            min_fill,
+            min_area: 0.01 * mesh.total_area(),
+            seam_cost: &seam_cost,
+            solve: &solve,
+        };
+        packing_parts(mesh, &topology, &faces, &corner_uvs, &options)
+    }
+
+    /// An L whose arms are a quarter of its side wide.
+    fn thin_l() -> TriMesh {
+        crate::fixtures::flat_region(24, |x, y| x < 0.25 || y < 0.25)
+    }
+
+    /// A U of the same width.
+    fn thin_u() -> TriMesh {
+        crate::fixtures::flat_region(24, |x, y| x < 0.25 || x > 0.75 || y < 0.25)
+    }
+
+    /// Each part's faces, as the chart's face indices.
+    fn faces_by_part(parts: &PackingParts) -> Vec<Vec<u32>> {
+        let mut by_part = vec![Vec::new(); parts.count() as usize];
+        for (f, &p) in parts.part.iter().enumerate() {
+            by_part[p as usize].push(f as u32);
+        }
+        by_part
+    }
+
+    /// An L fills 0.61 of its hull; cut across one arm where it meets the other, it is two
+    /// rectangles that fill theirs whole. The cut is one straight line across the arm (length
+    /// 1/4), and each part as solved is the rectangle it is.
+    #[test]
+    fn a_thin_l_is_cut_into_two_rectangles() {
+        let mesh = thin_l();
+        let parts = parts_of(&mesh, 0.75);
+        assert_eq!(parts.count(), 2, "{:?}", parts.cuts);
+        let cut = parts.cuts[0];
+        assert!((cut.length - 0.25).abs() < 1e-9, "{cut:?}");
+        let by_part = faces_by_part(&parts);
+        let areas: Vec<f64> = by_part
+            .iter()
+            .map(|faces| faces.iter().map(|&f| mesh.triangle_area(f as usize)).sum())
+            .collect();
+        let mut sorted = areas.clone();
+        sorted.sort_by(f64::total_cmp);
+        // The two arms: 1 × 1/4 and 3/4 × 1/4, in either order.
+        assert!((sorted[0] - 0.1875).abs() < 1e-9 && (sorted[1] - 0.25).abs() < 1e-9);
+        let solved = parts.solved_parts();
+        assert_eq!(solved.len(), 2);
+        for ((_, (corners, _)), faces) in solved.iter().zip(&by_part) {
+            let hull = polygon_area(&convex_hull(corners));
+            let area: f64 = corners
+                .chunks_exact(3)
+                .map(|t| 0.5 * (t[1] - t[0]).perp_dot(t[2] - t[0]).abs())
+                .sum();
+            assert_eq!(corners.len(), 3 * faces.len());
+            assert!(area / hull > 0.999, "{}", area / hull);
+        }
+    }
+
+    /// A square fills its hull: it is not cut. Nor is anything when the fill asked is 0.
+    #[test]
+    fn what_fills_its_hull_enough_is_left_whole() {
+        let square = parts_of(&crate::fixtures::flat_square(16), 0.75);
+        assert_eq!(square.count(), 1);
+        assert!(square.part.iter().all(|&p| p == 0));
+        assert!(square.solved_parts().is_empty());
+        assert_eq!(parts_of(&thin_u(), 0.0).count(), 1);
+    }
+
+    /// A U is cut twice, into three rectangles. Under a budget of one cut's length, the cut
+    /// kept is the one that saves most hull for its length of all charts' first cuts (here
+    /// the U's and the L's), and the undone cut's part is given back to its parent: the part
+    /// numbers stay below the count, and the parts hold the faces they had before that cut.
+    #[test]
+    fn the_budget_keeps_the_cuts_that_save_most_hull_for_their_seam() {
+        let u = parts_of(&thin_u(), 0.75);
+        assert_eq!(u.count(), 3, "{:?}", u.cuts);
+        let l = parts_of(&thin_l(), 0.75);
+        let value = |cut: &Cut| cut.hull_saved / cut.length;
+        let u_first = u.part.clone();
+        let mut one_cut_of_u = u.clone();
+        one_cut_of_u.keep_first(1);
+        assert_eq!(one_cut_of_u.count(), 2);
+        for (&before, &after) in u_first.iter().zip(&one_cut_of_u.part) {
+            // The second cut's half (part 2) went back to the part it was cut from.
+            let expected = if before == 2 {
+                u.cuts[1].parent
+            } else {
+                before
+            };
+            assert_eq!(after, expected);
+        }
+        let mut both = vec![u.clone(), l.clone()];
+        keep_within(&mut both, 0.3);
+        let kept: Vec<u32> = both.iter().map(PackingParts::count).collect();
+        let u_wins = value(&u.cuts[0]) > value(&l.cuts[0]);
+        assert_eq!(kept, if u_wins { [2, 1] } else { [1, 2] }, "{:?}", both);
+        let mut both = vec![u.clone(), l.clone()];
+        keep_within(&mut both, 0.8);
+        assert_eq!(
+            both.iter().map(PackingParts::count).collect::<Vec<_>>(),
+            [3, 2]
+        );
+        let mut both = vec![u, l];
+        keep_within(&mut both, 0.1);
+        assert_eq!(
+            both.iter().map(PackingParts::count).collect::<Vec<_>>(),
+            [1, 1]
+        );
+    }
+}

@@ -44,7 +44,8 @@ use crate::seams::smooth_borders::smooth_borders;
 /// Rounds after `max_rounds` in which charts that flip or overlap themselves are still split.
 pub const SOUNDNESS_ROUNDS: usize = 48;
 
-/// How much the cuts for packing may add to the seams between charts, as a fraction of them.
+/// How much the cuts for packing may add to the charts' borders (the seams between charts and
+/// the mesh's own boundary), as a fraction of them.
 pub const PACKING_SEAM_FRACTION: f64 = 0.15;
 
 /// Segments `mesh` under `segmentation` and solves the charts with `settings`.
@@ -443,12 +444,17 @@ fn relabel_merged(
     pieces.clear();
 }
 
-/// The 3D length of the edges between faces of different charts (`face_chart`).
+/// The 3D length of the charts' borders (`face_chart`): the edges between faces of different
+/// charts and the mesh's boundary edges, each once.
 fn border_length(mesh: &TriMesh, topology: &Topology, face_chart: &[u32]) -> f64 {
     let mut length = 0.0;
     for (e, &[a, b]) in topology.edges.iter().enumerate() {
-        let faces = topology.edge_faces(e as u32);
-        if faces.len() == 2 && face_chart[faces[0] as usize] != face_chart[faces[1] as usize] {
+        let border = match topology.edge_faces(e as u32) {
+            [_] => true,
+            [f, g] => face_chart[*f as usize] != face_chart[*g as usize],
+            _ => false,
+        };
+        if border {
             length += mesh.positions[a as usize].distance(mesh.positions[b as usize]);
         }
     }
