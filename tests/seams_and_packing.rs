@@ -490,7 +490,7 @@ fn charts_that_overlap_themselves_are_split_after_the_rounds_run_out() {
 /// about as well as its pieces do: what the cuts gain shows among other charts, below.)
 #[test]
 fn charts_that_fill_their_hulls_poorly_are_cut_for_packing() {
-    let mesh = uvlab::fixtures::flat_region(24, |x, y| x < 0.25 || x > 0.75 || y < 0.25);
+    let mesh = uvlab::fixtures::flat_region(24, |x, y| !(0.25..=0.75).contains(&x) || y < 0.25);
     let topology = Topology::build(&mesh);
     let run = |min_hull_fill: f64, packed: bool| {
         let settings = with_hull_fill(min_hull_fill, packed);

@@ -478,7 +478,7 @@ mod tests {
 
     /// A U of the same width.
     fn thin_u() -> TriMesh {
-        crate::fixtures::flat_region(24, |x, y| x < 0.25 || x > 0.75 || y < 0.25)
+        crate::fixtures::flat_region(24, |x, y| !(0.25..=0.75).contains(&x) || y < 0.25)
     }
 
     /// Each part's faces, as the chart's face indices.
