@@ -15,7 +15,8 @@
 //! a disk, flips, overlaps itself or goes over the distortion caps: a cut can expose a fold
 //! the whole chart held flat). The cut is kept if both halves pass and their solved layouts
 //! fill their hulls at least [`MIN_GAIN`] better than the chart did. The halves are looked at
-//! again, down to parts of `min_area` of the surface.
+//! again, down to parts of `min_area` of the surface, the solves of a chart's cuts bounded by
+//! [`SOLVE_BUDGET`] times its faces.
 //!
 //! Every cut adds a seam. [`keep_within`] keeps, of all charts' cuts, those that save the
 //! most hull area per length of seam, within a budget of length.
@@ -43,6 +44,11 @@ const PLACES: [f64; 15] = [
 
 /// Candidate lines tried in turn per cut, best scored first, before the chart is left whole.
 const ATTEMPTS: usize = 4;
+
+/// The faces a chart's cuts may solve, as a multiple of its own: each line tried solves both
+/// halves, so a large chart whose cuts keep failing (or whose parts keep being cut) costs a
+/// few solves of itself at most.
+const SOLVE_BUDGET: usize = 3;
 
 /// Charts of fewer faces are not cut.
 const MIN_FACES: usize = 20;
@@ -153,6 +159,7 @@ pub fn packing_parts(
     // Each part's corner UVs, three per face in the order of `faces` (other faces' unused).
     let mut uvs: Vec<DVec2> = corner_uvs.to_vec();
     let mut queue = VecDeque::from([0u32]);
+    let mut solve_budget = SOLVE_BUDGET * faces.len();
     while let Some(p) = queue.pop_front() {
         // The part's faces, by their index in `faces` (so in increasing order of face).
         let members: Vec<usize> = (0..faces.len()).filter(|&i| part[i] == p).collect();
@@ -169,7 +176,8 @@ pub fn packing_parts(
         if fill >= options.min_fill {
             continue;
         }
-        let Some((side, solved, halves_hull)) = piece.cut(options, fill + MIN_GAIN) else {
+        let cut = piece.cut(options, fill + MIN_GAIN, &mut solve_budget);
+        let Some((side, solved, halves_hull)) = cut else {
             continue;
         };
         let half = cuts.len() as u32 + 1;
@@ -265,11 +273,13 @@ impl<'a> Piece<'a> {
 
     /// The best cut in two whose halves, solved, fill at least `wanted` of their two hulls
     /// together: a side (0 or 1) per face, the two halves as solved and their hull areas
-    /// summed, or `None`.
+    /// summed, or `None`. Each pair of halves solved spends the part's faces of
+    /// `solve_budget`; none is solved past it.
     fn cut(
         &self,
         options: &CutOptions<'_>,
         wanted: f64,
+        solve_budget: &mut usize,
     ) -> Option<(Vec<u32>, [SolvedPart; 2], f64)> {
         let outline: Vec<[DVec2; 2]> = self
             .triangles
@@ -307,6 +317,7 @@ impl<'a> Piece<'a> {
             }
         }
         candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
+
         for &(score, direction, offset) in candidates.iter().take(ATTEMPTS) {
             if score < wanted {
                 break;
@@ -330,6 +341,11 @@ impl<'a> Piece<'a> {
                     .filter_map(|(&f, inside)| inside.then_some(f))
                     .collect::<Vec<u32>>()
             });
+            // Both halves are solved (the faces of the part) or neither.
+            if *solve_budget < self.faces.len() {
+                return None;
+            }
+            *solve_budget -= self.faces.len();
             let Some(first) = (options.solve)(&faces[0]) else {
                 continue;
             };
@@ -530,6 +546,58 @@ mod tests {
         assert!(square.part.iter().all(|&p| p == 0));
         assert!(square.solved_parts().is_empty());
         assert_eq!(parts_of(&thin_u(), 0.0).count(), 1);
+    }
+
+    /// A solver that refuses every half is asked for at most the budget's faces (fewer than
+    /// the lines tried would ask), and nothing is cut; on the U, the cuts that succeed stay
+    /// within it too.
+    #[test]
+    fn the_solves_of_a_charts_cuts_are_bounded() {
+        let mesh = thin_u();
+        let topology = Topology::build(&mesh);
+        let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        let corner_uvs: Vec<DVec2> = mesh
+            .triangles
+            .iter()
+            .flat_map(|t| t.map(|v| mesh.positions[v as usize].truncate()))
+            .collect();
+        let seam_cost = vec![1.0; topology.edges.len()];
+        let asked = std::sync::atomic::AtomicUsize::new(0);
+        let calls = std::sync::atomic::AtomicUsize::new(0);
+        let settings = Settings::default();
+        let budget = DistortionBudget {
+            mean: 1.04,
+            chart_mean: 1.1,
+            chart_p95: 1.24,
+        };
+        for refuse in [true, false] {
+            asked.store(0, std::sync::atomic::Ordering::Relaxed);
+            calls.store(0, std::sync::atomic::Ordering::Relaxed);
+            let solve = |part: &[u32]| {
+                asked.fetch_add(part.len(), std::sync::atomic::Ordering::Relaxed);
+                calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                (!refuse)
+                    .then(|| try_disk(&mesh, &topology, part, &settings, budget))
+                    .flatten()
+            };
+            let options = CutOptions {
+                min_fill: 0.75,
+                min_area: 0.0,
+                seam_cost: &seam_cost,
+                solve: &solve,
+            };
+            let parts = packing_parts(&mesh, &topology, &faces, &corner_uvs, &options);
+            let asked = asked.load(std::sync::atomic::Ordering::Relaxed);
+            let calls = calls.load(std::sync::atomic::Ordering::Relaxed);
+            assert!(asked <= SOLVE_BUDGET * faces.len(), "{asked}");
+            if refuse {
+                // Each line tried asks for its first half, refused, and spends the whole U:
+                // the budget stops the lines before ATTEMPTS would.
+                assert!(SOLVE_BUDGET < ATTEMPTS);
+                assert_eq!(calls, SOLVE_BUDGET);
+            }
+            assert_eq!(parts.count() == 1, refuse, "{:?}", parts.cuts);
+        }
     }
 
     /// A U is cut twice, into three rectangles. Under a budget of one cut's length, the cut
