@@ -593,7 +593,7 @@ mod tests {
             if refuse {
                 // Each line tried asks for its first half, refused, and spends the whole U:
                 // the budget stops the lines before ATTEMPTS would.
-                assert!(SOLVE_BUDGET < ATTEMPTS);
+                const { assert!(SOLVE_BUDGET < ATTEMPTS) };
                 assert_eq!(calls, SOLVE_BUDGET);
             }
             assert_eq!(parts.count() == 1, refuse, "{:?}", parts.cuts);
