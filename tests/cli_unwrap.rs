@@ -397,20 +397,31 @@ fn the_distortion_budget_trades_charts_for_stretch() {
     let ((tight_charts, tight_mean), (loose_charts, loose_mean)) = (results[0], results[1]);
     assert!(tight_charts > loose_charts, "{results:?}");
     assert!(tight_mean < loose_mean, "{results:?}");
-    for bad in ["nan", "inf", "0.9", "1", "11"] {
+    charts_option_refuses(
+        &knight,
+        "--max-distortion",
+        &["nan", "inf", "0.9", "1", "11"],
+        "1.001 to 10",
+    );
+}
+
+/// `unwrap --seams charts` with `option` set to each of `bad` exits 2, naming `range`.
+fn charts_option_refuses(mesh: &std::path::Path, option: &str, bad: &[&str], range: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    for bad in bad {
         let run = uvlab(&[
             "unwrap",
-            knight.to_str().unwrap(),
+            mesh.to_str().unwrap(),
             "-o",
             dir.path().join("bad.obj").to_str().unwrap(),
             "--seams",
             "charts",
-            "--max-distortion",
-            bad,
+            &format!("{option}={bad}"),
         ]);
         let err = stderr(&run);
-        assert_eq!(run.status.code(), Some(2), "{bad}: {err}");
-        assert!(err.contains("1.001 to 10"), "{bad}: {err}");
+        assert_eq!(run.status.code(), Some(2), "{option} {bad}: {err}");
+        assert!(err.contains(range), "{option} {bad}: {err}");
+        assert!(!dir.path().join("bad.obj").exists());
     }
 }
 
@@ -440,20 +451,12 @@ fn seams_can_be_asked_to_hide_and_stats_say_where_they_lie() {
     assert!(length > 1.0, "charts have seams: {seams}");
     assert!((0.05..0.6).contains(&seen), "{seams}");
     assert!((0.2..0.5).contains(&surface), "{seams}");
-    for bad in ["nan", "-1", "11"] {
-        let run = uvlab(&[
-            "unwrap",
-            knight.to_str().unwrap(),
-            "-o",
-            dir.path().join("bad.obj").to_str().unwrap(),
-            "--seams",
-            "charts",
-            &format!("--seam-visibility={bad}"),
-        ]);
-        let err = stderr(&run);
-        assert_eq!(run.status.code(), Some(2), "{bad}: {err}");
-        assert!(err.contains("0 to 10"), "{bad}: {err}");
-    }
+    charts_option_refuses(
+        &knight,
+        "--seam-visibility",
+        &["nan", "-1", "11"],
+        "0 to 10",
+    );
 }
 
 /// `--min-hull-fill` sets how poorly a chart may fill its convex hull before it is cut for
@@ -496,20 +499,12 @@ fn the_hull_fill_for_packing_is_an_option() {
     assert_eq!(cut["settings"]["seams"]["min_hull_fill"], 0.75);
     assert_eq!(whole["settings"]["seams"]["min_hull_fill"], 0.0);
     assert!(cut["chart_count"].as_u64() > whole["chart_count"].as_u64());
-    for bad in ["nan", "-0.1", "1.5", "inf"] {
-        let run = uvlab(&[
-            "unwrap",
-            knight.to_str().unwrap(),
-            "-o",
-            dir.path().join("bad.obj").to_str().unwrap(),
-            "--seams",
-            "charts",
-            &format!("--min-hull-fill={bad}"),
-        ]);
-        let err = stderr(&run);
-        assert_eq!(run.status.code(), Some(2), "{bad}: {err}");
-        assert!(err.contains("0 to 1"), "{bad}: {err}");
-    }
+    charts_option_refuses(
+        &knight,
+        "--min-hull-fill",
+        &["nan", "-0.1", "1.5", "inf"],
+        "0 to 1",
+    );
 }
 
 /// A flat grid with one tall spike is a disk, and LSCM folds it over itself: the defaults write

@@ -456,28 +456,35 @@ mod tests {
     use crate::unwrap::Settings;
     use crate::unwrap::chart_merging::{DistortionBudget, try_disk};
 
-    /// The parts the whole of the flat `mesh` is cut into (its own positions as its layout),
-    /// each solved by LSCM under the default caps.
-    fn parts_of(mesh: &TriMesh, min_fill: f64) -> PackingParts {
-        let topology = Topology::build(mesh);
+    /// The flat `mesh`'s topology, all its faces, and its own positions as its layout.
+    fn flat_layout(mesh: &TriMesh) -> (Topology, Vec<u32>, Vec<DVec2>) {
         let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
         let corner_uvs: Vec<DVec2> = mesh
             .triangles
             .iter()
             .flat_map(|t| t.map(|v| mesh.positions[v as usize].truncate()))
             .collect();
+        (Topology::build(mesh), faces, corner_uvs)
+    }
+
+    /// The segmentation's default caps.
+    const CAPS: DistortionBudget = DistortionBudget {
+        mean: 1.04,
+        chart_mean: 1.1,
+        chart_p95: 1.24,
+    };
+
+    /// The parts the whole of the flat `mesh` is cut into, each solved by LSCM under the
+    /// default caps.
+    fn parts_of(mesh: &TriMesh, min_fill: f64) -> PackingParts {
+        let (topology, faces, corner_uvs) = flat_layout(mesh);
         let seam_cost: Vec<f64> = topology
             .edges
             .iter()
             .map(|&[a, b]| mesh.positions[a as usize].distance(mesh.positions[b as usize]))
             .collect();
         let settings = Settings::default();
-        let budget = DistortionBudget {
-            mean: 1.04,
-            chart_mean: 1.1,
-            chart_p95: 1.24,
-        };
-        let solve = |faces: &[u32]| try_disk(mesh, &topology, faces, &settings, budget);
+        let solve = |faces: &[u32]| try_disk(mesh, &topology, faces, &settings, CAPS);
         let options = CutOptions {
             min_fill,
             min_area: 0.01 * mesh.total_area(),
@@ -554,22 +561,11 @@ mod tests {
     #[test]
     fn the_solves_of_a_charts_cuts_are_bounded() {
         let mesh = thin_u();
-        let topology = Topology::build(&mesh);
-        let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
-        let corner_uvs: Vec<DVec2> = mesh
-            .triangles
-            .iter()
-            .flat_map(|t| t.map(|v| mesh.positions[v as usize].truncate()))
-            .collect();
+        let (topology, faces, corner_uvs) = flat_layout(&mesh);
         let seam_cost = vec![1.0; topology.edges.len()];
         let asked = std::sync::atomic::AtomicUsize::new(0);
         let calls = std::sync::atomic::AtomicUsize::new(0);
         let settings = Settings::default();
-        let budget = DistortionBudget {
-            mean: 1.04,
-            chart_mean: 1.1,
-            chart_p95: 1.24,
-        };
         for refuse in [true, false] {
             asked.store(0, std::sync::atomic::Ordering::Relaxed);
             calls.store(0, std::sync::atomic::Ordering::Relaxed);
@@ -577,7 +573,7 @@ mod tests {
                 asked.fetch_add(part.len(), std::sync::atomic::Ordering::Relaxed);
                 calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 (!refuse)
-                    .then(|| try_disk(&mesh, &topology, part, &settings, budget))
+                    .then(|| try_disk(&mesh, &topology, part, &settings, CAPS))
                     .flatten()
             };
             let options = CutOptions {
