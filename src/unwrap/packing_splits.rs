@@ -317,7 +317,6 @@ impl<'a> Piece<'a> {
             }
         }
         candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
-
         for &(score, direction, offset) in candidates.iter().take(ATTEMPTS) {
             if score < wanted {
                 break;
@@ -542,6 +541,16 @@ mod tests {
                 .sum();
             assert_eq!(corners.len(), 3 * faces.len());
             assert!(area / hull > 0.999, "{}", area / hull);
+            // Corners come three per face, in the part's face order and each face's corner
+            // order: every side has its 3D length (the flat rectangle's layout is isometric).
+            for (&f, uv) in faces.iter().zip(corners.chunks_exact(3)) {
+                let t = mesh.triangles[f as usize];
+                for k in 0..3 {
+                    let side = |i: usize| mesh.positions[t[i] as usize];
+                    let length = side(k).distance(side((k + 1) % 3));
+                    assert!((uv[k].distance(uv[(k + 1) % 3]) - length).abs() < 1e-9);
+                }
+            }
         }
     }
 

@@ -18,7 +18,9 @@
 //! pins define), and one more round cuts and checks the merged charts, whose solves the merge
 //! left in the cache. The rounds solve on all cores and report no iterates; when the caller
 //! listens for them, the final charts solved in this run are solved again in turn, reporting
-//! theirs ([`solve_charts_heard_again`]).
+//! theirs ([`solve_charts_heard_again`]). When the layout is packed, the charts that fill
+//! their convex hulls poorly are then cut for packing ([`super::packing_splits`]), within
+//! [`PACKING_SEAM_FRACTION`] more border, and one more round checks the parts.
 
 use std::collections::BTreeSet;
 
@@ -262,6 +264,9 @@ pub fn segment_and_solve(
                         .collect();
                     packing_parts(mesh, topology, &chart.faces, &uvs, &options)
                 });
+                if progress.cancelled() {
+                    return Err(UnwrapError::Cancelled);
+                }
                 let seams = border_length(mesh, topology, &layout.face_chart);
                 keep_within(&mut parts, PACKING_SEAM_FRACTION * seams);
                 if parts.iter().any(|p| p.count() > 1) {

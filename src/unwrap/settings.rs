@@ -170,8 +170,10 @@ pub struct Segmentation {
     /// When the layout is packed, a chart whose layout covers less than this fraction of its
     /// convex hull is cut in two along a straight line in UV where the halves cover theirs
     /// best, if that raises the fraction by 0.08 or more (`packing_splits`); the halves are
-    /// looked at again, down to parts of `min_chart_area_fraction` of the surface. Compact
-    /// charts leave less of the square empty, for a little more seam. 0 never cuts.
+    /// looked at again, down to parts of `min_chart_area_fraction` of the surface, and the cuts
+    /// that save most hull per length of seam are kept, adding at most 15 % to the charts'
+    /// borders. Compact charts leave less of the square empty, for a little more seam. 0
+    /// never cuts.
     pub min_hull_fill: f64,
 }
 
