@@ -421,3 +421,39 @@ fn compare_view_shares_one_range_and_shows_the_difference() {
         "B alone has its own range again"
     );
 }
+
+/// The "Hull fill" slider sets the fill below which Segment cuts charts for packing: at 0 the
+/// knight's charts stay as the merge left them; at the default some are cut, and the packed
+/// layout uses more of the square (on the mug, whose body sets the packing's scale, a cut
+/// handle piece changes nothing).
+#[test]
+fn the_hull_fill_slider_sets_the_cuts_for_packing() {
+    let mut harness = harness();
+    assert!(harness.query_all_by_label("Hull fill").next().is_some());
+    harness
+        .state_mut()
+        .open(&uvlab::fixtures::shared_mesh_path("decimated-knight.obj"));
+    settle(&mut harness);
+    let segment = |harness: &mut egui_kittest::Harness<'static, uvlab::app::UvlabApp>,
+                   fill: f64| {
+        harness.state_mut().send(Command::SetHullFill(fill));
+        harness.state_mut().send(Command::SegmentCharts);
+        settle(harness);
+        let app = harness.state();
+        let uvlab::unwrap::SeamChoice::Charts(segmentation) = &app.settings.seams else {
+            panic!("Segment sets charts mode");
+        };
+        assert_eq!(segmentation.min_hull_fill, fill);
+        let outcome = app.outcome.as_ref().unwrap();
+        assert_eq!(outcome.report.flipped_triangles, 0);
+        assert!(outcome.overlapping_pairs.is_empty());
+        (
+            outcome.layout.chart_count,
+            outcome.packing.unwrap().utilization,
+        )
+    };
+    let (whole, whole_use) = segment(&mut harness, 0.0);
+    let (cut, cut_use) = segment(&mut harness, 0.75);
+    assert!(cut > whole, "{cut} charts against {whole}");
+    assert!(cut_use > whole_use, "{cut_use} against {whole_use}");
+}

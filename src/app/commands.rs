@@ -46,6 +46,8 @@ pub enum Command {
     /// The distortion budget of the segmentation command (the layout's mean symmetric
     /// Dirichlet).
     SetDistortionBudget(f64),
+    /// The hull fill of the segmentation command (0: no cuts for packing).
+    SetHullFill(f64),
     SetBoundary(BoundaryShape),
     SetSpacing(BoundarySpacing),
     /// Pack into the unit square (with the default margin) or not.
@@ -165,6 +167,7 @@ impl Command {
             Command::ClearPins => "Clear pins".into(),
             Command::SetSharpAngle(angle) => format!("Sharp-edge angle {angle:.0}°"),
             Command::SetDistortionBudget(budget) => format!("Distortion budget {budget:.3}"),
+            Command::SetHullFill(fill) => format!("Hull fill for packing {fill:.2}"),
             Command::SetBoundary(shape) => {
                 format!("Boundary: {}", crate::choice::Choice::name(*shape))
             }

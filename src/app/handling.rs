@@ -203,8 +203,10 @@ impl UvlabApp {
                 // A segmentation cuts the whole mesh anew: no face keeps its UVs, and no island
                 // its place (a move names a face, whose new chart it would drag along, over
                 // the others and out of the square).
-                self.settings.seams =
-                    SeamChoice::Charts(Segmentation::with_budget(self.distortion_budget));
+                self.settings.seams = SeamChoice::Charts(Segmentation {
+                    min_hull_fill: self.hull_fill,
+                    ..Segmentation::with_budget(self.distortion_budget)
+                });
                 self.settings.kept = Default::default();
                 self.settings.moves.clear();
             }
@@ -242,6 +244,7 @@ impl UvlabApp {
                 | Command::SetTool(_)
                 | Command::SetSharpAngle(_)
                 | Command::SetDistortionBudget(_)
+                | Command::SetHullFill(_)
                 | Command::StopIterating
                 | Command::Brush(_)
                 | Command::ScrubTo(..)
@@ -274,6 +277,7 @@ impl UvlabApp {
             Command::SetLiveUnwrap(live) => self.unwrapping.live = live,
             Command::SetSharpAngle(angle) => self.sharp_angle = angle,
             Command::SetDistortionBudget(budget) => self.distortion_budget = budget,
+            Command::SetHullFill(fill) => self.hull_fill = fill,
             Command::Brush(range) => self.set_brush(range),
             Command::SetTissot(options) => {
                 self.look.tissot = options;

@@ -17,6 +17,25 @@ pub(super) fn command_button(ui: &mut egui::Ui, app: &mut UvlabApp, command: Com
     }
 }
 
+/// A row with a slider of `value` over `range`, with its tooltip: the new value, if the user
+/// moved it.
+pub(super) fn slider_row(
+    ui: &mut egui::Ui,
+    value: f64,
+    range: std::ops::RangeInclusive<f64>,
+    decimals: usize,
+    text: &str,
+    tip: &str,
+) -> Option<f64> {
+    let mut value = value;
+    let slider = egui::Slider::new(&mut value, range)
+        .max_decimals(decimals)
+        .text(text);
+    ui.horizontal(|ui| ui.add(slider).on_hover_text(tip).changed())
+        .inner
+        .then_some(value)
+}
+
 pub fn menu_bar(ui: &mut egui::Ui, app: &mut UvlabApp) {
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {

@@ -1,7 +1,7 @@
 //! The side panel: tools, method and its options, display, legend and statistics. Every change
 //! goes out as a [`Command`]; the panel reads the app but never writes its state.
 
-use super::menus::command_button;
+use super::menus::{command_button, slider_row};
 use super::tools::Tool;
 use super::{Command, UvlabApp};
 use crate::choice::Choice;
@@ -85,17 +85,17 @@ fn tools_section(ui: &mut egui::Ui, app: &mut UvlabApp) {
             app.send(command);
         }
     });
-    ui.horizontal(|ui| {
-        let mut budget = app.distortion_budget;
-        let slider = egui::Slider::new(&mut budget, 1.002..=1.3)
-            .max_decimals(3)
-            .text("Budget");
-        let tip = "Segment's distortion budget: the layout's mean symmetric Dirichlet (1 is no \
-                   stretch). Lower cuts more charts, higher fewer; press Segment to apply.";
-        if ui.add(slider).on_hover_text(tip).changed() {
-            app.send(Command::SetDistortionBudget(budget));
-        }
-    });
+    let tip = "Segment's distortion budget: the layout's mean symmetric Dirichlet (1 is no \
+               stretch). Lower cuts more charts, higher fewer; press Segment to apply.";
+    if let Some(b) = slider_row(ui, app.distortion_budget, 1.002..=1.3, 3, "Budget", tip) {
+        app.send(Command::SetDistortionBudget(b));
+    }
+    let tip = "Segment cuts a chart in two for packing when it covers less than this of its \
+               convex hull and its halves cover theirs better (0: never). Compact charts use \
+               more of the square, for a little more seam; press Segment to apply.";
+    if let Some(f) = slider_row(ui, app.hull_fill, 0.0..=1.0, 2, "Hull fill", tip) {
+        app.send(Command::SetHullFill(f));
+    }
     ui.horizontal(|ui| {
         ui.label(format!("{} pins", app.settings.pins.len()));
         command_button(ui, app, Command::ClearPins);

@@ -148,6 +148,8 @@ pub struct UvlabApp {
     pub sharp_angle: f64,
     /// The distortion budget of the segmentation command.
     pub distortion_budget: f64,
+    /// The hull fill below which the segmentation command cuts charts for packing.
+    pub hull_fill: f64,
     picking: Option<tools::Picking>,
     hover: tools::Hover,
     /// The hover, and the pin near the pointer, when the primary button last went down.
@@ -227,6 +229,7 @@ impl UvlabApp {
             view_rects: None,
             sharp_angle: 60.0,
             distortion_budget: crate::unwrap::Segmentation::default().layout_symmetric_dirichlet,
+            hull_fill: crate::unwrap::Segmentation::default().min_hull_fill,
             picking: None,
             hover: Default::default(),
             press_hover: Default::default(),
