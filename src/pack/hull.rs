@@ -40,8 +40,17 @@ pub(super) fn minimal_box_rotation(points: &[DVec2]) -> DVec2 {
     best.1
 }
 
+/// The area of the convex hull of `points` (0 for fewer than three not on a line).
+pub fn convex_hull_area(points: &[DVec2]) -> f64 {
+    let hull = convex_hull(points);
+    (0..hull.len())
+        .map(|k| 0.5 * hull[k].perp_dot(hull[(k + 1) % hull.len()]))
+        .sum::<f64>()
+        .max(0.0)
+}
+
 /// Andrew's monotone chain; counter-clockwise, no collinear points.
-pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
+pub(super) fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
     let mut sorted: Vec<DVec2> = points.to_vec();
     sorted.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     sorted.dedup();

@@ -37,7 +37,7 @@ use glam::DVec2;
 
 use crate::mesh::{FaceId, TriMesh, UvLayout};
 use footprint::{PreparedChart, chart_area, prepare};
-pub use hull::convex_hull;
+pub use hull::convex_hull_area;
 use obstacles::KeptChart;
 pub use obstacles::ObstacleCache;
 use placement::{Column, Effort, Placement, place_all};

@@ -27,7 +27,7 @@ use glam::DVec2;
 
 use super::chart_cache::{CachedChart, ChartKey};
 use crate::mesh::{NO_EDGE, Topology, TriMesh};
-use crate::pack::convex_hull;
+use crate::pack::convex_hull_area;
 use crate::seams::cheapest_border::settle_border;
 
 /// How much a cut must raise the fill (UV area over convex hull area) to be made: a cut costs
@@ -268,7 +268,7 @@ impl<'a> Piece<'a> {
                 }
             }
         }
-        (area, polygon_area(&convex_hull(&points)))
+        (area, convex_hull_area(&points))
     }
 
     /// The best cut in two whose halves, solved, fill at least `wanted` of their two hulls
@@ -438,15 +438,7 @@ fn clipped_hulls(outline: &[[DVec2; 2]], direction: DVec2, offset: f64) -> f64 {
             points[1].push(crossing);
         }
     }
-    points.iter().map(|p| polygon_area(&convex_hull(p))).sum()
-}
-
-/// The area of the counter-clockwise polygon `points`.
-fn polygon_area(points: &[DVec2]) -> f64 {
-    (0..points.len())
-        .map(|k| 0.5 * points[k].perp_dot(points[(k + 1) % points.len()]))
-        .sum::<f64>()
-        .max(0.0)
+    points.iter().map(|p| convex_hull_area(p)).sum()
 }
 
 #[cfg(test)]
@@ -534,7 +526,7 @@ mod tests {
         let solved = parts.solved_parts();
         assert_eq!(solved.len(), 2);
         for ((_, (corners, _)), faces) in solved.iter().zip(&by_part) {
-            let hull = polygon_area(&convex_hull(corners));
+            let hull = convex_hull_area(corners);
             let area: f64 = corners
                 .chunks_exact(3)
                 .map(|t| 0.5 * (t[1] - t[0]).perp_dot(t[2] - t[0]).abs())

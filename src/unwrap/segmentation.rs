@@ -243,11 +243,7 @@ pub fn segment_and_solve(
             if !cut_for_packing && !out_of_rounds && cuts_for_packing_allowed {
                 cut_for_packing = true;
                 progress.stage(super::pipeline::Stage::CuttingForPacking);
-                let budget = DistortionBudget {
-                    mean: segmentation.layout_symmetric_dirichlet,
-                    chart_mean: segmentation.max_symmetric_dirichlet,
-                    chart_p95: segmentation.max_symmetric_dirichlet_p95,
-                };
+                let budget = distortion_budget(segmentation);
                 let solve = |faces: &[u32]| try_disk(mesh, topology, faces, settings, budget);
                 let options = CutOptions {
                     min_fill: segmentation.min_hull_fill,
@@ -405,11 +401,7 @@ fn merge_round(
         .iter()
         .map(|c| c.faces.as_slice())
         .collect();
-    let budget = DistortionBudget {
-        mean: segmentation.layout_symmetric_dirichlet,
-        chart_mean: segmentation.max_symmetric_dirichlet,
-        chart_p95: segmentation.max_symmetric_dirichlet_p95,
-    };
+    let budget = distortion_budget(segmentation);
     let energy = chart_energies(mesh, layout);
     let inputs = MergeInputs {
         mesh,
@@ -447,6 +439,15 @@ fn relabel_merged(
         cache.insert(key, solved, false);
     }
     pieces.clear();
+}
+
+/// What the merges and the cuts for packing hold each chart and the layout to.
+fn distortion_budget(segmentation: &Segmentation) -> DistortionBudget {
+    DistortionBudget {
+        mean: segmentation.layout_symmetric_dirichlet,
+        chart_mean: segmentation.max_symmetric_dirichlet,
+        chart_p95: segmentation.max_symmetric_dirichlet_p95,
+    }
 }
 
 /// The 3D length of the charts' borders (`face_chart`): the edges between faces of different
