@@ -70,6 +70,40 @@ fn synthetic_charts(count: usize) -> (TriMesh, UvLayout) {
     (mesh, layout)
 }
 
+/// The utilization no packer can pass with `options`' margins, whatever the charts' shapes:
+/// charts a margin apart keep disjoint their neighbourhoods of radius `r` = margin / 2, which
+/// must fit in the square. A chart of area A and outline P at scale s has a neighbourhood of
+/// at least A s² + P s r: for a polygon it is A s² + P s r + r² (π + Σ (θ/2 − tan θ/2)) over
+/// its reflex corners' turns θ (while r is below its features); on these charts that sum
+/// is −0.31 at its lowest (a script over the same 1,000 outlines), so the r² term is
+/// positive. The largest s meeting that gives Σ A s².
+fn utilization_bound(mesh: &TriMesh, layout: &UvLayout, options: PackOptions) -> f64 {
+    let r = 0.5 * options.margin_texels / options.texture_size as f64;
+    let mut sides: Vec<([u32; 2], u32)> = Vec::new();
+    let mut area = 0.0;
+    for (f, t) in mesh.triangles.iter().enumerate() {
+        let [a, b, c] = t.map(|v| mesh.positions[v as usize]);
+        area += 0.5 * (b - a).cross(c - a).length();
+        for k in 0..3 {
+            let (u, v) = (t[k], t[(k + 1) % 3]);
+            sides.push(([u.min(v), u.max(v)], layout.face_chart[f]));
+        }
+    }
+    sides.sort_unstable();
+    // A side on one face only is on its chart's outline.
+    let mut outline = 0.0;
+    for run in sides.chunk_by(|a, b| a == b) {
+        if run.len() == 1 {
+            let [u, v] = run[0].0;
+            outline += mesh.positions[u as usize].distance(mesh.positions[v as usize]);
+        }
+    }
+    // area s² + outline r s = 1.
+    let (a, b) = (area, outline * r);
+    let s = (-b + (b * b + 4.0 * a).sqrt()) / (2.0 * a);
+    area * s * s
+}
+
 fn packing(c: &mut Criterion) {
     let (mesh, layout) = synthetic_charts(1000);
     let mut group = c.benchmark_group("pack");
@@ -83,8 +117,9 @@ fn packing(c: &mut Criterion) {
     let mut packed = layout.clone();
     let report = pack(&mesh, &mut packed, PackOptions::default());
     eprintln!(
-        "1000 synthetic charts: utilization {:.3}",
-        report.utilization
+        "1000 synthetic charts: utilization {:.3}; no packer can pass {:.3} with these margins",
+        report.utilization,
+        utilization_bound(&mesh, &layout, PackOptions::default())
     );
     group.finish();
 }

@@ -9,11 +9,16 @@ use std::ops::Range;
 /// Below this many items a call runs on the caller's thread.
 const MIN_ITEMS_PER_CHUNK: usize = 4096;
 
-/// Threads used: the cores available, at most 8.
+/// Threads used: the cores available, at most 8. Asked of the system once: on Linux each
+/// ask reads the cgroup's CPU quota from files, 0.5 % of a 346k-face charts run's samples
+/// when asked per call.
 pub fn thread_count() -> usize {
-    std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .clamp(1, 8)
+    static COUNT: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *COUNT.get_or_init(|| {
+        std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .clamp(1, 8)
+    })
 }
 
 /// `map` over `0..count` split into chunks, the chunks' outputs concatenated in order.
