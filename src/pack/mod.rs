@@ -30,6 +30,7 @@
 mod footprint;
 mod hull;
 mod obstacles;
+mod occupied_bits;
 mod placement;
 mod scale_search;
 

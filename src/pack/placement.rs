@@ -14,6 +14,7 @@ use std::cell::OnceCell;
 use glam::DVec2;
 
 use super::footprint::{Footprint, ORIENTATIONS, PreparedChart, chart_area, footprint};
+use super::occupied_bits::OccupiedBits;
 
 /// A chart's place: its orientation and its lower-left corner in UV.
 #[derive(Clone, Copy, Debug)]
@@ -362,6 +363,7 @@ fn place_in_order<'a>(
     let cell = 1.0 / columns as f64;
     let rows = columns as i64;
     let mut grid = obstacles.to_vec();
+    let mut bits = OccupiedBits::new(&grid, rows as usize);
     let mut gaps: Vec<[i64; GAP_LEVELS]> = grid.iter().map(Column::first_gaps).collect();
     let mut block_gaps: Vec<[i64; GAP_LEVELS]> =
         (0..columns).map(|j| block_minimum(&gaps, j)).collect();
@@ -426,7 +428,7 @@ fn place_in_order<'a>(
                     let mut k = 0;
                     while clear < shape.spans.len() && !beaten(best, x, y) {
                         let (i, start, end) = shape.spans[k];
-                        match grid[x + i].blocking(y + start, y + end) {
+                        match bits.blocking(x + i, &grid[x + i], y + start, y + end) {
                             // Lifted past the block; this interval is checked again at the
                             // new height.
                             Some(blocked_to) => {
@@ -452,6 +454,7 @@ fn place_in_order<'a>(
             let mut intervals = std::mem::take(&mut grid[i].intervals);
             intervals.extend(column_spans.iter().map(|&(_, s, e)| (y + s, y + e)));
             grid[i] = Column::merged(intervals);
+            bits.set(i, &grid[i]);
             gaps[i] = grid[i].first_gaps();
         }
         for j in x.saturating_sub(BLOCK - 1)..x + shape.width {
