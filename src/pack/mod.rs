@@ -25,7 +25,9 @@
 //!
 //! The parts, one file each: [`footprint`] (charts normalized and measured per column),
 //! [`hull`] (convex hull and the minimal box), [`placement`] (the grid and greedy
-//! placement), [`scale_search`] (the largest scale that fits).
+//! placement), [`occupied_bits`] (the grid's occupied rows as bits, for the placement's
+//! innermost test), [`obstacles`] (kept charts' cells on the grid, kept between packs),
+//! [`scale_search`] (the largest scale that fits).
 
 mod footprint;
 mod hull;

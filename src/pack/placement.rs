@@ -6,8 +6,9 @@
 //! length ([`Column::first_gaps`]) bounds from below where a chart's interval of that length
 //! can sit, and blocks of [`BLOCK`] positions, then single positions from a few columns, then
 //! from all columns, are dropped as soon as their bound cannot beat the best position found.
-//! Only the rest are tested interval by interval. The choice is the one trying every position
-//! makes (`the_bounded_search_takes_the_position_trying_every_one_takes`).
+//! Only the rest are tested interval by interval (on the grid's bits,
+//! [`super::occupied_bits`]). The choice is the one trying every position makes
+//! (`the_bounded_search_takes_the_position_trying_every_one_takes`).
 
 use std::cell::OnceCell;
 
