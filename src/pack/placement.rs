@@ -396,6 +396,7 @@ fn place_in_order<'a>(
             }
         }
         blocks.sort_unstable();
+        let mut last_blocked = vec![0; shapes.len()];
         for (block_score, o, block) in blocks {
             if best.is_some_and(|b| (block_score, o, block) >= (b.0, b.1, b.2)) {
                 // So are all the blocks after it.
@@ -424,9 +425,12 @@ fn place_in_order<'a>(
                     }
                     // Scan the intervals cyclically; a blocked one lifts the chart past its
                     // blocking interval, and the scan ends once every interval in a row is
-                    // clear.
+                    // clear. It starts at the interval that blocked last in this orientation:
+                    // what blocks a position mostly blocks its neighbours too. (Each lift
+                    // stops at the lowest height that interval allows, so the height found is
+                    // the lowest clear one whatever the order.)
                     let mut clear = 0;
-                    let mut k = 0;
+                    let mut k = last_blocked[o];
                     while clear < shape.spans.len() && !beaten(best, x, y) {
                         let (i, start, end) = shape.spans[k];
                         match bits.blocking(x + i, &grid[x + i], y + start, y + end) {
@@ -435,6 +439,7 @@ fn place_in_order<'a>(
                             Some(blocked_to) => {
                                 y = blocked_to - start;
                                 clear = 0;
+                                last_blocked[o] = k;
                             }
                             None => {
                                 clear += 1;
