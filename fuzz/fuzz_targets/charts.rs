@@ -1,8 +1,8 @@
 //! The charts segmentation on meshes large enough for its every stage (growing, splits,
 //! merges, cuts for packing, packing): a grid of up to 16 × 16 squares, each vertex lifted by
 //! the input (flat, folded, spiked or collapsed regions), squares left out where the input
-//! says (holes, islands, pieces joined at a vertex), any method, segmentation knobs and
-//! packing: an error or a sound layout, never a panic or a hang.
+//! says (holes, islands, pieces joined at a vertex), any method, segmentation knobs, margin
+//! and texture size: an error or a sound layout, never a panic or a hang.
 #![no_main]
 
 use glam::DVec3;
@@ -14,7 +14,8 @@ use uvlab::unwrap::{Method, Segmentation, SeamChoice, Settings, pipeline};
 fuzz_target!(|bytes: &[u8]| {
     let mut bytes = bytes.iter().copied();
     let mut next = move || bytes.next();
-    let (Some(size), Some(mode), Some(knobs)) = (next(), next(), next()) else {
+    let (Some(size), Some(mode), Some(knobs), Some(texture)) = (next(), next(), next(), next())
+    else {
         return;
     };
     let n = 2 + size as usize % 15;
@@ -64,8 +65,11 @@ fuzz_target!(|bytes: &[u8]| {
     let settings = Settings {
         method: methods[mode as usize % methods.len()],
         seams: SeamChoice::Charts(segmentation),
+        // Textures of 32 to 512 texels: the packing grid's columns follow them, so small
+        // ones keep each input fast under the sanitizer, and margins become large.
         pack: (mode & 128 != 0).then(|| PackOptions {
             margin_texels: (mode / 16 % 8) as f64,
+            texture_size: 32 << (texture % 5),
             ..PackOptions::default()
         }),
         ..Settings::default()
