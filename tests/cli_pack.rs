@@ -4,7 +4,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{shared_mesh, stderr, stdout, uvlab};
+use common::{shared_mesh, stderr, stdout, uvlab, uvlab_within};
 use glam::DVec2;
 use uvlab::mesh::UvLayout;
 
@@ -200,4 +200,72 @@ fn a_file_without_uvs_or_an_impossible_margin_is_refused_and_nothing_is_written(
     assert_eq!(run.status.code(), Some(2));
     assert!(stderr(&run).contains("--margin 300"), "{}", stderr(&run));
     assert!(!out.exists());
+}
+
+/// Found by the charts fuzz target: with 4 texels between charts on a 32-texel texture (an
+/// eighth of the square), dozens of charts fit at no scale, and packing halved its scale for
+/// ever. Now the margin is halved until they fit, and the note says so.
+#[test]
+fn charts_too_many_for_their_margin_are_packed_closer_with_a_note() {
+    let dir = tempfile::tempdir().unwrap();
+    // 60 separate triangles, each its own chart.
+    let mut obj = String::new();
+    for i in 0..60 {
+        let x = 2.0 * i as f64;
+        obj += &format!("v {x} 0 0\nv {} 0 0\nv {x} 1 0\n", x + 1.0);
+    }
+    for i in 0..60 {
+        obj += &format!("f {} {} {}\n", 3 * i + 1, 3 * i + 2, 3 * i + 3);
+    }
+    let input = dir.path().join("triangles.obj");
+    std::fs::write(&input, obj).unwrap();
+    let out = dir.path().join("packed.obj");
+    let run = uvlab_within(
+        60,
+        &[
+            "unwrap",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--pack",
+            "--margin",
+            "4",
+            "--texture-size",
+            "32",
+        ],
+    );
+    let err = stderr(&run);
+    assert!(run.status.success(), "{err}");
+    assert!(
+        err.contains(
+            "60 charts do not fit the square with 4 texels between them on a 32-texel texture"
+        ),
+        "{err}"
+    );
+    let (surface, layout) = islands(&out);
+    assert_eq!(layout.chart_count, 60);
+    assert!(
+        layout
+            .corner_uvs
+            .iter()
+            .all(|uv| (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y))
+    );
+    assert!(uvlab::distortion::overlapping_pairs(&surface.mesh, &layout).is_empty());
+    // `uvlab pack` says the same.
+    let again = dir.path().join("again.obj");
+    let run = uvlab_within(
+        60,
+        &[
+            "pack",
+            out.to_str().unwrap(),
+            "-o",
+            again.to_str().unwrap(),
+            "--margin",
+            "4",
+            "--texture-size",
+            "32",
+        ],
+    );
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(stderr(&run).contains("texels apart"), "{}", stderr(&run));
 }

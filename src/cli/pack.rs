@@ -75,6 +75,9 @@ pub fn run(args: &PackArgs) -> anyhow::Result<()> {
     let pack_start = std::time::Instant::now();
     let packed = pack(mesh, &mut layout, options);
     let pack_ms = pack_start.elapsed().as_secs_f64() * 1e3;
+    if let Some(note) = packed.margin_note(&options, layout.chart_count) {
+        eprintln!("note: {}: {note}", shown_input.display());
+    }
     io::save(
         &args.output,
         &ExportData {

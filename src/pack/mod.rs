@@ -81,6 +81,29 @@ pub struct PackReport {
     pub scale: f64,
     /// Columns of the placement grid.
     pub grid_columns: usize,
+    /// The gap kept between charts, in texels: the one asked for, unless so many charts with
+    /// it cannot fit the square at any scale; then the largest half, quarter, … of it that
+    /// fits (0 when the charts are laid out on a plain grid of cells instead).
+    pub margin_texels: f64,
+}
+
+impl PackReport {
+    /// What to tell the user when the margin kept is less than `options` asked for (`charts`
+    /// too many for it at any scale), or `None`.
+    pub fn margin_note(&self, options: &PackOptions, charts: usize) -> Option<String> {
+        // The margin asked for, as the packer takes it (at most a quarter of the square).
+        let asked = options
+            .margin_texels
+            .clamp(0.0, 0.25 * options.texture_size as f64);
+        (self.margin_texels < asked * (1.0 - 1e-9)).then(|| {
+            format!(
+                "packing: {charts} charts do not fit the square with {} texels between them \
+                 on a {}-texel texture, at any scale; they were packed {} texels apart (a \
+                 larger texture size or a smaller margin keeps the margin)",
+                options.margin_texels, options.texture_size, self.margin_texels
+            )
+        })
+    }
 }
 
 /// Packs all charts of `layout` into [0, 1]² and returns the report. `mesh` supplies the 3D
@@ -162,6 +185,7 @@ fn pack_around(
             utilization: chart_area(&charts[0]) * scale * scale,
             scale,
             grid_columns: 0,
+            margin_texels: margin * options.texture_size.max(1) as f64,
         };
     }
     let total_area: f64 = charts.iter().map(chart_area).sum();
@@ -176,6 +200,7 @@ fn pack_around(
             utilization: total_area * scale * scale,
             scale,
             grid_columns: columns,
+            margin_texels: margin * options.texture_size.max(1) as f64,
         };
     }
     let coarse_grid = kept.grid(obstacles, coarse_columns, 0.5 * margin);
@@ -221,22 +246,31 @@ fn pack_around(
         // coarse placements are a valid layout in their own right.
         (None, Some(coarse)) => coarse,
         (None, None) => {
-            // Nothing fits at any scale the bisection tried (when margins alone fill the
-            // square, or kept charts leave no room): shrink until it does, and past 40 halvings
-            // give up on keeping clear of the kept charts.
-            let empty = vec![Column::default(); columns];
+            // Nothing fits at any scale the bisection tried: the kept charts leave no room, or
+            // the margins alone fill the square. Shrink until it fits; past 40 halvings keep
+            // clear of no kept chart, and halve the margin until it fits.
             let mut scale = area_bound * 0.5;
-            let mut halvings = 0;
-            loop {
+            let mut placed = None;
+            for _ in 0..40 {
                 scale *= 0.5;
-                halvings += 1;
-                let placed = if halvings <= 40 {
-                    place(scale, columns)
-                } else {
-                    place_all(&charts, scale, margin, &empty, effort)
-                };
-                if let Some(p) = placed {
-                    break (scale, p);
+                if let Some(p) = place(scale, columns) {
+                    placed = Some((scale, p));
+                    break;
+                }
+            }
+            match placed {
+                Some(found) => found,
+                None => {
+                    let texels = options.texture_size.max(1) as f64;
+                    let (scale, placements, kept_margin) =
+                        fit_by_smaller_margins(&charts, margin, columns, area_bound, effort);
+                    apply(layout, &charts, &placements, scale, 0.5 * kept_margin);
+                    return PackReport {
+                        utilization: total_area * scale * scale,
+                        scale,
+                        grid_columns: columns,
+                        margin_texels: kept_margin * texels,
+                    };
                 }
             }
         }
@@ -247,7 +281,51 @@ fn pack_around(
         utilization,
         scale,
         grid_columns: columns,
+        margin_texels: margin * options.texture_size.max(1) as f64,
     }
+}
+
+/// When `charts` do not fit the square even as points with `margin` between them (too many
+/// charts for the margin): the largest of `margin` / 2, / 4, … with which they fit at a
+/// tiny scale, then the largest scale that fits with it, on an empty grid of `columns`;
+/// returns the scale, the placements and the margin kept. If they do not fit even without a
+/// margin (more charts than the grid has cells), each chart is laid in a cell of a plain
+/// `k` × `k` grid, all at the one scale at which the largest fits its cell.
+fn fit_by_smaller_margins(
+    charts: &[PreparedChart],
+    margin: f64,
+    columns: usize,
+    area_bound: f64,
+    effort: Effort,
+) -> (f64, Vec<Placement>, f64) {
+    let empty = vec![Column::default(); columns];
+    let tiny = area_bound * 1e-9;
+    // Halvings of the margin: below a millionth of a cell it is none.
+    let mut kept = margin;
+    while kept > 0.0 && place_all(charts, tiny, kept, &empty, effort).is_none() {
+        kept = if kept * columns as f64 > 1e-6 {
+            0.5 * kept
+        } else {
+            0.0
+        };
+    }
+    if let Some(found) = largest_fitting_scale(tiny, area_bound, 5e-3, |s| {
+        place_all(charts, s, kept, &empty, effort)
+    }) {
+        return (found.0, found.1, kept);
+    }
+    let k = (charts.len() as f64).sqrt().ceil().max(1.0);
+    let longest = charts
+        .iter()
+        .map(|c| c.size().max_element())
+        .fold(1e-300, f64::max);
+    let placements = (0..charts.len())
+        .map(|i| Placement {
+            orientation: 0,
+            offset: DVec2::new((i as f64 % k).floor(), (i as f64 / k).floor()) / k,
+        })
+        .collect();
+    (1.0 / (k * longest), placements, 0.0)
 }
 
 /// [`pack`] for the charts with `keep[chart]` false; charts kept (pinned, moved or held by the
@@ -410,6 +488,84 @@ mod tests {
             chart_count: 2,
         };
         (mesh, layout)
+    }
+
+    /// `count` unit right triangles in 3D, each its own chart, side by side in UV.
+    fn triangles(count: usize) -> (TriMesh, UvLayout) {
+        let mut positions = Vec::new();
+        let mut corner_uvs = Vec::new();
+        for i in 0..count {
+            let x = 2.0 * i as f64;
+            positions.extend([DVec3::new(x, 0.0, 0.0), DVec3::new(x + 1.0, 0.0, 0.0)]);
+            positions.push(DVec3::new(x, 1.0, 0.0));
+            corner_uvs.extend([DVec2::new(x, 0.0), DVec2::new(x + 1.0, 0.0)]);
+            corner_uvs.push(DVec2::new(x, 1.0));
+        }
+        let triangles = (0..count as u32)
+            .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+            .collect();
+        let layout = UvLayout {
+            corner_uvs,
+            face_chart: (0..count as u32).collect(),
+            chart_count: count,
+        };
+        (TriMesh::new(positions, triangles), layout)
+    }
+
+    #[test]
+    fn too_many_charts_for_the_margin_are_packed_with_a_smaller_one_and_said_so() {
+        // 4 texels of 32 are an eighth of the square: 80 charts cannot keep them at any
+        // scale (this looped for ever).
+        let (mesh, mut layout) = triangles(80);
+        let options = PackOptions {
+            margin_texels: 4.0,
+            texture_size: 32,
+            ..PackOptions::default()
+        };
+        let report = pack(&mesh, &mut layout, options);
+        assert!(
+            report.margin_texels > 0.0 && report.margin_texels < 4.0,
+            "{report:?}"
+        );
+        let note = report.margin_note(&options, 80).expect("a note");
+        assert!(
+            note.contains("80 charts") && note.contains("4 texels"),
+            "{note}"
+        );
+        assert!(report.utilization > 0.05, "{report:?}");
+        assert!(
+            layout
+                .corner_uvs
+                .iter()
+                .all(|uv| (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y))
+        );
+        assert!(crate::distortion::overlapping_pairs(&mesh, &layout).is_empty());
+        // With a margin that fits, no note.
+        let fitting = PackOptions {
+            margin_texels: 0.5,
+            ..options
+        };
+        let report = pack(&mesh, &mut layout, fitting);
+        assert_eq!(report.margin_texels, 0.5);
+        assert_eq!(report.margin_note(&fitting, 80), None);
+    }
+
+    #[test]
+    fn charts_too_many_for_the_grid_are_laid_out_cell_by_cell() {
+        let (mesh, layout) = triangles(20);
+        let charts = prepare(&mesh, &layout, PackOptions::default());
+        // A grid of 2 × 2 cells holds 20 charts at no scale and no margin.
+        let effort = Effort::for_charts(20, true);
+        let (scale, placements, margin) = fit_by_smaller_margins(&charts, 0.1, 2, 1.0, effort);
+        assert_eq!(margin, 0.0);
+        let mut placed = layout.clone();
+        apply(&mut placed, &charts, &placements, scale, 0.0);
+        assert!(
+            placed.corner_uvs.iter().all(
+                |uv| (0.0..=1.0 + 1e-12).contains(&uv.x) && (0.0..=1.0 + 1e-12).contains(&uv.y)
+            )
+        );
+        assert!(crate::distortion::overlapping_pairs(&mesh, &placed).is_empty());
     }
 
     #[test]

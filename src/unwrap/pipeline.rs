@@ -341,6 +341,11 @@ pub fn compute_reusing(
     outcome.seam_length = chart_set.seam_length;
     outcome.packing = packing;
     outcome.notes = chart_set.notes.clone();
+    if let (Some(report), Some(options)) = (&outcome.packing, settings.pack)
+        && let Some(note) = report.margin_note(&options, outcome.layout.chart_count)
+    {
+        outcome.notes.push(note);
+    }
     // Before the charts' notes: the editor shows the first few.
     if let Some(hint) = folding_hint(settings, &outcome) {
         outcome.notes.push(hint);
