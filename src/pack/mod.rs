@@ -163,7 +163,8 @@ fn pack_around(
     }
     // Settings are validated before they get here; a direct caller's NaN or negative margin
     // still must not loop or write garbage.
-    let margin = options.margin_texels / options.texture_size.max(1) as f64;
+    let texels = options.texture_size.max(1) as f64;
+    let margin = options.margin_texels / texels;
     let margin = if margin.is_finite() {
         margin.clamp(0.0, 0.25)
     } else {
@@ -185,7 +186,7 @@ fn pack_around(
             utilization: chart_area(&charts[0]) * scale * scale,
             scale,
             grid_columns: 0,
-            margin_texels: margin * options.texture_size.max(1) as f64,
+            margin_texels: margin * texels,
         };
     }
     let total_area: f64 = charts.iter().map(chart_area).sum();
@@ -200,7 +201,7 @@ fn pack_around(
             utilization: total_area * scale * scale,
             scale,
             grid_columns: columns,
-            margin_texels: margin * options.texture_size.max(1) as f64,
+            margin_texels: margin * texels,
         };
     }
     let coarse_grid = kept.grid(obstacles, coarse_columns, 0.5 * margin);
@@ -261,7 +262,6 @@ fn pack_around(
             match placed {
                 Some(found) => found,
                 None => {
-                    let texels = options.texture_size.max(1) as f64;
                     let (scale, placements, kept_margin) =
                         fit_by_smaller_margins(&charts, margin, columns, area_bound, effort);
                     apply(layout, &charts, &placements, scale, 0.5 * kept_margin);
@@ -281,7 +281,7 @@ fn pack_around(
         utilization,
         scale,
         grid_columns: columns,
-        margin_texels: margin * options.texture_size.max(1) as f64,
+        margin_texels: margin * texels,
     }
 }
 
