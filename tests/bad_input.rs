@@ -747,3 +747,75 @@ fn slivers_are_named_when_they_break_the_factorization() {
     let harmonic = unwrap("harmonic");
     assert!(harmonic.status.success(), "{}", stderr(&harmonic));
 }
+
+/// The knight with one corner of every fifth face moved onto another (vertices at one point,
+/// edges of no length, faces with no area and faces lying on one another), and a seventh of
+/// its faces repeated, as a damaged scan might be. Under charts every method used to fail in
+/// its own way: a shortest path that stepped back and forth along edges of no length until
+/// memory ran out (spot, the same damage), ABF++ panicking on a chart with zero-area flaps,
+/// LSCM and ARAP refusing charts whose faces with area met at a vertex only, SLIM refusing a
+/// folded start, splits that left a half with no area and were undone, and overlapping
+/// charts kept. Each now unwraps it soundly: no flip, no overlap, little distortion.
+#[test]
+fn collapsed_vertices_under_charts_unwrap_soundly_with_every_method() {
+    let dir = tempfile::tempdir().unwrap();
+    let knight = uvlab::io::load(&shared_mesh("decimated-knight.obj"))
+        .unwrap()
+        .mesh;
+    let mut positions = knight.positions.clone();
+    for tri in knight.triangles.iter().step_by(5) {
+        positions[tri[2] as usize] = positions[tri[1] as usize];
+    }
+    let mut text = String::new();
+    for p in &positions {
+        text += &format!("v {} {} {}\n", p.x, p.y, p.z);
+    }
+    let repeated = knight.triangles.iter().step_by(7);
+    for tri in knight.triangles.iter().chain(repeated) {
+        text += &format!("f {} {} {}\n", tri[0] + 1, tri[1] + 1, tri[2] + 1);
+    }
+    let file = write(dir.path(), "collapsed.obj", text.as_bytes());
+    let out = dir.path().join("out.obj");
+    for method in [
+        "lscm",
+        "harmonic",
+        "tutte",
+        "mean-value",
+        "scp",
+        "abf",
+        "arap",
+        "slim",
+    ] {
+        let run = uvlab_within(
+            60,
+            &[
+                "unwrap",
+                &file,
+                "-o",
+                out.to_str().unwrap(),
+                "--seams",
+                "charts",
+                "--method",
+                method,
+            ],
+        );
+        let err = stderr(&run);
+        assert!(run.status.success(), "{method}: {err}");
+        assert!(!err.contains("panicked"), "{method}: {err}");
+        let surface = uvlab::io::load(&out).unwrap();
+        let uvs = surface.corner_uvs.clone().expect("the output has UVs");
+        assert!(uvs.iter().all(|uv| uv.is_finite()), "{method}");
+        let islands = uvlab::mesh::UvLayout::islands_of_corner_uvs(&surface.mesh, uvs);
+        let overlaps = uvlab::distortion::overlapping_pairs(&surface.mesh, &islands);
+        assert!(overlaps.is_empty(), "{method}: {overlaps:?}");
+        let stats = uvlab(&["stats", out.to_str().unwrap(), "--json"]);
+        let stats: serde_json::Value = serde_json::from_str(&stdout(&stats)).unwrap();
+        assert_eq!(stats["flipped_triangles"], 0, "{method}");
+        let mean = stats["measures"]["symmetric-dirichlet"]["mean"]
+            .as_f64()
+            .unwrap();
+        // The cap per chart is 1.1 (1.03–1.04 comes out); the fixed boundaries of Tutte,
+        // mean value and harmonic come to 1.12 over their many small charts.
+        assert!(mean < 1.2, "{method}: mean symmetric Dirichlet {mean}");
+    }
+}

@@ -2,7 +2,7 @@
 //! broken by vertex index.
 
 use std::cmp::{Ordering, Reverse};
-use std::collections::BinaryHeap;
+use std::collections::{BTreeMap, BinaryHeap, VecDeque};
 
 use crate::mesh::{Topology, TriMesh};
 
@@ -168,12 +168,64 @@ impl GrowingDistances {
                     dw.total_cmp(&dx).then(w.cmp(&x)).then(e.cmp(&f))
                 });
             let Some(&(w, e)) = from else { break };
+            if self.distance[w as usize] == here {
+                // Only edges that leave the distance as it is lead on from `v` (of no cost:
+                // two vertices at one point). Stepping along them one at a time could go back
+                // and forth for ever: the way out of their plateau is searched instead.
+                let Some(way_out) = self.way_off_plateau(graph, &cost, v) else {
+                    break;
+                };
+                for &(w, e) in &way_out {
+                    edges.push(e);
+                    debug_assert!(topology.edges[e as usize].contains(&w));
+                }
+                v = way_out.last().map_or(v, |&(w, _)| w);
+                continue;
+            }
             edges.push(e);
             debug_assert!(topology.edges[e as usize].contains(&w));
             v = w;
         }
         edges.reverse();
         edges
+    }
+
+    /// From `start`, the fewest steps (vertex reached, edge) along edges that leave the
+    /// distance as it is, to the first vertex found (breadth first, neighbours in order) that
+    /// is a source or has a step down; `None` when the plateau has neither.
+    fn way_off_plateau(
+        &self,
+        graph: &EdgeGraph,
+        cost: &impl Fn(u32) -> f64,
+        start: u32,
+    ) -> Option<Vec<(u32, u32)>> {
+        let here = self.distance[start as usize];
+        let mut reached_from: BTreeMap<u32, (u32, u32)> = BTreeMap::new();
+        let mut queue = VecDeque::from([start]);
+        while let Some(x) = queue.pop_front() {
+            let steps_down = graph.neighbours(x).iter().any(|&(y, e)| {
+                self.distance[y as usize] < here && self.distance[y as usize] + cost(e) == here
+            });
+            if x != start && (self.is_source[x as usize] || steps_down) {
+                let mut way = Vec::new();
+                let mut at = x;
+                while at != start {
+                    let (previous, e) = reached_from[&at];
+                    way.push((at, e));
+                    at = previous;
+                }
+                way.reverse();
+                return Some(way);
+            }
+            for &(y, e) in graph.neighbours(x) {
+                let level = self.distance[y as usize] == here && here + cost(e) == here;
+                if level && y != start && !reached_from.contains_key(&y) {
+                    reached_from.insert(y, (x, e));
+                    queue.push_back(y);
+                }
+            }
+        }
+        None
     }
 }
 
@@ -342,6 +394,54 @@ mod nearby_tests {
                         "the way back from {v} after {step:?}"
                     );
                 }
+            }
+        }
+    }
+
+    /// Edges of no cost (vertices at one point) make plateaus of equal distance. The way back
+    /// from every vertex must still end at a source, with the vertex's distance as its cost:
+    /// stepping along the plateau's edges one at a time used to go back and forth for ever.
+    #[test]
+    fn the_way_back_crosses_edges_of_no_cost() {
+        let mesh = crate::fixtures::flat_square(9);
+        let topology = Topology::build(&mesh);
+        let graph = EdgeGraph::new(&mesh, &topology);
+        let costs: [&dyn Fn(u32) -> f64; 3] = [
+            &|_| 0.0,
+            &|e| {
+                if e % 3 == 0 {
+                    0.0
+                } else {
+                    graph.lengths[e as usize]
+                }
+            },
+            &|e| {
+                if e % 5 < 3 {
+                    0.0
+                } else {
+                    graph.lengths[e as usize]
+                }
+            },
+        ];
+        for cost in costs {
+            let mut growing = graph.growing_distances();
+            growing.add_sources(&graph, &[40], cost);
+            for to in 0..mesh.vertex_count() as u32 {
+                let path = growing.path_to(&graph, &topology, cost, to);
+                let mut at = to;
+                let mut spent = 0.0;
+                for &e in path.iter().rev() {
+                    let [a, b] = topology.edges[e as usize];
+                    assert!(a == at || b == at, "the path is a walk");
+                    at = if a == at { b } else { a };
+                    spent += cost(e);
+                }
+                assert_eq!(at, 40, "the way back from {to} ends at the source");
+                let distance = growing.distance[to as usize];
+                assert!(
+                    (spent - distance).abs() <= 1e-12 * distance.max(1.0),
+                    "{spent} {distance}"
+                );
             }
         }
     }

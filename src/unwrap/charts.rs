@@ -17,7 +17,7 @@ use super::pipeline::{ChartIterate, Progress};
 use super::region_cut::RegionCuts;
 use super::{SeamChoice, Settings};
 use crate::mesh::{ChartVertexId, CutVertexId, FaceId, Topology, TriMesh, UvLayout, VertexId};
-use crate::param::{Diagnostics, Iterate, Pin};
+use crate::param::{Diagnostics, Iterate, ParamError, Pin};
 
 use super::UnwrapError;
 
@@ -511,6 +511,52 @@ pub fn solve_charts(
     cache: &mut ChartCache,
     progress: &Progress,
 ) -> Result<(SolvedCharts, Vec<bool>), UnwrapError> {
+    let (solved, fresh, _) = solve_charts_with(mesh, charts, settings, cache, progress, false)?;
+    Ok((solved, fresh))
+}
+
+/// Charts a method could not solve, by index, with their errors.
+pub type Unsolved = Vec<(usize, UnwrapError)>;
+
+/// [`solve_charts`] for a segmentation, which can split a chart its method cannot solve
+/// (a chart of several faces that hold together only through triangles with no area, say):
+/// such a chart is laid as a point, every triangle collapsed, and not cached; the charts and
+/// their errors are returned in chart order. Other errors end the solve as in
+/// [`solve_charts`].
+pub fn solve_charts_or_lay_as_points(
+    mesh: &TriMesh,
+    charts: &[Chart],
+    settings: &Settings,
+    cache: &mut ChartCache,
+    progress: &Progress,
+) -> Result<(SolvedCharts, Vec<bool>, Unsolved), UnwrapError> {
+    solve_charts_with(mesh, charts, settings, cache, progress, true)
+}
+
+/// Whether `error` says that the chart's geometry defeats its method (rather than that the
+/// input or the run is wrong), so that smaller charts may succeed.
+fn chart_defeats_its_method(error: &UnwrapError) -> bool {
+    matches!(
+        error,
+        UnwrapError::Chart {
+            faces: 2..,
+            cause: ParamError::Solve(_)
+                | ParamError::Slivers { .. }
+                | ParamError::NoArea
+                | ParamError::BadStart(_),
+            ..
+        }
+    )
+}
+
+fn solve_charts_with(
+    mesh: &TriMesh,
+    charts: &[Chart],
+    settings: &Settings,
+    cache: &mut ChartCache,
+    progress: &Progress,
+    lay_unsolvable_as_points: bool,
+) -> Result<(SolvedCharts, Vec<bool>, Unsolved), UnwrapError> {
     for pin in &settings.pins {
         if pin.vertex.index() >= mesh.vertex_count() {
             return Err(UnwrapError::PinOutOfRange {
@@ -583,18 +629,30 @@ pub fn solve_charts(
                 solve(index, &quiet)
             }));
             report(solved.len());
-            if solved.iter().any(Result::is_err) {
+            let fatal = |r: &Result<_, UnwrapError>| {
+                r.as_ref()
+                    .is_err_and(|e| !(lay_unsolvable_as_points && chart_defeats_its_method(e)))
+            };
+            if solved.iter().any(fatal) {
                 break;
             }
         }
     }
+    let mut unsolved = Vec::new();
     for (&index, result) in to_solve.iter().zip(solved) {
-        let (chart, stopped) = result?;
+        let (chart, stopped) = match result {
+            Err(error) if lay_unsolvable_as_points && chart_defeats_its_method(&error) => {
+                unsolved.push((index, error));
+                continue;
+            }
+            other => other?,
+        };
         let key = keys[index]
             .clone()
             .expect("only charts with a key are solved");
         cache.insert(key, chart, stopped);
     }
+    let mut unsolved_at = unsolved.iter().map(|(index, _)| *index).peekable();
 
     let mut corner_uvs = vec![DVec2::ZERO; 3 * mesh.face_count()];
     let mut solved_uvs = vec![DVec2::ZERO; 3 * mesh.face_count()];
@@ -605,6 +663,10 @@ pub fn solve_charts(
         let local_pins = &local_pins[index];
         let kept_chart;
         let (corners, diagnostics) = match &keys[index] {
+            Some(_) if unsolved_at.next_if_eq(&index).is_some() => {
+                kept_chart = (vec![DVec2::ZERO; 3 * chart.faces.len()], Default::default());
+                &kept_chart
+            }
             Some(key) => cache.get(key).expect("every chart was solved or found"),
             None => {
                 let corners = chart.faces.iter().flat_map(|&f| kept.get(f).unwrap());
@@ -654,5 +716,5 @@ pub fn solve_charts(
         charts: reports,
         solve_ms: start.elapsed().as_secs_f64() * 1e3,
     };
-    Ok((result, fresh))
+    Ok((result, fresh, unsolved))
 }

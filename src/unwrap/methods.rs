@@ -97,6 +97,11 @@ fn solve_around_flaps(
         return solve_mesh(mesh, &chart.topology, settings, pins, listening, on_iterate);
     };
     let mut on_reduced_iterate = |iterate: &Iterate| {
+        // An iterate may carry no UVs (ABF++'s steps, when no one shows them): nothing to
+        // expand then.
+        if iterate.uvs.is_empty() {
+            return on_iterate(iterate);
+        }
         let uvs = reduced.expand(mesh, iterate.uvs);
         on_iterate(&Iterate {
             uvs: &uvs,

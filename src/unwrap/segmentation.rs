@@ -12,8 +12,12 @@
 //! each edge costing its length weighed by how visible the surface is there.
 //! Each round cuts only the labels that changed (`super::chart_pieces`, label by label, on all
 //! cores) and solves only the charts that changed (the [`ChartCache`]); the solve time
-//! reported is the sum. A chart already failing is not searched for overlaps, and a split
-//! that would leave a half with no area is not made. Once no chart fails, neighbouring charts
+//! reported is the sum. A chart already failing is not searched for overlaps. A chart its
+//! method cannot solve (its faces with area meeting at a vertex only, between faces with no
+//! area) fails too, and is split; one left so at the end is the run's error. A split must
+//! leave area on both sides (other seeds are tried when it does not, as collapsed vertices
+//! make edges of no length that the cheapest border follows); a chart with one face with
+//! area among faces with none stays whole. Once no chart fails, neighbouring charts
 //! are merged ([`super::chart_merging`]; not when the user pinned vertices, whose charts the
 //! pins define), and one more round cuts and checks the merged charts, whose solves the merge
 //! left in the cache. The rounds solve on all cores and report no iterates; when the caller
@@ -32,7 +36,8 @@ use super::chart_merging::{
 };
 use super::chart_pieces::{PieceChart, assemble, cut_piece, with_seams};
 use super::charts::{
-    Chart, ChartSet, SolvedCharts, non_manifold_edges, solve_charts, solve_charts_heard_again,
+    Chart, ChartSet, SolvedCharts, non_manifold_edges, solve_charts_heard_again,
+    solve_charts_or_lay_as_points,
 };
 use super::packing_splits::{CutOptions, keep_within, packing_parts};
 use super::pipeline::Progress;
@@ -152,7 +157,8 @@ pub fn segment_and_solve(
             .flatten()
             .collect();
         let (chart_set, input_vertices) = assemble(mesh, topology, all, notes.clone());
-        let (mut result, _) = solve_charts(
+        // A chart its method cannot solve is split like one that fails its checks.
+        let (mut result, _, mut unsolved) = solve_charts_or_lay_as_points(
             &chart_set.cut_mesh,
             &chart_set.charts,
             settings,
@@ -194,6 +200,9 @@ pub fn segment_and_solve(
                 energy[c].1 += map.area;
             }
         }
+        for &(c, _) in &unsolved {
+            bad[c] = true;
+        }
         for (c, &(weighted, area)) in energy.iter().enumerate() {
             let over_cap = area > 0.0 && weighted / area > segmentation.max_symmetric_dirichlet;
             bad[c] |= distortion_splits && over_cap;
@@ -217,6 +226,10 @@ pub fn segment_and_solve(
             .collect();
         let out_of_rounds = round >= segmentation.max_rounds + SOUNDNESS_ROUNDS;
         if splittable.is_empty() || out_of_rounds {
+            // A chart no split could help (one seen before, or out of rounds) keeps its error.
+            if !unsolved.is_empty() {
+                return Err(unsolved.swap_remove(0).1);
+            }
             if !merged && settings.pins.is_empty() && !out_of_rounds {
                 merged = true;
                 progress.stage(super::pipeline::Stage::Merging);
@@ -361,26 +374,102 @@ pub fn segment_and_solve(
         // Split on all cores; the labels of split `k` are `first + 2k` and `first + 2k + 1`.
         let first_label = label_count as u32;
         let halves = crate::parallel::map_items(&to_split, |(faces, seeds)| {
-            let mut half = split_in_two(mesh, topology, faces, *seeds, 0);
-            settle_border(topology, faces, &mut half, &seam_cost);
-            half
+            split_with_area_on_both_sides(mesh, topology, faces, *seeds, &seam_cost)
         });
-        for (k, ((faces, _), mut half)) in to_split.iter().zip(halves).enumerate() {
-            // A half with no area (zero-area triangles split off) has nothing to flatten: such
-            // a chart stays whole instead, as it was (and solved).
-            let mut area = [0.0; 2];
-            for (&f, &h) in faces.iter().zip(&half) {
-                area[h as usize] += mesh.triangle_area(f as usize);
-            }
-            if area[0].min(area[1]) <= 1e-12 * (area[0] + area[1]) {
-                half.fill(0);
-            }
-            for (&f, &h) in faces.iter().zip(&half) {
+        for (k, ((faces, _), half)) in to_split.iter().zip(&halves).enumerate() {
+            for (&f, &h) in faces.iter().zip(half) {
                 labels[f as usize] = first_label + 2 * k as u32 + h;
             }
         }
         smooth_borders(mesh, topology, &mut labels, |label| label >= first_label);
+        // Shortening a border along edges of no length can move every face with area to one
+        // side, and make the chart whole again: such a split is kept as it was made.
+        for (k, ((faces, _), half)) in to_split.iter().zip(&halves).enumerate() {
+            let first = first_label + 2 * k as u32;
+            let smoothed: Vec<u32> = faces
+                .iter()
+                .map(|&f| labels[f as usize].wrapping_sub(first).min(2))
+                .collect();
+            if half.contains(&1) && !both_have_area(mesh, faces, &smoothed) {
+                for (&f, &h) in faces.iter().zip(half) {
+                    labels[f as usize] = first + h;
+                }
+            }
+        }
     }
+}
+
+/// `faces` split in two (halves 0 and 1, in the order of `faces`) around `seeds` (or two
+/// far-apart faces), its border settled on the cheapest cut near it by `seam_cost`, with
+/// area on both sides; all 0 when no split has.
+fn split_with_area_on_both_sides(
+    mesh: &TriMesh,
+    topology: &Topology,
+    faces: &[u32],
+    seeds: Option<(u32, u32)>,
+    seam_cost: &[f64],
+) -> Vec<u32> {
+    // A half with no area (zero-area triangles split off) has nothing to flatten. The
+    // cheapest border runs along edges of no length where vertices were collapsed, and
+    // can cut off just such a half; the split is then made without settling its
+    // border, then from two far-apart faces instead of the given seeds, and last from
+    // the two faces with area farthest apart. A chart with only one face with area
+    // stays whole, as it was (and solved).
+    let has_area = |half: &[u32]| both_have_area(mesh, faces, half);
+    let tries = [seeds, None];
+    let seed_tries = if seeds.is_some() {
+        &tries[..]
+    } else {
+        &tries[1..]
+    };
+    for (&seeds, settle) in seed_tries
+        .iter()
+        .flat_map(|seeds| [(seeds, true), (seeds, false)])
+    {
+        let mut half = split_in_two(mesh, topology, faces, seeds, 0);
+        if settle {
+            settle_border(topology, faces, &mut half, seam_cost);
+        }
+        if has_area(&half) {
+            return half;
+        }
+    }
+    let centroid = |f: u32| {
+        let [a, b, c] = mesh.triangles[f as usize].map(|v| mesh.positions[v as usize]);
+        (a + b + c) / 3.0
+    };
+    let with_area = || {
+        faces
+            .iter()
+            .copied()
+            .filter(|&f| mesh.triangle_area(f as usize) > 0.0)
+    };
+    if let Some(first) = with_area().next() {
+        let from = centroid(first);
+        // Another face than the first even where two faces lie on one another.
+        let farthest = with_area()
+            .filter(|&f| f != first)
+            .map(|f| (centroid(f).distance_squared(from), f))
+            .fold((f64::NEG_INFINITY, first), |best, next| {
+                if next.0 > best.0 { next } else { best }
+            })
+            .1;
+        let half = split_in_two(mesh, topology, faces, Some((first, farthest)), 0);
+        if farthest != first && has_area(&half) {
+            return half;
+        }
+    }
+    vec![0; faces.len()]
+}
+
+/// Whether both halves of `faces` (`half[i]` 0 or 1 for `faces[i]`; any other value is in
+/// neither) have area.
+fn both_have_area(mesh: &TriMesh, faces: &[u32], half: &[u32]) -> bool {
+    let mut area = [0.0; 3];
+    for (&f, &h) in faces.iter().zip(half) {
+        area[h.min(2) as usize] += mesh.triangle_area(f as usize);
+    }
+    area[0].min(area[1]) > 1e-12 * (area[0] + area[1] + area[2])
 }
 
 /// The unions of `chart_set`'s charts (solved as `layout`) that keep the layout within the
