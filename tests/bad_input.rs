@@ -7,6 +7,32 @@ use std::path::Path;
 
 use common::{shared_mesh, stderr, stdout, uvlab, uvlab_within};
 
+const EVERY_METHOD: [&str; 8] = [
+    "lscm",
+    "harmonic",
+    "tutte",
+    "mean-value",
+    "scp",
+    "abf",
+    "arap",
+    "slim",
+];
+
+/// `uvlab unwrap FILE -o OUT --seams charts --method METHOD`, under a minute's timeout.
+fn unwrap_charts(file: &str, out: &Path, method: &str) -> std::process::Output {
+    let args = [
+        "unwrap",
+        file,
+        "-o",
+        out.to_str().unwrap(),
+        "--seams",
+        "charts",
+        "--method",
+        method,
+    ];
+    uvlab_within(60, &args)
+}
+
 fn write(dir: &Path, name: &str, bytes: &[u8]) -> String {
     let path = dir.join(name);
     std::fs::write(&path, bytes).unwrap();
@@ -669,30 +695,10 @@ fn a_zero_area_face_under_charts_does_not_abort() {
         b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 3 4\nf 1 5 2\n",
     );
     let out = dir.path().join("out.obj");
-    let unwrap_charts = |method: &str| {
-        let args = [
-            "unwrap",
-            &file,
-            "-o",
-            out.to_str().unwrap(),
-            "--seams",
-            "charts",
-        ];
-        uvlab_within(30, &[&args[..], &["--method", method]].concat())
-    };
     // Vertex 5 lies on the zero-area face only: every method solves the square without that
     // face and puts vertex 5 on the line through vertices 1 and 2, twice as far from 1.
-    for method in [
-        "lscm",
-        "harmonic",
-        "tutte",
-        "mean-value",
-        "scp",
-        "abf",
-        "arap",
-        "slim",
-    ] {
-        let output = unwrap_charts(method);
+    for method in EVERY_METHOD {
+        let output = unwrap_charts(&file, &out, method);
         assert!(output.status.success(), "{method}: {}", stderr(&output));
         assert!(
             stdout(&output).contains(" 1 charts"),
@@ -776,29 +782,8 @@ fn collapsed_vertices_under_charts_unwrap_soundly_with_every_method() {
     }
     let file = write(dir.path(), "collapsed.obj", text.as_bytes());
     let out = dir.path().join("out.obj");
-    for method in [
-        "lscm",
-        "harmonic",
-        "tutte",
-        "mean-value",
-        "scp",
-        "abf",
-        "arap",
-        "slim",
-    ] {
-        let run = uvlab_within(
-            60,
-            &[
-                "unwrap",
-                &file,
-                "-o",
-                out.to_str().unwrap(),
-                "--seams",
-                "charts",
-                "--method",
-                method,
-            ],
-        );
+    for method in EVERY_METHOD {
+        let run = unwrap_charts(&file, &out, method);
         let err = stderr(&run);
         assert!(run.status.success(), "{method}: {err}");
         assert!(!err.contains("panicked"), "{method}: {err}");

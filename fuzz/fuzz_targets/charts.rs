@@ -1,15 +1,16 @@
 //! The charts segmentation on meshes large enough for its every stage (growing, splits,
 //! merges, cuts for packing, packing): a grid of up to 16 × 16 squares, each vertex lifted by
-//! the input (flat, folded, spiked or collapsed regions), squares left out where the input
-//! says (holes, islands, pieces joined at a vertex), any method, segmentation knobs, margin
-//! and texture size: an error or a sound layout, never a panic or a hang.
+//! the input (flat, folded, spiked or collapsed regions, and vertices moved onto their
+//! neighbours), squares left out where the input says (holes, islands, pieces joined at a
+//! vertex), any method, segmentation knobs, margin and texture size: an error or a sound
+//! layout (no flip, no overlap, every UV finite), never a panic or a hang.
 #![no_main]
 
 use glam::DVec3;
 use libfuzzer_sys::fuzz_target;
 use uvlab::mesh::{Topology, TriMesh};
 use uvlab::pack::PackOptions;
-use uvlab::unwrap::{Method, Segmentation, SeamChoice, Settings, pipeline};
+use uvlab::unwrap::{Method, SeamChoice, Segmentation, Settings, pipeline};
 
 fuzz_target!(|bytes: &[u8]| {
     let mut bytes = bytes.iter().copied();
@@ -22,10 +23,13 @@ fuzz_target!(|bytes: &[u8]| {
     // Heights on a coarse lattice, so that flat runs, folds and coincident points are common;
     // the input past its end leaves the rest flat.
     let mut heights = Vec::with_capacity((n + 1) * (n + 1));
+    let mut collapsed = Vec::with_capacity((n + 1) * (n + 1));
     for _ in 0..(n + 1) * (n + 1) {
-        heights.push(next().map_or(0.0, |b| (b % 32) as f64 / 8.0 - 2.0));
+        let b = next().unwrap_or(0);
+        heights.push((b % 32) as f64 / 8.0 - 2.0);
+        collapsed.push(b % 32 >= 28);
     }
-    let positions: Vec<DVec3> = (0..(n + 1) * (n + 1))
+    let mut positions: Vec<DVec3> = (0..(n + 1) * (n + 1))
         .map(|k| {
             let (i, j) = ((k % (n + 1)) as f64, (k / (n + 1)) as f64);
             // Bent around an axis, so that the charts have something to be cut for.
@@ -33,6 +37,16 @@ fuzz_target!(|bytes: &[u8]| {
             DVec3::new(angle.cos() * 3.0, angle.sin() * 3.0, j * 0.5) * (1.0 + 0.1 * heights[k])
         })
         .collect();
+    // With bit 3 of the texture byte, the highest vertices are moved onto the vertex before
+    // them in their row, as a damaged scan leaves them: edges of no length, faces with no
+    // area, and faces lying on one another.
+    if texture & 8 != 0 {
+        for k in 1..positions.len() {
+            if collapsed[k] && k % (n + 1) != 0 {
+                positions[k] = positions[k - 1];
+            }
+        }
+    }
     // One bit per square: left out or not (all kept once the input runs out).
     let mut triangles = Vec::new();
     let mut bits = 0u32;
@@ -78,6 +92,16 @@ fuzz_target!(|bytes: &[u8]| {
         pipeline::compute(&mesh, &topology, &settings, &pipeline::Progress::default())
     {
         assert!(outcome.layout.corner_uvs.iter().all(|uv| uv.is_finite()));
+        // Charts are split until each is sound (a single triangle always is).
+        assert!(
+            outcome.maps.iter().all(|m| !m.flipped),
+            "a flipped triangle"
+        );
+        assert!(
+            outcome.overlapping_pairs.is_empty(),
+            "overlapping triangles: {:?}",
+            outcome.overlapping_pairs
+        );
         if settings.pack.is_some() {
             assert!(
                 outcome
