@@ -147,7 +147,8 @@ impl GrowingDistances {
     /// The path from a source to `to` (reached), as edges, that [`EdgeGraph::dijkstra`] from
     /// the same sources records: at each vertex the edge from the neighbour a fresh run takes
     /// it from, the first popped (lowest distance, then index) of those whose distance plus
-    /// the edge's cost is the vertex's, through the first such edge.
+    /// the edge's cost is the vertex's, through the first such edge; where only edges of no
+    /// cost lead on (a plateau of one distance), the fewest of them to where it steps down.
     pub fn path_to(
         &self,
         graph: &EdgeGraph,

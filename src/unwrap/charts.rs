@@ -602,11 +602,17 @@ fn solve_charts_with(
     };
     report(0);
     let mut solved = Vec::with_capacity(to_solve.len());
+    // An error that ends the solve (one a split cannot help, when unsolvable charts are laid
+    // as points).
+    let fatal = |r: &Result<_, UnwrapError>| {
+        r.as_ref()
+            .is_err_and(|e| !(lay_unsolvable_as_points && chart_defeats_its_method(e)))
+    };
     if progress.on_iterate.is_some() && settings.method.is_iterative() {
         // Iterates are reported chart by chart, in order, so these charts are solved in turn.
         for &index in &to_solve {
             let result = solve(index, progress);
-            let failed = result.is_err();
+            let failed = fatal(&result);
             solved.push(result);
             report(solved.len());
             if failed {
@@ -629,10 +635,6 @@ fn solve_charts_with(
                 solve(index, &quiet)
             }));
             report(solved.len());
-            let fatal = |r: &Result<_, UnwrapError>| {
-                r.as_ref()
-                    .is_err_and(|e| !(lay_unsolvable_as_points && chart_defeats_its_method(e)))
-            };
             if solved.iter().any(fatal) {
                 break;
             }
