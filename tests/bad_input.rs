@@ -756,12 +756,13 @@ fn slivers_are_named_when_they_break_the_factorization() {
 
 /// The knight with one corner of every fifth face moved onto another (vertices at one point,
 /// edges of no length, faces with no area and faces lying on one another), and a seventh of
-/// its faces repeated, as a damaged scan might be. Under charts every method used to fail in
-/// its own way: a shortest path that stepped back and forth along edges of no length until
-/// memory ran out (spot, the same damage), ABF++ panicking on a chart with zero-area flaps,
-/// LSCM and ARAP refusing charts whose faces with area met at a vertex only, SLIM refusing a
-/// folded start, splits that left a half with no area and were undone, and overlapping
-/// charts kept. Each now unwraps it soundly: no flip, no overlap, little distortion.
+/// its faces repeated, as a damaged scan might be. Under charts such meshes used to fail in
+/// five ways: a shortest path that stepped back and forth along edges of no length until
+/// memory ran out (spot, every 11th face so damaged), ABF++ panicking on a chart with
+/// zero-area flaps, LSCM and ARAP refusing charts whose faces with area met at a vertex only,
+/// SLIM refusing a folded start, and splits that left a half with no area, were undone, and
+/// kept overlapping charts. Every method now unwraps it soundly: no flip, no overlap, little
+/// distortion.
 #[test]
 fn collapsed_vertices_under_charts_unwrap_soundly_with_every_method() {
     let dir = tempfile::tempdir().unwrap();
