@@ -4,9 +4,10 @@
 //!
 //! The search is exact but mostly skips: per column, the lowest free run of each power-of-two
 //! length ([`Column::first_gaps`]) bounds from below where a chart's interval of that length
-//! can sit, and blocks of [`BLOCK`] positions, then single positions from a few columns, then
-//! from all columns, are dropped as soon as their bound cannot beat the best position found.
-//! Only the rest are tested interval by interval (on the grid's bits,
+//! can sit. Every position's bound is one pass over the columns' entries, level by level
+//! ([`GapTable`], contiguous so that it vectorizes); blocks of [`BLOCK`] positions, lowest
+//! bound first, and then single positions are dropped as soon as their bound cannot beat the
+//! best position found. Only the rest are tested interval by interval (on the grid's bits,
 //! [`super::occupied_bits`]). The choice is the one trying every position makes
 //! (`the_bounded_search_takes_the_position_trying_every_one_takes`).
 
@@ -112,21 +113,47 @@ impl Column {
     }
 }
 
-/// Positions searched together first: their bound is a block's, from the lowest runs over
-/// the block's columns ([`block_minimum`]).
+/// Positions searched together first: their bound is the lowest of their own bounds.
 const BLOCK: usize = 8;
 
-/// Per level, the lowest [`Column::first_gaps`] entry of columns `j..j + BLOCK`: a chart's
-/// column `i` at any position `x` in `block..block + BLOCK` sits over one of the columns
-/// `block + i..block + i + BLOCK`, so the minimum bounds them all.
-fn block_minimum(gaps: &[[i64; GAP_LEVELS]], j: usize) -> [i64; GAP_LEVELS] {
-    let mut lowest = [i64::MAX; GAP_LEVELS];
-    for column in &gaps[j..(j + BLOCK).min(gaps.len())] {
-        for (low, &g) in lowest.iter_mut().zip(column) {
-            *low = (*low).min(g);
+/// Every column's [`Column::first_gaps`], level by level (`rows[k][c]` is column `c`'s entry of
+/// level `k`), so that a chart's bound at every position is a pass over contiguous rows that
+/// the compiler vectorizes.
+struct GapTable {
+    columns: usize,
+    /// `GAP_LEVELS` rows of `columns` entries, clamped to ±[`BOUND_LIMIT`].
+    entries: Vec<i32>,
+}
+
+impl GapTable {
+    fn new(grid: &[Column]) -> Self {
+        let mut table = Self {
+            columns: grid.len(),
+            entries: vec![0; GAP_LEVELS * grid.len()],
+        };
+        for (i, column) in grid.iter().enumerate() {
+            table.set(i, column);
+        }
+        table
+    }
+
+    fn set(&mut self, i: usize, column: &Column) {
+        for (k, gap) in column.first_gaps().into_iter().enumerate() {
+            self.entries[k * self.columns + i] = clamp_bound(gap);
         }
     }
-    lowest
+
+    fn level(&self, k: usize) -> &[i32] {
+        &self.entries[k * self.columns..(k + 1) * self.columns]
+    }
+}
+
+/// Rows and starts in a bound are clamped to ±2³⁰, so that a difference of two never
+/// overflows an `i32` (grids have a few thousand rows at most).
+const BOUND_LIMIT: i64 = 1 << 30;
+
+fn clamp_bound(value: i64) -> i32 {
+    value.clamp(-BOUND_LIMIT, BOUND_LIMIT) as i32
 }
 
 /// A footprint as the search reads it.
@@ -136,8 +163,6 @@ struct Shape {
     /// needs free runs for both, so neither can sit lower than the column's first run of
     /// its length allows.
     used: Vec<ColumnNeed>,
-    /// A few of `used`, spread over the chart, for a quick lower bound on its height.
-    samples: Vec<ColumnNeed>,
     /// Every occupied interval, column by column: (column, start, end).
     spans: Vec<(usize, i64, i64)>,
     lowest_bottom: i64,
@@ -158,22 +183,25 @@ struct ColumnNeed {
     longest_level: usize,
 }
 
-impl ColumnNeed {
-    /// The lowest row the chart can take over grid column `gaps` (its [`Column::first_gaps`]).
-    fn lowest_row(&self, gaps: &[i64; GAP_LEVELS]) -> i64 {
-        (gaps[self.lowest_level] - self.lowest_start)
-            .max(gaps[self.longest_level] - self.longest_start)
-    }
-}
-
 impl Shape {
-    /// A lower bound on the row the chart can take at `x`, from a few columns, over `gaps`
-    /// (the grid's [`Column::first_gaps`] or their block minima).
-    fn sampled_row(&self, gaps: &[[i64; GAP_LEVELS]], x: usize) -> i64 {
-        self.samples
-            .iter()
-            .map(|need| need.lowest_row(&gaps[x + need.column]))
-            .fold(-self.lowest_bottom, i64::max)
+    /// Into `bounds`, for every position `x` of the chart on the grid of `table`, the lowest
+    /// row it can take there by its columns' runs: each column's lowest and longest interval
+    /// can start no lower than the grid column's first free run of their lengths allows.
+    fn position_bounds(&self, table: &GapTable, bounds: &mut Vec<i32>) {
+        let positions = table.columns + 1 - self.width;
+        bounds.clear();
+        bounds.resize(positions, clamp_bound(-self.lowest_bottom));
+        for need in &self.used {
+            let lowest = &table.level(need.lowest_level)[need.column..][..positions];
+            let longest = &table.level(need.longest_level)[need.column..][..positions];
+            let (lowest_start, longest_start) = (
+                clamp_bound(need.lowest_start),
+                clamp_bound(need.longest_start),
+            );
+            for ((bound, &low), &long) in bounds.iter_mut().zip(lowest).zip(longest) {
+                *bound = (*bound).max(low - lowest_start).max(long - longest_start);
+            }
+        }
     }
 
     /// What the score adds to four times the chart's row: four times its height (when its
@@ -223,12 +251,9 @@ impl Shape {
         });
         // 4 × Σ (r + ½) / n over the cells = 2 Σ (e − s)(s + e) / n over the intervals.
         let centroid = (2 * rows_sum) / cells.max(1);
-        let stride = (used.len() / 8).max(1);
-        let samples = used.iter().copied().step_by(stride).collect();
         Self {
             width,
             used,
-            samples,
             spans,
             lowest_bottom,
             height,
@@ -278,6 +303,23 @@ impl Effort {
         }
         effort
     }
+}
+
+/// The lowest row from which a position at `x` in orientation `o`, its score `4 y + lift`
+/// at row `y`, does not beat `best` (score, orientation, x, y): ties go to the first
+/// orientation, then the leftmost.
+fn losing_row(best: Option<(i64, usize, usize, i64)>, lift: i64, o: usize, x: usize) -> i64 {
+    let Some((score, best_o, best_x, _)) = best else {
+        return i64::MAX;
+    };
+    // Loses when 4 y + lift ≥ score if it comes after the best in the tie order, when
+    // 4 y + lift > score otherwise.
+    let needed = if (o, x) >= (best_o, best_x) {
+        score - lift
+    } else {
+        score - lift + 1
+    };
+    (needed + 3).div_euclid(4)
 }
 
 /// Places every chart at `scale`; `None` if they do not fit in the unit square.
@@ -365,9 +407,8 @@ fn place_in_order<'a>(
     let rows = columns as i64;
     let mut grid = obstacles.to_vec();
     let mut bits = OccupiedBits::new(&grid, rows as usize);
-    let mut gaps: Vec<[i64; GAP_LEVELS]> = grid.iter().map(Column::first_gaps).collect();
-    let mut block_gaps: Vec<[i64; GAP_LEVELS]> =
-        (0..columns).map(|j| block_minimum(&gaps, j)).collect();
+    let mut gaps = GapTable::new(&grid);
+    let mut bounds: Vec<Vec<i32>> = Vec::new();
     let mut placements = vec![
         Placement {
             orientation: 0,
@@ -380,18 +421,19 @@ fn place_in_order<'a>(
         // (score, orientation, x, y): the score is in quarter rows, ties to the first
         // orientation, then the leftmost.
         let mut best: Option<(i64, usize, usize, i64)> = None;
-        // Blocks of positions, with a bound for every position in the block at once from a
-        // few columns' lowest runs over the block's columns, searched lowest bound first: a
-        // good position found early makes most of the others lose at a cheap bound (each
-        // position then from those few columns, then from all, then the full test). The
-        // choice does not depend on the order: a position wins only by beating the best.
+        // Every position's bound, and blocks of positions under the lowest of theirs,
+        // searched lowest bound first: a good position found early makes most of the others
+        // lose at their bound. The choice does not depend on the order: a position wins only
+        // by beating the best.
+        bounds.resize_with(bounds.len().max(shapes.len()), Vec::new);
         let mut blocks: Vec<(i64, usize, usize)> = Vec::new();
         for (o, shape) in shapes.iter().enumerate() {
             let fits_below = rows - shape.height + 1;
-            for block in (0..=columns - shape.width).step_by(BLOCK) {
-                let bound = shape.sampled_row(&block_gaps, block);
+            shape.position_bounds(&gaps, &mut bounds[o]);
+            for (b, block_bounds) in bounds[o].chunks(BLOCK).enumerate() {
+                let bound = block_bounds.iter().copied().min().unwrap_or(i32::MAX) as i64;
                 if bound < fits_below {
-                    blocks.push((4 * bound + shape.lift(gravity), o, block));
+                    blocks.push((4 * bound + shape.lift(gravity), o, b * BLOCK));
                 }
             }
         }
@@ -405,51 +447,40 @@ fn place_in_order<'a>(
             let shape = &shapes[o];
             let lift = shape.lift(gravity);
             let fits_below = rows - shape.height + 1;
-            // Whether a position at `x` with its chart at row `y` or above cannot win.
-            let beaten = |best: Option<(i64, usize, usize, i64)>, x: usize, y: i64| {
-                y >= fits_below || best.is_some_and(|b| (4 * y + lift, o, x) >= (b.0, b.1, b.2))
-            };
-            let last = columns - shape.width;
-            {
-                for x in block..(block + BLOCK).min(last + 1) {
-                    if beaten(best, x, shape.sampled_row(&gaps, x)) {
-                        continue;
-                    }
-                    // Every column's bound, until one alone makes the position lose.
-                    let mut y = -shape.lowest_bottom;
-                    for need in &shape.used {
-                        y = y.max(need.lowest_row(&gaps[x + need.column]));
-                        if beaten(best, x, y) {
-                            break;
+            let block_end = (block + BLOCK).min(bounds[o].len());
+            for x in block..block_end {
+                let mut y = bounds[o][x] as i64;
+                // The position loses with its chart at this row or above.
+                let losing = losing_row(best, lift, o, x).min(fits_below);
+                if y >= losing {
+                    continue;
+                }
+                // Scan the intervals cyclically; a blocked one lifts the chart past its
+                // blocking interval, and the scan ends once every interval in a row is
+                // clear. It starts at the interval that blocked last in this orientation:
+                // what blocks a position mostly blocks its neighbours too. (Each lift stops
+                // at the lowest height that interval allows, so the height found is the
+                // lowest clear one whatever the order.)
+                let mut clear = 0;
+                let mut k = last_blocked[o];
+                while clear < shape.spans.len() && y < losing {
+                    let (i, start, end) = shape.spans[k];
+                    match bits.blocking(x + i, &grid[x + i], y + start, y + end) {
+                        // Lifted past the block; this interval is checked again at the new
+                        // height.
+                        Some(blocked_to) => {
+                            y = blocked_to - start;
+                            clear = 0;
+                            last_blocked[o] = k;
+                        }
+                        None => {
+                            clear += 1;
+                            k = if k + 1 == shape.spans.len() { 0 } else { k + 1 };
                         }
                     }
-                    // Scan the intervals cyclically; a blocked one lifts the chart past its
-                    // blocking interval, and the scan ends once every interval in a row is
-                    // clear. It starts at the interval that blocked last in this orientation:
-                    // what blocks a position mostly blocks its neighbours too. (Each lift
-                    // stops at the lowest height that interval allows, so the height found is
-                    // the lowest clear one whatever the order.)
-                    let mut clear = 0;
-                    let mut k = last_blocked[o];
-                    while clear < shape.spans.len() && !beaten(best, x, y) {
-                        let (i, start, end) = shape.spans[k];
-                        match bits.blocking(x + i, &grid[x + i], y + start, y + end) {
-                            // Lifted past the block; this interval is checked again at the
-                            // new height.
-                            Some(blocked_to) => {
-                                y = blocked_to - start;
-                                clear = 0;
-                                last_blocked[o] = k;
-                            }
-                            None => {
-                                clear += 1;
-                                k = if k + 1 == shape.spans.len() { 0 } else { k + 1 };
-                            }
-                        }
-                    }
-                    if !beaten(best, x, y) {
-                        best = Some((4 * y + lift, o, x, y));
-                    }
+                }
+                if y < losing {
+                    best = Some((4 * y + lift, o, x, y));
                 }
             }
         }
@@ -461,10 +492,7 @@ fn place_in_order<'a>(
             intervals.extend(column_spans.iter().map(|&(_, s, e)| (y + s, y + e)));
             grid[i] = Column::merged(intervals);
             bits.set(i, &grid[i]);
-            gaps[i] = grid[i].first_gaps();
-        }
-        for j in x.saturating_sub(BLOCK - 1)..x + shape.width {
-            block_gaps[j] = block_minimum(&gaps, j);
+            gaps.set(i, &grid[i]);
         }
         placements[c] = Placement {
             orientation: shape.orientation,
