@@ -43,8 +43,8 @@ use footprint::{PreparedChart, chart_area, prepare};
 pub use hull::convex_hull_area;
 use obstacles::KeptChart;
 pub use obstacles::ObstacleCache;
-use placement::{Column, Effort, Placement, place_all};
-use scale_search::largest_fitting_scale;
+use placement::{Column, Effort, Placed, Placement, place_all};
+use scale_search::{largest_fitting_scale, largest_fitting_scale_by_height};
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PackOptions {
@@ -194,9 +194,9 @@ fn pack_around(
     let coarse_columns = (columns / 4).max(64);
     let fine_grid = kept.grid(obstacles, columns, 0.5 * margin);
     if let Some(scale) = first_try
-        && let Some(placements) = place_all(&charts, scale, margin, &fine_grid, effort)
+        && let Some(placed) = place_all(&charts, scale, margin, &fine_grid, effort)
     {
-        apply(layout, &charts, &placements, scale, 0.5 * margin);
+        apply(layout, &charts, &placed.placements, scale, 0.5 * margin);
         return PackReport {
             utilization: total_area * scale * scale,
             scale,
@@ -214,38 +214,18 @@ fn pack_around(
         place_all(&charts, scale, margin, grid, effort)
     };
 
-    // The search for the largest scale that fits runs first on a coarse grid, where a round
-    // costs about a sixteenth; the fine grid then only refines a narrow bracket above it.
     // Upper bound: area alone fills the square.
     let area_bound = (1.0 / total_area.max(1e-300)).sqrt();
-    let coarse = largest_fitting_scale(0.0, area_bound, 1e-2, |s| place(s, coarse_columns));
-    let (low, high) = match &coarse {
-        Some((scale, _)) => (*scale, (scale * 1.15).min(area_bound)),
-        None => (0.0, area_bound),
+    let (fine, coarse) = if kept.charts.is_empty() && charts.len() >= SMOOTH_GROWTH_CHARTS {
+        search_by_height(&place, coarse_columns, columns, area_bound)
+    } else {
+        search_by_bracket(&place, coarse_columns, columns, area_bound)
     };
-    let mut fine = largest_fitting_scale(low, high, 5e-3, |s| place(s, columns));
-    // The coarse grid rounds every chart and margin up to its larger cells, which costs many
-    // small charts far more than 15 %: when the bracket's top still fits, the largest scale
-    // lies above it, and the search goes on from there.
-    let mut high = high;
-    while let Some((scale, _)) = &fine
-        && high < area_bound
-        && *scale >= high * (1.0 - 1e-2)
-    {
-        // One trial just above first: most often nothing fits there, and the search ends.
-        let step = (*scale * 1.02).min(area_bound);
-        let Some(placements) = place(step, columns) else {
-            break;
-        };
-        high = (high * 1.5).min(area_bound);
-        let found = largest_fitting_scale(step, high, 5e-3, |s| place(s, columns));
-        fine = Some(found.unwrap_or((step, placements)));
-    }
     let (scale, placements) = match (fine, coarse) {
-        (Some((scale, placements)), _) => (scale, placements),
+        (Some((scale, placed)), _) => (scale, placed.placements),
         // Greedy placement on the fine grid can fail where the coarse one succeeded; the
         // coarse placements are a valid layout in their own right.
-        (None, Some(coarse)) => coarse,
+        (None, Some((scale, placed))) => (scale, placed.placements),
         (None, None) => {
             // Nothing fits at any scale the bisection tried: the kept charts leave no room, or
             // the margins alone fill the square. Shrink until it fits; past 40 halvings keep
@@ -255,7 +235,7 @@ fn pack_around(
             for _ in 0..40 {
                 scale *= 0.5;
                 if let Some(p) = place(scale, columns) {
-                    placed = Some((scale, p));
+                    placed = Some((scale, p.placements));
                     break;
                 }
             }
@@ -285,6 +265,77 @@ fn pack_around(
     }
 }
 
+/// From this many charts on, a layout's height grows smoothly enough with the scale to aim
+/// the scale search ([`search_by_height`]); fewer charts jump (one large chart more or less
+/// on a row), and the bracket search's evenly spread trials find larger fits among them.
+const SMOOTH_GROWTH_CHARTS: usize = 100;
+
+/// A scale search's outcome on the fine grid and on the coarse one.
+type Searched = (Option<(f64, Placed)>, Option<(f64, Placed)>);
+
+/// The largest scale that fits, with nothing kept: first on a coarse grid, where a trial
+/// costs about a sixteenth, then on the fine one from the coarse result, each search aimed
+/// by how high its layouts reach ([`largest_fitting_scale_by_height`]).
+fn search_by_height(
+    place: &(impl Fn(f64, usize) -> Option<Placed> + Sync),
+    coarse_columns: usize,
+    columns: usize,
+    area_bound: f64,
+) -> Searched {
+    let coarse = largest_fitting_scale_by_height(
+        0.5 * area_bound,
+        0.75 * area_bound,
+        area_bound,
+        1e-2,
+        |s| place(s, coarse_columns),
+    );
+    // The coarse grid rounds every chart and margin up to its larger cells, so the fine one
+    // fits a little more (many small charts, far more): its first round tries the coarse
+    // scale and one above it.
+    let (start, second) = match &coarse {
+        Some((scale, _)) => (*scale, (scale * 1.08).min(area_bound)),
+        None => (0.5 * area_bound, 0.75 * area_bound),
+    };
+    let fine =
+        largest_fitting_scale_by_height(start, second, area_bound, 5e-3, |s| place(s, columns));
+    (fine, coarse)
+}
+
+/// The largest scale that fits for few charts, or around kept charts (whose cells make the
+/// layouts' heights say little): a bracket search on a coarse grid, then on the fine grid within 15 % above
+/// the coarse result (further while the bracket's top still fits).
+fn search_by_bracket(
+    place: &(impl Fn(f64, usize) -> Option<Placed> + Sync),
+    coarse_columns: usize,
+    columns: usize,
+    area_bound: f64,
+) -> Searched {
+    let coarse = largest_fitting_scale(0.0, area_bound, 1e-2, |s| place(s, coarse_columns));
+    let (low, high) = match &coarse {
+        Some((scale, _)) => (*scale, (scale * 1.15).min(area_bound)),
+        None => (0.0, area_bound),
+    };
+    let mut fine = largest_fitting_scale(low, high, 5e-3, |s| place(s, columns));
+    // The coarse grid rounds every chart and margin up to its larger cells, which costs many
+    // small charts far more than 15 %: when the bracket's top still fits, the largest scale
+    // lies above it, and the search goes on from there.
+    let mut high = high;
+    while let Some((scale, _)) = &fine
+        && high < area_bound
+        && *scale >= high * (1.0 - 1e-2)
+    {
+        // One trial just above first: most often nothing fits there, and the search ends.
+        let step = (*scale * 1.02).min(area_bound);
+        let Some(placed) = place(step, columns) else {
+            break;
+        };
+        high = (high * 1.5).min(area_bound);
+        let found = largest_fitting_scale(step, high, 5e-3, |s| place(s, columns));
+        fine = Some(found.unwrap_or((step, placed)));
+    }
+    (fine, coarse)
+}
+
 /// When `charts` do not fit the square even as points with `margin` between them (too many
 /// charts for the margin): the largest of `margin` / 2, / 4, … with which they fit at a
 /// tiny scale, then the largest scale that fits with it, on an empty grid of `columns`;
@@ -309,10 +360,10 @@ fn fit_by_smaller_margins(
             0.0
         };
     }
-    if let Some(found) = largest_fitting_scale(tiny, area_bound, 5e-3, |s| {
+    if let Some((scale, placed)) = largest_fitting_scale(tiny, area_bound, 5e-3, |s| {
         place_all(charts, s, kept, &empty, effort)
     }) {
-        return (found.0, found.1, kept);
+        return (scale, placed.placements, kept);
     }
     let k = (charts.len() as f64).sqrt().ceil().max(1.0);
     let longest = charts

@@ -26,6 +26,14 @@ pub(super) struct Placement {
     pub(super) offset: DVec2,
 }
 
+/// Every chart's place at one scale, and how high they reach.
+pub(super) struct Placed {
+    pub(super) placements: Vec<Placement>,
+    /// The highest row the charts' footprints reach (their margins included), as a fraction
+    /// of the grid's rows: how much of the square's height the layout needs.
+    pub(super) height: f64,
+}
+
 /// Levels of [`Column::first_gaps`]: runs of 1, 2, 4, … 1,024 rows and more.
 pub(super) const GAP_LEVELS: usize = 11;
 
@@ -336,7 +344,7 @@ pub(super) fn place_all(
     margin: f64,
     obstacles: &[Column],
     effort: Effort,
-) -> Option<Vec<Placement>> {
+) -> Option<Placed> {
     let mut by_area: Vec<usize> = (0..charts.len()).collect();
     by_area.sort_by(|&a, &b| {
         chart_area(&charts[b])
@@ -401,7 +409,7 @@ fn place_in_order<'a>(
     gravity: bool,
     shapes_of: &impl Fn(usize) -> &'a [Shape],
     obstacles: &[Column],
-) -> Option<Vec<Placement>> {
+) -> Option<Placed> {
     let columns = obstacles.len();
     let cell = 1.0 / columns as f64;
     let rows = columns as i64;
@@ -416,6 +424,7 @@ fn place_in_order<'a>(
         };
         order.len()
     ];
+    let mut top = 0;
     for &c in order {
         let shapes = shapes_of(c);
         // (score, orientation, x, y): the score is in quarter rows, ties to the first
@@ -498,8 +507,12 @@ fn place_in_order<'a>(
             orientation: shape.orientation,
             offset: DVec2::new(x as f64 * cell, y as f64 * cell),
         };
+        top = top.max(y + shape.height);
     }
-    Some(placements)
+    Some(Placed {
+        placements,
+        height: top as f64 / rows as f64,
+    })
 }
 
 #[cfg(test)]
@@ -550,7 +563,7 @@ mod tests {
     #[test]
     fn four_squares_fill_the_square_without_overlap() {
         let charts = vec![square(0.5), square(0.5), square(0.5), square(0.5)];
-        let placements = place_all(
+        let placed = place_all(
             &charts,
             0.99,
             0.0,
@@ -558,6 +571,13 @@ mod tests {
             Effort::for_charts(4, true),
         )
         .expect("four half squares fit");
+        // Two rows of squares 0.495 high, each with its cells' rounding.
+        assert!(
+            (placed.height - 0.99).abs() <= 2.0 / 200.0,
+            "height {}",
+            placed.height
+        );
+        let placements = placed.placements;
         for (i, a) in placements.iter().enumerate() {
             for b in &placements[i + 1..] {
                 let apart = (a.offset - b.offset).abs();
@@ -596,7 +616,8 @@ mod tests {
             &grid,
             Effort::for_charts(1, false),
         )
-        .unwrap();
+        .unwrap()
+        .placements;
         assert!(placements[0].offset.y >= 0.5 - 1e-9, "{:?}", placements[0]);
     }
 
@@ -724,7 +745,7 @@ mod tests {
                     assert!(placed.is_none(), "chart {c} fits nowhere");
                     break;
                 };
-                let placed = placed.as_ref().expect("every chart fits");
+                let placed = &placed.as_ref().expect("every chart fits").placements;
                 assert_eq!(
                     (placed[c].orientation, placed[c].offset),
                     (
