@@ -110,14 +110,19 @@ impl Column {
     /// lists stay short: the same column as inserting them one by one.
     pub(super) fn merged(mut intervals: Vec<(i64, i64)>) -> Self {
         intervals.sort_unstable();
-        let mut merged: Vec<(i64, i64)> = Vec::with_capacity(intervals.len());
-        for (s, e) in intervals {
-            match merged.last_mut() {
-                Some(last) if s <= last.1 + SMALLEST_GAP => last.1 = last.1.max(e),
-                _ => merged.push((s, e)),
+        // In place: the first `kept` entries are the merged intervals so far.
+        let mut kept = 0;
+        for k in 0..intervals.len() {
+            let (s, e) = intervals[k];
+            if kept > 0 && s <= intervals[kept - 1].1 + SMALLEST_GAP {
+                intervals[kept - 1].1 = intervals[kept - 1].1.max(e);
+            } else {
+                intervals[kept] = (s, e);
+                kept += 1;
             }
         }
-        Self { intervals: merged }
+        intervals.truncate(kept);
+        Self { intervals }
     }
 }
 
@@ -345,12 +350,9 @@ pub(super) fn place_all(
     obstacles: &[Column],
     effort: Effort,
 ) -> Option<Placed> {
+    let areas: Vec<f64> = charts.iter().map(chart_area).collect();
     let mut by_area: Vec<usize> = (0..charts.len()).collect();
-    by_area.sort_by(|&a, &b| {
-        chart_area(&charts[b])
-            .total_cmp(&chart_area(&charts[a]))
-            .then(a.cmp(&b))
-    });
+    by_area.sort_by(|&a, &b| areas[b].total_cmp(&areas[a]).then(a.cmp(&b)));
     // Each chart's footprints at this scale, measured when first needed and shared by every
     // order and score.
     let columns = obstacles.len();
@@ -416,7 +418,12 @@ fn place_in_order<'a>(
     let mut grid = obstacles.to_vec();
     let mut bits = OccupiedBits::new(&grid, rows as usize);
     let mut gaps = GapTable::new(&grid);
+    // Scratch reused chart after chart: positions' bounds per orientation, the blocks to
+    // search (score, orientation, first position), and per orientation the interval that
+    // blocked last.
     let mut bounds: Vec<Vec<i32>> = Vec::new();
+    let mut blocks: Vec<(i64, usize, usize)> = Vec::new();
+    let mut last_blocked: Vec<usize> = Vec::new();
     let mut placements = vec![
         Placement {
             orientation: 0,
@@ -435,7 +442,7 @@ fn place_in_order<'a>(
         // lose at their bound. The choice does not depend on the order: a position wins only
         // by beating the best.
         bounds.resize_with(bounds.len().max(shapes.len()), Vec::new);
-        let mut blocks: Vec<(i64, usize, usize)> = Vec::new();
+        blocks.clear();
         for (o, shape) in shapes.iter().enumerate() {
             let fits_below = rows - shape.height + 1;
             shape.position_bounds(&gaps, &mut bounds[o]);
@@ -447,8 +454,9 @@ fn place_in_order<'a>(
             }
         }
         blocks.sort_unstable();
-        let mut last_blocked = vec![0; shapes.len()];
-        for (block_score, o, block) in blocks {
+        last_blocked.clear();
+        last_blocked.resize(shapes.len(), 0);
+        for &(block_score, o, block) in &blocks {
             if best.is_some_and(|b| (block_score, o, block) >= (b.0, b.1, b.2)) {
                 // So are all the blocks after it.
                 break;
