@@ -19,7 +19,9 @@
 //!    with neighbours swapped. How many turns, scores and orders are tried is set by the number
 //!    of charts ([`placement::Effort`]): few charts get all of them, where each chart's shape
 //!    decides most of the waste; a thousand get the quarter turns and one order. The largest
-//!    scale at which everything fits in the square is found by a bracket search.
+//!    scale at which everything fits in the square is found by a bracket search, on a coarse
+//!    grid and then on the fine one; from 100 charts on, aimed by how high each fitting
+//!    layout reaches (many charts' height grows smoothly with the scale).
 //!
 //! Everything is ordered by chart index on ties: the same input gives the same layout.
 //!
