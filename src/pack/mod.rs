@@ -304,8 +304,8 @@ fn search_by_height(
 }
 
 /// The largest scale that fits for few charts, or around kept charts (whose cells make the
-/// layouts' heights say little): a bracket search on a coarse grid, then on the fine grid within 15 % above
-/// the coarse result (further while the bracket's top still fits).
+/// layouts' heights say little): a bracket search on a coarse grid, then on the fine grid
+/// within 15 % above the coarse result (further while the bracket's top still fits).
 fn search_by_bracket(
     place: &(impl Fn(f64, usize) -> Option<Placed> + Sync),
     coarse_columns: usize,

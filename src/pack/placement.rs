@@ -129,9 +129,9 @@ impl Column {
 /// Positions searched together first: their bound is the lowest of their own bounds.
 const BLOCK: usize = 8;
 
-/// Every column's [`Column::first_gaps`], level by level (`rows[k][c]` is column `c`'s entry of
-/// level `k`), so that a chart's bound at every position is a pass over contiguous rows that
-/// the compiler vectorizes.
+/// Every column's [`Column::first_gaps`], level by level (`level(k)[c]` is column `c`'s entry
+/// of level `k`), so that a chart's bound at every position is a pass over contiguous entries
+/// that the compiler vectorizes.
 struct GapTable {
     columns: usize,
     /// `GAP_LEVELS` rows of `columns` entries, clamped to ±[`BOUND_LIMIT`].
