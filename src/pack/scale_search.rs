@@ -36,15 +36,8 @@ pub(super) fn largest_fitting_scale<T: Send>(
             continue;
         }
         let (near, far) = (low + (high - low) / 3.0, low + 2.0 * (high - low) / 3.0);
-        let (at_near, at_far) = std::thread::scope(|scope| {
-            let far_trial = scope.spawn(|| place(far));
-            let near_trial = place(near);
-            (
-                near_trial,
-                far_trial.join().expect("a packing trial panicked"),
-            )
-        });
-        match (at_near, at_far) {
+        let (at_near, at_far) = place_both(near, Some(far), &place);
+        match (at_near, at_far.flatten()) {
             (_, Some(placements)) => {
                 low = far;
                 best = Some((far, placements));
@@ -58,6 +51,23 @@ pub(super) fn largest_fitting_scale<T: Send>(
         }
     }
     best
+}
+
+/// `place` at `near`, and at `far` (if given) on a second thread at the same time; the
+/// outcomes depend only on the scales, never on which thread finishes first.
+fn place_both<T: Send>(
+    near: f64,
+    far: Option<f64>,
+    place: &(impl Fn(f64) -> Option<T> + Sync),
+) -> (Option<T>, Option<Option<T>>) {
+    std::thread::scope(|scope| {
+        let far_trial = far.map(|far| scope.spawn(move || place(far)));
+        let near_trial = place(near);
+        (
+            near_trial,
+            far_trial.map(|t| t.join().expect("a packing trial panicked")),
+        )
+    })
 }
 
 /// Trial rounds of [`largest_fitting_scale_by_height`] before it stops with its best.
@@ -90,14 +100,7 @@ pub(super) fn largest_fitting_scale_by_height(
     let mut trials = [start.min(high), second.min(high)];
     for _ in 0..HEIGHT_SEARCH_ROUNDS {
         let [near, far] = trials;
-        let (at_near, at_far) = std::thread::scope(|scope| {
-            let far_trial = (far != near).then(|| scope.spawn(|| place(far)));
-            let near_trial = place(near);
-            (
-                near_trial,
-                far_trial.map(|t| t.join().expect("a packing trial panicked")),
-            )
-        });
+        let (at_near, at_far) = place_both(near, (far != near).then_some(far), &place);
         for (scale, outcome) in [(near, Some(at_near)), (far, at_far)] {
             match outcome {
                 Some(Some(placed)) => {
