@@ -34,7 +34,8 @@ use crate::mesh::{ChartVertexId, Topology, TriMesh};
 pub enum LscmOrdering {
     /// Through the boundary's Schur complement (`lscm_boundary`): one factorization of the
     /// Laplacian, boundary last, and a dense system on the boundary; for charts whose
-    /// boundary is short for their size, and [`LscmOrdering::FullMatrix`] for the others.
+    /// boundary is short for their size. The others factor the whole matrix in the vertex
+    /// graph's AMD order, each vertex's u and v side by side.
     #[default]
     BoundarySchur,
     /// AMD on the full 2n × 2n matrix. It finds for itself that interior u and v are not
@@ -152,7 +153,17 @@ impl LscmSolver {
                         let order = vertex_graph_ordering(mesh, &free_index, &boundary, m)?;
                         CholeskyOrdering::Custom(order)
                     }
-                    _ => CholeskyOrdering::Amd,
+                    LscmOrdering::FullMatrix => CholeskyOrdering::Amd,
+                    // AMD on the vertex graph (half the unknowns, a quarter of the non-zeros
+                    // of AMD on the matrix), each vertex's u and v side by side: the interior
+                    // u's and v's fill no more than when AMD separates them, and the
+                    // boundary's unknowns stay where they fill least.
+                    LscmOrdering::BoundarySchur => CholeskyOrdering::Custom(
+                        vertex_graph_amd(&mesh.triangles, &free_index, m)?
+                            .into_iter()
+                            .flat_map(|f| [2 * f, 2 * f + 1])
+                            .collect(),
+                    ),
                 };
                 let free_matrix = matrix_from_triplets(2 * m, &free_block);
                 Factorization::Whole(Box::new(SparseCholesky::new(&free_matrix, ordering)?))
@@ -369,4 +380,35 @@ pub(crate) fn lscm_with_edge_weights(
             ..Default::default()
         },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures;
+
+    /// A chart whose boundary is too long for the Schur complement (400 vertices) is factored
+    /// whole, in the vertex graph's AMD order with u and v side by side: no more fill than
+    /// AMD on the whole matrix finds, and the same map.
+    #[test]
+    fn a_long_boundary_factors_whole_with_no_more_fill_than_amd_on_the_matrix() {
+        let mesh = fixtures::cylinder_patch(100);
+        let topology = Topology::build(&mesh);
+        let pins = [0, 100];
+        let pin_uvs = [DVec2::ZERO, DVec2::X];
+        let solve = |ordering| {
+            let solver = LscmSolver::new(&mesh, &topology, &pins, ordering).unwrap();
+            assert!(matches!(solver.factor, Factorization::Whole(_)));
+            (solver.solve(&pin_uvs), solver.factor_len())
+        };
+        let (amd, amd_len) = solve(LscmOrdering::FullMatrix);
+        let (ours, our_len) = solve(LscmOrdering::BoundarySchur);
+        assert!(our_len <= amd_len, "{our_len} vs {amd_len}");
+        let worst = ours
+            .iter()
+            .zip(&amd)
+            .map(|(a, b)| (*a - *b).length())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-8, "{worst}");
+    }
 }
