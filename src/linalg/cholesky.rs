@@ -13,7 +13,7 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMat;
 use faer::sparse::linalg::cholesky::{
-    self, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    self, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::{Conj, MatMut, Par, Side};
 
@@ -232,6 +232,15 @@ impl SparseCholesky {
     /// Number of non-zeros stored in the factor (a measure of fill-in).
     pub fn factor_len(&self) -> usize {
         self.factor.len()
+    }
+
+    /// How many supernodes the factor has (fewer, larger ones use dense kernels better), or
+    /// `None` when faer chose the simplicial factorization.
+    pub fn supernodes(&self) -> Option<usize> {
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Supernodal(supernodal) => Some(supernodal.n_supernodes()),
+            SymbolicCholeskyRaw::Simplicial(_) => None,
+        }
     }
 
     /// Solves `A X = B` in place for the columns of `rhs` (column-major, `size` rows each).

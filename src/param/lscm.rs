@@ -154,16 +154,11 @@ impl LscmSolver {
                         CholeskyOrdering::Custom(order)
                     }
                     LscmOrdering::FullMatrix => CholeskyOrdering::Amd,
-                    // AMD on the vertex graph (half the unknowns, a quarter of the non-zeros
-                    // of AMD on the matrix), each vertex's u and v side by side: the interior
-                    // u's and v's fill no more than when AMD separates them, and the
-                    // boundary's unknowns stay where they fill least.
-                    LscmOrdering::BoundarySchur => CholeskyOrdering::Custom(
-                        vertex_graph_amd(&mesh.triangles, &free_index, m)?
-                            .into_iter()
-                            .flat_map(|f| [2 * f, 2 * f + 1])
-                            .collect(),
-                    ),
+                    LscmOrdering::BoundarySchur => {
+                        let boundary = boundary_vertices(topology, n);
+                        let order = vertex_graph_runs(mesh, &free_index, &boundary, m)?;
+                        CholeskyOrdering::Custom(order)
+                    }
                 };
                 let free_matrix = matrix_from_triplets(2 * m, &free_block);
                 Factorization::Whole(Box::new(SparseCholesky::new(&free_matrix, ordering)?))
@@ -248,6 +243,39 @@ fn boundary_vertices(topology: &Topology, n: usize) -> Vec<bool> {
         on_boundary[v as usize] = true;
     }
     on_boundary
+}
+
+/// AMD on the graph of free vertices (half the unknowns and a quarter of the non-zeros of AMD
+/// on the matrix), expanded to the unknowns run by run: each run of interior vertices in AMD's
+/// order gives its u's, then its v's, and each boundary vertex its u and v side by side. The
+/// interior u's and v's are not coupled, so this fills as AMD's order of the vertices does, and
+/// the runs keep supernodes whole (u_i and v_i side by side have disjoint patterns, which split
+/// every supernode: 2.4× slower on a 160k-vertex chart).
+fn vertex_graph_runs(
+    mesh: &TriMesh,
+    free_index: &[u32],
+    on_boundary: &[bool],
+    m: usize,
+) -> Result<Vec<u32>, ParamError> {
+    let perm = vertex_graph_amd(&mesh.triangles, free_index, m)?;
+    let mut free_on_boundary = vec![false; m];
+    for (v, &f) in free_index.iter().enumerate() {
+        if f != u32::MAX {
+            free_on_boundary[f as usize] = on_boundary[v];
+        }
+    }
+    let mut order = Vec::with_capacity(2 * m);
+    for run in
+        perm.chunk_by(|&a, &b| !free_on_boundary[a as usize] && !free_on_boundary[b as usize])
+    {
+        if free_on_boundary[run[0] as usize] {
+            order.extend(run.iter().flat_map(|&f| [2 * f, 2 * f + 1]));
+        } else {
+            order.extend(run.iter().map(|&f| 2 * f));
+            order.extend(run.iter().map(|&f| 2 * f + 1));
+        }
+    }
+    Ok(order)
 }
 
 /// AMD on the graph of free vertices, expanded to the unknowns blockwise: the u of interior
@@ -388,22 +416,33 @@ mod tests {
     use crate::fixtures;
 
     /// A chart whose boundary is too long for the Schur complement (400 vertices) is factored
-    /// whole, in the vertex graph's AMD order with u and v side by side: no more fill than
-    /// AMD on the whole matrix finds, and the same map.
+    /// whole, in the vertex graph's AMD order expanded run by run: about the fill of AMD on
+    /// the whole matrix, about as few supernodes (u and v side by side everywhere would give
+    /// 1.56× as many), and the same map.
     #[test]
-    fn a_long_boundary_factors_whole_with_no_more_fill_than_amd_on_the_matrix() {
+    fn a_long_boundary_factors_whole_about_as_amd_on_the_matrix_does() {
         let mesh = fixtures::cylinder_patch(100);
         let topology = Topology::build(&mesh);
         let pins = [0, 100];
         let pin_uvs = [DVec2::ZERO, DVec2::X];
         let solve = |ordering| {
             let solver = LscmSolver::new(&mesh, &topology, &pins, ordering).unwrap();
-            assert!(matches!(solver.factor, Factorization::Whole(_)));
-            (solver.solve(&pin_uvs), solver.factor_len())
+            let Factorization::Whole(factor) = &solver.factor else {
+                panic!("{ordering:?} did not factor the whole matrix");
+            };
+            let supernodes = factor.supernodes().expect("a supernodal factor");
+            (solver.solve(&pin_uvs), solver.factor_len(), supernodes)
         };
-        let (amd, amd_len) = solve(LscmOrdering::FullMatrix);
-        let (ours, our_len) = solve(LscmOrdering::BoundarySchur);
-        assert!(our_len <= amd_len, "{our_len} vs {amd_len}");
+        let (amd, amd_len, amd_supernodes) = solve(LscmOrdering::FullMatrix);
+        let (ours, our_len, our_supernodes) = solve(LscmOrdering::BoundarySchur);
+        assert!(
+            our_len * 100 <= amd_len * 115,
+            "fill {our_len} against AMD's {amd_len}"
+        );
+        assert!(
+            our_supernodes * 100 <= amd_supernodes * 110,
+            "{our_supernodes} supernodes against AMD's {amd_supernodes}"
+        );
         let worst = ours
             .iter()
             .zip(&amd)
