@@ -250,7 +250,7 @@ fn boundary_vertices(topology: &Topology, n: usize) -> Vec<bool> {
 /// order gives its u's, then its v's, and each boundary vertex its u and v side by side. The
 /// interior u's and v's are not coupled, so this fills as AMD's order of the vertices does, and
 /// the runs keep supernodes whole (u_i and v_i side by side have disjoint patterns, which split
-/// every supernode: 2.4× slower on a 160k-vertex chart).
+/// every supernode: 2.4× slower than AMD on the matrix for a 160k-vertex chart).
 fn vertex_graph_runs(
     mesh: &TriMesh,
     free_index: &[u32],
