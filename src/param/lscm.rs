@@ -245,6 +245,23 @@ fn boundary_vertices(topology: &Topology, n: usize) -> Vec<bool> {
     on_boundary
 }
 
+/// AMD's order of the graph of free vertices, and which free vertices are on the boundary.
+fn free_vertex_amd(
+    mesh: &TriMesh,
+    free_index: &[u32],
+    on_boundary: &[bool],
+    m: usize,
+) -> Result<(Vec<u32>, Vec<bool>), ParamError> {
+    let perm = vertex_graph_amd(&mesh.triangles, free_index, m)?;
+    let mut free_on_boundary = vec![false; m];
+    for (v, &f) in free_index.iter().enumerate() {
+        if f != u32::MAX {
+            free_on_boundary[f as usize] = on_boundary[v];
+        }
+    }
+    Ok((perm, free_on_boundary))
+}
+
 /// AMD on the graph of free vertices (half the unknowns and a quarter of the non-zeros of AMD
 /// on the matrix), expanded to the unknowns run by run: each run of interior vertices in AMD's
 /// order gives its u's, then its v's, and each boundary vertex its u and v side by side. The
@@ -257,13 +274,7 @@ fn vertex_graph_runs(
     on_boundary: &[bool],
     m: usize,
 ) -> Result<Vec<u32>, ParamError> {
-    let perm = vertex_graph_amd(&mesh.triangles, free_index, m)?;
-    let mut free_on_boundary = vec![false; m];
-    for (v, &f) in free_index.iter().enumerate() {
-        if f != u32::MAX {
-            free_on_boundary[f as usize] = on_boundary[v];
-        }
-    }
+    let (perm, free_on_boundary) = free_vertex_amd(mesh, free_index, on_boundary, m)?;
     let mut order = Vec::with_capacity(2 * m);
     for run in
         perm.chunk_by(|&a, &b| !free_on_boundary[a as usize] && !free_on_boundary[b as usize])
@@ -288,13 +299,7 @@ fn vertex_graph_ordering(
     on_boundary: &[bool],
     m: usize,
 ) -> Result<Vec<u32>, ParamError> {
-    let perm = vertex_graph_amd(&mesh.triangles, free_index, m)?;
-    let mut free_on_boundary = vec![false; m];
-    for (v, &f) in free_index.iter().enumerate() {
-        if f != u32::MAX {
-            free_on_boundary[f as usize] = on_boundary[v];
-        }
-    }
+    let (perm, free_on_boundary) = free_vertex_amd(mesh, free_index, on_boundary, m)?;
     let interior = || {
         perm.iter()
             .copied()
