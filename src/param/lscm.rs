@@ -35,7 +35,7 @@ pub enum LscmOrdering {
     /// Through the boundary's Schur complement (`lscm_boundary`): one factorization of the
     /// Laplacian, boundary last, and a dense system on the boundary; for charts whose
     /// boundary is short for their size. The others factor the whole matrix in the vertex
-    /// graph's AMD order, expanded to u and v run by run ([`vertex_graph_runs`]).
+    /// graph's AMD order, expanded to u and v run by run (`vertex_graph_runs`).
     #[default]
     BoundarySchur,
     /// AMD on the full 2n × 2n matrix. It finds for itself that interior u and v are not
