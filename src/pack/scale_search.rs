@@ -125,17 +125,17 @@ pub(super) fn largest_fitting_scale_by_height(
         }
         let aim = low * growth_to_fill(&fitted, placed.height);
         let inside = |s: f64| s > low && s < high;
-        let third = low + (high - low) / 3.0;
+        let thirds = [low + (high - low) / 3.0, low + 2.0 * (high - low) / 3.0];
         trials = if aim <= low * (1.0 + tolerance) {
             // The best layout already reaches the top, yet a larger scale may fit in another
             // arrangement (few large charts do not grow smoothly): the bracket's thirds.
-            [third, low + 2.0 * (high - low) / 3.0]
+            thirds
         } else {
             let (below, above) = (aim * (1.0 - 0.5 * tolerance), aim * (1.0 + 2.0 * tolerance));
             match (inside(below), inside(above)) {
                 (true, true) => [below, above],
                 (true, false) => [below, 0.5 * (below + high)],
-                _ => [third, low + 2.0 * (high - low) / 3.0],
+                _ => thirds,
             }
         };
     }

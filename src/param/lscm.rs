@@ -35,7 +35,7 @@ pub enum LscmOrdering {
     /// Through the boundary's Schur complement (`lscm_boundary`): one factorization of the
     /// Laplacian, boundary last, and a dense system on the boundary; for charts whose
     /// boundary is short for their size. The others factor the whole matrix in the vertex
-    /// graph's AMD order, expanded to u and v run by run (`vertex_graph_runs`).
+    /// graph's AMD order, expanded to u and v run by run (`expanded_run_by_run`).
     #[default]
     BoundarySchur,
     /// AMD on the full 2n × 2n matrix. It finds for itself that interior u and v are not
@@ -147,18 +147,17 @@ impl LscmSolver {
         let factor = match schur {
             Some(schur) => Factorization::Boundary(schur),
             None => {
-                let ordering = match ordering {
-                    LscmOrdering::VertexGraph => {
-                        let boundary = boundary_vertices(topology, n);
-                        let order = vertex_graph_ordering(mesh, &free_index, &boundary, m)?;
-                        CholeskyOrdering::Custom(order)
-                    }
-                    LscmOrdering::FullMatrix => CholeskyOrdering::Amd,
-                    LscmOrdering::BoundarySchur => {
-                        let boundary = boundary_vertices(topology, n);
-                        let order = vertex_graph_runs(mesh, &free_index, &boundary, m)?;
-                        CholeskyOrdering::Custom(order)
-                    }
+                let ordering = if ordering == LscmOrdering::FullMatrix {
+                    CholeskyOrdering::Amd
+                } else {
+                    let boundary = boundary_vertices(topology, n);
+                    let (perm, free_on_boundary) =
+                        free_vertex_amd(mesh, &free_index, &boundary, m)?;
+                    CholeskyOrdering::Custom(if ordering == LscmOrdering::VertexGraph {
+                        expanded_blockwise(&perm, &free_on_boundary)
+                    } else {
+                        expanded_run_by_run(&perm, &free_on_boundary)
+                    })
                 };
                 let free_matrix = matrix_from_triplets(2 * m, &free_block);
                 Factorization::Whole(Box::new(SparseCholesky::new(&free_matrix, ordering)?))
@@ -262,20 +261,14 @@ fn free_vertex_amd(
     Ok((perm, free_on_boundary))
 }
 
-/// AMD on the graph of free vertices (half the unknowns and a quarter of the non-zeros of AMD
-/// on the matrix), expanded to the unknowns run by run: each run of interior vertices in AMD's
+/// AMD's order of the free vertices ([`free_vertex_amd`]: half the unknowns and a quarter of
+/// the non-zeros of AMD on the matrix), expanded to the unknowns run by run: each run of interior vertices in AMD's
 /// order gives its u's, then its v's, and each boundary vertex its u and v side by side. The
 /// interior u's and v's are not coupled, so this fills as AMD's order of the vertices does, and
 /// the runs keep supernodes whole (u_i and v_i side by side have disjoint patterns, which split
 /// every supernode: 2.4× slower than AMD on the matrix for a 160k-vertex chart).
-fn vertex_graph_runs(
-    mesh: &TriMesh,
-    free_index: &[u32],
-    on_boundary: &[bool],
-    m: usize,
-) -> Result<Vec<u32>, ParamError> {
-    let (perm, free_on_boundary) = free_vertex_amd(mesh, free_index, on_boundary, m)?;
-    let mut order = Vec::with_capacity(2 * m);
+fn expanded_run_by_run(perm: &[u32], free_on_boundary: &[bool]) -> Vec<u32> {
+    let mut order = Vec::with_capacity(2 * perm.len());
     for run in
         perm.chunk_by(|&a, &b| !free_on_boundary[a as usize] && !free_on_boundary[b as usize])
     {
@@ -286,20 +279,14 @@ fn vertex_graph_runs(
             order.extend(run.iter().map(|&f| 2 * f + 1));
         }
     }
-    Ok(order)
+    order
 }
 
-/// AMD on the graph of free vertices, expanded to the unknowns blockwise: the u of interior
+/// AMD's order of the free vertices ([`free_vertex_amd`]), expanded to the unknowns blockwise: the u of interior
 /// vertices, then their v, then the u and v of boundary vertices (where the area term couples
 /// them). Interleaving u and v per vertex instead measured 6× slower: interior u_i and v_i have
 /// disjoint patterns, so no supernode can hold both.
-fn vertex_graph_ordering(
-    mesh: &TriMesh,
-    free_index: &[u32],
-    on_boundary: &[bool],
-    m: usize,
-) -> Result<Vec<u32>, ParamError> {
-    let (perm, free_on_boundary) = free_vertex_amd(mesh, free_index, on_boundary, m)?;
+fn expanded_blockwise(perm: &[u32], free_on_boundary: &[bool]) -> Vec<u32> {
     let interior = || {
         perm.iter()
             .copied()
@@ -312,7 +299,7 @@ fn vertex_graph_ordering(
             .filter(|&&v| free_on_boundary[v as usize])
             .flat_map(|&v| [2 * v, 2 * v + 1]),
     );
-    Ok(order)
+    order
 }
 
 /// Chooses two boundary vertices far apart in 3D (two sweeps of farthest-point search),
