@@ -38,9 +38,15 @@ const HIDDEN_SEAM_COST: f64 = 0.1;
 /// Each vertex's visibility: the fraction of the view directions it is seen from, in [0, 1].
 pub fn vertex_visibility(mesh: &TriMesh) -> Vec<f64> {
     let normals = vertex_normals(mesh);
+    let longest_edges: Vec<f64> = (0..mesh.face_count())
+        .map(|f| {
+            let [a, b, c] = mesh.triangle_positions(f);
+            a.distance(b).max(b.distance(c)).max(c.distance(a))
+        })
+        .collect();
     let directions: Vec<usize> = (0..DIRECTIONS).collect();
     let seen = crate::parallel::map_items(&directions, |&k| {
-        seen_from(mesh, &normals, fibonacci_direction(k))
+        seen_from(mesh, &normals, &longest_edges, fibonacci_direction(k))
     });
     let mut counts = vec![0u32; mesh.positions.len()];
     for flags in seen {
@@ -152,8 +158,22 @@ fn vertex_normals(mesh: &TriMesh) -> Vec<DVec3> {
     normals.into_iter().map(|n| n.normalize_or_zero()).collect()
 }
 
-/// Which vertices are seen looking along `direction` (from far away on its negative side).
-fn seen_from(mesh: &TriMesh, normals: &[DVec3], direction: DVec3) -> Vec<bool> {
+/// A triangle whose longest edge is under this many pixels is left to its corners' points:
+/// any pixel centre it covers lies within that distance of all three corners, so in their
+/// pixel (under half a pixel from the centre in each coordinate), and the depth it would
+/// write there, a mix of theirs, is no nearer than the nearest of theirs. Drawing it would
+/// change nothing; at a million faces most triangles are that small, and skipping them saves
+/// reading their corners from all over memory. (Under half a pixel, with room for rounding.)
+const POINT_SIZED_PIXELS: f64 = 0.45;
+
+/// Which vertices are seen looking along `direction` (from far away on its negative side);
+/// `longest_edges` holds each triangle's longest edge in 3D, no shorter than in the image.
+fn seen_from(
+    mesh: &TriMesh,
+    normals: &[DVec3],
+    longest_edges: &[f64],
+    direction: DVec3,
+) -> Vec<bool> {
     let helper = if direction.x.abs() < 0.9 {
         DVec3::X
     } else {
@@ -178,15 +198,24 @@ fn seen_from(mesh: &TriMesh, normals: &[DVec3], direction: DVec3) -> Vec<bool> {
         return (0..mesh.positions.len()).map(facing).collect();
     }
     let pixel = extent / (RESOLUTION as f64 - 1.0);
-    let to_image = |p: DVec2| (p - low) / pixel;
+    // Each vertex in image coordinates with its depth, side by side: a triangle reads its
+    // corners from one place each.
+    let image: Vec<(DVec2, f64)> = projected
+        .iter()
+        .zip(&depth)
+        .map(|(&p, &d)| ((p - low) / pixel, d))
+        .collect();
     let cell = |q: DVec2| {
         let clamp = |x: f64| (x.max(0.0) as usize).min(RESOLUTION - 1);
         clamp(q.y) * RESOLUTION + clamp(q.x)
     };
+    let point_sized = POINT_SIZED_PIXELS * pixel;
     let mut nearest = vec![f64::INFINITY; RESOLUTION * RESOLUTION];
-    for triangle in &mesh.triangles {
-        let [a, b, c] = triangle.map(|i| to_image(projected[i as usize]));
-        let [da, db, dc] = triangle.map(|i| depth[i as usize]);
+    for (triangle, &longest) in mesh.triangles.iter().zip(longest_edges) {
+        if longest < point_sized {
+            continue;
+        }
+        let [(a, da), (b, db), (c, dc)] = triangle.map(|i| image[i as usize]);
         let area = (b - a).perp_dot(c - a);
         if area == 0.0 || !area.is_finite() {
             continue;
@@ -209,13 +238,15 @@ fn seen_from(mesh: &TriMesh, normals: &[DVec3], direction: DVec3) -> Vec<bool> {
             }
         }
     }
-    for (p, &d) in projected.iter().zip(&depth) {
-        let slot = &mut nearest[cell(to_image(*p))];
+    for &(q, d) in &image {
+        let slot = &mut nearest[cell(q)];
         *slot = slot.min(d);
     }
     let tolerance = DEPTH_TOLERANCE_PIXELS * pixel;
-    (0..mesh.positions.len())
-        .map(|i| facing(i) && depth[i] <= nearest[cell(to_image(projected[i]))] + tolerance)
+    image
+        .iter()
+        .enumerate()
+        .map(|(i, &(q, d))| facing(i) && d <= nearest[cell(q)] + tolerance)
         .collect()
 }
 
@@ -282,6 +313,56 @@ mod tests {
             "{hidden} vertices seen from few directions"
         );
         assert_eq!(visibility, vertex_visibility(&mesh), "the same bits again");
+    }
+
+    #[test]
+    fn triangles_left_to_their_points_change_no_visibility() {
+        // In front of a floor (its triangles a few pixels across), a fine patch (its
+        // triangles a third of a pixel across, left to their points) and a coarser one (a
+        // pixel and more, whose points alone would leave holes: leaving them to their points
+        // too, from 1.8 pixels, fails), seen from in front, from behind and aslant.
+        let floor = crate::fixtures::grid(100, |s, t| DVec3::new(s, t, 0.0));
+        let front = vertex_normals(&floor)[0].z.signum();
+        let patch = |n: usize, corner: f64| {
+            crate::fixtures::grid(n, move |s, t| {
+                DVec3::new(corner + 0.2 * s, corner + 0.2 * t, 0.3 * front)
+            })
+        };
+        let parts = [patch(200, 0.4), patch(40, 0.1037), floor];
+        let (mut positions, mut triangles) = (Vec::new(), Vec::new());
+        for part in &parts {
+            let offset = positions.len() as u32;
+            positions.extend_from_slice(&part.positions);
+            triangles.extend(part.triangles.iter().map(|t| t.map(|v| v + offset)));
+        }
+        let mesh = TriMesh::new(positions, triangles);
+        let normals = vertex_normals(&mesh);
+        let longest: Vec<f64> = (0..mesh.face_count())
+            .map(|f| {
+                let [a, b, c] = mesh.triangle_positions(f);
+                a.distance(b).max(b.distance(c)).max(c.distance(a))
+            })
+            .collect();
+        let every_triangle = vec![f64::INFINITY; mesh.face_count()];
+        let [under_fine, under_coarse, in_the_open] = [(0.5, 0.5), (0.2, 0.2), (0.8, 0.2)]
+            .map(|(x, y)| nearest_vertex(&mesh, DVec3::new(x, y, 0.0)));
+        let facing_the_floor = -front * DVec3::Z;
+        let aslant = (facing_the_floor + DVec3::new(0.3, 0.2, 0.0)).normalize();
+        for direction in [facing_the_floor, -facing_the_floor, aslant] {
+            // The image spans at least the floor's side of 1.
+            let pixel = 1.0 / (RESOLUTION as f64 - 1.0);
+            let skipped = longest.iter().filter(|&&l| l < POINT_SIZED_PIXELS * pixel);
+            assert!(
+                skipped.count() >= parts[0].face_count(),
+                "the fine patch is skipped"
+            );
+            let seen = seen_from(&mesh, &normals, &longest, direction);
+            assert_eq!(seen, seen_from(&mesh, &normals, &every_triangle, direction));
+            if direction == facing_the_floor {
+                // The patches hide the floor behind them, and only there.
+                assert!(!seen[under_fine] && !seen[under_coarse] && seen[in_the_open]);
+            }
+        }
     }
 
     #[test]
