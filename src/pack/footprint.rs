@@ -262,8 +262,8 @@ pub(super) fn footprint(
     let orientation = chart.orientations[orientation];
     let map = |p: DVec2| orientation.apply(p) * scale + DVec2::splat(pad);
     let size = orientation.size * scale + DVec2::splat(2.0 * pad);
-    let width = ((size.x / cell).ceil() as usize).max(1);
-    let rows = ((size.y / cell).ceil() as usize).max(1) + 1;
+    let width = ceil_to_index(size.x / cell).max(1);
+    let rows = ceil_to_index(size.y / cell).max(1) + 1;
     if width > limit || rows > limit + 1 {
         return None;
     }
@@ -273,8 +273,8 @@ pub(super) fn footprint(
     // line along a row's border (an outline edge there; the cells beside it are marked
     // through the triangle it bounds).
     let mut mark = |column: usize, y0: f64, y1: f64, thin: bool| {
-        let low = (((y0 - pad) / cell).floor().max(0.0) as usize).min(rows - 1);
-        let high = ((y1 + pad) / cell).ceil().max(0.0) as usize;
+        let low = floor_to_index((y0 - pad) / cell).min(rows - 1);
+        let high = ceil_to_index((y1 + pad) / cell);
         if thin && high <= low {
             return;
         }
@@ -282,8 +282,8 @@ pub(super) fn footprint(
         marked[column * rows + low..column * rows + high].fill(true);
     };
     let columns_of = |lo_x: f64, hi_x: f64| {
-        let first = ((lo_x / cell).floor().max(0.0) as usize).min(width - 1);
-        let last = ((hi_x / cell).floor().max(0.0) as usize).min(width - 1);
+        let first = floor_to_index(lo_x / cell).min(width - 1);
+        let last = floor_to_index(hi_x / cell).min(width - 1);
         first..=last
     };
     if let Some(outline) = &chart.outline {
@@ -332,7 +332,7 @@ pub(super) fn footprint(
     }
     // Dilate by the padding horizontally too: a column takes the marks of its neighbours
     // within `pad`.
-    let reach = (pad / cell).ceil() as usize;
+    let reach = ceil_to_index(pad / cell);
     let mut spans = Vec::new();
     let mut starts = Vec::with_capacity(width + 1);
     let (mut bottom, mut top) = (vec![i64::MAX; width], vec![i64::MIN; width]);
@@ -374,6 +374,24 @@ pub(super) fn footprint(
         bottom,
         top,
     })
+}
+
+/// `x.floor().max(0.0) as usize`, without the call to libm's `floor` that the baseline
+/// x86-64 target makes (it has no rounding instruction): `as` truncates toward zero, which is
+/// the floor from 0 up, and below 0 (or for NaN) both give 0.
+fn floor_to_index(x: f64) -> usize {
+    x.max(0.0) as usize
+}
+
+/// `x.ceil().max(0.0) as usize`, as [`floor_to_index`] does it: the truncation, plus one when
+/// it fell short of `x`.
+fn ceil_to_index(x: f64) -> usize {
+    let truncated = x.max(0.0) as usize;
+    if (truncated as f64) < x {
+        truncated.saturating_add(1)
+    } else {
+        truncated
+    }
 }
 
 /// The y range of segment `a`–`b` inside the vertical strip `x0 ≤ x ≤ x1`, if it reaches it.
@@ -442,6 +460,39 @@ pub(super) fn grid_triangles(n: usize, point: impl Fn(usize, usize) -> DVec2) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn indices_from_floor_and_ceil_without_libm_are_theirs() {
+        let values = [
+            -1e300,
+            -2.5,
+            -1.0,
+            -0.5,
+            -0.0,
+            0.0,
+            1e-300,
+            0.25,
+            0.5,
+            1.0,
+            1.0 + 1e-15,
+            2.999,
+            3.0,
+            4096.5,
+            1e15 + 0.5,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        for x in values {
+            assert_eq!(
+                floor_to_index(x),
+                x.floor().max(0.0) as usize,
+                "floor of {x}"
+            );
+            assert_eq!(ceil_to_index(x), x.ceil().max(0.0) as usize, "ceil of {x}");
+        }
+    }
 
     /// The orientation a quarter turn counter-clockwise from the chart's own.
     const QUARTER: usize = ORIENTATIONS / 4;
