@@ -754,6 +754,50 @@ fn slivers_are_named_when_they_break_the_factorization() {
     assert!(harmonic.status.success(), "{}", stderr(&harmonic));
 }
 
+/// A strip whose middle column has its two vertices at one point: the triangles with area
+/// left and right of it meet only through the two triangles with no area there, so LSCM
+/// (two pins, both on one side) cannot factorize its system. It says so, naming the parts
+/// and a triangle with no area; harmonic (a fixed boundary) unwraps it, and so do charts
+/// (they cut it there).
+#[test]
+fn parts_held_together_only_by_triangles_with_no_area_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::new();
+    for i in 0..6 {
+        let top = if i == 2 { 0.0 } else { 0.2 };
+        text += &format!("v {} 0 0\nv {} {top} 0\n", 0.1 * i as f64, 0.1 * i as f64);
+    }
+    for i in 0..5 {
+        let [a, b, c, d] = [2 * i + 1, 2 * i + 2, 2 * i + 3, 2 * i + 4];
+        text += &format!("f {a} {c} {d}\nf {a} {d} {b}\n");
+    }
+    let file = write(dir.path(), "pinched.obj", text.as_bytes());
+    let out = dir.path().join("out.obj");
+    let unwrap = |extra: &[&str]| {
+        let mut args = vec!["unwrap", &file, "-o", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        uvlab_within(30, &args)
+    };
+    let lscm = unwrap(&["--method", "lscm"]);
+    assert_eq!(lscm.status.code(), Some(2));
+    let err = stderr(&lscm);
+    assert!(
+        err.contains("pinched.obj")
+            && err.contains("its triangles with area form 2 parts")
+            && err.contains("the first is face 2"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(!out.exists(), "an output was written");
+    for extra in [&["--method", "harmonic"][..], &["--seams", "charts"]] {
+        let output = unwrap(extra);
+        assert!(output.status.success(), "{extra:?}: {}", stderr(&output));
+        let stats = uvlab_within(30, &["stats", out.to_str().unwrap()]);
+        let text = String::from_utf8_lossy(&stats.stdout);
+        assert!(text.contains("0 flipped"), "{extra:?}: {text}");
+    }
+}
+
 /// The knight with one corner of every fifth face moved onto another (vertices at one point,
 /// edges of no length, faces with no area and faces lying on one another), and a seventh of
 /// its faces repeated, as a damaged scan might be. Under charts such meshes used to fail in

@@ -116,6 +116,13 @@ pub enum ParamError {
          the harmonic, Tutte or ARAP method for this mesh"
     )]
     Slivers { count: usize, first_face: u32 },
+    #[error(
+        "its triangles with area form {parts} parts, held together only by triangles with no \
+         area (collapsed or collinear corners; the first is face {first_face}), so nothing \
+         fixes one part's place against another's; remove those triangles or merge their \
+         coincident vertices, or cut the chart there (`--seams charts` does)"
+    )]
+    JoinedByNoArea { parts: usize, first_face: u32 },
     #[error(transparent)]
     Solve(#[from] SolveError),
 }

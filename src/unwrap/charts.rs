@@ -542,6 +542,7 @@ fn chart_defeats_its_method(error: &UnwrapError) -> bool {
             faces: 2..,
             cause: ParamError::Solve(_)
                 | ParamError::Slivers { .. }
+                | ParamError::JoinedByNoArea { .. }
                 | ParamError::NoArea
                 | ParamError::BadStart(_),
             ..

@@ -32,7 +32,7 @@ pub struct WithoutFlaps {
     flaps: Vec<[u32; 3]>,
 }
 
-fn has_no_area(mesh: &TriMesh, f: usize) -> bool {
+pub(super) fn has_no_area(mesh: &TriMesh, f: usize) -> bool {
     let (twice_area, longest) = mesh.twice_area_and_longest_squared(f);
     // Written so that a NaN (non-finite corners) counts as no area.
     let has_area = twice_area > 2.0 * NO_AREA * longest;
