@@ -756,11 +756,12 @@ fn slivers_are_named_when_they_break_the_factorization() {
 
 /// A strip whose middle column has its two vertices at one point: the triangles with area
 /// left and right of it meet only through the two triangles with no area there, so LSCM
-/// (two pins, both on one side) cannot factorize its system. It says so, naming the parts
-/// and a triangle with no area; harmonic (a fixed boundary) unwraps it, and so do charts
-/// (they cut it there).
+/// (two pins, both on one side) cannot factorize its system. With seams allowed (auto, the
+/// default) the strip is cut there into two charts, and a note says why; with `--seams
+/// none` LSCM refuses, naming the parts and a triangle with no area. Harmonic (a fixed
+/// boundary) and charts unwrap it too.
 #[test]
-fn parts_held_together_only_by_triangles_with_no_area_are_named() {
+fn parts_held_together_only_by_triangles_with_no_area_are_cut_apart_or_named() {
     let dir = tempfile::tempdir().unwrap();
     let mut text = String::new();
     for i in 0..6 {
@@ -778,9 +779,9 @@ fn parts_held_together_only_by_triangles_with_no_area_are_named() {
         args.extend_from_slice(extra);
         uvlab_within(30, &args)
     };
-    let lscm = unwrap(&["--method", "lscm"]);
-    assert_eq!(lscm.status.code(), Some(2));
-    let err = stderr(&lscm);
+    let refused = unwrap(&["--seams", "none"]);
+    assert_eq!(refused.status.code(), Some(2));
+    let err = stderr(&refused);
     assert!(
         err.contains("pinched.obj")
             && err.contains("its triangles with area form 2 parts")
@@ -789,12 +790,24 @@ fn parts_held_together_only_by_triangles_with_no_area_are_named() {
     );
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(!out.exists(), "an output was written");
-    for extra in [&["--method", "harmonic"][..], &["--seams", "charts"]] {
+    let cut = unwrap(&[]);
+    assert!(cut.status.success(), "{}", stderr(&cut));
+    assert!(
+        stderr(&cut)
+            .contains("a chart's triangles with area met only through triangles with no area")
+            && String::from_utf8_lossy(&cut.stdout).contains("2 charts with lscm"),
+        "{}",
+        stderr(&cut)
+    );
+    for extra in [&[][..], &["--method", "harmonic"], &["--seams", "charts"]] {
         let output = unwrap(extra);
         assert!(output.status.success(), "{extra:?}: {}", stderr(&output));
         let stats = uvlab_within(30, &["stats", out.to_str().unwrap()]);
         let text = String::from_utf8_lossy(&stats.stdout);
-        assert!(text.contains("0 flipped"), "{extra:?}: {text}");
+        assert!(
+            text.contains("0 flipped") && text.contains("0 overlapping pairs"),
+            "{extra:?}: {text}"
+        );
     }
 }
 

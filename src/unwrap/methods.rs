@@ -66,40 +66,13 @@ fn sliver_diagnosis(chart: &Chart) -> Option<ParamError> {
 }
 
 /// Why a chart's factorization failed, when its triangles with area fall apart into parts
-/// (joined through edges with a triangle with area on both sides) that only triangles with
-/// no area hold together: no method's energy ties one part to another, so pins in one leave
-/// the others free.
+/// that only triangles with no area hold together (`super::area_parts`).
 fn no_area_joints(chart: &Chart) -> Option<ParamError> {
-    let mesh = &chart.mesh;
-    let has_area: Vec<bool> = (0..mesh.face_count())
-        .map(|f| !super::flaps::has_no_area(mesh, f))
-        .collect();
-    let mut part = vec![u32::MAX; mesh.face_count()];
-    let mut parts = 0;
-    for start in 0..mesh.face_count() {
-        if !has_area[start] || part[start] != u32::MAX {
-            continue;
-        }
-        part[start] = parts;
-        let mut stack = vec![start as u32];
-        while let Some(f) = stack.pop() {
-            for &e in &chart.topology.face_edges[f as usize] {
-                if e == crate::mesh::NO_EDGE {
-                    continue;
-                }
-                for &g in chart.topology.edge_faces(e) {
-                    if has_area[g as usize] && part[g as usize] == u32::MAX {
-                        part[g as usize] = parts;
-                        stack.push(g);
-                    }
-                }
-            }
-        }
-        parts += 1;
-    }
-    let first = has_area.iter().position(|&a| !a)?;
-    (parts > 1).then(|| ParamError::JoinedByNoArea {
-        parts: parts as usize,
+    let parts = super::area_parts::area_parts(chart)?;
+    let first =
+        (0..chart.mesh.face_count()).find(|&f| super::flaps::has_no_area(&chart.mesh, f))?;
+    Some(ParamError::JoinedByNoArea {
+        parts: parts.iter().max().map_or(0, |&p| p as usize + 1),
         first_face: chart.faces[first],
     })
 }

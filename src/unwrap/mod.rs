@@ -7,6 +7,7 @@
 //! - [`report`]: the one JSON report schema, built from an outcome;
 //! - [`session`]: session files (`.uvlab`).
 
+mod area_parts;
 pub mod chart_cache;
 mod chart_merging;
 mod chart_pieces;

@@ -12,8 +12,9 @@ use std::time::Instant;
 
 use glam::DVec2;
 
+use super::area_parts::edges_between_parts;
 use super::chart_cache::ChartCache;
-use super::charts::{ChartReport, ChartSet, cut_into_charts_reusing, solve_charts};
+use super::charts::{ChartReport, ChartSet, SolvedCharts, cut_into_charts_reusing, solve_charts};
 use super::island_moves::{self, Affine2, IslandMove};
 use super::segmentation::segment_and_solve;
 use super::{Method, SeamChoice, Settings, UnwrapError};
@@ -21,7 +22,7 @@ use crate::distortion::chart_overlaps::ChartOverlaps;
 use crate::distortion::{self, DistortionReport, MeasureOptions, TriangleMap};
 use crate::mesh::{CutVertexId, SurfaceWithAttributes, Topology, TriMesh, UvLayout, VertexId};
 use crate::pack::{self, PackReport};
-use crate::param::{Iterate, Pin};
+use crate::param::{Iterate, ParamError, Pin};
 
 /// Per-chart notes shown to the user; the report lists all of them.
 const CHARTS_WITH_NOTES_SHOWN: usize = 8;
@@ -286,22 +287,7 @@ pub fn compute_reusing(
         SeamChoice::Charts(segmentation) => {
             segment_and_solve(mesh, topology, segmentation, settings, progress, cache)?
         }
-        seams => {
-            progress.stage(Stage::Cutting);
-            let kept_seams = settings.kept.seams(mesh, topology);
-            let chart_set =
-                cut_into_charts_reusing(mesh, topology, seams, &kept_seams, &mut cache.regions)?;
-            progress.check()?;
-            progress.stage(Stage::Solving);
-            let (solved, _) = solve_charts(
-                &chart_set.cut_mesh,
-                &chart_set.charts,
-                settings,
-                cache,
-                progress,
-            )?;
-            (chart_set, solved)
-        }
+        seams => cut_and_solve(mesh, topology, seams, settings, progress, cache)?,
     };
     cache.end();
     let seams_ms = elapsed_ms(start) - solved.solve_ms;
@@ -425,6 +411,61 @@ pub fn pinned_charts(method: Method, charts: &[ChartReport]) -> Vec<bool> {
             method.uses_pins() && !c.diagnostics.automatic_pins && !c.diagnostics.pins.is_empty()
         })
         .collect()
+}
+
+/// Cuts the mesh along `seams` (and the kept charts' borders) into disks and solves them.
+/// Charts whose triangles with area meet only through triangles with no area are cut there
+/// and solved again (`super::area_parts`; unless the seams are `None`, which asks for no cut).
+fn cut_and_solve(
+    mesh: &TriMesh,
+    topology: &Topology,
+    seams: &SeamChoice,
+    settings: &Settings,
+    progress: &Progress,
+    cache: &mut ChartCache,
+) -> Result<(ChartSet, SolvedCharts), PipelineError> {
+    progress.stage(Stage::Cutting);
+    let mut extra = settings.kept.seams(mesh, topology);
+    let mut chart_set = cut_into_charts_reusing(mesh, topology, seams, &extra, &mut cache.regions)?;
+    progress.check()?;
+    progress.stage(Stage::Solving);
+    let solve = |chart_set: &ChartSet, cache: &mut ChartCache| {
+        solve_charts(
+            &chart_set.cut_mesh,
+            &chart_set.charts,
+            settings,
+            cache,
+            progress,
+        )
+    };
+    let solved = match solve(&chart_set, cache) {
+        Err(UnwrapError::Chart {
+            cause: ParamError::JoinedByNoArea { .. },
+            ..
+        }) if *seams != SeamChoice::None => {
+            let (apart, charts_cut) = edges_between_parts(topology, &chart_set.charts);
+            extra.extend_from_slice(&apart);
+            extra.sort_unstable();
+            extra.dedup();
+            let notes = std::mem::take(&mut chart_set.notes);
+            chart_set = cut_into_charts_reusing(mesh, topology, seams, &extra, &mut cache.regions)?;
+            chart_set.notes.splice(0..0, notes);
+            let (whose, they) = if charts_cut == 1 {
+                ("a chart's".to_string(), "it was")
+            } else {
+                (format!("{charts_cut} charts'"), "they were")
+            };
+            chart_set.notes.push(format!(
+                "{whose} triangles with area met only through triangles with no area, which \
+                 hold nothing in place: {they} cut there ({} edges), making {} charts in all",
+                apart.len(),
+                chart_set.charts.len()
+            ));
+            solve(&chart_set, cache)?
+        }
+        other => other?,
+    };
+    Ok((chart_set, solved.0))
 }
 
 /// A note for a layout whose charts fold over themselves (flipped triangles, or pairs of one
