@@ -367,6 +367,24 @@ pub(crate) fn lscm_with_edge_weights(
     if pins.len() >= 2 && pins.iter().all(|p| p.uv == pins[0].uv) {
         return Err(ParamError::CoincidentPins(pins.len()));
     }
+    let mut notes = Vec::new();
+    if automatic {
+        notes.push(format!(
+            "pins chosen automatically on vertices {} and {}",
+            pins[0].vertex, pins[1].vertex
+        ));
+    }
+    if let Some(uvs) = one_triangle(mesh, &pins) {
+        return Ok(ParamResult {
+            uvs,
+            diagnostics: Diagnostics {
+                pins,
+                automatic_pins: automatic,
+                notes,
+                ..Default::default()
+            },
+        });
+    }
     let vertices: Vec<u32> = pins.iter().map(|p| p.vertex.0).collect();
     let solver = LscmSolver::with_edge_weights(
         mesh,
@@ -380,13 +398,6 @@ pub(crate) fn lscm_with_edge_weights(
     let uvs = solver.solve(&pin_uvs);
     let solve_ms = elapsed_ms(solve_start);
     let residual = solver.residual(&uvs);
-    let mut notes = Vec::new();
-    if automatic {
-        notes.push(format!(
-            "pins chosen automatically on vertices {} and {}",
-            pins[0].vertex, pins[1].vertex
-        ));
-    }
     Ok(ParamResult {
         uvs,
         diagnostics: Diagnostics {
@@ -402,10 +413,87 @@ pub(crate) fn lscm_with_edge_weights(
     })
 }
 
+/// LSCM's map of a chart of one triangle with two pins, in closed form: the similarity that
+/// takes the triangle laid flat to the pins, whose conformal energy is zero, LSCM's least.
+/// The solve gives the same in exact arithmetic, but not in floating point for a sliver:
+/// its cotangent weights grow as one over its height, and a triangle a billionth as high as
+/// long came out with its third corner off by far more than its height (symmetric Dirichlet
+/// 5·10¹⁵). `None` for anything else.
+fn one_triangle(mesh: &TriMesh, pins: &[Pin]) -> Option<Vec<DVec2>> {
+    let ([first, second], [triangle]) = (pins, mesh.triangles.as_slice()) else {
+        return None;
+    };
+    if mesh.vertex_count() != 3 {
+        return None;
+    }
+    let flat = &crate::param::flat_triangles::flatten_all(mesh, false)[0];
+    let corner = |v: u32| triangle.iter().position(|&w| w == v);
+    let (a, b) = (corner(first.vertex.0)?, corner(second.vertex.0)?);
+    let (from, to) = (flat.corners[b] - flat.corners[a], second.uv - first.uv);
+    if from == DVec2::ZERO {
+        return None;
+    }
+    // As complex numbers: uv = first.uv + (to / from) · (corner − corner a).
+    let ratio = DVec2::new(from.dot(to), from.perp_dot(to)) / from.length_squared();
+    let mut uvs = vec![DVec2::ZERO; 3];
+    for (k, &v) in triangle.iter().enumerate() {
+        uvs[v as usize] = first.uv + ratio.rotate(flat.corners[k] - flat.corners[a]);
+    }
+    Some(uvs)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::fixtures;
+    use glam::DVec3;
+
+    /// One triangle, as the solve maps it and in closed form; and a sliver a billionth as
+    /// high as long, which only the closed form maps as the similarity it must be.
+    #[test]
+    fn one_triangle_is_mapped_by_the_similarity_its_pins_ask_for() {
+        // Its third corner `height` away from the line through the first two.
+        let triangle = |height: f64| {
+            let long = DVec3::new(1.0, 0.2, 0.3);
+            let across = DVec3::new(0.2, -1.0, 0.0).normalize();
+            TriMesh {
+                positions: vec![DVec3::ZERO, long, 0.4 * long + height * across],
+                triangles: vec![[0, 1, 2]],
+            }
+        };
+        let pins = [
+            Pin {
+                vertex: ChartVertexId(2),
+                uv: DVec2::new(0.5, 0.5),
+            },
+            Pin {
+                vertex: ChartVertexId(0),
+                uv: DVec2::new(-1.0, 2.0),
+            },
+        ];
+        let mesh = triangle(1.0);
+        let closed = one_triangle(&mesh, &pins).unwrap();
+        let solver = LscmSolver::with_edge_weights(
+            &mesh,
+            &Topology::build(&mesh),
+            &[2, 0],
+            LscmOrdering::default(),
+            None,
+        )
+        .unwrap();
+        let solved = solver.solve(&[pins[0].uv, pins[1].uv]);
+        for (c, s) in closed.iter().zip(&solved) {
+            assert!(c.distance(*s) < 1e-12, "{c} against {s}");
+        }
+        let sliver = triangle(1e-9);
+        let result = lscm(&sliver, &Topology::build(&sliver), &[]).unwrap();
+        let layout = crate::mesh::UvLayout::single_chart(&sliver, &result.uvs);
+        let map = &crate::distortion::triangle_maps(&sliver, &layout)[0];
+        let value = crate::distortion::Measure::SymmetricDirichlet
+            .evaluate(map, crate::distortion::MeasureOptions::default());
+        assert!((value - 1.0).abs() < 1e-6, "symmetric Dirichlet {value}");
+        assert!(!map.flipped);
+    }
 
     /// A chart whose boundary is too long for the Schur complement (400 vertices) is factored
     /// whole, in the vertex graph's AMD order expanded run by run: about the fill of AMD on
