@@ -447,9 +447,8 @@ fn cut_and_solve(
             extra.extend_from_slice(&apart);
             extra.sort_unstable();
             extra.dedup();
-            let notes = std::mem::take(&mut chart_set.notes);
+            // The cut's own notes (non-manifold edges) come again with the new cut.
             chart_set = cut_into_charts_reusing(mesh, topology, seams, &extra, &mut cache.regions)?;
-            chart_set.notes.splice(0..0, notes);
             let (whose, they) = if charts_cut == 1 {
                 ("a chart's".to_string(), "it was")
             } else {
@@ -457,8 +456,9 @@ fn cut_and_solve(
             };
             chart_set.notes.push(format!(
                 "{whose} triangles with area met only through triangles with no area, which \
-                 hold nothing in place: {they} cut there ({} edges), making {} charts in all",
+                 hold nothing in place: {they} cut there ({} edge{}), making {} charts in all",
                 apart.len(),
+                if apart.len() == 1 { "" } else { "s" },
                 chart_set.charts.len()
             ));
             solve(&chart_set, cache)?
