@@ -24,15 +24,24 @@ pub fn smooth_borders(
     movable: impl Fn(u32) -> bool,
 ) -> usize {
     let mut moved = 0;
+    // Whether a face's neighbourhood (the faces at its corners, all that `ear_target` reads)
+    // changed since the face was last looked at: one that did not would give the same answer
+    // again, so a pass skips it, and the moves are those of looking at every face every pass.
+    let mut changed_around = vec![true; mesh.face_count()];
     for _ in 0..MAX_PASSES {
         let mut moved_now = 0;
         for f in 0..mesh.face_count() {
-            if !movable(labels[f]) {
+            if !std::mem::take(&mut changed_around[f]) || !movable(labels[f]) {
                 continue;
             }
             if let Some(target) = ear_target(mesh, topology, labels, f).filter(|&t| movable(t)) {
                 labels[f] = target;
                 moved_now += 1;
+                for &corner in &mesh.triangles[f] {
+                    for &g in topology.vertex_faces(corner) {
+                        changed_around[g as usize] = true;
+                    }
+                }
             }
         }
         moved += moved_now;
@@ -172,5 +181,38 @@ mod tests {
             0
         );
         assert_eq!(staircase, before);
+    }
+
+    /// Every face looked at in every pass, as before faces were skipped: the reference.
+    fn smooth_looking_at_every_face(mesh: &TriMesh, topology: &Topology, labels: &mut [u32]) {
+        for _ in 0..MAX_PASSES {
+            let mut moved_now = 0;
+            for f in 0..mesh.face_count() {
+                if let Some(target) = ear_target(mesh, topology, labels, f) {
+                    labels[f] = target;
+                    moved_now += 1;
+                }
+            }
+            if moved_now == 0 {
+                break;
+            }
+        }
+    }
+
+    /// Spot's charts as grown (zigzag borders between 200-odd charts, moves that uncover
+    /// more): skipping the faces whose corners saw no move gives the reference's labels.
+    /// Marking only the moved face itself would not (tried: other labels).
+    #[test]
+    fn skipping_faces_whose_surroundings_did_not_change_moves_the_same_faces() {
+        let mesh = crate::fixtures::shared_mesh("spot.obj");
+        let topology = Topology::build(&mesh);
+        let all: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        let grown = crate::seams::segment::grow_charts(&mesh, &topology, &all, 20.0, 0);
+        let mut reference = grown.clone();
+        smooth_looking_at_every_face(&mesh, &topology, &mut reference);
+        let mut labels = grown.clone();
+        let moved = smooth_borders(&mesh, &topology, &mut labels, |_| true);
+        assert!(moved > 100, "{moved} faces moved");
+        assert_eq!(labels, reference);
     }
 }
