@@ -162,7 +162,7 @@ fn vertex_normals(mesh: &TriMesh) -> Vec<DVec3> {
 /// any pixel centre it covers lies within that distance of all three corners, so in their
 /// pixel (under half a pixel from the centre in each coordinate), and the depth it would
 /// write there, a mix of theirs, is no nearer than the nearest of theirs. Drawing it would
-/// change nothing; at a million faces most triangles are that small, and skipping them saves
+/// change nothing; at a million faces half the triangles are that small, and skipping them saves
 /// reading their corners from all over memory. (Under half a pixel, with room for rounding.)
 const POINT_SIZED_PIXELS: f64 = 0.45;
 
