@@ -38,12 +38,7 @@ const HIDDEN_SEAM_COST: f64 = 0.1;
 /// Each vertex's visibility: the fraction of the view directions it is seen from, in [0, 1].
 pub fn vertex_visibility(mesh: &TriMesh) -> Vec<f64> {
     let normals = vertex_normals(mesh);
-    let longest_edges: Vec<f64> = (0..mesh.face_count())
-        .map(|f| {
-            let [a, b, c] = mesh.triangle_positions(f);
-            a.distance(b).max(b.distance(c)).max(c.distance(a))
-        })
-        .collect();
+    let longest_edges = longest_edges(mesh);
     let directions: Vec<usize> = (0..DIRECTIONS).collect();
     let seen = crate::parallel::map_items(&directions, |&k| {
         seen_from(mesh, &normals, &longest_edges, fibonacci_direction(k))
@@ -141,6 +136,13 @@ fn fibonacci_direction(k: usize) -> DVec3 {
     let r = (1.0 - z * z).max(0.0).sqrt();
     let phi = golden_angle * k as f64;
     DVec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+/// Each triangle's longest edge.
+fn longest_edges(mesh: &TriMesh) -> Vec<f64> {
+    (0..mesh.face_count())
+        .map(|f| mesh.twice_area_and_longest_squared(f).1.sqrt())
+        .collect()
 }
 
 /// Area-weighted vertex normals (zero where a vertex has no face with area).
@@ -337,12 +339,7 @@ mod tests {
         }
         let mesh = TriMesh::new(positions, triangles);
         let normals = vertex_normals(&mesh);
-        let longest: Vec<f64> = (0..mesh.face_count())
-            .map(|f| {
-                let [a, b, c] = mesh.triangle_positions(f);
-                a.distance(b).max(b.distance(c)).max(c.distance(a))
-            })
-            .collect();
+        let longest = longest_edges(&mesh);
         let every_triangle = vec![f64::INFINITY; mesh.face_count()];
         let [under_fine, under_coarse, in_the_open] = [(0.5, 0.5), (0.2, 0.2), (0.8, 0.2)]
             .map(|(x, y)| nearest_vertex(&mesh, DVec3::new(x, y, 0.0)));
